@@ -1,0 +1,305 @@
+//! `build-fmu`: build FMU crates in release, generate their modelDescription.xml on the host (by
+//! running each crate's `<package>-describe` binary, never by loading the target library), check the
+//! description, and package `<modelIdentifier>.fmu`.
+//!
+//! An FMU crate is a workspace package with a `cdylib` target and a `<package>-describe` binary that
+//! calls `fmi2::describe_main`.
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Parser;
+use model_description::ModelDescription;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The FMU crates of the HAUV system, packaged when no package is named.
+const DEFAULT_PACKAGES: &[&str] = &["fmu-plant", "fmu-controller"];
+
+#[derive(Parser, Debug)]
+#[command(
+    version,
+    about = "Build and package FMI 2.0 Co-Simulation FMUs from the workspace's FMU crates"
+)]
+struct Cli {
+    /// Packages to build (default: the HAUV plant and controller).
+    packages: Vec<String>,
+    /// Directory the .fmu files are written to.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Build with the dev profile instead of release (faster to build, slower to run).
+    #[arg(long)]
+    debug: bool,
+}
+
+/// What `cargo metadata` says of one FMU package.
+struct FmuPackage {
+    name: String,
+    lib_name: String,
+    describe_bin: String,
+}
+
+fn metadata() -> Result<(PathBuf, serde_json::Value)> {
+    let out = Command::new(cargo())
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .output()
+        .context("cannot run `cargo metadata`")?;
+    if !out.status.success() {
+        bail!(
+            "`cargo metadata` failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).context("cannot parse `cargo metadata` output")?;
+    let target = v["target_directory"]
+        .as_str()
+        .ok_or_else(|| anyhow!("`cargo metadata` gives no target_directory"))?;
+    Ok((PathBuf::from(target), v))
+}
+
+fn cargo() -> String {
+    std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
+}
+
+fn find_package(meta: &serde_json::Value, name: &str) -> Result<FmuPackage> {
+    let packages = meta["packages"].as_array().cloned().unwrap_or_default();
+    let known: Vec<&str> = packages.iter().filter_map(|p| p["name"].as_str()).collect();
+    let p = packages
+        .iter()
+        .find(|p| p["name"] == name)
+        .ok_or_else(|| anyhow!("no package \"{name}\" in this workspace (packages: {known:?})"))?;
+    let targets = p["targets"].as_array().cloned().unwrap_or_default();
+    let has_kind = |t: &serde_json::Value, k: &str| {
+        t["kind"]
+            .as_array()
+            .is_some_and(|ks| ks.iter().any(|x| x == k))
+    };
+    let lib = targets
+        .iter()
+        .find(|t| has_kind(t, "cdylib"))
+        .ok_or_else(|| {
+            anyhow!("package \"{name}\" has no cdylib target, so it is not an FMU crate")
+        })?;
+    let describe = format!("{name}-describe");
+    if !targets
+        .iter()
+        .any(|t| has_kind(t, "bin") && t["name"] == describe.as_str())
+    {
+        bail!("package \"{name}\" has no binary \"{describe}\" (it must call fmi2::describe_main)");
+    }
+    Ok(FmuPackage {
+        name: name.into(),
+        lib_name: lib["name"]
+            .as_str()
+            .ok_or_else(|| anyhow!("cdylib target of \"{name}\" has no name"))?
+            .replace('-', "_"),
+        describe_bin: describe,
+    })
+}
+
+/// The FMI 2.0 platform folder for the host.
+fn platform() -> Result<(&'static str, &'static str)> {
+    use std::env::consts::{ARCH, OS};
+    Ok(match (OS, ARCH) {
+        ("linux", "x86_64") => ("linux64", "so"),
+        ("linux", "x86") => ("linux32", "so"),
+        ("macos", "x86_64") => ("darwin64", "dylib"),
+        ("macos", "aarch64") => ("aarch64-darwin", "dylib"),
+        ("windows", "x86_64") => ("win64", "dll"),
+        ("windows", "x86") => ("win32", "dll"),
+        _ => bail!("FMI 2.0 defines no binary folder for {OS}/{ARCH}"),
+    })
+}
+
+/// `xs:dateTime` of SOURCE_DATE_EPOCH (reproducible builds) or of now.
+fn build_date() -> Result<(String, u64)> {
+    let secs = match std::env::var("SOURCE_DATE_EPOCH") {
+        Ok(s) => s
+            .trim()
+            .parse::<u64>()
+            .with_context(|| format!("SOURCE_DATE_EPOCH=\"{s}\" is not a number of seconds"))?,
+        Err(_) => std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_secs())
+            .unwrap_or(0),
+    };
+    Ok((xs_date_time(secs), secs))
+}
+
+fn xs_date_time(unix: u64) -> String {
+    // Same civil-from-days algorithm as the export layer (H. Hinnant); kept here so build-fmu does
+    // not link the export layer.
+    let days = (unix / 86_400) as i64;
+    let s = unix % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        s / 3600,
+        (s / 60) % 60,
+        s % 60
+    )
+}
+
+/// Write the archive next to its final name, then rename, so a failed run leaves no half FMU.
+fn write_fmu(path: &Path, files: &[(String, Vec<u8>, u32)], unix_time: u64) -> Result<()> {
+    use zip::write::SimpleFileOptions;
+    let tmp = path.with_extension("fmu.partial");
+    let f =
+        std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    let mut z = zip::ZipWriter::new(f);
+    let dt = zip_time(unix_time);
+    for (name, data, mode) in files {
+        let opts = SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .last_modified_time(dt)
+            .unix_permissions(*mode);
+        z.start_file(name.as_str(), opts)
+            .with_context(|| format!("cannot add {name} to {}", tmp.display()))?;
+        z.write_all(data)?;
+    }
+    z.finish()
+        .with_context(|| format!("cannot finish {}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))?;
+    Ok(())
+}
+
+fn zip_time(unix: u64) -> zip::DateTime {
+    let t = xs_date_time(unix.max(315_532_800)); // ZIP dates start in 1980
+    let n = |r: std::ops::Range<usize>| t[r].parse::<u16>().unwrap_or(0);
+    zip::DateTime::from_date_and_time(
+        n(0..4),
+        n(5..7) as u8,
+        n(8..10) as u8,
+        n(11..13) as u8,
+        n(14..16) as u8,
+        n(17..19) as u8,
+    )
+    .unwrap_or_default()
+}
+
+fn package(
+    pkg: &FmuPackage,
+    bin_dir: &Path,
+    out_dir: &Path,
+    date: &str,
+    unix: u64,
+) -> Result<PathBuf> {
+    let (plat, ext) = platform()?;
+    let stage = out_dir.join(format!(".stage-{}", pkg.name));
+    if stage.exists() {
+        std::fs::remove_dir_all(&stage)
+            .with_context(|| format!("cannot clear {}", stage.display()))?;
+    }
+    std::fs::create_dir_all(&stage)?;
+    let describe = bin_dir.join(&pkg.describe_bin);
+    let st = Command::new(&describe)
+        .arg(&stage)
+        .args(["--date", date])
+        .status()
+        .with_context(|| format!("cannot run {}", describe.display()))?;
+    if !st.success() {
+        bail!(
+            "{} failed ({st}); no FMU written for {}",
+            describe.display(),
+            pkg.name
+        );
+    }
+    let xml_path = stage.join("modelDescription.xml");
+    let xml = std::fs::read_to_string(&xml_path)
+        .with_context(|| format!("cannot read {}", xml_path.display()))?;
+    let md = ModelDescription::from_xml(&xml)
+        .with_context(|| format!("the generated {} does not read back", xml_path.display()))?;
+    let problems = md.validate();
+    if !problems.is_empty() {
+        let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
+        bail!(
+            "refusing to package {}: its modelDescription.xml has problems:\n  {}",
+            pkg.name,
+            text.join("\n  ")
+        );
+    }
+    let id = md
+        .co_simulation
+        .as_ref()
+        .map(|c| c.model_identifier.clone())
+        .ok_or_else(|| anyhow!("{}: the description declares no CoSimulation", pkg.name))?;
+    let lib_file = if ext == "dll" {
+        format!("{}.{ext}", pkg.lib_name)
+    } else {
+        format!("lib{}.{ext}", pkg.lib_name)
+    };
+    let lib = bin_dir.join(&lib_file);
+    let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
+    let html = std::fs::read(stage.join("documentation/index.html"))
+        .context("the describe binary wrote no documentation/index.html")?;
+    let files = vec![
+        ("modelDescription.xml".to_string(), xml.into_bytes(), 0o644),
+        (format!("binaries/{plat}/{id}.{ext}"), binary.clone(), 0o755),
+        ("documentation/index.html".to_string(), html, 0o644),
+    ];
+    let path = out_dir.join(format!("{id}.fmu"));
+    write_fmu(&path, &files, unix)?;
+    std::fs::remove_dir_all(&stage).ok();
+    let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    println!(
+        "wrote {} (modelIdentifier {id}, GUID {}, {} variables, binary {} KiB, archive {} KiB)",
+        path.display(),
+        md.guid,
+        md.model_variables.variables.len(),
+        binary.len() / 1024,
+        size / 1024
+    );
+    Ok(path)
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let names: Vec<String> = if cli.packages.is_empty() {
+        DEFAULT_PACKAGES.iter().map(|s| s.to_string()).collect()
+    } else {
+        cli.packages.clone()
+    };
+    let (target_dir, meta) = metadata()?;
+    let pkgs: Vec<FmuPackage> = names
+        .iter()
+        .map(|n| find_package(&meta, n))
+        .collect::<Result<_>>()?;
+
+    let mut cmd = Command::new(cargo());
+    cmd.arg("build");
+    if !cli.debug {
+        cmd.arg("--release");
+    }
+    for p in &pkgs {
+        cmd.args(["-p", &p.name]);
+    }
+    cmd.args(["--lib", "--bins"]);
+    let st = cmd.status().context("cannot run `cargo build`")?;
+    if !st.success() {
+        bail!("`cargo build` failed ({st})");
+    }
+    let bin_dir = target_dir.join(if cli.debug { "debug" } else { "release" });
+    std::fs::create_dir_all(&cli.out)
+        .with_context(|| format!("cannot create {}", cli.out.display()))?;
+    let (date, unix) = build_date()?;
+    for p in &pkgs {
+        package(p, &bin_dir, &cli.out, &date, unix)?;
+    }
+    Ok(())
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("build-fmu: error: {e:#}");
+        std::process::exit(1);
+    }
+}

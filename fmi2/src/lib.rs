@@ -1,0 +1,142 @@
+//! FMI 2.0 Co-Simulation export layer.
+//!
+//! An FMU crate declares its variables once with [`variable_table!`], implements [`Model`] (what to do
+//! at initialization and in a step), and calls [`export_fmu!`]. This crate supplies everything that
+//! touches the C ABI: all FMI 2.0 Co-Simulation functions with the header's exact signatures (checked
+//! at compile time against the bindgen types of the official headers, from `fmi-sys`), the state
+//! machine as a table ([`state`]), argument checks, logging through the host's callback, FMU state
+//! get/set and versioned serialization, and the model description with its GUID ([`description`]).
+//!
+//! Rules kept at the boundary:
+//! - every entry point checks its pointers and lengths and runs inside `catch_unwind`: a panic becomes
+//!   `fmi2Fatal` with a log line, never an abort of the host;
+//! - an illegal call for the current state returns `fmi2Error` and logs function and state;
+//! - any `fmi2Error` moves the instance to the error state (only getters, FMU-state functions, reset
+//!   and free are then allowed), as the standard says; `fmi2Fatal` to the fatal state;
+//! - non-finite Reals and values outside a variable's [min, max] are refused before anything is set;
+//! - instances share nothing mutable, so any number may run in any number of threads.
+
+pub mod api;
+pub mod description;
+mod logger;
+pub mod state;
+mod uri;
+mod vars;
+
+pub use description::{ModelInfo, documentation_html, guid, model_description};
+pub use fmi_sys::fmi2 as sys;
+pub use logger::{Category, LOG_CATEGORIES, Logger, Status};
+pub use uri::resource_path;
+pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table};
+
+pub use model_description::{Causality, Initial, Variability};
+
+/// Why a step did not complete.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// Only part of the step was computed (fmi2Discard); the time reached is given. The master may
+    /// query fmi2LastSuccessfulTime and restore an earlier FMU state.
+    Discard {
+        /// What went wrong.
+        reason: String,
+        /// Time up to which the step was computed.
+        last_successful_time: f64,
+    },
+    /// The step failed (fmi2Error).
+    Error(String),
+}
+
+/// What an FMU crate implements: the behaviour behind its variable table.
+///
+/// The layer owns the variable values ([`Values`]); the model reads parameters and inputs from them and
+/// writes its outputs into them. The model's own state (integrator state, observers) lives in `Self`,
+/// which must be serializable so that FMU states can be saved and restored in another process.
+pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
+    /// The enum of variables, declared with [`variable_table!`].
+    type Var: Variables;
+
+    /// Static facts: identifier, name, description, default experiment.
+    fn info() -> ModelInfo;
+
+    /// A model before initialization.
+    fn new() -> Self;
+
+    /// Validate the parameters and compute the initial state and outputs at `start_time`.
+    ///
+    /// Called (possibly several times) during initialization mode when outputs are read, and at
+    /// fmi2ExitInitializationMode; it must fully reset the model's state from `values`. An `Err` names
+    /// the offending parameter and is returned to the host as fmi2Error.
+    fn initialize(
+        &mut self,
+        values: &mut Values<Self::Var>,
+        start_time: f64,
+        log: &Logger,
+    ) -> Result<(), String>;
+
+    /// Advance from `time` to `time + step` with the inputs in `values`, and write the outputs.
+    fn do_step(
+        &mut self,
+        values: &mut Values<Self::Var>,
+        time: f64,
+        step: f64,
+        log: &Logger,
+    ) -> Result<(), StepError>;
+
+    /// Extra HTML for `documentation/index.html` (equations, conventions, sources).
+    fn documentation() -> &'static str {
+        ""
+    }
+}
+
+/// The `main` of an FMU crate's `<package>-describe` binary, which build-fmu runs on the host:
+/// `<bin> OUT_DIR [--date XS_DATE_TIME]` writes `OUT_DIR/modelDescription.xml` and
+/// `OUT_DIR/documentation/index.html`, after checking the table and the description. Exits non-zero
+/// with a message on any problem.
+pub fn describe_main<M: Model>() {
+    let args: Vec<String> = std::env::args().collect();
+    if let Err(e) = write_description::<M>(args.get(1..).unwrap_or(&[])) {
+        eprintln!(
+            "{}: {e}",
+            args.first().map(String::as_str).unwrap_or("describe")
+        );
+        std::process::exit(1);
+    }
+}
+
+fn write_description<M: Model>(args: &[String]) -> Result<(), String> {
+    let usage = "usage: <describe> OUT_DIR [--date YYYY-MM-DDThh:mm:ssZ]";
+    let dir = args.first().ok_or(usage)?;
+    let date = match (args.get(1).map(String::as_str), args.get(2)) {
+        (None, _) => None,
+        (Some("--date"), Some(d)) => Some(d.clone()),
+        _ => return Err(usage.into()),
+    };
+    let problems = check_table::<M::Var>();
+    if !problems.is_empty() {
+        return Err(format!(
+            "the variable table has problems:\n  {}",
+            problems.join("\n  ")
+        ));
+    }
+    let md = model_description::<M>(date)?;
+    let problems = md.validate();
+    if !problems.is_empty() {
+        let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
+        return Err(format!(
+            "the model description has problems:\n  {}",
+            text.join("\n  ")
+        ));
+    }
+    let xml = md.to_xml().map_err(|e| e.to_string())?;
+    let html = documentation_html::<M>(M::documentation())?;
+    let dir = std::path::Path::new(dir);
+    let doc = dir.join("documentation");
+    std::fs::create_dir_all(&doc).map_err(|e| format!("cannot create {}: {e}", doc.display()))?;
+    let xml_path = dir.join("modelDescription.xml");
+    std::fs::write(&xml_path, xml)
+        .map_err(|e| format!("cannot write {}: {e}", xml_path.display()))?;
+    let html_path = doc.join("index.html");
+    std::fs::write(&html_path, html)
+        .map_err(|e| format!("cannot write {}: {e}", html_path.display()))?;
+    Ok(())
+}

@@ -1,0 +1,295 @@
+//! The FMI 2.0 Co-Simulation state machine as data (FMI 2.0.x section 4.2.4, the call table).
+//!
+//! Each function has a mask of the states it may be called in; [`allowed`] checks it on entry.
+
+use serde::{Deserialize, Serialize};
+
+/// The states of a Co-Simulation slave.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[repr(u8)]
+pub enum State {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated = 0,
+    /// After fmi2EnterInitializationMode.
+    InitializationMode = 1,
+    /// Initialized, ready for fmi2DoStep.
+    StepComplete = 2,
+    /// An asynchronous step is running (never entered: canRunAsynchronuously = false).
+    StepInProgress = 3,
+    /// fmi2DoStep returned fmi2Discard.
+    StepFailed = 4,
+    /// An asynchronous step was cancelled (never entered).
+    StepCanceled = 5,
+    /// After fmi2Terminate.
+    Terminated = 6,
+    /// A function returned fmi2Error.
+    Error = 7,
+    /// A function returned fmi2Fatal.
+    Fatal = 8,
+}
+
+impl State {
+    const fn bit(self) -> u16 {
+        1 << (self as u8)
+    }
+}
+
+/// Every FMI 2.0 Co-Simulation function that takes an instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum Func {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Func {
+    /// Every function, for exhaustive tests.
+    pub const ALL: [Func; 31] = [
+        Func::SetDebugLogging,
+        Func::FreeInstance,
+        Func::SetupExperiment,
+        Func::EnterInitializationMode,
+        Func::ExitInitializationMode,
+        Func::Terminate,
+        Func::Reset,
+        Func::GetReal,
+        Func::GetInteger,
+        Func::GetBoolean,
+        Func::GetString,
+        Func::SetReal,
+        Func::SetInteger,
+        Func::SetBoolean,
+        Func::SetString,
+        Func::GetFMUstate,
+        Func::SetFMUstate,
+        Func::FreeFMUstate,
+        Func::SerializedFMUstateSize,
+        Func::SerializeFMUstate,
+        Func::DeSerializeFMUstate,
+        Func::GetDirectionalDerivative,
+        Func::SetRealInputDerivatives,
+        Func::GetRealOutputDerivatives,
+        Func::DoStep,
+        Func::CancelStep,
+        Func::GetStatus,
+        Func::GetRealStatus,
+        Func::GetIntegerStatus,
+        Func::GetBooleanStatus,
+        Func::GetStringStatus,
+    ];
+
+    /// The C name, for log messages.
+    pub fn c_name(self) -> &'static str {
+        match self {
+            Func::SetDebugLogging => "fmi2SetDebugLogging",
+            Func::FreeInstance => "fmi2FreeInstance",
+            Func::SetupExperiment => "fmi2SetupExperiment",
+            Func::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Func::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Func::Terminate => "fmi2Terminate",
+            Func::Reset => "fmi2Reset",
+            Func::GetReal => "fmi2GetReal",
+            Func::GetInteger => "fmi2GetInteger",
+            Func::GetBoolean => "fmi2GetBoolean",
+            Func::GetString => "fmi2GetString",
+            Func::SetReal => "fmi2SetReal",
+            Func::SetInteger => "fmi2SetInteger",
+            Func::SetBoolean => "fmi2SetBoolean",
+            Func::SetString => "fmi2SetString",
+            Func::GetFMUstate => "fmi2GetFMUstate",
+            Func::SetFMUstate => "fmi2SetFMUstate",
+            Func::FreeFMUstate => "fmi2FreeFMUstate",
+            Func::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
+            Func::SerializeFMUstate => "fmi2SerializeFMUstate",
+            Func::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
+            Func::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Func::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Func::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Func::DoStep => "fmi2DoStep",
+            Func::CancelStep => "fmi2CancelStep",
+            Func::GetStatus => "fmi2GetStatus",
+            Func::GetRealStatus => "fmi2GetRealStatus",
+            Func::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Func::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Func::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+}
+
+use State as S;
+
+const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+/// Everything but fatal: where Reset, FreeInstance, SetDebugLogging and the FMU-state functions may go.
+const ANY_BUT_FATAL: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepComplete,
+    S::StepInProgress,
+    S::StepFailed,
+    S::StepCanceled,
+    S::Terminated,
+    S::Error,
+]);
+const GETTERS: u16 = mask(&[
+    S::InitializationMode,
+    S::StepComplete,
+    S::StepFailed,
+    S::StepCanceled,
+    S::Terminated,
+    S::Error,
+]);
+const SETTERS: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+const FMU_STATE: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepComplete,
+    S::StepFailed,
+    S::StepCanceled,
+    S::Terminated,
+    S::Error,
+]);
+const STATUS: u16 = mask(&[
+    S::StepComplete,
+    S::StepInProgress,
+    S::StepFailed,
+    S::StepCanceled,
+    S::Terminated,
+]);
+
+/// The states each function may be called in.
+pub const fn states_of(f: Func) -> u16 {
+    match f {
+        Func::SetDebugLogging => ANY_BUT_FATAL,
+        // The standard does not list fatal; we accept a free there too, so that a host can always
+        // release the memory of an instance.
+        Func::FreeInstance => ANY_BUT_FATAL | S::Fatal.bit(),
+        Func::SetupExperiment | Func::EnterInitializationMode => mask(&[S::Instantiated]),
+        Func::ExitInitializationMode => mask(&[S::InitializationMode]),
+        Func::Terminate => mask(&[S::StepComplete, S::StepFailed]),
+        Func::Reset => FMU_STATE,
+        Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => GETTERS,
+        Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTERS,
+        Func::GetFMUstate
+        | Func::SetFMUstate
+        | Func::FreeFMUstate
+        | Func::SerializedFMUstateSize
+        | Func::SerializeFMUstate
+        | Func::DeSerializeFMUstate => FMU_STATE,
+        Func::GetDirectionalDerivative => GETTERS,
+        Func::SetRealInputDerivatives => SETTERS,
+        Func::GetRealOutputDerivatives => mask(&[
+            S::StepComplete,
+            S::StepFailed,
+            S::StepCanceled,
+            S::Terminated,
+            S::Error,
+        ]),
+        Func::DoStep => mask(&[S::StepComplete]),
+        Func::CancelStep => mask(&[S::StepInProgress]),
+        Func::GetStatus
+        | Func::GetRealStatus
+        | Func::GetIntegerStatus
+        | Func::GetBooleanStatus
+        | Func::GetStringStatus => STATUS,
+    }
+}
+
+/// Whether `f` may be called in `s`.
+pub const fn allowed(f: Func, s: State) -> bool {
+    states_of(f) & s.bit() != 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ALL_STATES: [State; 9] = [
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepInProgress,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+        S::Fatal,
+    ];
+
+    #[test]
+    fn fatal_allows_only_free() {
+        for f in Func::ALL {
+            assert_eq!(allowed(f, S::Fatal), f == Func::FreeInstance, "{f:?}");
+        }
+    }
+
+    #[test]
+    fn do_step_only_when_step_complete() {
+        for s in ALL_STATES {
+            assert_eq!(allowed(Func::DoStep, s), s == S::StepComplete, "{s:?}");
+        }
+    }
+
+    #[test]
+    fn initialization_sequence() {
+        assert!(allowed(Func::SetupExperiment, S::Instantiated));
+        assert!(!allowed(Func::SetupExperiment, S::InitializationMode));
+        assert!(allowed(Func::EnterInitializationMode, S::Instantiated));
+        assert!(!allowed(Func::EnterInitializationMode, S::StepComplete));
+        assert!(allowed(Func::ExitInitializationMode, S::InitializationMode));
+        assert!(!allowed(Func::ExitInitializationMode, S::Instantiated));
+        assert!(!allowed(Func::GetReal, S::Instantiated));
+        assert!(allowed(Func::GetReal, S::InitializationMode));
+        assert!(allowed(Func::GetReal, S::Error));
+        assert!(!allowed(Func::SetReal, S::Terminated));
+        assert!(allowed(Func::Terminate, S::StepFailed));
+        assert!(!allowed(Func::Terminate, S::Instantiated));
+        assert!(allowed(Func::Reset, S::Error));
+        assert!(!allowed(Func::CancelStep, S::StepComplete));
+    }
+
+    #[test]
+    fn every_function_has_a_state_and_c_name() {
+        for f in Func::ALL {
+            assert!(states_of(f) != 0, "{f:?}");
+            assert!(f.c_name().starts_with("fmi2"));
+        }
+    }
+}

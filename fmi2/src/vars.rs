@@ -1,0 +1,386 @@
+//! The variable table: the single place where a variable is declared.
+//!
+//! An FMU crate lists its variables once with [`variable_table!`](crate::variable_table). From that list
+//! come the value references (the position in the table), the start values, the get/set dispatch and
+//! the whole `ModelVariables`/`ModelStructure` part of modelDescription.xml.
+
+use model_description::{Causality, Initial, Variability};
+use serde::{Deserialize, Serialize};
+use std::ffi::CString;
+use std::marker::PhantomData;
+
+/// The type of a variable together with its start value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Start {
+    /// fmi2Real.
+    Real(f64),
+    /// fmi2Integer.
+    Integer(i32),
+    /// fmi2Boolean.
+    Boolean(bool),
+    /// fmi2String.
+    String(&'static str),
+}
+
+/// One variable's declaration. Build with the `const fn` constructors and modifiers:
+/// `VarDef::real("thrust", 0.0).input().unit("N").doc("total rotor thrust")`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VarDef {
+    /// Unique name.
+    pub name: &'static str,
+    /// Type and start value. For calculated outputs the start is the value before initialization and
+    /// is not written to the XML.
+    pub start: Start,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// Initial, when it differs from the standard's default.
+    pub initial: Option<Initial>,
+    /// Unit (Real only), in the FMI/Modelica unit syntax ("N.m", "m/s2", "kg.m2").
+    pub unit: Option<&'static str>,
+    /// Display unit (Real only), e.g. "deg" for "rad".
+    pub display_unit: Option<&'static str>,
+    /// Minimum (Real and Integer).
+    pub min: Option<f64>,
+    /// Maximum (Real and Integer).
+    pub max: Option<f64>,
+    /// Free text shown by tools.
+    pub description: &'static str,
+    /// Output that depends directly (algebraically) on the inputs.
+    pub feedthrough: bool,
+}
+
+impl VarDef {
+    const fn base(name: &'static str, start: Start, variability: Variability) -> Self {
+        VarDef {
+            name,
+            start,
+            causality: Causality::Local,
+            variability,
+            initial: None,
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            description: "",
+            feedthrough: false,
+        }
+    }
+    /// A Real variable (local, continuous until a modifier says otherwise).
+    pub const fn real(name: &'static str, start: f64) -> Self {
+        Self::base(name, Start::Real(start), Variability::Continuous)
+    }
+    /// An Integer variable.
+    pub const fn integer(name: &'static str, start: i32) -> Self {
+        Self::base(name, Start::Integer(start), Variability::Discrete)
+    }
+    /// A Boolean variable.
+    pub const fn boolean(name: &'static str, start: bool) -> Self {
+        Self::base(name, Start::Boolean(start), Variability::Discrete)
+    }
+    /// A String variable.
+    pub const fn string(name: &'static str, start: &'static str) -> Self {
+        Self::base(name, Start::String(start), Variability::Discrete)
+    }
+    const fn is_real(&self) -> bool {
+        matches!(self.start, Start::Real(_))
+    }
+    /// Input (continuous for Real, discrete otherwise).
+    pub const fn input(mut self) -> Self {
+        self.causality = Causality::Input;
+        self.variability = if self.is_real() {
+            Variability::Continuous
+        } else {
+            Variability::Discrete
+        };
+        self
+    }
+    /// Output computed by the model (initial = calculated).
+    pub const fn output(mut self) -> Self {
+        self.causality = Causality::Output;
+        self.variability = if self.is_real() {
+            Variability::Continuous
+        } else {
+            Variability::Discrete
+        };
+        self
+    }
+    /// Fixed parameter (settable before initialization ends), initial = exact.
+    pub const fn parameter(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self
+    }
+    /// Tunable parameter (also settable between steps).
+    pub const fn tunable(mut self) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Tunable;
+        self
+    }
+    /// Unit of a Real.
+    pub const fn unit(mut self, unit: &'static str) -> Self {
+        self.unit = Some(unit);
+        self
+    }
+    /// Display unit of a Real (must be one the layer defines for the unit, e.g. "deg" for "rad").
+    pub const fn display(mut self, display_unit: &'static str) -> Self {
+        self.display_unit = Some(display_unit);
+        self
+    }
+    /// Lower bound.
+    pub const fn min(mut self, min: f64) -> Self {
+        self.min = Some(min);
+        self
+    }
+    /// Upper bound.
+    pub const fn max(mut self, max: f64) -> Self {
+        self.max = Some(max);
+        self
+    }
+    /// Description.
+    pub const fn doc(mut self, description: &'static str) -> Self {
+        self.description = description;
+        self
+    }
+    /// Mark an output as depending directly on the inputs.
+    pub const fn feedthrough(mut self) -> Self {
+        self.feedthrough = true;
+        self
+    }
+
+    /// Whether the variable may be set in the given phase (FMI 2.0 section 4.2.4, the footnotes of the
+    /// call table): before initialization variables with initial exact/approx and inputs; during
+    /// initialization those with initial exact and inputs; between steps inputs and tunable parameters.
+    pub fn settable_in(&self, phase: SetPhase) -> bool {
+        use Causality as C;
+        if self.variability == Variability::Constant {
+            return false;
+        }
+        let init = self.effective_initial();
+        match phase {
+            SetPhase::Instantiated => {
+                self.causality == C::Input || matches!(init, Some(Initial::Exact | Initial::Approx))
+            }
+            SetPhase::Initialization => self.causality == C::Input || init == Some(Initial::Exact),
+            SetPhase::Stepping => {
+                self.causality == C::Input
+                    || (self.causality == C::Parameter && self.variability == Variability::Tunable)
+            }
+        }
+    }
+
+    /// `initial` as declared or as the standard defaults it.
+    pub fn effective_initial(&self) -> Option<Initial> {
+        if self.initial.is_some() {
+            return self.initial;
+        }
+        match self.causality {
+            Causality::Input | Causality::Independent => None,
+            Causality::Parameter => Some(Initial::Exact),
+            _ if self.variability == Variability::Constant => Some(Initial::Exact),
+            _ => Some(Initial::Calculated),
+        }
+    }
+}
+
+/// The phases in which variables may be set, for [`VarDef::settable_in`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SetPhase {
+    /// After fmi2Instantiate, before fmi2EnterInitializationMode.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    Initialization,
+    /// Between steps.
+    Stepping,
+}
+
+/// Implemented (by [`variable_table!`](crate::variable_table)) for the enum that names an FMU's variables.
+pub trait Variables: Copy + Eq + std::fmt::Debug + Send + Sync + 'static {
+    /// Every variable, in value-reference order.
+    const ALL: &'static [Self];
+    /// The declaration of one variable.
+    fn def(self) -> VarDef;
+    /// Value reference = position in [`Self::ALL`].
+    fn vr(self) -> u32;
+}
+
+/// Declare an FMU's variables once: an enum whose variants name the variables and whose
+/// discriminants are the value references, each with its [`VarDef`].
+///
+/// ```
+/// fmi2::variable_table! {
+///     /// Variables of a unit delay.
+///     pub enum Var {
+///         U = fmi2::VarDef::real("u", 0.0).input().doc("input"),
+///         Y = fmi2::VarDef::real("y", 0.0).output().doc("output"),
+///     }
+/// }
+/// use fmi2::Variables;
+/// assert_eq!(Var::Y.vr(), 1);
+/// assert_eq!(Var::ALL.len(), 2);
+/// ```
+#[macro_export]
+macro_rules! variable_table {
+    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($variant:ident = $def:expr),* $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        #[allow(missing_docs)]
+        $vis enum $name { $($variant),* }
+
+        impl $crate::Variables for $name {
+            const ALL: &'static [Self] = &[$($name::$variant),*];
+            fn def(self) -> $crate::VarDef {
+                match self { $($name::$variant => $def),* }
+            }
+            fn vr(self) -> u32 {
+                self as u32
+            }
+        }
+    };
+}
+
+/// The current values of all variables of an instance, indexed by value reference.
+///
+/// Every array is as long as the table, so an index is always in range; only the entries of the
+/// variable's own type are used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Values<V: Variables> {
+    pub(crate) reals: Vec<f64>,
+    pub(crate) integers: Vec<i32>,
+    pub(crate) booleans: Vec<bool>,
+    pub(crate) strings: Vec<CString>,
+    #[serde(skip)]
+    _vars: PhantomData<V>,
+}
+
+impl<V: Variables> Values<V> {
+    /// All variables at their start values.
+    pub fn from_start() -> Self {
+        let n = V::ALL.len();
+        let mut v = Values {
+            reals: vec![0.0; n],
+            integers: vec![0; n],
+            booleans: vec![false; n],
+            strings: vec![CString::default(); n],
+            _vars: PhantomData,
+        };
+        for (i, var) in V::ALL.iter().enumerate() {
+            match var.def().start {
+                Start::Real(x) => v.reals[i] = x,
+                Start::Integer(x) => v.integers[i] = x,
+                Start::Boolean(x) => v.booleans[i] = x,
+                Start::String(s) => v.strings[i] = to_cstring(s),
+            }
+        }
+        v
+    }
+    /// Number of variables.
+    pub fn len(&self) -> usize {
+        self.reals.len()
+    }
+    /// Whether the table is empty.
+    pub fn is_empty(&self) -> bool {
+        self.reals.is_empty()
+    }
+    /// A Real value.
+    #[inline]
+    pub fn real(&self, v: V) -> f64 {
+        debug_assert!(matches!(v.def().start, Start::Real(_)), "{v:?} is not Real");
+        self.reals[v.vr() as usize]
+    }
+    /// Set a Real value.
+    #[inline]
+    pub fn set_real(&mut self, v: V, x: f64) {
+        debug_assert!(matches!(v.def().start, Start::Real(_)), "{v:?} is not Real");
+        self.reals[v.vr() as usize] = x;
+    }
+    /// An Integer value.
+    #[inline]
+    pub fn integer(&self, v: V) -> i32 {
+        debug_assert!(
+            matches!(v.def().start, Start::Integer(_)),
+            "{v:?} is not Integer"
+        );
+        self.integers[v.vr() as usize]
+    }
+    /// Set an Integer value.
+    #[inline]
+    pub fn set_integer(&mut self, v: V, x: i32) {
+        self.integers[v.vr() as usize] = x;
+    }
+    /// A Boolean value.
+    #[inline]
+    pub fn boolean(&self, v: V) -> bool {
+        debug_assert!(
+            matches!(v.def().start, Start::Boolean(_)),
+            "{v:?} is not Boolean"
+        );
+        self.booleans[v.vr() as usize]
+    }
+    /// Set a Boolean value.
+    #[inline]
+    pub fn set_boolean(&mut self, v: V, x: bool) {
+        self.booleans[v.vr() as usize] = x;
+    }
+    /// A String value (lossy if the host set invalid UTF-8).
+    pub fn string(&self, v: V) -> String {
+        self.strings[v.vr() as usize].to_string_lossy().into_owned()
+    }
+    /// Set a String value.
+    pub fn set_string(&mut self, v: V, s: &str) {
+        self.strings[v.vr() as usize] = to_cstring(s);
+    }
+}
+
+/// A C string of `s`, with any interior NUL replaced so nothing is lost silently.
+pub(crate) fn to_cstring(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{fffd}")).unwrap_or_default()
+}
+
+/// Check a table for the mistakes the type system cannot catch: duplicate names, start outside
+/// [min, max], a unit on a non-Real, feedthrough on a non-output.
+pub fn check_table<V: Variables>() -> Vec<String> {
+    let mut problems = Vec::new();
+    let mut names = std::collections::HashSet::new();
+    for (i, v) in V::ALL.iter().enumerate() {
+        let d = v.def();
+        if v.vr() as usize != i {
+            problems.push(format!(
+                "{v:?}: value reference {} is not its position {i}",
+                v.vr()
+            ));
+        }
+        if !names.insert(d.name) {
+            problems.push(format!("\"{}\" is declared twice", d.name));
+        }
+        if d.description.is_empty() {
+            problems.push(format!("\"{}\" has no description", d.name));
+        }
+        let x = match d.start {
+            Start::Real(x) => Some(x),
+            Start::Integer(x) => Some(f64::from(x)),
+            _ => None,
+        };
+        if let Some(x) = x {
+            if d.min.is_some_and(|m| x < m) || d.max.is_some_and(|m| x > m) {
+                problems.push(format!(
+                    "\"{}\": start {x} is outside [{:?}, {:?}]",
+                    d.name, d.min, d.max
+                ));
+            }
+        }
+        if !matches!(d.start, Start::Real(_)) && (d.unit.is_some() || d.display_unit.is_some()) {
+            problems.push(format!("\"{}\": only Real variables have units", d.name));
+        }
+        if d.feedthrough && d.causality != Causality::Output {
+            problems.push(format!(
+                "\"{}\": feedthrough is only meaningful for outputs",
+                d.name
+            ));
+        }
+    }
+    problems
+}

@@ -1,0 +1,145 @@
+//! `Oscillator`: the export layer's test FMU. Not a part of the HAUV system.
+//!
+//! A forced mass–spring–damper, m·ẍ = F − k·x − c·ẋ, integrated with classic RK4 in `substeps` equal
+//! sub-steps per communication step. It has a variable of every type and causality the layer handles,
+//! and a tunable `fault` switch that makes the next step panic (1), discard half-way (2), produce a NaN
+//! (3) or return an error (4), so that tests can drive every failure path through the C ABI.
+
+use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef};
+use serde::{Deserialize, Serialize};
+
+fmi2::variable_table! {
+    /// The Oscillator's variables; the discriminant is the value reference.
+    pub enum Var {
+        Force = VarDef::real("force", 0.0).input().unit("N").doc("external force on the mass"),
+        X = VarDef::real("x", 0.0).output().unit("m").doc("position"),
+        V = VarDef::real("v", 0.0).output().unit("m/s").doc("velocity"),
+        Energy = VarDef::real("energy", 0.0).output().unit("J").doc("kinetic plus spring energy"),
+        Steps = VarDef::integer("steps", 0).output().doc("number of RK4 sub-steps taken"),
+        Mass = VarDef::real("mass", 1.0).parameter().unit("kg").min(1e-9).doc("mass"),
+        Stiffness = VarDef::real("k", 4.0).parameter().unit("N/m").min(0.0).doc("spring stiffness"),
+        Damping = VarDef::real("c", 0.0).tunable().unit("N.s/m").min(0.0).doc("damping coefficient"),
+        X0 = VarDef::real("x0", 1.0).parameter().unit("m").doc("initial position"),
+        V0 = VarDef::real("v0", 0.0).parameter().unit("m/s").doc("initial velocity"),
+        Substeps = VarDef::integer("substeps", 10).parameter().min(1.0).max(100000.0).doc("RK4 sub-steps per communication step"),
+        DampingOn = VarDef::boolean("damping_on", true).tunable().doc("apply the damper"),
+        Label = VarDef::string("label", "oscillator").parameter().doc("free text, echoed in log messages"),
+        Fault = VarDef::integer("fault", 0).tunable().min(0.0).max(4.0).doc("fault injection for tests: 0 none, 1 panic, 2 discard, 3 NaN, 4 error"),
+    }
+}
+
+/// The model state: position and velocity.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Oscillator {
+    x: f64,
+    v: f64,
+    steps: i32,
+}
+
+impl Oscillator {
+    fn accel(vals: &Values<Var>, x: f64, v: f64) -> f64 {
+        let c = if vals.boolean(Var::DampingOn) {
+            vals.real(Var::Damping)
+        } else {
+            0.0
+        };
+        (vals.real(Var::Force) - vals.real(Var::Stiffness) * x - c * v) / vals.real(Var::Mass)
+    }
+
+    fn publish(&self, vals: &mut Values<Var>) {
+        vals.set_real(Var::X, self.x);
+        vals.set_real(Var::V, self.v);
+        let e = 0.5 * vals.real(Var::Mass) * self.v * self.v
+            + 0.5 * vals.real(Var::Stiffness) * self.x * self.x;
+        vals.set_real(Var::Energy, e);
+        vals.set_integer(Var::Steps, self.steps);
+    }
+}
+
+impl Model for Oscillator {
+    type Var = Var;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "Oscillator",
+            model_name: "Oscillator",
+            description: "Forced mass-spring-damper, the fmi2 export layer's test FMU",
+            author: "HAUV FMU project",
+            version: "1.0",
+            default_experiment: (0.0, 10.0, 0.01),
+        }
+    }
+
+    fn new() -> Self {
+        Self::default()
+    }
+
+    fn initialize(
+        &mut self,
+        vals: &mut Values<Var>,
+        _t0: f64,
+        _log: &Logger,
+    ) -> Result<(), String> {
+        self.x = vals.real(Var::X0);
+        self.v = vals.real(Var::V0);
+        self.steps = 0;
+        self.publish(vals);
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        vals: &mut Values<Var>,
+        t: f64,
+        h: f64,
+        log: &Logger,
+    ) -> Result<(), StepError> {
+        match vals.integer(Var::Fault) {
+            1 => panic!("fault injection: panic requested at t = {t}"),
+            2 => {
+                return Err(StepError::Discard {
+                    reason: format!("fault injection: discard requested at t = {t}"),
+                    last_successful_time: t,
+                });
+            }
+            3 => {
+                self.x = f64::NAN;
+                self.publish(vals);
+                return Ok(());
+            }
+            4 => {
+                return Err(StepError::Error(format!(
+                    "fault injection: error at t = {t}"
+                )));
+            }
+            _ => {}
+        }
+        let n = vals.integer(Var::Substeps).max(1);
+        let dt = h / f64::from(n);
+        for _ in 0..n {
+            let (x, v) = (self.x, self.v);
+            let a1 = Self::accel(vals, x, v);
+            let (x2, v2) = (x + 0.5 * dt * v, v + 0.5 * dt * a1);
+            let a2 = Self::accel(vals, x2, v2);
+            let (x3, v3) = (x + 0.5 * dt * v2, v + 0.5 * dt * a2);
+            let a3 = Self::accel(vals, x3, v3);
+            let (x4, v4) = (x + dt * v3, v + dt * a3);
+            let a4 = Self::accel(vals, x4, v4);
+            self.x = x + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4);
+            self.v = v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+            self.steps = self.steps.wrapping_add(1);
+        }
+        if log.is_enabled(fmi2::Category::Calls) {
+            log.info(&format!(
+                "{}: x = {} at t = {}",
+                vals.string(Var::Label),
+                self.x,
+                t + h
+            ));
+        }
+        self.publish(vals);
+        Ok(())
+    }
+}
+
+fmi2::export_fmu!(Oscillator);

@@ -1,0 +1,913 @@
+//! Typed FMI 2.0 `modelDescription.xml`.
+//!
+//! The same types serve both directions: an exporter builds a [`ModelDescription`] and calls
+//! [`ModelDescription::to_xml`]; an importer calls [`ModelDescription::from_xml`] on a third-party file.
+//! [`ModelDescription::validate`] applies the semantic rules of the FMI 2.0 standard (section 2.2) that an
+//! XML schema cannot express: the legal causality/variability/initial combinations, start-value rules,
+//! unit references and the `ModelStructure` sets. Element and attribute names follow
+//! `fmi2ModelDescription.xsd` exactly; field order is the schema's element order.
+
+mod validate;
+
+pub use validate::Problem;
+
+use serde::{Deserialize, Serialize};
+
+/// Errors of reading or writing a model description.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The text is not a well-formed FMI 2.0 model description.
+    #[error("cannot read modelDescription.xml: {0}")]
+    Read(String),
+    /// The description could not be serialized.
+    #[error("cannot write modelDescription.xml: {0}")]
+    Write(String),
+    /// The description was read but is not FMI 2.0.
+    #[error("fmiVersion is \"{0}\", expected \"2.0\"")]
+    Version(String),
+}
+
+/// The root element `fmiModelDescription`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "fmiModelDescription")]
+pub struct ModelDescription {
+    /// Always "2.0" for this crate.
+    #[serde(rename = "@fmiVersion")]
+    pub fmi_version: String,
+    /// Name of the model.
+    #[serde(rename = "@modelName")]
+    pub model_name: String,
+    /// Fingerprint of the description; the binary checks it at instantiation.
+    #[serde(rename = "@guid")]
+    pub guid: String,
+    /// Free text.
+    #[serde(
+        rename = "@description",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub description: Option<String>,
+    /// Author.
+    #[serde(rename = "@author", default, skip_serializing_if = "Option::is_none")]
+    pub author: Option<String>,
+    /// Version of the model.
+    #[serde(rename = "@version", default, skip_serializing_if = "Option::is_none")]
+    pub version: Option<String>,
+    /// Copyright notice.
+    #[serde(
+        rename = "@copyright",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub copyright: Option<String>,
+    /// License.
+    #[serde(rename = "@license", default, skip_serializing_if = "Option::is_none")]
+    pub license: Option<String>,
+    /// Tool that generated the description.
+    #[serde(
+        rename = "@generationTool",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub generation_tool: Option<String>,
+    /// `xs:dateTime`, e.g. `2026-01-31T12:00:00Z`.
+    #[serde(
+        rename = "@generationDateAndTime",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub generation_date_and_time: Option<String>,
+    /// "flat" or "structured".
+    #[serde(
+        rename = "@variableNamingConvention",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub variable_naming_convention: Option<String>,
+    /// Number of event indicators (Model Exchange only).
+    #[serde(
+        rename = "@numberOfEventIndicators",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub number_of_event_indicators: Option<u32>,
+    /// Present when the FMU supports Model Exchange (read from third-party FMUs).
+    #[serde(
+        rename = "ModelExchange",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub model_exchange: Option<ModelExchange>,
+    /// Present when the FMU supports Co-Simulation.
+    #[serde(
+        rename = "CoSimulation",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub co_simulation: Option<CoSimulation>,
+    /// Units used by the variables.
+    #[serde(
+        rename = "UnitDefinitions",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub unit_definitions: Option<UnitDefinitions>,
+    /// Named variable types.
+    #[serde(
+        rename = "TypeDefinitions",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub type_definitions: Option<TypeDefinitions>,
+    /// Log categories the FMU understands.
+    #[serde(
+        rename = "LogCategories",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub log_categories: Option<LogCategories>,
+    /// Default experiment.
+    #[serde(
+        rename = "DefaultExperiment",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub default_experiment: Option<DefaultExperiment>,
+    /// All variables, in index order (index = position + 1).
+    #[serde(rename = "ModelVariables")]
+    pub model_variables: ModelVariables,
+    /// Outputs, derivatives and initial unknowns with their dependencies.
+    #[serde(rename = "ModelStructure")]
+    pub model_structure: ModelStructure,
+}
+
+/// `<CoSimulation>` capability flags (all default to false / 0 in the standard).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct CoSimulation {
+    /// Prefix of the C functions and name of the binary.
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    /// The FMU needs an external tool.
+    #[serde(rename = "@needsExecutionTool", default)]
+    pub needs_execution_tool: bool,
+    /// doStep accepts a different step size on each call.
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", default)]
+    pub can_handle_variable_communication_step_size: bool,
+    /// The FMU interpolates inputs from their derivatives.
+    #[serde(rename = "@canInterpolateInputs", default)]
+    pub can_interpolate_inputs: bool,
+    /// Highest order of output derivatives the FMU provides.
+    #[serde(rename = "@maxOutputDerivativeOrder", default)]
+    pub max_output_derivative_order: u32,
+    /// doStep can run asynchronously (spelling as in the standard).
+    #[serde(rename = "@canRunAsynchronuously", default)]
+    pub can_run_asynchronuously: bool,
+    /// Only one instance per process.
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default)]
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// The FMU does not use the host's memory callbacks.
+    #[serde(rename = "@canNotUseMemoryManagementFunctions", default)]
+    pub can_not_use_memory_management_functions: bool,
+    /// fmi2Get/SetFMUstate are supported.
+    #[serde(rename = "@canGetAndSetFMUstate", default)]
+    pub can_get_and_set_fmu_state: bool,
+    /// fmi2(De)SerializeFMUstate are supported.
+    #[serde(rename = "@canSerializeFMUstate", default)]
+    pub can_serialize_fmu_state: bool,
+    /// fmi2GetDirectionalDerivative is supported.
+    #[serde(rename = "@providesDirectionalDerivative", default)]
+    pub provides_directional_derivative: bool,
+}
+
+/// `<ModelExchange>` capability flags (read only; our FMUs are Co-Simulation).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ModelExchange {
+    /// Prefix of the C functions and name of the binary.
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    /// The FMU needs an external tool.
+    #[serde(rename = "@needsExecutionTool", default)]
+    pub needs_execution_tool: bool,
+    /// fmi2CompletedIntegratorStep need not be called.
+    #[serde(rename = "@completedIntegratorStepNotNeeded", default)]
+    pub completed_integrator_step_not_needed: bool,
+    /// Only one instance per process.
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default)]
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// The FMU does not use the host's memory callbacks.
+    #[serde(rename = "@canNotUseMemoryManagementFunctions", default)]
+    pub can_not_use_memory_management_functions: bool,
+    /// fmi2Get/SetFMUstate are supported.
+    #[serde(rename = "@canGetAndSetFMUstate", default)]
+    pub can_get_and_set_fmu_state: bool,
+    /// fmi2(De)SerializeFMUstate are supported.
+    #[serde(rename = "@canSerializeFMUstate", default)]
+    pub can_serialize_fmu_state: bool,
+    /// fmi2GetDirectionalDerivative is supported.
+    #[serde(rename = "@providesDirectionalDerivative", default)]
+    pub provides_directional_derivative: bool,
+}
+
+/// `<UnitDefinitions>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct UnitDefinitions {
+    /// The units.
+    #[serde(rename = "Unit", default)]
+    pub units: Vec<Unit>,
+}
+
+/// One `<Unit>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Unit {
+    /// Unit name as used in `unit` attributes, e.g. "N.m".
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Exponents of the SI base units.
+    #[serde(rename = "BaseUnit", default, skip_serializing_if = "Option::is_none")]
+    pub base_unit: Option<BaseUnit>,
+    /// Display units derived from this unit.
+    #[serde(rename = "DisplayUnit", default, skip_serializing_if = "Vec::is_empty")]
+    pub display_units: Vec<DisplayUnit>,
+}
+
+/// `<BaseUnit>`: value_SI = factor * value + offset, unit = kg^kg * m^m * s^s * A^A * K^K * mol^mol * cd^cd * rad^rad.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+pub struct BaseUnit {
+    /// Exponent of kilogram.
+    #[serde(rename = "@kg", default, skip_serializing_if = "is_zero")]
+    pub kg: i32,
+    /// Exponent of metre.
+    #[serde(rename = "@m", default, skip_serializing_if = "is_zero")]
+    pub m: i32,
+    /// Exponent of second.
+    #[serde(rename = "@s", default, skip_serializing_if = "is_zero")]
+    pub s: i32,
+    /// Exponent of ampere.
+    #[serde(rename = "@A", default, skip_serializing_if = "is_zero")]
+    pub A: i32,
+    /// Exponent of kelvin.
+    #[serde(rename = "@K", default, skip_serializing_if = "is_zero")]
+    pub K: i32,
+    /// Exponent of mole.
+    #[serde(rename = "@mol", default, skip_serializing_if = "is_zero")]
+    pub mol: i32,
+    /// Exponent of candela.
+    #[serde(rename = "@cd", default, skip_serializing_if = "is_zero")]
+    pub cd: i32,
+    /// Exponent of radian.
+    #[serde(rename = "@rad", default, skip_serializing_if = "is_zero")]
+    pub rad: i32,
+    /// Scale factor to SI.
+    #[serde(rename = "@factor", default, skip_serializing_if = "Option::is_none")]
+    pub factor: Option<f64>,
+    /// Offset to SI.
+    #[serde(rename = "@offset", default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<f64>,
+}
+
+fn is_zero(v: &i32) -> bool {
+    *v == 0
+}
+
+/// `<DisplayUnit>`: value_display = factor * value_unit + offset.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct DisplayUnit {
+    /// Name, e.g. "deg".
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Factor.
+    #[serde(rename = "@factor", default, skip_serializing_if = "Option::is_none")]
+    pub factor: Option<f64>,
+    /// Offset.
+    #[serde(rename = "@offset", default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<f64>,
+}
+
+/// `<TypeDefinitions>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TypeDefinitions {
+    /// The types.
+    #[serde(rename = "SimpleType", default)]
+    pub simple_types: Vec<SimpleType>,
+}
+
+/// `<SimpleType>`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimpleType {
+    /// Type name, referred to by `declaredType`.
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Free text.
+    #[serde(
+        rename = "@description",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub description: Option<String>,
+    /// The base type and its attributes.
+    #[serde(rename = "$value")]
+    pub kind: SimpleTypeKind,
+}
+
+/// The base type of a `<SimpleType>`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum SimpleTypeKind {
+    /// Real type.
+    Real(RealType),
+    /// Integer type.
+    Integer(IntegerType),
+    /// Boolean type.
+    Boolean(EmptyElement),
+    /// String type.
+    String(EmptyElement),
+    /// Enumeration type with its items.
+    Enumeration(EnumerationType),
+}
+
+/// Attributes of a Real simple type.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RealType {
+    /// Physical quantity.
+    #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Unit.
+    #[serde(rename = "@unit", default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// Display unit.
+    #[serde(
+        rename = "@displayUnit",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub display_unit: Option<String>,
+    /// Minimum.
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Maximum.
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    /// Nominal value.
+    #[serde(rename = "@nominal", default, skip_serializing_if = "Option::is_none")]
+    pub nominal: Option<f64>,
+}
+
+/// Attributes of an Integer simple type.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct IntegerType {
+    /// Physical quantity.
+    #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Minimum.
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<i32>,
+    /// Maximum.
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<i32>,
+}
+
+/// An Enumeration simple type.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct EnumerationType {
+    /// Physical quantity.
+    #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Items (at least one).
+    #[serde(rename = "Item", default)]
+    pub items: Vec<EnumerationItem>,
+}
+
+/// One `<Item>` of an enumeration.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct EnumerationItem {
+    /// Item name.
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Item value.
+    #[serde(rename = "@value")]
+    pub value: i32,
+    /// Free text.
+    #[serde(
+        rename = "@description",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub description: Option<String>,
+}
+
+/// An element without attributes we model (e.g. `<Boolean/>` in a SimpleType).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct EmptyElement {}
+
+/// `<LogCategories>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct LogCategories {
+    /// The categories.
+    #[serde(rename = "Category", default)]
+    pub categories: Vec<Category>,
+}
+
+/// One log `<Category>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Category {
+    /// Name passed to fmi2SetDebugLogging and to the logger.
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Free text.
+    #[serde(
+        rename = "@description",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub description: Option<String>,
+}
+
+/// `<DefaultExperiment>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct DefaultExperiment {
+    /// Start time, s.
+    #[serde(
+        rename = "@startTime",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub start_time: Option<f64>,
+    /// Stop time, s.
+    #[serde(rename = "@stopTime", default, skip_serializing_if = "Option::is_none")]
+    pub stop_time: Option<f64>,
+    /// Relative tolerance.
+    #[serde(
+        rename = "@tolerance",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub tolerance: Option<f64>,
+    /// Communication step size, s.
+    #[serde(rename = "@stepSize", default, skip_serializing_if = "Option::is_none")]
+    pub step_size: Option<f64>,
+}
+
+/// `<ModelVariables>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ModelVariables {
+    /// The variables; index in ModelStructure = position + 1.
+    #[serde(rename = "ScalarVariable", default)]
+    pub variables: Vec<ScalarVariable>,
+}
+
+/// Causality of a variable (FMI 2.0 section 2.2.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "camelCase")]
+pub enum Causality {
+    /// Independent parameter.
+    Parameter,
+    /// Parameter computed from other parameters.
+    CalculatedParameter,
+    /// Input.
+    Input,
+    /// Output.
+    Output,
+    /// Local variable (the default).
+    #[default]
+    Local,
+    /// The independent variable (time).
+    Independent,
+}
+
+/// Variability of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "camelCase")]
+pub enum Variability {
+    /// Never changes.
+    Constant,
+    /// Fixed after initialization.
+    Fixed,
+    /// Changes only at event instants (parameters tuned by the master).
+    Tunable,
+    /// Changes only at events.
+    Discrete,
+    /// Changes continuously (the default; Real only).
+    #[default]
+    Continuous,
+}
+
+/// How a variable's start value is used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "camelCase")]
+pub enum Initial {
+    /// Start value is the initial value.
+    Exact,
+    /// Start value is a guess for an iteration.
+    Approx,
+    /// Computed during initialization.
+    Calculated,
+}
+
+/// `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScalarVariable {
+    /// Unique name.
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Handle used in the C API.
+    #[serde(rename = "@valueReference")]
+    pub value_reference: u32,
+    /// Free text.
+    #[serde(
+        rename = "@description",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub description: Option<String>,
+    /// Causality (default local).
+    #[serde(rename = "@causality", default)]
+    pub causality: Causality,
+    /// Variability (default continuous).
+    #[serde(rename = "@variability", default)]
+    pub variability: Variability,
+    /// Initial (default depends on causality and variability).
+    #[serde(rename = "@initial", default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<Initial>,
+    /// Whether the variable may be set more than once per instant.
+    #[serde(
+        rename = "@canHandleMultipleSetPerTimeInstant",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub can_handle_multiple_set_per_time_instant: Option<bool>,
+    /// Type and type-specific attributes.
+    #[serde(rename = "$value")]
+    pub kind: VariableKind,
+    /// Tool annotations of a third-party file: accepted when reading, never written.
+    #[serde(rename = "Annotations", default, skip_serializing)]
+    pub annotations: Option<Ignored>,
+}
+
+/// An element whose content is accepted and dropped (vendor annotations).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Ignored;
+
+impl<'de> Deserialize<'de> for Ignored {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        serde::de::IgnoredAny::deserialize(d).map(|_| Ignored)
+    }
+}
+
+/// The typed element inside a `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum VariableKind {
+    /// `<Real>`.
+    Real(RealVariable),
+    /// `<Integer>`.
+    Integer(IntegerVariable),
+    /// `<Boolean>`.
+    Boolean(BooleanVariable),
+    /// `<String>`.
+    String(StringVariable),
+    /// `<Enumeration>`.
+    Enumeration(EnumerationVariable),
+}
+
+/// The base type of a variable, as used by the C API (Enumeration values travel as Integer).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BaseType {
+    /// fmi2Real.
+    Real,
+    /// fmi2Integer.
+    Integer,
+    /// fmi2Boolean.
+    Boolean,
+    /// fmi2String.
+    String,
+    /// Enumeration (fmi2Integer in the API).
+    Enumeration,
+}
+
+/// Attributes of `<Real>` in a variable.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RealVariable {
+    /// Name of a SimpleType.
+    #[serde(
+        rename = "@declaredType",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub declared_type: Option<String>,
+    /// Physical quantity.
+    #[serde(rename = "@quantity", default, skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Unit (must be defined in UnitDefinitions).
+    #[serde(rename = "@unit", default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
+    /// Display unit.
+    #[serde(
+        rename = "@displayUnit",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub display_unit: Option<String>,
+    /// Minimum.
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Maximum.
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+    /// Nominal value.
+    #[serde(rename = "@nominal", default, skip_serializing_if = "Option::is_none")]
+    pub nominal: Option<f64>,
+    /// Start value.
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    /// Index of the state this variable is the derivative of.
+    #[serde(
+        rename = "@derivative",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub derivative: Option<u32>,
+}
+
+/// Attributes of `<Integer>` in a variable.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct IntegerVariable {
+    /// Name of a SimpleType.
+    #[serde(
+        rename = "@declaredType",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub declared_type: Option<String>,
+    /// Minimum.
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<i32>,
+    /// Maximum.
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<i32>,
+    /// Start value.
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<i32>,
+}
+
+/// Attributes of `<Boolean>` in a variable.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct BooleanVariable {
+    /// Name of a SimpleType.
+    #[serde(
+        rename = "@declaredType",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub declared_type: Option<String>,
+    /// Start value.
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<bool>,
+}
+
+/// Attributes of `<String>` in a variable.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct StringVariable {
+    /// Name of a SimpleType.
+    #[serde(
+        rename = "@declaredType",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub declared_type: Option<String>,
+    /// Start value.
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<String>,
+}
+
+/// Attributes of `<Enumeration>` in a variable.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct EnumerationVariable {
+    /// Name of the enumeration SimpleType (required).
+    #[serde(rename = "@declaredType")]
+    pub declared_type: String,
+    /// Minimum.
+    #[serde(rename = "@min", default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<i32>,
+    /// Maximum.
+    #[serde(rename = "@max", default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<i32>,
+    /// Start value.
+    #[serde(rename = "@start", default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<i32>,
+}
+
+impl ScalarVariable {
+    /// The variable's base type.
+    pub fn base_type(&self) -> BaseType {
+        match self.kind {
+            VariableKind::Real(_) => BaseType::Real,
+            VariableKind::Integer(_) => BaseType::Integer,
+            VariableKind::Boolean(_) => BaseType::Boolean,
+            VariableKind::String(_) => BaseType::String,
+            VariableKind::Enumeration(_) => BaseType::Enumeration,
+        }
+    }
+
+    /// Whether the variable has a start attribute.
+    pub fn has_start(&self) -> bool {
+        match &self.kind {
+            VariableKind::Real(r) => r.start.is_some(),
+            VariableKind::Integer(i) => i.start.is_some(),
+            VariableKind::Boolean(b) => b.start.is_some(),
+            VariableKind::String(s) => s.start.is_some(),
+            VariableKind::Enumeration(e) => e.start.is_some(),
+        }
+    }
+
+    /// The unit of a Real variable (own attribute only).
+    pub fn unit(&self) -> Option<&str> {
+        match &self.kind {
+            VariableKind::Real(r) => r.unit.as_deref(),
+            _ => None,
+        }
+    }
+
+    /// `initial` as written or, when absent, the default the standard assigns (section 2.2.7).
+    pub fn effective_initial(&self) -> Option<Initial> {
+        if self.initial.is_some() {
+            return self.initial;
+        }
+        use Causality as C;
+        use Variability as V;
+        match (self.causality, self.variability) {
+            (C::Input, _) | (C::Independent, _) => None,
+            (_, V::Constant) => Some(Initial::Exact),
+            (C::Parameter, _) => Some(Initial::Exact),
+            (C::CalculatedParameter, _) => Some(Initial::Calculated),
+            (C::Local, V::Fixed | V::Tunable) => Some(Initial::Calculated),
+            (C::Output | C::Local, _) => Some(Initial::Calculated),
+        }
+    }
+}
+
+/// `<ModelStructure>`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ModelStructure {
+    /// All outputs.
+    #[serde(rename = "Outputs", default, skip_serializing_if = "Option::is_none")]
+    pub outputs: Option<UnknownList>,
+    /// State derivatives (Model Exchange).
+    #[serde(
+        rename = "Derivatives",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub derivatives: Option<UnknownList>,
+    /// Unknowns computed during initialization.
+    #[serde(
+        rename = "InitialUnknowns",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub initial_unknowns: Option<UnknownList>,
+}
+
+/// A list of `<Unknown>` elements.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct UnknownList {
+    /// The unknowns.
+    #[serde(rename = "Unknown", default)]
+    pub unknowns: Vec<Unknown>,
+}
+
+/// One `<Unknown>`: a variable (1-based index) and what it depends on.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Unknown {
+    /// 1-based index into ModelVariables.
+    #[serde(rename = "@index")]
+    pub index: u32,
+    /// Indices it depends on; `None` means "depends on everything", `Some(vec![])` on nothing.
+    #[serde(
+        rename = "@dependencies",
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "index_list"
+    )]
+    pub dependencies: Option<Vec<u32>>,
+    /// Kinds of the dependencies, space separated (dependent, constant, fixed, tunable, discrete).
+    #[serde(
+        rename = "@dependenciesKind",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub dependencies_kind: Option<String>,
+}
+
+/// Space-separated list of indices in an attribute.
+mod index_list {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<Vec<u32>>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(list) => {
+                let text: Vec<String> = list.iter().map(u32::to_string).collect();
+                s.serialize_str(&text.join(" "))
+            }
+            None => s.serialize_none(),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<u32>>, D::Error> {
+        let text: Option<String> = Option::deserialize(d)?;
+        match text {
+            None => Ok(None),
+            Some(t) => t
+                .split_ascii_whitespace()
+                .map(|w| {
+                    w.parse::<u32>().map_err(|e| {
+                        serde::de::Error::custom(format!("bad index \"{w}\" in dependencies: {e}"))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map(Some),
+        }
+    }
+}
+
+impl ModelDescription {
+    /// Read a model description from XML text (schema-level structure only; see [`Self::validate`]).
+    pub fn from_xml(text: &str) -> Result<Self, Error> {
+        let md: ModelDescription =
+            quick_xml::de::from_str(text).map_err(|e| Error::Read(e.to_string()))?;
+        if md.fmi_version != "2.0" {
+            return Err(Error::Version(md.fmi_version));
+        }
+        Ok(md)
+    }
+
+    /// Write the description as an indented UTF-8 XML document with declaration.
+    pub fn to_xml(&self) -> Result<String, Error> {
+        let mut body = String::new();
+        let mut ser = quick_xml::se::Serializer::with_root(&mut body, Some("fmiModelDescription"))
+            .map_err(|e| Error::Write(e.to_string()))?;
+        ser.indent(' ', 2);
+        self.serialize(ser)
+            .map_err(|e| Error::Write(e.to_string()))?;
+        Ok(format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
+        ))
+    }
+
+    /// The variable with this name, with its 1-based index.
+    pub fn variable(&self, name: &str) -> Option<(u32, &ScalarVariable)> {
+        self.model_variables
+            .variables
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.name == name)
+            .map(|(i, v)| (i as u32 + 1, v))
+    }
+
+    /// The semantic problems of this description (empty when it is valid).
+    pub fn validate(&self) -> Vec<Problem> {
+        validate::validate(self)
+    }
+
+    /// The `ModelStructure` the standard requires for these variables: every output (with the given
+    /// dependencies) and, as initial unknowns, the outputs with initial approx/calculated and the
+    /// calculated parameters. `deps(position)` gives an output's dependencies during stepping
+    /// (1-based indices; `Some(vec![])` for an output that does not depend on any input directly).
+    pub fn derive_model_structure(
+        variables: &[ScalarVariable],
+        deps: impl Fn(usize) -> Option<Vec<u32>>,
+    ) -> ModelStructure {
+        let mut outputs = Vec::new();
+        let mut initial = Vec::new();
+        for (i, v) in variables.iter().enumerate() {
+            let index = i as u32 + 1;
+            if v.causality == Causality::Output {
+                outputs.push(Unknown {
+                    index,
+                    dependencies: deps(i),
+                    dependencies_kind: None,
+                });
+            }
+            let init = v.effective_initial();
+            let is_initial_unknown = (v.causality == Causality::Output
+                && matches!(init, Some(Initial::Approx | Initial::Calculated)))
+                || v.causality == Causality::CalculatedParameter;
+            if is_initial_unknown {
+                // Dependencies of initial unknowns are on the knowns of initialization (parameters
+                // and inputs); we do not declare them, which the standard reads as "all of them".
+                initial.push(Unknown {
+                    index,
+                    dependencies: None,
+                    dependencies_kind: None,
+                });
+            }
+        }
+        let list = |u: Vec<Unknown>| (!u.is_empty()).then_some(UnknownList { unknowns: u });
+        ModelStructure {
+            outputs: list(outputs),
+            derivatives: None,
+            initial_unknowns: list(initial),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
