@@ -1091,10 +1091,10 @@ pub unsafe fn do_step<M: Model>(
                 ));
             }
             let end = t + h;
-            if let Some(stop) = inst.cur.stop_time {
-                if end > stop + TIME_TOLERANCE * stop.abs().max(1.0) {
-                    return err(format!("a step to {end} passes the stop time {stop}"));
-                }
+            if let Some(stop) = inst.cur.stop_time
+                && end > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+            {
+                return err(format!("a step to {end} passes the stop time {stop}"));
             }
             if inst.log.is_enabled(Category::Calls) {
                 inst.log.info(&format!("fmi2DoStep: t = {t}, h = {h}"));

@@ -364,13 +364,13 @@ pub fn check_table<V: Variables>() -> Vec<String> {
             Start::Integer(x) => Some(f64::from(x)),
             _ => None,
         };
-        if let Some(x) = x {
-            if d.min.is_some_and(|m| x < m) || d.max.is_some_and(|m| x > m) {
-                problems.push(format!(
-                    "\"{}\": start {x} is outside [{:?}, {:?}]",
-                    d.name, d.min, d.max
-                ));
-            }
+        if let Some(x) = x
+            && (d.min.is_some_and(|m| x < m) || d.max.is_some_and(|m| x > m))
+        {
+            problems.push(format!(
+                "\"{}\": start {x} is outside [{:?}, {:?}]",
+                d.name, d.min, d.max
+            ));
         }
         if !matches!(d.start, Start::Real(_)) && (d.unit.is_some() || d.display_unit.is_some()) {
             problems.push(format!("\"{}\": only Real variables have units", d.name));

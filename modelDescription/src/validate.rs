@@ -127,17 +127,17 @@ fn check_variable(
             ),
         ),
         Some(legal) => {
-            if let Some(init) = v.initial {
-                if !legal.contains(&init) {
-                    push(
-                        out,
-                        &place,
-                        format!(
-                            "initial {init:?} is not allowed for causality {:?} and variability {:?} (allowed: {legal:?})",
-                            v.causality, v.variability
-                        ),
-                    );
-                }
+            if let Some(init) = v.initial
+                && !legal.contains(&init)
+            {
+                push(
+                    out,
+                    &place,
+                    format!(
+                        "initial {init:?} is not allowed for causality {:?} and variability {:?} (allowed: {legal:?})",
+                        v.causality, v.variability
+                    ),
+                );
             }
         }
     }
@@ -177,24 +177,24 @@ fn check_variable(
                     format!("unit \"{u}\" is not defined in UnitDefinitions"),
                 ),
                 Some(display) => {
-                    if let Some(d) = &r.display_unit {
-                        if !display.contains(&d.as_str()) {
-                            push(
-                                out,
-                                &place,
-                                format!("displayUnit \"{d}\" is not defined for unit \"{u}\""),
-                            );
-                        }
+                    if let Some(d) = &r.display_unit
+                        && !display.contains(&d.as_str())
+                    {
+                        push(
+                            out,
+                            &place,
+                            format!("displayUnit \"{d}\" is not defined for unit \"{u}\""),
+                        );
                     }
                 }
             }
         } else if r.display_unit.is_some() {
             push(out, &place, "displayUnit given without unit");
         }
-        if let (Some(min), Some(max)) = (r.min, r.max) {
-            if min > max {
-                push(out, &place, format!("min {min} is greater than max {max}"));
-            }
+        if let (Some(min), Some(max)) = (r.min, r.max)
+            && min > max
+        {
+            push(out, &place, format!("min {min} is greater than max {max}"));
         }
         if let Some(s) = r.start {
             if !s.is_finite() {
@@ -220,19 +220,19 @@ fn check_variable(
         }
     }
     if let VariableKind::Integer(i) = &v.kind {
-        if let (Some(min), Some(max)) = (i.min, i.max) {
-            if min > max {
-                push(out, &place, format!("min {min} is greater than max {max}"));
-            }
+        if let (Some(min), Some(max)) = (i.min, i.max)
+            && min > max
+        {
+            push(out, &place, format!("min {min} is greater than max {max}"));
         }
-        if let Some(s) = i.start {
-            if i.min.is_some_and(|m| s < m) || i.max.is_some_and(|m| s > m) {
-                push(
-                    out,
-                    &place,
-                    format!("start {s} is outside [{:?}, {:?}]", i.min, i.max),
-                );
-            }
+        if let Some(s) = i.start
+            && (i.min.is_some_and(|m| s < m) || i.max.is_some_and(|m| s > m))
+        {
+            push(
+                out,
+                &place,
+                format!("start {s} is outside [{:?}, {:?}]", i.min, i.max),
+            );
         }
     }
     let declared = match &v.kind {
@@ -271,23 +271,24 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
     if md.guid.trim().is_empty() {
         push(&mut out, root, "guid is empty");
     }
-    if let Some(t) = &md.generation_date_and_time {
-        if !is_xs_date_time(t) {
-            push(
-                &mut out,
-                root,
-                format!("generationDateAndTime \"{t}\" is not an xs:dateTime"),
-            );
-        }
+    if let Some(t) = &md.generation_date_and_time
+        && !is_xs_date_time(t)
+    {
+        push(
+            &mut out,
+            root,
+            format!("generationDateAndTime \"{t}\" is not an xs:dateTime"),
+        );
     }
-    if let Some(c) = &md.variable_naming_convention {
-        if c != "flat" && c != "structured" {
-            push(
-                &mut out,
-                root,
-                format!("variableNamingConvention \"{c}\" is neither flat nor structured"),
-            );
-        }
+    if let Some(c) = &md.variable_naming_convention
+        && c != "flat"
+        && c != "structured"
+    {
+        push(
+            &mut out,
+            root,
+            format!("variableNamingConvention \"{c}\" is neither flat nor structured"),
+        );
     }
     if md.co_simulation.is_none() && md.model_exchange.is_none() {
         push(
@@ -316,14 +317,14 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         }
     }
     if let Some(e) = &md.default_experiment {
-        if let (Some(a), Some(b)) = (e.start_time, e.stop_time) {
-            if b < a {
-                push(
-                    &mut out,
-                    "DefaultExperiment",
-                    format!("stopTime {b} is before startTime {a}"),
-                );
-            }
+        if let (Some(a), Some(b)) = (e.start_time, e.stop_time)
+            && b < a
+        {
+            push(
+                &mut out,
+                "DefaultExperiment",
+                format!("stopTime {b} is before startTime {a}"),
+            );
         }
         if e.step_size.is_some_and(|h| h <= 0.0) {
             push(&mut out, "DefaultExperiment", "stepSize must be positive");
@@ -348,14 +349,14 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         for t in &td.simple_types {
             let base = match &t.kind {
                 crate::SimpleTypeKind::Real(r) => {
-                    if let Some(u) = &r.unit {
-                        if !units.contains_key(u.as_str()) {
-                            push(
-                                &mut out,
-                                format!("SimpleType \"{}\"", t.name),
-                                format!("unit \"{u}\" is not defined in UnitDefinitions"),
-                            );
-                        }
+                    if let Some(u) = &r.unit
+                        && !units.contains_key(u.as_str())
+                    {
+                        push(
+                            &mut out,
+                            format!("SimpleType \"{}\"", t.name),
+                            format!("unit \"{u}\" is not defined in UnitDefinitions"),
+                        );
                     }
                     BaseType::Real
                 }
@@ -449,18 +450,18 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         .collect();
     // States (variables with a derivative) and derivatives with approx/calculated initial.
     for (i, v) in vars.iter().enumerate() {
-        if let VariableKind::Real(r) = &v.kind {
-            if let Some(d) = r.derivative {
-                let state = vars.get(d as usize - 1).filter(|_| d >= 1);
-                for (idx, var) in [(d, state), (i as u32 + 1, Some(v))] {
-                    if let Some(var) = var {
-                        if matches!(
-                            var.effective_initial(),
-                            Some(Initial::Approx | Initial::Calculated)
-                        ) {
-                            expected_initial.insert(idx);
-                        }
-                    }
+        if let VariableKind::Real(r) = &v.kind
+            && let Some(d) = r.derivative
+        {
+            let state = vars.get(d as usize - 1).filter(|_| d >= 1);
+            for (idx, var) in [(d, state), (i as u32 + 1, Some(v))] {
+                if let Some(var) = var
+                    && matches!(
+                        var.effective_initial(),
+                        Some(Initial::Approx | Initial::Calculated)
+                    )
+                {
+                    expected_initial.insert(idx);
                 }
             }
         }

@@ -23,7 +23,7 @@ fmi2::variable_table! {
         V0 = VarDef::real("v0", 0.0).parameter().unit("m/s").doc("initial velocity"),
         Substeps = VarDef::integer("substeps", 10).parameter().min(1.0).max(100000.0).doc("RK4 sub-steps per communication step"),
         DampingOn = VarDef::boolean("damping_on", true).tunable().doc("apply the damper"),
-        Label = VarDef::string("label", "oscillator").parameter().doc("free text, echoed in log messages"),
+        Label = VarDef::string("label", "oscillator").tunable().doc("free text, echoed in log messages"),
         Fault = VarDef::integer("fault", 0).tunable().min(0.0).max(4.0).doc("fault injection for tests: 0 none, 1 panic, 2 discard, 3 NaN, 4 error"),
     }
 }

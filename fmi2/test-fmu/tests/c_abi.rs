@@ -1,0 +1,913 @@
+//! The export layer driven through the real C ABI: the Oscillator's shared library is loaded with
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+//! dlopen and every FMI function is called in every state and with hostile arguments.
+
+mod common;
+
+use common::*;
+use fmi2::state::{Func, allowed};
+use fmi2::sys;
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+// Value references of the Oscillator (its table order).
+const FORCE: u32 = 0;
+const X: u32 = 1;
+const V: u32 = 2;
+const STEPS: u32 = 4;
+const MASS: u32 = 5;
+const C: u32 = 7;
+const X0: u32 = 8;
+const SUBSTEPS: u32 = 10;
+const LABEL: u32 = 12;
+const FAULT: u32 = 13;
+
+fn fmu() -> Fmu {
+    Fmu::load(&library_path())
+}
+
+#[test]
+fn platform_and_version() {
+    let f = fmu();
+    // SAFETY: functions without arguments.
+    unsafe {
+        assert_eq!(cstr((f.fmi2GetTypesPlatform.unwrap())()), "default");
+        assert_eq!(cstr((f.fmi2GetVersion.unwrap())()), "2.0");
+    }
+}
+
+#[test]
+fn undamped_oscillation_matches_cosine() {
+    let f = fmu();
+    let i = Inst::new(&f, "analytic");
+    i.init();
+    let h = 0.01;
+    for n in 0..100 {
+        assert_eq!(i.step(n as f64 * h, h), OK);
+    }
+    let (s, v) = i.get_reals(&[X, V]);
+    assert_eq!(s, OK);
+    // x = cos(2t), v = -2 sin(2t) for k = 4, m = 1, x0 = 1; RK4 with dt = 1 ms errs by ~1e-12.
+    assert!((v[0] - 2f64.cos()).abs() < 1e-9, "{}", v[0]);
+    assert!((v[1] + 2.0 * 2f64.sin()).abs() < 1e-9, "{}", v[1]);
+}
+
+#[test]
+fn instantiate_refuses_bad_arguments() {
+    let f = fmu();
+    let inst = f.fmi2Instantiate.unwrap();
+    let cb = callbacks();
+    let good = CString::new(guid()).unwrap();
+    let cases: [(
+        &std::ffi::CStr,
+        sys::fmi2Type,
+        *const std::ffi::c_char,
+        &str,
+    ); 4] = [
+        (
+            c"bad_guid",
+            sys::fmi2Type_fmi2CoSimulation,
+            c"{00000000-0000-0000-0000-000000000000}".as_ptr(),
+            "does not match",
+        ),
+        (
+            c"bad_type",
+            sys::fmi2Type_fmi2ModelExchange,
+            good.as_ptr(),
+            "only Co-Simulation",
+        ),
+        (
+            c"null_guid",
+            sys::fmi2Type_fmi2CoSimulation,
+            null(),
+            "fmuGUID is a null pointer",
+        ),
+        (
+            c"",
+            sys::fmi2Type_fmi2CoSimulation,
+            good.as_ptr(),
+            "instanceName is null or empty",
+        ),
+    ];
+    for (name, ty, g, expect) in cases {
+        // SAFETY: valid or null pointers, as the API allows.
+        let c = unsafe { inst(name.as_ptr(), ty, g, null(), &cb, 0, 0) };
+        assert!(c.is_null(), "{name:?}");
+        let log = messages(name.to_str().unwrap());
+        assert!(log.iter().any(|m| m.contains(expect)), "{name:?}: {log:?}");
+    }
+    // No callbacks, or no logger: null, and nothing to log with.
+    // SAFETY: null pointers are what is being tested.
+    assert!(unsafe { inst(c"x".as_ptr(), 1, good.as_ptr(), null(), null(), 0, 0) }.is_null());
+    let mut no_logger = callbacks();
+    no_logger.logger = None;
+    // SAFETY: as above.
+    assert!(unsafe { inst(c"x".as_ptr(), 1, good.as_ptr(), null(), &no_logger, 0, 0) }.is_null());
+    // A malformed resource URI is only a warning: this FMU reads no resources.
+    // SAFETY: valid pointers.
+    let c = unsafe {
+        inst(
+            c"bad_uri".as_ptr(),
+            1,
+            good.as_ptr(),
+            c"http://x/y".as_ptr(),
+            &cb,
+            0,
+            1,
+        )
+    };
+    assert!(!c.is_null());
+    assert!(
+        messages("bad_uri")
+            .iter()
+            .any(|m| m.contains("not a file: URI"))
+    );
+    // SAFETY: live instance freed once.
+    unsafe { (f.fmi2FreeInstance.unwrap())(c) };
+}
+
+#[test]
+fn null_component_is_refused_by_every_function() {
+    let f = fmu();
+    let c: sys::fmi2Component = null_mut();
+    let mut st: sys::fmi2FMUstate = null_mut();
+    let mut r = 0.0;
+    let mut i = 0;
+    let mut s = 0;
+    let mut p: sys::fmi2String = null();
+    let mut size = 0usize;
+    // SAFETY: a null component is what is being tested; no other pointer is dereferenced first.
+    unsafe {
+        (f.fmi2FreeInstance.unwrap())(c);
+        let results = [
+            (f.fmi2SetDebugLogging.unwrap())(c, 1, 0, null()),
+            (f.fmi2SetupExperiment.unwrap())(c, 0, 0.0, 0.0, 0, 0.0),
+            (f.fmi2EnterInitializationMode.unwrap())(c),
+            (f.fmi2ExitInitializationMode.unwrap())(c),
+            (f.fmi2Terminate.unwrap())(c),
+            (f.fmi2Reset.unwrap())(c),
+            (f.fmi2GetReal.unwrap())(c, null(), 0, null_mut()),
+            (f.fmi2GetInteger.unwrap())(c, null(), 0, null_mut()),
+            (f.fmi2GetBoolean.unwrap())(c, null(), 0, null_mut()),
+            (f.fmi2GetString.unwrap())(c, null(), 0, null_mut()),
+            (f.fmi2SetReal.unwrap())(c, null(), 0, null()),
+            (f.fmi2SetInteger.unwrap())(c, null(), 0, null()),
+            (f.fmi2SetBoolean.unwrap())(c, null(), 0, null()),
+            (f.fmi2SetString.unwrap())(c, null(), 0, null()),
+            (f.fmi2GetFMUstate.unwrap())(c, &mut st),
+            (f.fmi2SetFMUstate.unwrap())(c, st),
+            (f.fmi2FreeFMUstate.unwrap())(c, &mut st),
+            (f.fmi2SerializedFMUstateSize.unwrap())(c, st, &mut size),
+            (f.fmi2SerializeFMUstate.unwrap())(c, st, null_mut(), 0),
+            (f.fmi2DeSerializeFMUstate.unwrap())(c, null(), 0, &mut st),
+            (f.fmi2GetDirectionalDerivative.unwrap())(c, null(), 0, null(), 0, null(), null_mut()),
+            (f.fmi2SetRealInputDerivatives.unwrap())(c, null(), 0, null(), null()),
+            (f.fmi2GetRealOutputDerivatives.unwrap())(c, null(), 0, null(), null_mut()),
+            (f.fmi2DoStep.unwrap())(c, 0.0, 0.1, 1),
+            (f.fmi2CancelStep.unwrap())(c),
+            (f.fmi2GetStatus.unwrap())(c, 0, &mut s),
+            (f.fmi2GetRealStatus.unwrap())(c, 2, &mut r),
+            (f.fmi2GetIntegerStatus.unwrap())(c, 0, &mut i),
+            (f.fmi2GetBooleanStatus.unwrap())(c, 3, &mut i),
+            (f.fmi2GetStringStatus.unwrap())(c, 1, &mut p),
+        ];
+        for (k, r) in results.iter().enumerate() {
+            assert_eq!(*r, ERROR, "function #{k}");
+        }
+    }
+}
+
+/// The states a test can reach, and how.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Reach {
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+fn reach<'a>(f: &'a Fmu, r: Reach, name: &str) -> Inst<'a> {
+    let i = Inst::new(f, name);
+    match r {
+        Reach::Instantiated => {}
+        Reach::Init => {
+            assert_eq!(i.setup(0.0, None), OK);
+            assert_eq!(i.enter(), OK);
+        }
+        Reach::StepComplete => i.init(),
+        Reach::StepFailed => {
+            i.init();
+            assert_eq!(i.set_ints(&[FAULT], &[2]), OK);
+            assert_eq!(i.step(0.0, 0.1), DISCARD);
+        }
+        Reach::Terminated => {
+            i.init();
+            // SAFETY: live instance.
+            assert_eq!(unsafe { (f.fmi2Terminate.unwrap())(i.c) }, OK);
+        }
+        Reach::Error => {
+            i.init();
+            assert_eq!(i.step(0.0, -1.0), ERROR);
+        }
+        Reach::Fatal => {
+            i.init();
+            assert_eq!(i.set_ints(&[FAULT], &[1]), OK);
+            assert_eq!(i.step(0.0, 0.1), FATAL);
+        }
+    }
+    i
+}
+
+fn state_of(r: Reach) -> fmi2::state::State {
+    use fmi2::state::State as S;
+    match r {
+        Reach::Instantiated => S::Instantiated,
+        Reach::Init => S::InitializationMode,
+        Reach::StepComplete => S::StepComplete,
+        Reach::StepFailed => S::StepFailed,
+        Reach::Terminated => S::Terminated,
+        Reach::Error => S::Error,
+        Reach::Fatal => S::Fatal,
+    }
+}
+
+/// Call `func` with well-formed arguments; return its status.
+fn call(f: &Fmu, i: &Inst, func: Func) -> sys::fmi2Status {
+    let c = i.c;
+    let vr = [FORCE];
+    let ivr = [STEPS];
+    let bvr = [11u32];
+    let svr = [LABEL];
+    let mut r = [0.0];
+    let mut n = [0i32];
+    let mut s: [sys::fmi2String; 1] = [null()];
+    let label = [c"x".as_ptr()];
+    let mut size = 0usize;
+    let mut st: sys::fmi2FMUstate = null_mut();
+    let mut status = 0;
+    let mut buf = vec![0i8; 16];
+    // SAFETY: every pointer is valid for the lengths given.
+    unsafe {
+        match func {
+            Func::SetDebugLogging => (f.fmi2SetDebugLogging.unwrap())(c, 1, 0, null()),
+            Func::FreeInstance => OK, // exercised by Drop
+            Func::SetupExperiment => (f.fmi2SetupExperiment.unwrap())(c, 0, 0.0, 0.0, 0, 0.0),
+            Func::EnterInitializationMode => (f.fmi2EnterInitializationMode.unwrap())(c),
+            Func::ExitInitializationMode => (f.fmi2ExitInitializationMode.unwrap())(c),
+            Func::Terminate => (f.fmi2Terminate.unwrap())(c),
+            Func::Reset => (f.fmi2Reset.unwrap())(c),
+            Func::GetReal => (f.fmi2GetReal.unwrap())(c, vr.as_ptr(), 1, r.as_mut_ptr()),
+            Func::GetInteger => (f.fmi2GetInteger.unwrap())(c, ivr.as_ptr(), 1, n.as_mut_ptr()),
+            Func::GetBoolean => (f.fmi2GetBoolean.unwrap())(c, bvr.as_ptr(), 1, n.as_mut_ptr()),
+            Func::GetString => (f.fmi2GetString.unwrap())(c, svr.as_ptr(), 1, s.as_mut_ptr()),
+            Func::SetReal => (f.fmi2SetReal.unwrap())(c, vr.as_ptr(), 1, [1.0].as_ptr()),
+            Func::SetInteger => (f.fmi2SetInteger.unwrap())(c, [FAULT].as_ptr(), 1, [0].as_ptr()),
+            Func::SetBoolean => (f.fmi2SetBoolean.unwrap())(c, bvr.as_ptr(), 1, [1].as_ptr()),
+            Func::SetString => (f.fmi2SetString.unwrap())(c, svr.as_ptr(), 1, label.as_ptr()),
+            Func::GetFMUstate => {
+                let r = (f.fmi2GetFMUstate.unwrap())(c, &mut st);
+                if r == OK {
+                    (f.fmi2FreeFMUstate.unwrap())(c, &mut st);
+                }
+                r
+            }
+            Func::SetFMUstate
+            | Func::FreeFMUstate
+            | Func::SerializedFMUstateSize
+            | Func::SerializeFMUstate => {
+                // A state of the same instance when it can be had; else a null one.
+                let _ = (f.fmi2GetFMUstate.unwrap())(c, &mut st);
+
+                match func {
+                    Func::SetFMUstate => (f.fmi2SetFMUstate.unwrap())(c, st),
+                    Func::FreeFMUstate => (f.fmi2FreeFMUstate.unwrap())(c, &mut st),
+                    Func::SerializedFMUstateSize => {
+                        (f.fmi2SerializedFMUstateSize.unwrap())(c, st, &mut size)
+                    }
+                    _ => {
+                        (f.fmi2SerializedFMUstateSize.unwrap())(c, st, &mut size);
+                        buf.resize(size, 0);
+                        (f.fmi2SerializeFMUstate.unwrap())(c, st, buf.as_mut_ptr(), size)
+                    }
+                }
+            }
+            Func::DeSerializeFMUstate => {
+                (f.fmi2DeSerializeFMUstate.unwrap())(c, buf.as_ptr(), buf.len(), &mut st)
+            }
+            Func::GetDirectionalDerivative => (f.fmi2GetDirectionalDerivative.unwrap())(
+                c,
+                vr.as_ptr(),
+                1,
+                vr.as_ptr(),
+                1,
+                r.as_ptr(),
+                r.as_mut_ptr(),
+            ),
+            Func::SetRealInputDerivatives => (f.fmi2SetRealInputDerivatives.unwrap())(
+                c,
+                vr.as_ptr(),
+                1,
+                [1].as_ptr(),
+                r.as_ptr(),
+            ),
+            Func::GetRealOutputDerivatives => (f.fmi2GetRealOutputDerivatives.unwrap())(
+                c,
+                [X].as_ptr(),
+                1,
+                [1].as_ptr(),
+                r.as_mut_ptr(),
+            ),
+            Func::DoStep => (f.fmi2DoStep.unwrap())(c, 0.0, 0.01, 1),
+            Func::CancelStep => (f.fmi2CancelStep.unwrap())(c),
+            Func::GetStatus => {
+                (f.fmi2GetStatus.unwrap())(c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut status)
+            }
+            Func::GetRealStatus => (f.fmi2GetRealStatus.unwrap())(
+                c,
+                sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                r.as_mut_ptr(),
+            ),
+            Func::GetIntegerStatus => (f.fmi2GetIntegerStatus.unwrap())(
+                c,
+                sys::fmi2StatusKind_fmi2DoStepStatus,
+                n.as_mut_ptr(),
+            ),
+            Func::GetBooleanStatus => (f.fmi2GetBooleanStatus.unwrap())(
+                c,
+                sys::fmi2StatusKind_fmi2Terminated,
+                n.as_mut_ptr(),
+            ),
+            Func::GetStringStatus => (f.fmi2GetStringStatus.unwrap())(
+                c,
+                sys::fmi2StatusKind_fmi2PendingStatus,
+                s.as_mut_ptr(),
+            ),
+        }
+    }
+}
+
+#[test]
+fn every_function_in_every_state_follows_the_table() {
+    let f = fmu();
+    let reaches = [
+        Reach::Instantiated,
+        Reach::Init,
+        Reach::StepComplete,
+        Reach::StepFailed,
+        Reach::Terminated,
+        Reach::Error,
+        Reach::Fatal,
+    ];
+    let mut checked = 0;
+    for r in reaches {
+        for func in Func::ALL {
+            if func == Func::FreeInstance {
+                continue;
+            }
+            let name = format!("table_{r:?}_{func:?}");
+            let i = reach(&f, r, &name);
+            let before = i.log().len();
+            let status = call(&f, &i, func);
+            let log = i.log()[before..].join(" | ");
+            if allowed(func, state_of(r)) {
+                assert!(
+                    !log.contains("illegal call"),
+                    "{name}: allowed but refused: {log}"
+                );
+            } else {
+                assert_eq!(status, ERROR, "{name}: not allowed but returned {status}");
+                assert!(
+                    log.contains(&format!("{}: illegal call in state", func.c_name())),
+                    "{name}: {log}"
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 7 * 30);
+}
+
+#[test]
+fn bad_arguments_are_refused_and_change_nothing() {
+    let f = fmu();
+    type Case = (
+        &'static str,
+        Box<dyn Fn(&Inst) -> sys::fmi2Status>,
+        &'static str,
+    );
+    let cases: Vec<Case> = vec![
+        (
+            "null_vr",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetReal.unwrap())(i.c, null(), 1, [1.0].as_ptr())
+            }),
+            "null array pointer",
+        ),
+        (
+            "null_value",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetReal.unwrap())(i.c, [FORCE].as_ptr(), 1, null())
+            }),
+            "null array pointer",
+        ),
+        (
+            "null_out",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2GetReal.unwrap())(i.c, [X].as_ptr(), 1, null_mut())
+            }),
+            "null output pointer",
+        ),
+        (
+            "huge_n",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetReal.unwrap())(i.c, [FORCE].as_ptr(), usize::MAX, [1.0].as_ptr())
+            }),
+            "exceeds the limit",
+        ),
+        (
+            "unknown_vr",
+            Box::new(|i: &Inst| i.set_reals(&[FORCE, 999], &[1.0, 2.0])),
+            "unknown value reference 999",
+        ),
+        (
+            "wrong_type",
+            Box::new(|i: &Inst| i.set_reals(&[STEPS], &[1.0])),
+            "is not of type Real",
+        ),
+        (
+            "nan",
+            Box::new(|i: &Inst| i.set_reals(&[FORCE, C], &[1.0, f64::NAN])),
+            "non-finite",
+        ),
+        (
+            "inf",
+            Box::new(|i: &Inst| i.set_reals(&[FORCE], &[f64::INFINITY])),
+            "non-finite",
+        ),
+        (
+            "below_min",
+            Box::new(|i: &Inst| i.set_reals(&[C], &[-1.0])),
+            "below its minimum",
+        ),
+        (
+            "above_max",
+            Box::new(|i: &Inst| i.set_ints(&[FAULT], &[7])),
+            "above its maximum",
+        ),
+        (
+            "set_output",
+            Box::new(|i: &Inst| i.set_reals(&[X], &[1.0])),
+            "cannot be set in state StepComplete",
+        ),
+        (
+            "set_fixed_param",
+            Box::new(|i: &Inst| i.set_reals(&[MASS], &[2.0])),
+            "cannot be set in state StepComplete",
+        ),
+        (
+            "null_string",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetString.unwrap())(i.c, [LABEL].as_ptr(), 1, [null()].as_ptr())
+            }),
+            "value[0] is a null pointer",
+        ),
+        (
+            "unknown_category",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetDebugLogging.unwrap())(i.c, 1, 1, [c"logNothing".as_ptr()].as_ptr())
+            }),
+            "unknown log category",
+        ),
+        (
+            "null_category",
+            Box::new(|i: &Inst| unsafe { (i.fmu.fmi2SetDebugLogging.unwrap())(i.c, 1, 2, null()) }),
+            "null array pointer",
+        ),
+        (
+            "zero_step",
+            Box::new(|i: &Inst| i.step(0.0, 0.0)),
+            "must be a positive number",
+        ),
+        (
+            "nan_step",
+            Box::new(|i: &Inst| i.step(0.0, f64::NAN)),
+            "must be a positive number",
+        ),
+        (
+            "wrong_time",
+            Box::new(|i: &Inst| i.step(0.5, 0.1)),
+            "does not match the FMU's time 0",
+        ),
+        (
+            "directional",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2GetDirectionalDerivative.unwrap())(
+                    i.c,
+                    null(),
+                    0,
+                    null(),
+                    0,
+                    null(),
+                    null_mut(),
+                )
+            }),
+            "providesDirectionalDerivative",
+        ),
+        (
+            "input_derivatives",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetRealInputDerivatives.unwrap())(i.c, null(), 0, null(), null())
+            }),
+            "canInterpolateInputs",
+        ),
+        (
+            "output_derivatives",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2GetRealOutputDerivatives.unwrap())(i.c, null(), 0, null(), null_mut())
+            }),
+            "maxOutputDerivativeOrder",
+        ),
+        (
+            "foreign_state",
+            Box::new(|i: &Inst| unsafe {
+                (i.fmu.fmi2SetFMUstate.unwrap())(i.c, 0x1000 as sys::fmi2FMUstate)
+            }),
+            "not created by this instance",
+        ),
+    ];
+    for (name, case, expect) in cases {
+        let i = Inst::new(&f, name);
+        i.init();
+        assert_eq!(i.set_reals(&[FORCE, C], &[0.25, 0.5]), OK);
+        let status = case(&i);
+        assert_eq!(status, ERROR, "{name}");
+        assert!(i.last_log().contains(expect), "{name}: {:?}", i.log());
+        // Nothing was changed by the refused call (getters still work in the error state).
+        let (s, v) = i.get_reals(&[FORCE, C, X]);
+        assert_eq!(s, OK, "{name}");
+        assert_eq!(v, vec![0.25, 0.5, 1.0], "{name}");
+    }
+}
+
+#[test]
+fn fault_outcomes_have_the_right_status() {
+    let f = fmu();
+    // Panic: fmi2Fatal with a log line; the host survives and can still free the instance.
+    let i = reach(&f, Reach::Fatal, "fault_panic");
+    assert!(
+        i.log()
+            .iter()
+            .any(|m| m.contains("panic") && m.contains("fmi2DoStep")),
+        "{:?}",
+        i.log()
+    );
+    assert_eq!(i.get_reals(&[X]).0, ERROR);
+    drop(i);
+
+    // NaN: never fmi2OK with a non-finite output.
+    let i = Inst::new(&f, "fault_nan");
+    i.init();
+    assert_eq!(i.set_ints(&[FAULT], &[3]), OK);
+    assert_eq!(i.step(0.0, 0.1), ERROR);
+    assert!(i.last_log().contains("\"x\" became NaN"), "{:?}", i.log());
+
+    // Discard: step failed, last successful time and terminated are reported.
+    let i = Inst::new(&f, "fault_discard");
+    i.init();
+    assert_eq!(i.step(0.0, 0.1), OK);
+    assert_eq!(i.set_ints(&[FAULT], &[2]), OK);
+    assert_eq!(i.step(0.1, 0.1), DISCARD);
+    let mut t = -1.0;
+    let mut term = 0;
+    // SAFETY: valid out pointers.
+    unsafe {
+        assert_eq!(
+            (f.fmi2GetRealStatus.unwrap())(i.c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, &mut t),
+            OK
+        );
+        assert_eq!(
+            (f.fmi2GetBooleanStatus.unwrap())(i.c, sys::fmi2StatusKind_fmi2Terminated, &mut term),
+            OK
+        );
+    }
+    assert_eq!(t, 0.1);
+    assert_eq!(term, 1);
+    assert_eq!(i.step(0.1, 0.1), ERROR, "no step after a discard");
+
+    // Error from the model.
+    let i = Inst::new(&f, "fault_error");
+    i.init();
+    assert_eq!(i.set_ints(&[FAULT], &[4]), OK);
+    assert_eq!(i.step(0.0, 0.1), ERROR);
+    assert!(i.last_log().contains("fault injection: error"));
+    // Reset brings the instance back from the error state with start values.
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (f.fmi2Reset.unwrap())(i.c) }, OK);
+    i.init();
+    assert_eq!(i.step(0.0, 0.1), OK);
+}
+
+#[test]
+fn step_sizes_and_stop_time() {
+    let f = fmu();
+    let i = Inst::new(&f, "steps");
+    assert_eq!(i.setup(0.0, Some(1.0)), OK);
+    assert_eq!(i.enter(), OK);
+    assert_eq!(i.exit(), OK);
+    let mut t = 0.0;
+    for h in [1e-9, 0.3, 0.01, 0.2] {
+        assert_eq!(i.step(t, h), OK, "h = {h}");
+        t += h;
+    }
+    // The master's own time may differ from ours by rounding.
+    assert_eq!(i.step(t + 1e-13, 0.1), OK);
+    t += 0.1;
+    assert_eq!(i.step(t, 1.0), ERROR);
+    assert!(
+        i.last_log().contains("passes the stop time 1"),
+        "{:?}",
+        i.log()
+    );
+    // setupExperiment rejects a stop before the start.
+    let j = Inst::new(&f, "steps_bad_setup");
+    assert_eq!(j.setup(2.0, Some(1.0)), ERROR);
+    assert!(j.last_log().contains("stopTime 1"));
+}
+
+fn snapshot_bytes(i: &Inst, st: sys::fmi2FMUstate) -> Vec<u8> {
+    let f = i.fmu;
+    let mut size = 0;
+    // SAFETY: valid state and buffer of the reported size.
+    unsafe {
+        assert_eq!(
+            (f.fmi2SerializedFMUstateSize.unwrap())(i.c, st, &mut size),
+            OK
+        );
+        let mut buf = vec![0u8; size];
+        assert_eq!(
+            (f.fmi2SerializeFMUstate.unwrap())(i.c, st, buf.as_mut_ptr().cast(), size),
+            OK
+        );
+        buf
+    }
+}
+
+fn run_to(i: &Inst, from: f64, to: f64, h: f64) -> Vec<u64> {
+    let mut t = from;
+    let mut bits = vec![];
+    let n = ((to - from) / h).round() as usize;
+    for k in 0..n {
+        assert_eq!(i.set_reals(&[FORCE], &[(3.0 * t).sin()]), OK);
+        assert_eq!(i.step(t, h), OK);
+        t = from + (k + 1) as f64 * h;
+        let (_, v) = i.get_reals(&[X, V]);
+        bits.extend(v.iter().map(|x| x.to_bits()));
+    }
+    bits
+}
+
+#[test]
+fn fmu_state_rollback_and_serialization_are_bit_identical() {
+    let f = fmu();
+    let i = Inst::new(&f, "rollback");
+    i.init();
+    assert_eq!(i.set_reals(&[C], &[0.3]), OK);
+    run_to(&i, 0.0, 0.5, 0.01);
+    let mut st: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid out pointer.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate.unwrap())(i.c, &mut st) }, OK);
+    let reference = run_to(&i, 0.5, 1.0, 0.01);
+    // SAFETY: state of this instance.
+    assert_eq!(unsafe { (f.fmi2SetFMUstate.unwrap())(i.c, st) }, OK);
+    assert_eq!(run_to(&i, 0.5, 1.0, 0.01), reference);
+
+    // Serialize, deserialize into a new state, restore, continue.
+    let bytes = snapshot_bytes(&i, st);
+    let mut st2: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid bytes and out pointer.
+    unsafe {
+        assert_eq!(
+            (f.fmi2DeSerializeFMUstate.unwrap())(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st2),
+            OK
+        );
+        assert_eq!((f.fmi2SetFMUstate.unwrap())(i.c, st2), OK);
+    }
+    assert_eq!(run_to(&i, 0.5, 1.0, 0.01), reference);
+
+    // Corrupted bytes are refused with a reason.
+    let mut corrupt: Vec<(&str, Vec<u8>)> = vec![];
+    let mut b = bytes.clone();
+    b[0] = b'X';
+    corrupt.push(("tag", b));
+    let mut b = bytes.clone();
+    b[8] = 99;
+    corrupt.push(("layout version", b));
+    let mut b = bytes.clone();
+    b[20] ^= 1;
+    corrupt.push(("GUID", b));
+    corrupt.push(("ends inside", bytes[..bytes.len() - 3].to_vec()));
+    let mut b = bytes.clone();
+    b.push(0);
+    corrupt.push(("trailing", b));
+    for (expect, b) in corrupt {
+        let j = Inst::new(&f, &format!("corrupt_{expect}"));
+        j.init();
+        let mut s3: sys::fmi2FMUstate = null_mut();
+        // SAFETY: valid buffer.
+        let r = unsafe {
+            (f.fmi2DeSerializeFMUstate.unwrap())(j.c, b.as_ptr().cast(), b.len(), &mut s3)
+        };
+        assert_eq!(r, ERROR, "{expect}");
+        assert!(s3.is_null());
+        assert!(j.last_log().contains(expect), "{expect}: {:?}", j.log());
+    }
+    // SAFETY: states of this instance, freed once.
+    unsafe {
+        assert_eq!((f.fmi2FreeFMUstate.unwrap())(i.c, &mut st), OK);
+        assert!(st.is_null());
+        // st2 is left for FreeInstance to free.
+    }
+}
+
+const CHILD_ENV: &str = "FMI2_TEST_CHILD_STATE";
+
+#[test]
+fn serialized_state_continues_in_another_process() {
+    let f = fmu();
+    let i = Inst::new(&f, "cross_process");
+    i.init();
+    assert_eq!(i.set_reals(&[C], &[0.2]), OK);
+    run_to(&i, 0.0, 0.4, 0.01);
+    let mut st: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid out pointer.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate.unwrap())(i.c, &mut st) }, OK);
+    let bytes = snapshot_bytes(&i, st);
+    let reference = run_to(&i, 0.4, 0.8, 0.01);
+
+    let dir = std::env::temp_dir().join(format!("fmi2-xproc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let state_file = dir.join("state.bin");
+    std::fs::write(&state_file, &bytes).unwrap();
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "child_continues_from_serialized_state",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD_ENV, &state_file)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let got: Vec<u64> = std::fs::read_to_string(state_file.with_extension("out"))
+        .unwrap()
+        .split_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect();
+    assert_eq!(got, reference);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Runs only as the child of `serialized_state_continues_in_another_process`.
+#[test]
+fn child_continues_from_serialized_state() {
+    let Ok(path) = std::env::var(CHILD_ENV) else {
+        return;
+    };
+    let bytes = std::fs::read(&path).unwrap();
+    let f = fmu();
+    let i = Inst::new(&f, "child");
+    let mut st: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid buffer and out pointer; restoring into a freshly instantiated instance.
+    unsafe {
+        assert_eq!(
+            (f.fmi2DeSerializeFMUstate.unwrap())(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st),
+            OK
+        );
+        assert_eq!((f.fmi2SetFMUstate.unwrap())(i.c, st), OK);
+    }
+    let bits = run_to(&i, 0.4, 0.8, 0.01);
+    let text: Vec<String> = bits.iter().map(u64::to_string).collect();
+    std::fs::write(
+        std::path::Path::new(&path).with_extension("out"),
+        text.join(" "),
+    )
+    .unwrap();
+}
+
+fn trajectory(f: &Fmu, name: &str, mass: f64) -> Vec<u64> {
+    let i = Inst::new(f, name);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.set_reals(&[MASS, X0], &[mass, 0.5]), OK);
+    assert_eq!(i.set_ints(&[SUBSTEPS], &[4]), OK);
+    assert_eq!(i.enter(), OK);
+    assert_eq!(i.exit(), OK);
+    run_to(&i, 0.0, 5.0, 0.005)
+}
+
+#[test]
+fn eight_threads_match_one_thread() {
+    let f = fmu();
+    let masses: Vec<f64> = (0..8).map(|k| 0.5 + 0.25 * k as f64).collect();
+    let sequential: Vec<Vec<u64>> = masses
+        .iter()
+        .enumerate()
+        .map(|(k, m)| trajectory(&f, &format!("seq{k}"), *m))
+        .collect();
+    let parallel: Vec<Vec<u64>> = std::thread::scope(|s| {
+        let hs: Vec<_> = masses
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let f = &f;
+                s.spawn(move || trajectory(f, &format!("par{k}"), *m))
+            })
+            .collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, parallel);
+    assert_ne!(
+        sequential[0], sequential[1],
+        "different masses give different runs"
+    );
+}
+
+#[test]
+fn logging_honours_loggingon_and_categories() {
+    let f = fmu();
+    let i = Inst::new(&f, "logging"); // instantiated with loggingOn = true
+    i.init();
+    i.step(0.0, 0.1);
+    assert!(
+        i.log().iter().any(|m| m.contains("fmi2DoStep: t = 0")),
+        "{:?}",
+        i.log()
+    );
+    // SAFETY: valid arguments.
+    assert_eq!(
+        unsafe { (f.fmi2SetDebugLogging.unwrap())(i.c, 0, 0, null()) },
+        OK
+    );
+    let n = i.log().len();
+    i.step(0.1, 0.1);
+    assert_eq!(i.log().len(), n, "no call messages once logging is off");
+    // Errors are still reported.
+    i.step(5.0, 0.1);
+    assert!(i.last_log().contains("does not match"));
+    // Switching one category back on.
+    let j = Inst::new(&f, "logging2");
+    j.init();
+    // SAFETY: valid arguments.
+    unsafe {
+        assert_eq!((f.fmi2SetDebugLogging.unwrap())(j.c, 0, 0, null()), OK);
+        assert_eq!(
+            (f.fmi2SetDebugLogging.unwrap())(j.c, 1, 1, [c"logCalls".as_ptr()].as_ptr()),
+            OK
+        );
+    }
+    let n = j.log().len();
+    j.step(0.0, 0.1);
+    assert!(j.log().len() > n);
+}
+
+#[test]
+fn strings_are_copied_and_reset_restores_start_values() {
+    let f = fmu();
+    let i = Inst::new(&f, "strings");
+    let text = CString::new("a label with spaces").unwrap();
+    // SAFETY: valid arrays; the FMU copies the string, so dropping ours is fine.
+    unsafe {
+        assert_eq!(
+            (f.fmi2SetString.unwrap())(i.c, [LABEL].as_ptr(), 1, [text.as_ptr()].as_ptr()),
+            OK
+        );
+    }
+    drop(text);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter(), OK);
+    let mut out: [sys::fmi2String; 1] = [null()];
+    // SAFETY: valid arrays.
+    unsafe {
+        assert_eq!(
+            (f.fmi2GetString.unwrap())(i.c, [LABEL].as_ptr(), 1, out.as_mut_ptr()),
+            OK
+        );
+    }
+    assert_eq!(cstr(out[0]), "a label with spaces");
+    // Initial outputs are available during initialization mode.
+    assert_eq!(i.set_reals(&[X0], &[0.75]), OK);
+    assert_eq!(i.get_reals(&[X]).1, vec![0.75]);
+    assert_eq!(i.exit(), OK);
+    i.step(0.0, 0.5);
+    // SAFETY: live instance.
+    assert_eq!(unsafe { (f.fmi2Reset.unwrap())(i.c) }, OK);
+    i.init();
+    assert_eq!(i.get_reals(&[X]).1, vec![1.0]);
+}

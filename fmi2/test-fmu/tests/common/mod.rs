@@ -1,0 +1,241 @@
+//! A minimal host for driving an FMU's shared library through its C ABI in tests.
+#![allow(
+    dead_code,
+    missing_docs,
+    non_snake_case,
+    clippy::unwrap_used,
+    clippy::expect_used
+)]
+
+use fmi2::sys;
+use libloading::Library;
+use std::ffi::{CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+/// Messages the FMU logged, as (instance, status, message).
+static LOG: Mutex<Vec<(String, log::Level, String)>> = Mutex::new(Vec::new());
+
+struct Capture;
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, r: &log::Record) {
+        if let Ok(mut l) = LOG.lock() {
+            l.push((r.target().to_owned(), r.level(), r.args().to_string()));
+        }
+    }
+    fn flush(&self) {}
+}
+
+fn install_logger() {
+    static ONCE: OnceLock<()> = OnceLock::new();
+    ONCE.get_or_init(|| {
+        let _ = log::set_logger(&Capture);
+        log::set_max_level(log::LevelFilter::Trace);
+    });
+}
+
+/// Everything logged so far for one instance name.
+pub fn messages(instance: &str) -> Vec<String> {
+    LOG.lock()
+        .map(|l| {
+            l.iter()
+                .filter(|m| m.0 == instance)
+                .map(|m| m.2.clone())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The shared library of the Oscillator test FMU that cargo built for this test run: it sits beside
+/// the test executable in the `deps` folder (the copy one level up is only refreshed by `cargo build`).
+pub fn library_path() -> PathBuf {
+    let exe = std::env::current_exe().expect("test exe path");
+    exe.parent().expect("deps dir").join("liboscillator.so")
+}
+
+pub const GUID_PLACEHOLDER: &str = "";
+
+macro_rules! fns {
+    ($($field:ident : $ty:ident),* $(,)?) => {
+        /// All FMI 2.0 CS functions of one loaded library.
+        pub struct Fmu {
+            pub lib: Library,
+            $(pub $field: sys::$ty,)*
+        }
+        impl Fmu {
+            pub fn load(path: &Path) -> Fmu {
+                install_logger();
+                // SAFETY: loading our own test library, whose initialisers are Rust's.
+                let lib = unsafe { Library::new(path) }.expect("load FMU library");
+                $(
+                    // SAFETY: the symbol has the header's type (the export macro checks this).
+                    let $field: sys::$ty = unsafe {
+                        *lib.get::<sys::$ty>(concat!(stringify!($field), "\0").as_bytes())
+                            .expect(stringify!($field))
+                    };
+                )*
+                Fmu { lib, $($field,)* }
+            }
+        }
+    };
+}
+
+fns! {
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
+    fmi2GetVersion: fmi2GetVersionTYPE,
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
+    fmi2Instantiate: fmi2InstantiateTYPE,
+    fmi2FreeInstance: fmi2FreeInstanceTYPE,
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
+    fmi2Terminate: fmi2TerminateTYPE,
+    fmi2Reset: fmi2ResetTYPE,
+    fmi2GetReal: fmi2GetRealTYPE,
+    fmi2GetInteger: fmi2GetIntegerTYPE,
+    fmi2GetBoolean: fmi2GetBooleanTYPE,
+    fmi2GetString: fmi2GetStringTYPE,
+    fmi2SetReal: fmi2SetRealTYPE,
+    fmi2SetInteger: fmi2SetIntegerTYPE,
+    fmi2SetBoolean: fmi2SetBooleanTYPE,
+    fmi2SetString: fmi2SetStringTYPE,
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
+    fmi2DoStep: fmi2DoStepTYPE,
+    fmi2CancelStep: fmi2CancelStepTYPE,
+    fmi2GetStatus: fmi2GetStatusTYPE,
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
+}
+
+pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+pub const DISCARD: sys::fmi2Status = sys::fmi2Status_fmi2Discard;
+pub const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+pub const FATAL: sys::fmi2Status = sys::fmi2Status_fmi2Fatal;
+
+/// Callbacks with the fmi-sys C logger shim (it formats the variadic message and forwards it to
+/// the `log` crate, which we capture).
+pub fn callbacks() -> sys::fmi2CallbackFunctions {
+    sys::fmi2CallbackFunctions {
+        logger: Some(sys::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
+pub fn guid() -> String {
+    fmi2::guid::<oscillator::Oscillator>().expect("guid")
+}
+
+/// An instance with a name; freed on drop.
+pub struct Inst<'a> {
+    pub fmu: &'a Fmu,
+    pub c: sys::fmi2Component,
+    pub name: String,
+    _cb: Box<sys::fmi2CallbackFunctions>,
+}
+
+impl<'a> Inst<'a> {
+    pub fn new(fmu: &'a Fmu, name: &str) -> Inst<'a> {
+        let cb = Box::new(callbacks());
+        let n = CString::new(name).unwrap();
+        let g = CString::new(guid()).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            (fmu.fmi2Instantiate.unwrap())(
+                n.as_ptr(),
+                sys::fmi2Type_fmi2CoSimulation,
+                g.as_ptr(),
+                c"file:///tmp/some%20dir/resources".as_ptr(),
+                &*cb,
+                0,
+                1,
+            )
+        };
+        assert!(!c.is_null(), "instantiate failed: {:?}", messages(name));
+        Inst {
+            fmu,
+            c,
+            name: name.to_owned(),
+            _cb: cb,
+        }
+    }
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> sys::fmi2Status {
+        // SAFETY: live instance.
+        unsafe {
+            (self.fmu.fmi2SetupExperiment.unwrap())(
+                self.c,
+                0,
+                0.0,
+                start,
+                stop.is_some() as i32,
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+    pub fn enter(&self) -> sys::fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.fmu.fmi2EnterInitializationMode.unwrap())(self.c) }
+    }
+    pub fn exit(&self) -> sys::fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.fmu.fmi2ExitInitializationMode.unwrap())(self.c) }
+    }
+    pub fn init(&self) {
+        assert_eq!(self.setup(0.0, None), OK);
+        assert_eq!(self.enter(), OK);
+        assert_eq!(self.exit(), OK);
+    }
+    pub fn step(&self, t: f64, h: f64) -> sys::fmi2Status {
+        // SAFETY: live instance.
+        unsafe { (self.fmu.fmi2DoStep.unwrap())(self.c, t, h, 1) }
+    }
+    pub fn get_reals(&self, vrs: &[u32]) -> (sys::fmi2Status, Vec<f64>) {
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: arrays of matching length.
+        let s = unsafe {
+            (self.fmu.fmi2GetReal.unwrap())(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        (s, out)
+    }
+    pub fn set_reals(&self, vrs: &[u32], v: &[f64]) -> sys::fmi2Status {
+        // SAFETY: arrays of matching length.
+        unsafe { (self.fmu.fmi2SetReal.unwrap())(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+    pub fn set_ints(&self, vrs: &[u32], v: &[i32]) -> sys::fmi2Status {
+        // SAFETY: arrays of matching length.
+        unsafe { (self.fmu.fmi2SetInteger.unwrap())(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+    pub fn log(&self) -> Vec<String> {
+        messages(&self.name)
+    }
+    pub fn last_log(&self) -> String {
+        self.log().last().cloned().unwrap_or_default()
+    }
+}
+
+impl Drop for Inst<'_> {
+    fn drop(&mut self) {
+        // SAFETY: live instance, freed once.
+        unsafe { (self.fmu.fmi2FreeInstance.unwrap())(self.c) }
+    }
+}
+
+pub fn cstr(p: *const std::ffi::c_char) -> String {
+    // SAFETY: the FMU returns static NUL-terminated strings.
+    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+}

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The whole test suite: formatting, lints, Rust unit/integration tests, packaging of every FMU, and
+# the Python tests that drive the packaged .fmu files through fmpy and the validators.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+
+echo "== cargo fmt --check"
+cargo fmt --all --check
+echo "== cargo clippy"
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== cargo test"
+# The fault-injection tests panic inside the FMU on purpose; without backtraces that is one line each.
+RUST_BACKTRACE=0 cargo test --workspace
+echo "== build-fmu"
+cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu
+echo "== pytest"
+.venv/bin/python -m pytest -q tests

@@ -1,0 +1,28 @@
+"""Shared fixtures: the packaged FMUs in out/ (built by build-fmu before pytest runs)."""
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+OUT = ROOT / "out"
+
+
+def fmu_path(model_identifier: str) -> pathlib.Path:
+    p = OUT / f"{model_identifier}.fmu"
+    if not p.exists():
+        pytest.fail(f"{p} is missing: run `cargo run --release -p build-fmu -- --out out ...` first")
+    return p
+
+
+@pytest.fixture(scope="session")
+def oscillator_fmu() -> pathlib.Path:
+    return fmu_path("Oscillator")
+
+
+def fmutool_check(path: pathlib.Path) -> str:
+    """Run fmu-manipulation-toolbox's checker; return its output (raises if it fails to run)."""
+    exe = shutil.which("fmutool") or str(pathlib.Path(__import__("sys").executable).parent / "fmutool")
+    r = subprocess.run([exe, "-input", str(path), "-check"], capture_output=True, text=True, timeout=120)
+    return r.returncode, r.stdout + r.stderr

@@ -1,0 +1,96 @@
+"""The export layer's test FMU (Oscillator) through fmpy and the PyPI validators."""
+import os
+import shutil
+import tempfile
+
+import numpy as np
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from conftest import fmutool_check
+
+
+def test_validate_fmu_reports_nothing(oscillator_fmu):
+    problems = validate_fmu(str(oscillator_fmu))
+    assert problems == [], problems
+
+
+def test_fmutool_check_passes(oscillator_fmu):
+    code, out = fmutool_check(oscillator_fmu)
+    print(out)
+    assert code == 0, out
+    assert "No semantic error" in out, out
+    assert "ERROR" not in out, out
+
+
+def test_model_description_as_fmpy_reads_it(oscillator_fmu):
+    md = read_model_description(str(oscillator_fmu))
+    assert md.fmiVersion == "2.0"
+    assert md.coSimulation.modelIdentifier == "Oscillator"
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    units = {u.name for u in md.unitDefinitions}
+    assert {"N", "m", "m/s", "kg"} <= units
+    assert md.guid.startswith("{") and len(md.guid) == 38
+    assert md.generationDateAndTime.endswith("Z")
+
+
+def test_simulate_matches_the_analytic_solution(oscillator_fmu):
+    r = simulate_fmu(str(oscillator_fmu), stop_time=2.0, output_interval=0.01,
+                     start_values={"c": 0.0, "substeps": 20})
+    t = r["time"]
+    err = np.max(np.abs(r["x"] - np.cos(2.0 * t)))
+    print(f"max |x - cos 2t| = {err:.3e} over {len(t)} points")
+    assert err < 1e-9
+
+
+def test_variable_communication_steps_agree(oscillator_fmu):
+    # A 2 s run in 0.01 s steps with 10 substeps equals one in 0.1 s steps with 100 substeps.
+    a = simulate_fmu(str(oscillator_fmu), stop_time=2.0, output_interval=0.01,
+                     start_values={"substeps": 10, "c": 0.4})
+    b = simulate_fmu(str(oscillator_fmu), stop_time=2.0, output_interval=0.1,
+                     start_values={"substeps": 100, "c": 0.4})
+    d = abs(a["x"][-1] - b["x"][-1])
+    print(f"|x_a - x_b| at t = 2 s: {d:.3e}")
+    assert d < 1e-12
+
+
+def _rss_kib():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise RuntimeError("no VmRSS")
+
+
+def test_many_load_step_free_unload_cycles_do_not_crash_or_leak(oscillator_fmu):
+    md = read_model_description(str(oscillator_fmu))
+    unzipdir = extract(str(oscillator_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    try:
+        def cycle(k):
+            fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                            modelIdentifier=md.coSimulation.modelIdentifier, instanceName=f"cycle{k}")
+            fmu.instantiate()  # loads the shared library
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+            for n in range(10):
+                fmu.setReal([vr["force"]], [0.1 * n])
+                fmu.doStep(currentCommunicationPoint=n * 0.01, communicationStepSize=0.01)
+            x = fmu.getReal([vr["x"]])[0]
+            fmu.terminate()
+            fmu.freeInstance()  # frees and dlcloses
+            return x
+
+        first = [cycle(k) for k in range(200)]
+        before = _rss_kib()
+        rest = [cycle(k) for k in range(200, 2000)]
+        after = _rss_kib()
+        growth = (after - before) / 1024
+        print(f"2000 cycles: RSS {before / 1024:.1f} MiB after 200, {after / 1024:.1f} MiB after 2000 "
+              f"(growth {growth:.2f} MiB)")
+        assert len(set(first + rest)) == 1, "every cycle computes the same result"
+        assert growth < 4.0
+    finally:
+        shutil.rmtree(unzipdir, ignore_errors=True)
