@@ -26,3 +26,21 @@ def fmutool_check(path: pathlib.Path) -> str:
     exe = shutil.which("fmutool") or str(pathlib.Path(__import__("sys").executable).parent / "fmutool")
     r = subprocess.run([exe, "-input", str(path), "-check"], capture_output=True, text=True, timeout=120)
     return r.returncode, r.stdout + r.stderr
+
+
+@pytest.fixture(scope="session")
+def plant_fmu() -> pathlib.Path:
+    return fmu_path("HauvPlant")
+
+
+def direct_run(thrust, tx, ty, tz, stop, step, max_step=1e-3):
+    """The plant crate's own trajectory (no FMI), from the `direct_run` example."""
+    import numpy as np
+    r = subprocess.run(
+        ["cargo", "run", "--quiet", "--release", "-p", "dynamics", "--example", "direct_run", "--",
+         str(thrust), str(tx), str(ty), str(tz), str(stop), str(step), str(max_step)],
+        cwd=ROOT, capture_output=True, text=True, timeout=600, check=True)
+    lines = r.stdout.strip().splitlines()
+    names = lines[0].split(",")
+    data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}

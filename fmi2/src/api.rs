@@ -348,7 +348,7 @@ pub fn get_version() -> *const c_char {
 /// Pointer arguments must be null or valid for their C types.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
-    guid_cache: &'static OnceLock<Result<String, String>>,
+    guid_cache: &'static OnceLock<Option<[u8; 38]>>,
     instance_name: sys::fmi2String,
     fmu_type: sys::fmi2Type,
     fmu_guid: sys::fmi2String,
@@ -387,9 +387,21 @@ pub unsafe fn instantiate<M: Model>(
                 "fmuType {fmu_type} requested; this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
             ));
         }
-        let ours = match guid_cache.get_or_init(crate::description::guid::<M>) {
-            Ok(g) => g.clone(),
-            Err(e) => return fail(format!("cannot compute the model's GUID: {e}")),
+        // The cache holds the GUID's 38 bytes inline: a static must own no heap memory, because a
+        // host that dlcloses the library never runs its destructor (valgrind showed the leak).
+        let cached = guid_cache.get_or_init(|| {
+            crate::description::guid::<M>()
+                .ok()
+                .and_then(|g| g.as_bytes().try_into().ok())
+        });
+        let ours = match cached {
+            Some(bytes) => String::from_utf8_lossy(bytes).into_owned(),
+            None => {
+                let why = crate::description::guid::<M>()
+                    .err()
+                    .unwrap_or_else(|| "it is not 38 characters long".into());
+                return fail(format!("cannot compute the model's GUID: {why}"));
+            }
         };
         // SAFETY: null or NUL-terminated per the C API.
         let given = match unsafe { host_str(fmu_guid, "fmuGUID") } {
@@ -1294,7 +1306,7 @@ macro_rules! export_fmu {
             use $crate::api;
             use $crate::sys;
 
-            static GUID: ::std::sync::OnceLock<::std::result::Result<String, String>> =
+            static GUID: ::std::sync::OnceLock<::std::option::Option<[u8; 38]>> =
                 ::std::sync::OnceLock::new();
 
             #[unsafe(no_mangle)]

@@ -1,6 +1,6 @@
 //! The export layer driven through the real C ABI: the Oscillator's shared library is loaded with
-#![allow(clippy::unwrap_used, clippy::expect_used)]
 //! dlopen and every FMI function is called in every state and with hostile arguments.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 

@@ -1,0 +1,272 @@
+//! Environmental loads: sea wind, ocean current, Airy waves with Morison forces, and the lumped
+//! uncertainty (spec §7).
+
+use crate::params::{Environment, Vehicle, WaveComponent};
+use nalgebra::{Vector3, Vector6};
+
+/// Inertial wind velocity V̄_w + V_g(t), with the gust a deterministic sum of sines (spec §7.1).
+pub fn wind_velocity(env: &Environment, t: f64) -> Vector3<f64> {
+    let mut gx = 0.0;
+    let mut gy = 0.0;
+    for j in 0..3 {
+        let a = env.gust_amplitude[j];
+        gx += a * (env.gust_omega[j] * t + env.gust_phase_x[j]).sin();
+        gy += a * (env.gust_omega[j] * t + env.gust_phase_y[j]).sin();
+    }
+    Vector3::new(
+        env.wind_mean[0] + gx,
+        env.wind_mean[1] + gy,
+        env.wind_mean[2],
+    )
+}
+
+/// Quadratic load K ⊙ |v| ⊙ v, elementwise.
+#[inline]
+pub fn quadratic(k: &[f64; 3], v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        k[0] * v.x.abs() * v.x,
+        k[1] * v.y.abs() * v.y,
+        k[2] * v.z.abs() * v.z,
+    )
+}
+
+/// Deep-water wave number k = ω²/g (spec §7.3).
+#[inline]
+pub fn wave_number(omega: f64, g: f64) -> f64 {
+    omega * omega / g
+}
+
+/// Water-particle kinematics of one Airy component at phase θ and height z (≤ 0), spec §7.3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Particle {
+    /// Horizontal velocity (along the travel direction), m/s.
+    pub u: f64,
+    /// Vertical velocity, m/s.
+    pub w: f64,
+    /// Horizontal acceleration, m/s².
+    pub du: f64,
+    /// Vertical acceleration, m/s².
+    pub dw: f64,
+    /// Surface elevation ζ = A cos θ, m.
+    pub elevation: f64,
+}
+
+/// Phase θ = k s − ω t + ε of a component at horizontal coordinate `s` along its direction.
+#[inline]
+pub fn phase(c: &WaveComponent, g: f64, s: f64, t: f64) -> f64 {
+    wave_number(c.omega, g) * s - c.omega * t + c.phase
+}
+
+/// Airy particle kinematics: u = Aω e^{kz} cos θ, u̇ = Aω² e^{kz} sin θ, w = Aω e^{kz} sin θ,
+/// ẇ = −Aω² e^{kz} cos θ, ζ = A cos θ.
+pub fn particle(c: &WaveComponent, g: f64, s: f64, z: f64, t: f64) -> Particle {
+    let th = phase(c, g, s, t);
+    let (sn, cs) = th.sin_cos();
+    let k = wave_number(c.omega, g);
+    let e = (k * z).exp();
+    let aw = c.amplitude * c.omega;
+    Particle {
+        u: aw * e * cs,
+        w: aw * e * sn,
+        du: aw * c.omega * e * sn,
+        dw: -aw * c.omega * e * cs,
+        elevation: c.amplitude * cs,
+    }
+}
+
+/// Surface elevation at (x, y): the sum of the x- and y-travelling components.
+pub fn elevation(env: &Environment, x: f64, y: f64, t: f64) -> f64 {
+    let g = env.gravity;
+    let ex: f64 = env
+        .waves_x
+        .iter()
+        .map(|c| c.amplitude * phase(c, g, x, t).cos())
+        .sum();
+    let ey: f64 = env
+        .waves_y
+        .iter()
+        .map(|c| c.amplitude * phase(c, g, y, t).cos())
+        .sum();
+    ex + ey
+}
+
+/// The wetted span of the upright hull centred at height z: (z_bot, z_top), or `None` when dry
+/// (spec §7.3: z_bot = z − H/2, z_top = min(z + H/2, 0)).
+#[inline]
+pub fn wetted_span(height: f64, z: f64) -> Option<(f64, f64)> {
+    let bot = z - 0.5 * height;
+    let top = (z + 0.5 * height).min(0.0);
+    (top > bot).then_some((bot, top))
+}
+
+/// Morison wave force on the wetted span, inertial frame, and its application height z_c relative
+/// to the CG (spec §7.3, closed-form integrals I1, I2 over the span, θ at the vehicle's (x, y)).
+pub fn wave_force(
+    env: &Environment,
+    veh: &Vehicle,
+    p: &Vector3<f64>,
+    t: f64,
+) -> (Vector3<f64>, f64) {
+    let Some((bot, top)) = wetted_span(veh.height, p.z) else {
+        return (Vector3::zeros(), 0.0);
+    };
+    let g = env.gravity;
+    let rho = env.rho_water;
+    let r = veh.radius;
+    let area = std::f64::consts::PI * r * r;
+    let mut f = Vector3::zeros();
+    let mut add = |c: &WaveComponent, s: f64, horizontal: &mut dyn FnMut(f64)| {
+        if c.amplitude == 0.0 {
+            return;
+        }
+        let k = wave_number(c.omega, g);
+        let th = phase(c, g, s, t);
+        let (sn, cs) = th.sin_cos();
+        let (e_top, e_bot) = ((k * top).exp(), (k * bot).exp());
+        let i1 = (e_top - e_bot) / k;
+        let i2 = (e_top * e_top - e_bot * e_bot) / (2.0 * k);
+        let aw2 = c.amplitude * c.omega * c.omega;
+        let a2w2 = c.amplitude * aw2;
+        let fh =
+            rho * env.c_m * area * aw2 * sn * i1 + rho * env.c_d * r * a2w2 * cs.abs() * cs * i2;
+        let fz = rho * env.c_mz * area * (-aw2 * cs) * i1
+            + rho * env.c_dz * r * a2w2 * sn.abs() * sn * i2;
+        horizontal(fh);
+        f.z += fz;
+    };
+    let mut fx = 0.0;
+    let mut fy = 0.0;
+    for c in &env.waves_x {
+        add(c, p.x, &mut |h| fx += h);
+    }
+    for c in &env.waves_y {
+        add(c, p.y, &mut |h| fy += h);
+    }
+    f.x += fx;
+    f.y += fy;
+    (f, 0.5 * (bot + top) - p.z)
+}
+
+/// A counter-based uniform draw on [−1, 1] for axis `i` and sample index `k` (SplitMix64 finaliser of
+/// the seed, axis and index). A pure function of its arguments, so the noise needs no stored state
+/// and any time can be evaluated in any order.
+fn noise_sample(seed: u64, i: usize, k: i64) -> f64 {
+    let mut z = seed
+        ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    // 53 random bits to [0, 1), then to [-1, 1).
+    ((z >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+}
+
+/// The lumped uncertainty Δ_i(t) = a_i sin(Ω_i t) + b_i n_i(t), body frame (spec §7.4); n_i is drawn
+/// at `noise_rate` Hz from the seeded generator and linearly interpolated between draws.
+pub fn uncertainty(env: &Environment, t: f64) -> Vector6<f64> {
+    let s = t * env.noise_rate;
+    let k = s.floor();
+    let frac = s - k;
+    let k = k as i64;
+    let mut d = Vector6::zeros();
+    for i in 0..6 {
+        let n0 = noise_sample(env.seed, i, k);
+        let n1 = noise_sample(env.seed, i, k + 1);
+        let n = n0 + frac * (n1 - n0);
+        d[i] = env.uncertainty_amplitude[i] * (env.uncertainty_omega[i] * t).sin()
+            + env.uncertainty_noise[i] * n;
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn airy_kinematics_match_the_formulas() {
+        let env = Environment::default();
+        let c = env.waves_x[0];
+        let (x, z, t) = (1.3, -0.7, 2.2);
+        let k = c.omega * c.omega / env.gravity;
+        assert!((k - 0.229_357).abs() < 1e-6, "k = {k}");
+        let th = k * x - c.omega * t + c.phase;
+        let p = particle(&c, env.gravity, x, z, t);
+        let e = (k * z).exp();
+        assert!((p.u - c.amplitude * c.omega * e * th.cos()).abs() < 1e-15);
+        assert!((p.w - c.amplitude * c.omega * e * th.sin()).abs() < 1e-15);
+        assert!((p.elevation - c.amplitude * th.cos()).abs() < 1e-15);
+        // The accelerations are the time derivatives of the velocities.
+        let dt = 1e-6;
+        let p2 = particle(&c, env.gravity, x, z, t + dt);
+        let p1 = particle(&c, env.gravity, x, z, t - dt);
+        assert!(((p2.u - p1.u) / (2.0 * dt) - p.du).abs() < 1e-8);
+        assert!(((p2.w - p1.w) / (2.0 * dt) - p.dw).abs() < 1e-8);
+        // The elevation at the vehicle sums both directions.
+        let y = -0.4;
+        let cy = env.waves_y[0];
+        let ky = cy.omega * cy.omega / env.gravity;
+        let expect =
+            c.amplitude * th.cos() + cy.amplitude * (ky * y - cy.omega * t + cy.phase).cos();
+        assert!((elevation(&env, x, y, t) - expect).abs() < 1e-15);
+    }
+
+    #[test]
+    fn wave_force_vanishes_out_of_the_water_and_matches_a_quadrature() {
+        let env = Environment::default();
+        let veh = Vehicle::default();
+        let t = 3.1;
+        for z in [0.31, 0.5, 10.0] {
+            let (f, _) = wave_force(&env, &veh, &Vector3::new(0.2, 0.1, z), t);
+            assert_eq!(f, Vector3::zeros(), "z = {z}");
+        }
+        // Partly wet: compare the closed form with a midpoint quadrature of the Morison integrand.
+        let p = Vector3::new(0.4, -0.3, 0.1);
+        let (f, zc) = wave_force(&env, &veh, &p, t);
+        let (bot, top) = wetted_span(veh.height, p.z).unwrap();
+        let n = 20_000;
+        let dz = (top - bot) / n as f64;
+        let area = std::f64::consts::PI * veh.radius * veh.radius;
+        let mut q = Vector3::zeros();
+        for i in 0..n {
+            let z = bot + (i as f64 + 0.5) * dz;
+            for (c, s, axis) in [(env.waves_x[0], p.x, 0usize), (env.waves_y[0], p.y, 1usize)] {
+                let k = particle(&c, env.gravity, s, z, t);
+                q[axis] += (env.rho_water * env.c_m * area * k.du
+                    + env.rho_water * env.c_d * veh.radius * k.u.abs() * k.u)
+                    * dz;
+                q.z += (env.rho_water * env.c_mz * area * k.dw
+                    + env.rho_water * env.c_dz * veh.radius * k.w.abs() * k.w)
+                    * dz;
+            }
+        }
+        assert!((f - q).norm() < 1e-6 * (1.0 + q.norm()), "{f:?} vs {q:?}");
+        assert!((zc - (0.5 * (bot + top) - p.z)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn uncertainty_is_bounded_continuous_and_seeded() {
+        let env = Environment::default();
+        let bound: Vec<f64> = (0..6)
+            .map(|i| env.uncertainty_amplitude[i] + env.uncertainty_noise[i])
+            .collect();
+        let mut prev = uncertainty(&env, 0.0);
+        for k in 1..20_000 {
+            let t = k as f64 * 1e-3;
+            let d = uncertainty(&env, t);
+            for i in 0..6 {
+                assert!(d[i].abs() <= bound[i] + 1e-12);
+                // Lipschitz: no jumps at the 10 Hz draws.
+                let lip = env.uncertainty_amplitude[i] * env.uncertainty_omega[i]
+                    + 2.0 * env.uncertainty_noise[i] * env.noise_rate;
+                assert!((d[i] - prev[i]).abs() <= lip * 1e-3 + 1e-12);
+            }
+            prev = d;
+        }
+        let mut other = env.clone();
+        other.seed = 7;
+        assert_ne!(uncertainty(&env, 1.234), uncertainty(&other, 1.234));
+        assert_eq!(uncertainty(&env, 1.234), uncertainty(&env.clone(), 1.234));
+    }
+}

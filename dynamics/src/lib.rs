@@ -1,0 +1,26 @@
+//! Physics of the coaxial hybrid aerial–underwater vehicle (HAUV), after Lu et al., Applied Sciences
+//! 2025, 15(2), 703, as reconstructed in the project's `paper-model.md` (cited as "spec §n").
+//!
+//! Pure Rust, no FMI: a 6-DOF rigid body in quaternions whose added mass, damping and buoyancy switch
+//! smoothly across the water surface with λ(z) (§4), loaded by thrust and torques (§6), sea wind on
+//! the dry part, current and Airy waves (Morison) on the wetted part, and a seeded lumped uncertainty
+//! (§7). [`plant::derivative`] is the pure right-hand side; [`plant::advance`] integrates it with
+//! fixed-step RK4 sub-steps (§13).
+//!
+//! Conventions ([`kinematics`]): {E} z up, origin on the calm surface; {B} at the CG, z_b towards the
+//! rotors; quaternion scalar first, body → inertial; ZYX Euler angles. SI units throughout.
+
+pub mod environment;
+pub mod kinematics;
+pub mod params;
+pub mod plant;
+pub mod rigid_body;
+
+pub use params::{Environment, Params, Switches, SwitchingForm, Vehicle, WaveComponent};
+pub use plant::{
+    Derivative, Input, Loads, State, TimeLoads, advance, derivative, derivative_with, energy,
+    rk4_step, time_loads,
+};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,296 @@
+//! Parameters of the vehicle and its environment, with units and provenance.
+//!
+//! `[FOUND]`: the quantity (not the number) appears in the paper's text; `[RECON]`: the value, and
+//! often the form, is the spec's reconstruction (`paper-model.md`), because the paper's tables were
+//! lost. Every default is the spec's (§7.5 and §8).
+
+use serde::{Deserialize, Serialize};
+
+/// The form of the cross-medium switching coefficient λ(z) (spec §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SwitchingForm {
+    /// λ = ½[1 − tanh(κ z / H)], the paper's smooth form [FOUND structure, RECON κ].
+    Tanh,
+    /// λ = 1 below z = 0, else 0 (the older step form, for comparison).
+    Step,
+    /// λ = clamp((H/2 − z)/H, 0, 1) (the older linear form, for comparison).
+    Linear,
+}
+
+/// Rigid body, hydrodynamics and actuation of the vehicle (spec §5, §6, §8; all values [RECON]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Vehicle {
+    /// Dry mass m, kg [FOUND symbol; RECON 2.6].
+    pub mass: f64,
+    /// Body height H, m (the switching length and the hull length) [FOUND; RECON 0.60].
+    pub height: f64,
+    /// Hull radius R, m [RECON 0.04].
+    pub radius: f64,
+    /// Watertight-chamber volume V, m³ [FOUND; RECON 2.4e-3, so B_full ≈ 0.95 W].
+    pub volume: f64,
+    /// Principal moments of inertia Ix, Iy, Iz about the CG, kg·m² [FOUND; RECON 0.080, 0.080, 0.004].
+    pub inertia: [f64; 3],
+    /// Added mass X_u̇, Y_v̇, Z_ẇ (kg) and added inertia K_ṗ, M_q̇, N_ṙ (kg·m²), positive
+    /// [FOUND diagonal; RECON 2.4, 2.4, 0.25, 0.045, 0.045, 0.0005].
+    pub added_mass: [f64; 6],
+    /// Quadratic water damping d_w, N·s²/m² (forces) and N·m·s² (moments) [FOUND; RECON].
+    pub damping_water: [f64; 6],
+    /// Quadratic air damping d_a, same units [FOUND; RECON].
+    pub damping_air: [f64; 6],
+    /// Buoyancy-centre height above the CG when fully submerged, z_B0, m [RECON +0.02].
+    pub z_b0: f64,
+    /// Sharpness κ of the tanh switching function, 1 [RECON 4].
+    pub kappa: f64,
+    /// Which switching function to use.
+    pub switching: SwitchingForm,
+    /// Largest thrust the rotors can give, N [RECON 54 = 5.4e-5·1000²]; thrust is clamped to [0, max].
+    pub thrust_max: f64,
+    /// Largest |τx|, |τy|, N·m [RECON 3].
+    pub torque_max_xy: f64,
+    /// Largest |τz|, N·m [RECON 0.3].
+    pub torque_max_z: f64,
+}
+
+impl Default for Vehicle {
+    fn default() -> Self {
+        Vehicle {
+            mass: 2.6,
+            height: 0.60,
+            radius: 0.04,
+            volume: 2.4e-3,
+            inertia: [0.080, 0.080, 0.004],
+            added_mass: [2.4, 2.4, 0.25, 0.045, 0.045, 0.0005],
+            damping_water: [16.0, 16.0, 2.0, 0.07, 0.07, 0.005],
+            damping_air: [0.05, 0.05, 0.05, 0.002, 0.002, 0.001],
+            z_b0: 0.02,
+            kappa: 4.0,
+            switching: SwitchingForm::Tanh,
+            thrust_max: 54.0,
+            torque_max_xy: 3.0,
+            torque_max_z: 0.3,
+        }
+    }
+}
+
+impl Vehicle {
+    /// Equivalent chamber length L_c = V/(πR²), m (spec §5.4).
+    pub fn chamber_length(&self) -> f64 {
+        self.volume / (std::f64::consts::PI * self.radius * self.radius)
+    }
+}
+
+/// One regular wave component (spec §7.3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WaveComponent {
+    /// Amplitude A, m.
+    pub amplitude: f64,
+    /// Angular frequency ω, rad/s; the wave number follows from deep-water dispersion k = ω²/g.
+    pub omega: f64,
+    /// Phase ε, rad.
+    pub phase: f64,
+}
+
+/// Wind, current, waves and the lumped uncertainty (spec §7; all values [RECON] stand-ins for
+/// the paper's lost Table A1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Environment {
+    /// Water density ρ_w, kg/m³.
+    pub rho_water: f64,
+    /// Air density ρ_a, kg/m³.
+    pub rho_air: f64,
+    /// Gravity g, m/s².
+    pub gravity: f64,
+    /// Mean wind V̄_w in {E}, m/s [FOUND mean + pulsating; RECON [4, 3, 0]].
+    pub wind_mean: [f64; 3],
+    /// Gust amplitudes a_j, m/s [RECON].
+    pub gust_amplitude: [f64; 3],
+    /// Gust frequencies Ω_j, rad/s [RECON].
+    pub gust_omega: [f64; 3],
+    /// Gust phases along x, rad [RECON].
+    pub gust_phase_x: [f64; 3],
+    /// Gust phases along y, rad [RECON].
+    pub gust_phase_y: [f64; 3],
+    /// Wind damping coefficients K_w (body x, y, z), N·s²/m² [FOUND name; RECON ½ρ_a C_d A].
+    pub k_wind: [f64; 3],
+    /// Uniform ocean current V_c in {E}, m/s [FOUND; RECON [0.3, 0.2, 0]].
+    pub current: [f64; 3],
+    /// Current load coefficients K_c (body x, y, z), N·s²/m² [RECON].
+    pub k_current: [f64; 3],
+    /// Wave components travelling along +x [FOUND sum of N components; RECON one: 0.15 m, 1.5 rad/s].
+    pub waves_x: Vec<WaveComponent>,
+    /// Wave components travelling along +y [RECON one: 0.10 m, 1.8 rad/s, π/4].
+    pub waves_y: Vec<WaveComponent>,
+    /// Morison inertia coefficient C_M (horizontal) [FOUND; RECON 2.0].
+    pub c_m: f64,
+    /// Morison drag coefficient C_D (horizontal) [FOUND; RECON 1.0].
+    pub c_d: f64,
+    /// Reduced vertical inertia coefficient C_Mz [RECON 0.2].
+    pub c_mz: f64,
+    /// Reduced vertical drag coefficient C_Dz [RECON 0.2].
+    pub c_dz: f64,
+    /// Uncertainty sine amplitudes a_i (3 forces N, 3 torques N·m) [FOUND random function; RECON].
+    pub uncertainty_amplitude: [f64; 6],
+    /// Uncertainty sine frequencies Ω_i, rad/s [RECON].
+    pub uncertainty_omega: [f64; 6],
+    /// Uncertainty noise amplitudes b_i (N, N·m) [RECON].
+    pub uncertainty_noise: [f64; 6],
+    /// Rate at which the noise n_i(t) is drawn, Hz (linear interpolation between draws) [RECON 10].
+    pub noise_rate: f64,
+    /// Seed of the noise [RECON 42].
+    pub seed: u64,
+}
+
+impl Default for Environment {
+    fn default() -> Self {
+        Environment {
+            rho_water: 1025.0,
+            rho_air: 1.225,
+            gravity: 9.81,
+            wind_mean: [4.0, 3.0, 0.0],
+            gust_amplitude: [0.8, 0.5, 0.3],
+            gust_omega: [0.3, 0.9, 2.1],
+            gust_phase_x: [0.0, 1.1, 2.3],
+            gust_phase_y: [0.5, 1.7, 2.9],
+            k_wind: [0.0294, 0.0294, 0.0025],
+            current: [0.3, 0.2, 0.0],
+            k_current: [10.0, 10.0, 1.0],
+            waves_x: vec![WaveComponent {
+                amplitude: 0.15,
+                omega: 1.5,
+                phase: 0.0,
+            }],
+            waves_y: vec![WaveComponent {
+                amplitude: 0.10,
+                omega: 1.8,
+                phase: std::f64::consts::FRAC_PI_4,
+            }],
+            c_m: 2.0,
+            c_d: 1.0,
+            c_mz: 0.2,
+            c_dz: 0.2,
+            uncertainty_amplitude: [0.3, 0.3, 0.3, 0.02, 0.02, 0.005],
+            uncertainty_omega: [0.5, 0.4, 0.6, 0.8, 0.7, 0.5],
+            uncertainty_noise: [0.1, 0.1, 0.1, 0.005, 0.005, 0.001],
+            noise_rate: 10.0,
+            seed: 42,
+        }
+    }
+}
+
+/// Which environmental loads act (each can be isolated, spec §16).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Switches {
+    /// Sea wind on the dry part.
+    pub wind: bool,
+    /// Ocean current on the wetted part.
+    pub current: bool,
+    /// Airy waves with Morison loads on the wetted part.
+    pub waves: bool,
+    /// The lumped uncertainty Δ(t).
+    pub uncertainty: bool,
+}
+
+impl Default for Switches {
+    fn default() -> Self {
+        Switches {
+            wind: true,
+            current: true,
+            waves: true,
+            uncertainty: true,
+        }
+    }
+}
+
+impl Switches {
+    /// Everything off (for the analytic tests).
+    pub const NONE: Switches = Switches {
+        wind: false,
+        current: false,
+        waves: false,
+        uncertainty: false,
+    };
+}
+
+/// Everything the plant needs.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Params {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// The environment.
+    pub env: Environment,
+    /// Which loads act.
+    pub switches: Switches,
+}
+
+impl Params {
+    /// Check that every value is physically meaningful; the error names the first that is not.
+    pub fn validate(&self) -> Result<(), String> {
+        let v = &self.vehicle;
+        let e = &self.env;
+        let positive = [
+            ("mass", v.mass),
+            ("height", v.height),
+            ("radius", v.radius),
+            ("Ix", v.inertia[0]),
+            ("Iy", v.inertia[1]),
+            ("Iz", v.inertia[2]),
+            ("kappa", v.kappa),
+            ("rho_water", e.rho_water),
+            ("rho_air", e.rho_air),
+            ("g", e.gravity),
+            ("noise_rate", e.noise_rate),
+        ];
+        for (name, x) in positive {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("{name} = {x} must be a positive finite number"));
+            }
+        }
+        let non_negative = [
+            ("volume", v.volume),
+            ("thrust_max", v.thrust_max),
+            ("torque_max_xy", v.torque_max_xy),
+            ("torque_max_z", v.torque_max_z),
+            ("C_M", e.c_m),
+            ("C_D", e.c_d),
+            ("C_Mz", e.c_mz),
+            ("C_Dz", e.c_dz),
+        ];
+        for (name, x) in non_negative {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(format!("{name} = {x} must be a non-negative finite number"));
+            }
+        }
+        let arrays: [(&str, &[f64]); 5] = [
+            ("added mass", &v.added_mass),
+            ("water damping", &v.damping_water),
+            ("air damping", &v.damping_air),
+            ("K_wind", &e.k_wind),
+            ("K_current", &e.k_current),
+        ];
+        for (name, xs) in arrays {
+            if let Some(x) = xs.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
+                return Err(format!(
+                    "{name} entry {x} must be a non-negative finite number"
+                ));
+            }
+        }
+        for w in e.waves_x.iter().chain(&e.waves_y) {
+            if !(w.amplitude.is_finite() && w.amplitude >= 0.0) {
+                return Err(format!(
+                    "wave amplitude {} must be non-negative",
+                    w.amplitude
+                ));
+            }
+            if w.amplitude > 0.0 && !(w.omega.is_finite() && w.omega > 0.0) {
+                return Err(format!("wave frequency {} must be positive", w.omega));
+            }
+        }
+        if !v.z_b0.is_finite() || v.z_b0.abs() > v.height {
+            return Err(format!(
+                "z_B0 = {} must lie within the hull (|z_B0| <= H = {})",
+                v.z_b0, v.height
+            ));
+        }
+        Ok(())
+    }
+}

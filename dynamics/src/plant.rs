@@ -1,0 +1,294 @@
+//! The 6-DOF plant: state, the pure derivative, and the fixed-step RK4 integrator (spec §5.5, §13).
+
+use crate::environment::{quadratic, uncertainty, wave_force, wind_velocity};
+use crate::kinematics::{quat_rate, rquat};
+use crate::params::Params;
+use crate::rigid_body::{
+    buoyancy_centre, coriolis, damping, mass_diagonal, restoring, switching, wind_centre,
+};
+use nalgebra::{Vector3, Vector4, Vector6};
+use serde::{Deserialize, Serialize};
+
+/// The plant state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// CG position in {E}, m.
+    pub p: Vector3<f64>,
+    /// Attitude quaternion body → inertial, scalar first.
+    pub q: Vector4<f64>,
+    /// Linear velocity in {B}, m/s.
+    pub v: Vector3<f64>,
+    /// Angular velocity in {B}, rad/s.
+    pub w: Vector3<f64>,
+}
+
+impl State {
+    /// At rest at position `p` with Euler angles (φ, θ, ψ).
+    pub fn at_rest(p: Vector3<f64>, euler: Vector3<f64>) -> Self {
+        State {
+            p,
+            q: crate::kinematics::euler2q(euler.x, euler.y, euler.z),
+            v: Vector3::zeros(),
+            w: Vector3::zeros(),
+        }
+    }
+
+    fn add_scaled(&self, k: f64, d: &Derivative) -> State {
+        State {
+            p: self.p + k * d.p,
+            q: self.q + k * d.q,
+            v: self.v + k * d.v,
+            w: self.w + k * d.w,
+        }
+    }
+
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.p
+            .iter()
+            .chain(self.q.iter())
+            .chain(self.v.iter())
+            .chain(self.w.iter())
+            .all(|x| x.is_finite())
+    }
+
+    /// Inertial velocity ṗ = R(q) v.
+    pub fn inertial_velocity(&self) -> Vector3<f64> {
+        rquat(&self.q) * self.v
+    }
+}
+
+/// Time derivative of a [`State`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Derivative {
+    /// ṗ, m/s.
+    pub p: Vector3<f64>,
+    /// q̇, 1/s.
+    pub q: Vector4<f64>,
+    /// v̇ (body), m/s².
+    pub v: Vector3<f64>,
+    /// ω̇ (body), rad/s².
+    pub w: Vector3<f64>,
+}
+
+/// The control inputs (spec §2, §6): total thrust along +z_b and body torques.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Input {
+    /// Thrust T, N.
+    pub thrust: f64,
+    /// Torques τx, τy, τz, N·m.
+    pub torque: Vector3<f64>,
+}
+
+impl Input {
+    /// The input with the actuator limits of spec §6 applied: T ∈ [0, T_max], |τ| within limits.
+    pub fn saturated(&self, p: &Params) -> Input {
+        let v = &p.vehicle;
+        Input {
+            thrust: self.thrust.clamp(0.0, v.thrust_max),
+            torque: Vector3::new(
+                self.torque.x.clamp(-v.torque_max_xy, v.torque_max_xy),
+                self.torque.y.clamp(-v.torque_max_xy, v.torque_max_xy),
+                self.torque.z.clamp(-v.torque_max_z, v.torque_max_z),
+            ),
+        }
+    }
+}
+
+/// What the derivative computes on the way, for outputs and diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Loads {
+    /// Switching coefficient λ(z).
+    pub lambda: f64,
+    /// Environmental force (wind + current + waves + uncertainty), body frame, N.
+    pub env_force_body: Vector3<f64>,
+    /// Environmental torque, body frame, N·m.
+    pub env_torque_body: Vector3<f64>,
+}
+
+/// The loads that depend on time only (inertial wind velocity, lumped uncertainty), evaluated once
+/// per distinct time of an RK4 step instead of once per stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeLoads {
+    /// Inertial wind velocity V̄_w + V_g(t), m/s (zero when wind is off).
+    pub wind: Vector3<f64>,
+    /// Lumped uncertainty Δ(t), body frame (zero when off).
+    pub delta: Vector6<f64>,
+}
+
+/// [`TimeLoads`] at time `t`, honouring the switches.
+pub fn time_loads(prm: &Params, t: f64) -> TimeLoads {
+    TimeLoads {
+        wind: if prm.switches.wind {
+            wind_velocity(&prm.env, t)
+        } else {
+            Vector3::zeros()
+        },
+        delta: if prm.switches.uncertainty {
+            uncertainty(&prm.env, t)
+        } else {
+            Vector6::zeros()
+        },
+    }
+}
+
+/// The 6-DOF dynamics (spec §5.5):
+/// `M(z) ν̇ = τ_c + τ_env + Δ(t) − C(ν)ν − D(ν)ν − g(η)`, with ṗ = R v and q̇ = T(q) ω.
+/// The input is applied as given (saturate it first with [`Input::saturated`]).
+pub fn derivative(prm: &Params, s: &State, u: &Input, t: f64) -> (Derivative, Loads) {
+    derivative_with(prm, s, u, t, &time_loads(prm, t))
+}
+
+/// [`derivative`] with the time-only loads already evaluated at `t`.
+pub fn derivative_with(
+    prm: &Params,
+    s: &State,
+    u: &Input,
+    t: f64,
+    tl: &TimeLoads,
+) -> (Derivative, Loads) {
+    let veh = &prm.vehicle;
+    let env = &prm.env;
+    let sw = prm.switches;
+    let r = rquat(&s.q);
+    let rt = r.transpose();
+    let lambda = switching(veh, s.p.z);
+    let nu = Vector6::new(s.v.x, s.v.y, s.v.z, s.w.x, s.w.y, s.w.z);
+
+    let mut f_env = Vector3::zeros();
+    let mut t_env = Vector3::zeros();
+    if sw.wind && lambda < 1.0 {
+        let v_rw = rt * tl.wind - s.v;
+        let f = (1.0 - lambda) * quadratic(&env.k_wind, &v_rw);
+        f_env += f;
+        t_env += Vector3::new(0.0, 0.0, wind_centre(veh, lambda)).cross(&f);
+    }
+    if sw.current && lambda > 0.0 {
+        let v_rc = rt * Vector3::from(env.current) - s.v;
+        let f = lambda * quadratic(&env.k_current, &v_rc);
+        f_env += f;
+        t_env += Vector3::new(0.0, 0.0, buoyancy_centre(veh, lambda)).cross(&f);
+    }
+    if sw.waves {
+        let (f_e, zc) = wave_force(env, veh, &s.p, t);
+        if f_e != Vector3::zeros() {
+            let f = rt * f_e;
+            f_env += f;
+            t_env += Vector3::new(0.0, 0.0, zc).cross(&f);
+        }
+    }
+    if sw.uncertainty {
+        f_env += Vector3::new(tl.delta[0], tl.delta[1], tl.delta[2]);
+        t_env += Vector3::new(tl.delta[3], tl.delta[4], tl.delta[5]);
+    }
+
+    let tau = Vector6::new(
+        f_env.x,
+        f_env.y,
+        u.thrust + f_env.z,
+        u.torque.x + t_env.x,
+        u.torque.y + t_env.y,
+        u.torque.z + t_env.z,
+    );
+    let n = coriolis(veh, lambda, &s.v, &s.w)
+        + damping(veh, lambda, &nu)
+        + restoring(veh, env.rho_water, env.gravity, lambda, &r);
+    let m = mass_diagonal(veh, lambda);
+    let nu_dot = (tau - n).component_div(&m);
+
+    (
+        Derivative {
+            p: r * s.v,
+            q: quat_rate(&s.q, &s.w),
+            v: Vector3::new(nu_dot[0], nu_dot[1], nu_dot[2]),
+            w: Vector3::new(nu_dot[3], nu_dot[4], nu_dot[5]),
+        },
+        Loads {
+            lambda,
+            env_force_body: f_env,
+            env_torque_body: t_env,
+        },
+    )
+}
+
+/// One classic RK4 step of length `h` with the input held (zero-order hold), then renormalisation
+/// of the quaternion (spec §3, §13).
+pub fn rk4_step(prm: &Params, s: &State, u: &Input, t: f64, h: f64) -> State {
+    let t1 = t + h;
+    let tl0 = time_loads(prm, t);
+    rk4_step_with(prm, s, u, [t, t1], h, &tl0, &time_loads(prm, t1))
+}
+
+/// RK4 from `t[0]` to `t[1]` (= t[0] + h, passed in so a caller can keep times on its own grid) with
+/// the time-only loads at both ends given; the midpoint ones are evaluated once for both stages.
+fn rk4_step_with(
+    prm: &Params,
+    s: &State,
+    u: &Input,
+    t: [f64; 2],
+    h: f64,
+    tl0: &TimeLoads,
+    tl1: &TimeLoads,
+) -> State {
+    let tm = t[0] + 0.5 * h;
+    let tlm = time_loads(prm, tm);
+    let (k1, _) = derivative_with(prm, s, u, t[0], tl0);
+    let (k2, _) = derivative_with(prm, &s.add_scaled(0.5 * h, &k1), u, tm, &tlm);
+    let (k3, _) = derivative_with(prm, &s.add_scaled(0.5 * h, &k2), u, tm, &tlm);
+    let (k4, _) = derivative_with(prm, &s.add_scaled(h, &k3), u, t[1], tl1);
+    let mut next = State {
+        p: s.p + h / 6.0 * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p),
+        q: s.q + h / 6.0 * (k1.q + 2.0 * k2.q + 2.0 * k3.q + k4.q),
+        v: s.v + h / 6.0 * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
+        w: s.w + h / 6.0 * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w),
+    };
+    let norm = next.q.norm();
+    if norm > 0.0 {
+        next.q /= norm;
+    }
+    next
+}
+
+/// Number of equal sub-steps no longer than `max_step` that make up a step of length `h`.
+pub fn substeps(h: f64, max_step: f64) -> u64 {
+    // The small allowance keeps h = n·max_step (up to rounding) at exactly n sub-steps.
+    ((h / max_step) * (1.0 - 1e-12)).ceil().max(1.0) as u64
+}
+
+/// Advance from `t` by `h` in whole RK4 sub-steps of at most `max_step`, input held. Sub-step k
+/// spans [t + k·dt, t + (k+1)·dt]; the time-only loads at each shared end point are evaluated once.
+pub fn advance(prm: &Params, s: &State, u: &Input, t: f64, h: f64, max_step: f64) -> State {
+    let n = substeps(h, max_step);
+    let dt = h / n as f64;
+    let mut x = *s;
+    let mut t0 = t;
+    let mut tl0 = time_loads(prm, t0);
+    for k in 0..n {
+        let t1 = if k + 1 == n {
+            t + h
+        } else {
+            t + (k + 1) as f64 * dt
+        };
+        let tl1 = time_loads(prm, t1);
+        x = rk4_step_with(prm, &x, u, [t0, t1], t1 - t0, &tl0, &tl1);
+        t0 = t1;
+        tl0 = tl1;
+    }
+    x
+}
+
+/// Mechanical energy with the medium frozen at the current λ: kinetic ½ νᵀ M(λ) ν plus the potential
+/// of the weight (at the CG) and of the buoyancy (at the buoyancy centre). Without input and
+/// environment it never increases in a fully wet or fully dry run.
+pub fn energy(prm: &Params, s: &State) -> f64 {
+    let veh = &prm.vehicle;
+    let g = prm.env.gravity;
+    let lambda = switching(veh, s.p.z);
+    let m = mass_diagonal(veh, lambda);
+    let nu = Vector6::new(s.v.x, s.v.y, s.v.z, s.w.x, s.w.y, s.w.z);
+    let kinetic = 0.5 * nu.component_mul(&nu).dot(&m);
+    let r = rquat(&s.q);
+    let r_b = r * Vector3::new(0.0, 0.0, buoyancy_centre(veh, lambda));
+    let buoyancy = lambda * prm.env.rho_water * veh.volume * g;
+    kinetic + veh.mass * g * s.p.z - buoyancy * (s.p.z + r_b.z)
+}

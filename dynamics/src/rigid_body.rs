@@ -1,0 +1,172 @@
+//! Mass, Coriolis, damping and restoring terms of the cross-medium rigid body (spec §4 and §5),
+//! in Fossen's notation: M ν̇ + C(ν) ν + D(ν) ν + g(η) = τ.
+
+use crate::kinematics::skew;
+use crate::params::{SwitchingForm, Vehicle};
+use nalgebra::{Matrix3, Vector3, Vector6};
+
+/// Cross-medium switching coefficient λ(z): 1 fully underwater, 0 in air (spec §4).
+pub fn switching(veh: &Vehicle, z: f64) -> f64 {
+    let h = veh.height;
+    match veh.switching {
+        SwitchingForm::Tanh => 0.5 * (1.0 - (veh.kappa * z / h).tanh()),
+        SwitchingForm::Step => {
+            if z < 0.0 {
+                1.0
+            } else {
+                0.0
+            }
+        }
+        SwitchingForm::Linear => ((0.5 * h - z) / h).clamp(0.0, 1.0),
+    }
+}
+
+/// Diagonal of M(z) = M_RB + λ M_A (spec §5.1).
+pub fn mass_diagonal(veh: &Vehicle, lambda: f64) -> Vector6<f64> {
+    let m = veh.mass;
+    let i = veh.inertia;
+    let a = veh.added_mass;
+    Vector6::new(
+        m + lambda * a[0],
+        m + lambda * a[1],
+        m + lambda * a[2],
+        i[0] + lambda * a[3],
+        i[1] + lambda * a[4],
+        i[2] + lambda * a[5],
+    )
+}
+
+/// C(ν)ν for a diagonal mass matrix diag(a, b) (MSS `m2c`):
+/// m2c = [[0, −S(a⊙v)], [−S(a⊙v), −S(b⊙ω)]], so C ν = [ω × (a⊙v); v × (a⊙v) + ω × (b⊙ω)].
+#[inline]
+pub fn coriolis_times_nu(diag: &Vector6<f64>, v: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
+    let av = Vector3::new(diag[0] * v.x, diag[1] * v.y, diag[2] * v.z);
+    let bw = Vector3::new(diag[3] * w.x, diag[4] * w.y, diag[5] * w.z);
+    let f = -skew(&av) * w;
+    let t = -skew(&av) * v - skew(&bw) * w;
+    Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
+}
+
+/// C(ν)ν = m2c(M_RB, ν)ν + λ m2c(M_A, ν)ν (spec §5.2).
+pub fn coriolis(veh: &Vehicle, lambda: f64, v: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
+    let i = veh.inertia;
+    let a = veh.added_mass;
+    let rb = Vector6::new(veh.mass, veh.mass, veh.mass, i[0], i[1], i[2]);
+    let am = Vector6::from_column_slice(&a);
+    coriolis_times_nu(&rb, v, w) + lambda * coriolis_times_nu(&am, v, w)
+}
+
+/// D(ν)ν = (λ d_w + (1 − λ) d_a) ⊙ |ν| ⊙ ν (spec §5.3).
+pub fn damping(veh: &Vehicle, lambda: f64, nu: &Vector6<f64>) -> Vector6<f64> {
+    Vector6::from_fn(|k, _| {
+        let d = lambda * veh.damping_water[k] + (1.0 - lambda) * veh.damping_air[k];
+        d * nu[k].abs() * nu[k]
+    })
+}
+
+/// Buoyancy-centre height above the CG, z_B(λ) = z_B0 − (1 − λ) L_c/2 [RECON, spec §5.4].
+#[inline]
+pub fn buoyancy_centre(veh: &Vehicle, lambda: f64) -> f64 {
+    veh.z_b0 - (1.0 - lambda) * 0.5 * veh.chamber_length()
+}
+
+/// Wind-pressure-centre height above the CG, z_W(λ) = λ H/2 [RECON, spec §5.4].
+#[inline]
+pub fn wind_centre(veh: &Vehicle, lambda: f64) -> f64 {
+    lambda * 0.5 * veh.height
+}
+
+/// Restoring vector g(η) = −[f_W + f_B; r_B × f_B] with f_W = Rᵀ[0, 0, −W], f_B = Rᵀ[0, 0, B],
+/// B = λ ρ_w V g (spec §5.4, Fossen's sign: g appears on the left-hand side).
+pub fn restoring(
+    veh: &Vehicle,
+    rho_water: f64,
+    gravity: f64,
+    lambda: f64,
+    r: &Matrix3<f64>,
+) -> Vector6<f64> {
+    let weight = veh.mass * gravity;
+    let buoyancy = lambda * rho_water * veh.volume * gravity;
+    let ez_body = r.row(2).transpose(); // Rᵀ e_z
+    let f_w = -weight * ez_body;
+    let f_b = buoyancy * ez_body;
+    let r_b = Vector3::new(0.0, 0.0, buoyancy_centre(veh, lambda));
+    let m = r_b.cross(&f_b);
+    let f = f_w + f_b;
+    -Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn switching_is_one_deep_zero_high_half_at_the_surface_monotone_and_smooth() {
+        let veh = Vehicle::default();
+        assert_eq!(switching(&veh, -50.0), 1.0);
+        assert_eq!(switching(&veh, 50.0), 0.0);
+        assert!((switching(&veh, 0.0) - 0.5).abs() < 1e-15);
+        // Matches the linear ramp's end points to within 2 % (κ = 4).
+        assert!((switching(&veh, -0.3) - 0.982).abs() < 1e-3);
+        assert!((switching(&veh, 0.3) - 0.018).abs() < 1e-3);
+        let mut prev = switching(&veh, -3.0);
+        let mut prev_slope = None::<f64>;
+        for k in 1..=6000 {
+            let z = -3.0 + k as f64 * 1e-3;
+            let l = switching(&veh, z);
+            assert!(l <= prev, "monotone at z = {z}");
+            let slope = (l - prev) / 1e-3;
+            if let Some(s) = prev_slope {
+                assert!((slope - s).abs() < 0.05, "smooth at z = {z}"); // no kinks
+            }
+            prev_slope = Some(slope);
+            prev = l;
+        }
+        let step = Vehicle {
+            switching: SwitchingForm::Step,
+            ..Vehicle::default()
+        };
+        assert_eq!((switching(&step, -1e-9), switching(&step, 0.0)), (1.0, 0.0));
+        let lin = Vehicle {
+            switching: SwitchingForm::Linear,
+            ..Vehicle::default()
+        };
+        assert_eq!(
+            (
+                switching(&lin, -0.3),
+                switching(&lin, 0.0),
+                switching(&lin, 0.3)
+            ),
+            (1.0, 0.5, 0.0)
+        );
+    }
+
+    proptest! {
+        #[test]
+        fn coriolis_does_no_work(v in proptest::array::uniform3(-5.0..5.0f64), w in proptest::array::uniform3(-5.0..5.0f64), lambda in 0.0..1.0f64) {
+            let veh = Vehicle::default();
+            let (v, w) = (Vector3::from(v), Vector3::from(w));
+            let c = coriolis(&veh, lambda, &v, &w);
+            let nu = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            prop_assert!(nu.dot(&c).abs() < 1e-10 * (1.0 + nu.norm_squared()));
+        }
+
+        #[test]
+        fn damping_dissipates(nu in proptest::array::uniform6(-5.0..5.0f64), lambda in 0.0..1.0f64) {
+            let veh = Vehicle::default();
+            let nu = Vector6::from_column_slice(&nu);
+            prop_assert!(nu.dot(&damping(&veh, lambda, &nu)) >= 0.0);
+        }
+    }
+
+    #[test]
+    fn upright_restoring_is_weight_minus_buoyancy() {
+        let veh = Vehicle::default();
+        let g = restoring(&veh, 1025.0, 9.81, 1.0, &Matrix3::identity());
+        let w = veh.mass * 9.81;
+        let b = 1025.0 * veh.volume * 9.81;
+        assert!((g[2] - (w - b)).abs() < 1e-12);
+        assert_eq!((g[0], g[1], g[3], g[4], g[5]), (0.0, 0.0, 0.0, 0.0, 0.0));
+    }
+}
