@@ -1,0 +1,423 @@
+//! The cascade: outer position loop (§9 or the baseline PID of §12), the virtual-control
+//! decomposition with desired quaternion and rates (§10), the inner attitude loop (§11), the
+//! saturations (§6) and the state that integrates (observers, adaptive gains, integral, filters).
+//!
+//! One call of [`Controller::step`] is one sample: it computes the command from the measurement at
+//! `t` and the controller's state, then advances that state by `dt` with explicit Euler using the
+//! pre-step values (spec §16, steps 1–8).
+
+use crate::params::{Algorithm, Gains, Nominal};
+use crate::trajectory::Reference;
+use dynamics::kinematics::{euler2q, q2euler, rquat};
+use dynamics::rigid_body::{coriolis, damping, mass_diagonal, restoring, switching};
+use nalgebra::{Matrix3, Vector3, Vector4, Vector6};
+use serde::{Deserialize, Serialize};
+
+/// What the controller measures (the plant's outputs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Position in {E}, m.
+    pub p: Vector3<f64>,
+    /// Velocity in {E}, m/s.
+    pub v: Vector3<f64>,
+    /// Attitude quaternion body → inertial, scalar first.
+    pub q: Vector4<f64>,
+    /// Angular rate in {B}, rad/s.
+    pub w: Vector3<f64>,
+}
+
+/// The command and every signal the paper plots.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command {
+    /// Saturated thrust, N.
+    pub thrust: f64,
+    /// Saturated torques, N·m.
+    pub torque: Vector3<f64>,
+    /// Desired position in use, m.
+    pub p_des: Vector3<f64>,
+    /// Desired Euler angles (φ_d, θ_d, ψ_d), rad.
+    pub euler_des: Vector3<f64>,
+    /// Desired quaternion.
+    pub q_des: Vector4<f64>,
+    /// Position error e = p − p_d, m.
+    pub e: Vector3<f64>,
+    /// Quaternion error q_e = q_d* ⊗ q (shortest rotation).
+    pub q_err: Vector4<f64>,
+    /// Position-DO estimate d̂_p, m/s² (inertial).
+    pub d_hat_p: Vector3<f64>,
+    /// Attitude-DO estimate d̂_ω, rad/s² (body).
+    pub d_hat_w: Vector3<f64>,
+    /// Adaptive gains ρ̂.
+    pub rho_hat: Vector3<f64>,
+    /// Position-loop learning rates η.
+    pub eta_p: Vector3<f64>,
+    /// Attitude-loop learning rates η_q.
+    pub eta_q: Vector3<f64>,
+    /// Sliding variable s, m/s.
+    pub s: Vector3<f64>,
+    /// Nominal-model acceleration M̂_η⁻¹(U_app − n̂_η), m/s² (inertial): the plant's acceleration minus
+    /// this is the "true" lumped disturbance the position DO estimates.
+    pub a_nominal: Vector3<f64>,
+    /// Nominal-model angular acceleration Ĵ⁻¹(τ − n̂_ω), rad/s² (body).
+    pub dw_nominal: Vector3<f64>,
+    /// Whether any of thrust or torques was clamped.
+    pub saturated: bool,
+}
+
+/// The state that integrates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    /// Which law.
+    pub algorithm: Algorithm,
+    /// Gains and limits.
+    pub gains: Gains,
+    /// Nominal model.
+    pub nominal: Nominal,
+    v_hat_p: Vector3<f64>,
+    d_hat_p: Vector3<f64>,
+    w_hat: Vector3<f64>,
+    d_hat_w: Vector3<f64>,
+    rho_hat: Vector3<f64>,
+    int_e: Vector3<f64>,
+    q_d_prev: Option<(Vector4<f64>, f64)>,
+    w_d: Vector3<f64>,
+    dw_d: Vector3<f64>,
+}
+
+/// Hamilton product of scalar-first quaternions.
+#[inline]
+pub fn quat_mul(a: &Vector4<f64>, b: &Vector4<f64>) -> Vector4<f64> {
+    let (a0, av) = (a[0], Vector3::new(a[1], a[2], a[3]));
+    let (b0, bv) = (b[0], Vector3::new(b[1], b[2], b[3]));
+    let v = a0 * bv + b0 * av + av.cross(&bv);
+    Vector4::new(a0 * b0 - av.dot(&bv), v.x, v.y, v.z)
+}
+
+/// Conjugate of a scalar-first quaternion.
+#[inline]
+pub fn quat_conj(q: &Vector4<f64>) -> Vector4<f64> {
+    Vector4::new(q[0], -q[1], -q[2], -q[3])
+}
+
+/// Guarded sig^γ(e) = |e|^γ sign(e) and its derivative factor g′(e) (spec §9).
+///
+/// **Deviation from the spec, on purpose.** The spec's guard replaces sig^γ by the line e0^{γ−1} e
+/// for |e| < e0. That is continuous, but its slope e0^{γ−1} differs from the outer slope γ e0^{γ−1}
+/// by the factor 1/γ, so the term β g′(e) ė of the control law jumps whenever an error crosses e0
+/// (every few seconds at the errors of the proposed controller). Underwater, where the vertical
+/// thrust is small, such a jump tilts the desired attitude by about 0.13 rad in one sample, and the
+/// desired-rate estimate turns that into a torque spike at the ±3 N·m limit. Here the inner part is
+/// the cubic a e + b e³ that matches value *and* slope at e0 (a = e0^{γ−1}(3 − γ)/2,
+/// b = (γ − 1) e0^{γ−3}/2): same guard, no singularity, g′ continuous.
+#[inline]
+pub fn sig_gamma(e: f64, gamma: f64, e0: f64) -> (f64, f64) {
+    let x = e.abs();
+    if x >= e0 {
+        (x.powf(gamma) * e.signum(), gamma * x.powf(gamma - 1.0))
+    } else {
+        let k = e0.powf(gamma - 1.0);
+        let a = 0.5 * k * (3.0 - gamma);
+        let b = 0.5 * (gamma - 1.0) * k / (e0 * e0);
+        (a * e + b * e * e * e, a + 3.0 * b * e * e)
+    }
+}
+
+/// Learning rate η = η_max (1 − exp(−(a|x| + b|y|))) (spec §9, §11).
+#[inline]
+pub fn learning_rate(eta_max: f64, a: f64, x: f64, b: f64, y: f64) -> f64 {
+    eta_max * (1.0 - (-(a * x.abs() + b * y.abs())).exp())
+}
+
+/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d, with the tilt clamp (spec §10).
+pub fn decompose(u: &Vector3<f64>, yaw: f64, thrust_max: f64, tilt_max: f64) -> (f64, f64, f64) {
+    let norm = u.norm();
+    if norm == 0.0 {
+        return (0.0, 0.0, 0.0);
+    }
+    let (sy, cy) = yaw.sin_cos();
+    let phi = ((u.x * sy - u.y * cy) / norm).clamp(-1.0, 1.0).asin();
+    let theta = (u.x * cy + u.y * sy).atan2(u.z);
+    (
+        norm.min(thrust_max),
+        phi.clamp(-tilt_max, tilt_max),
+        theta.clamp(-tilt_max, tilt_max),
+    )
+}
+
+impl Controller {
+    /// A controller at its initial state (observers at zero, ρ̂ = ρ0, spec §13).
+    pub fn new(algorithm: Algorithm, gains: Gains, nominal: Nominal) -> Self {
+        let rho0 = gains.rho0;
+        Controller {
+            algorithm,
+            gains,
+            nominal,
+            v_hat_p: Vector3::zeros(),
+            d_hat_p: Vector3::zeros(),
+            w_hat: Vector3::zeros(),
+            d_hat_w: Vector3::zeros(),
+            rho_hat: Vector3::repeat(rho0),
+            int_e: Vector3::zeros(),
+            q_d_prev: None,
+            w_d: Vector3::zeros(),
+            dw_d: Vector3::zeros(),
+        }
+    }
+
+    /// Nominal n̂ = Ĉν + D̂ν + ĝ split into translation (body) and rotation, and the mass diagonal.
+    fn nominal_terms(
+        &self,
+        lambda: f64,
+        r: &Matrix3<f64>,
+        v_body: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> (Vector6<f64>, Vector6<f64>) {
+        let veh = &self.nominal.vehicle;
+        let nu = Vector6::new(v_body.x, v_body.y, v_body.z, w.x, w.y, w.z);
+        let n = coriolis(veh, lambda, v_body, w)
+            + damping(veh, lambda, &nu)
+            + restoring(
+                veh,
+                self.nominal.env.rho_water,
+                self.nominal.env.gravity,
+                lambda,
+                r,
+            );
+        (n, mass_diagonal(veh, lambda))
+    }
+
+    /// Compute the command at time `t` and advance the controller's state to `t + dt`.
+    /// With `dt = 0` nothing advances (used to give initial outputs).
+    pub fn step(&mut self, m: &Measurement, rf: &Reference, t: f64, dt: f64) -> Command {
+        let g = &self.gains;
+        let r = rquat(&m.q);
+        let v_body = r.transpose() * m.v;
+        let lambda = switching(&self.nominal.vehicle, m.p.z);
+        let (n, mdiag) = self.nominal_terms(lambda, &r, &v_body, &m.w);
+        let n_v = Vector3::new(n[0], n[1], n[2]);
+        let n_w = Vector3::new(n[3], n[4], n[5]);
+        let m11 = Matrix3::from_diagonal(&Vector3::new(mdiag[0], mdiag[1], mdiag[2]));
+        let j = Vector3::new(mdiag[3], mdiag[4], mdiag[5]);
+        let m_eta = r * m11 * r.transpose();
+        let n_eta = r * (n_v - m11 * m.w.cross(&v_body));
+
+        // ---- Outer loop (§9, or the baseline PID of §12) -----------------------------------
+        let e = m.p - rf.p;
+        let ed = m.v - rf.v;
+        let mut eta_p = Vector3::zeros();
+        let mut s = Vector3::zeros();
+        let use_do = self.algorithm == Algorithm::Proposed;
+        let u_virtual = if self.algorithm == Algorithm::Baseline {
+            let veh = &self.nominal.vehicle;
+            let mean_added = (veh.added_mass[0] + veh.added_mass[1] + veh.added_mass[2]) / 3.0;
+            let m_bar = veh.mass + lambda * mean_added;
+            let a = rf.a
+                - Vector3::from(g.pid_kp).component_mul(&e)
+                - Vector3::from(g.pid_kd).component_mul(&ed)
+                - Vector3::from(g.pid_ki).component_mul(&self.int_e);
+            let gz = self.nominal.env.gravity;
+            let hover = veh.mass * gz - lambda * self.nominal.env.rho_water * veh.volume * gz;
+            m_bar * a + Vector3::new(0.0, 0.0, hover)
+        } else {
+            let mut a_cmd = rf.a;
+            for i in 0..3 {
+                eta_p[i] = learning_rate(g.eta_max, g.a_e, e[i], g.a_edot, ed[i]);
+                let beta = g.beta0[i] * (1.0 + eta_p[i]);
+                let (sg, dsg) = sig_gamma(e[i], g.gamma, g.e0);
+                s[i] = ed[i] + g.lambda[i] * e[i] + beta * sg;
+                a_cmd[i] += -g.lambda[i] * ed[i]
+                    - beta * dsg * ed[i]
+                    - g.k[i] * s[i]
+                    - self.rho_hat[i] * (s[i] / g.eps_b).tanh();
+            }
+            if use_do {
+                a_cmd -= self.d_hat_p;
+            }
+            m_eta * a_cmd + n_eta
+        };
+
+        // ---- Decomposition and desired attitude (§10) ----------------------------------------
+        let (thrust_cmd, phi_d, theta_d) = decompose(&u_virtual, rf.yaw, g.thrust_max, g.tilt_max);
+        let mut q_d = euler2q(phi_d, theta_d, rf.yaw);
+        let mut w_d = self.w_d;
+        let mut dw_d = self.dw_d;
+        if let Some((prev, t_prev)) = self.q_d_prev {
+            if q_d.dot(&prev) < 0.0 {
+                q_d = -q_d;
+            }
+            let h = t - t_prev;
+            if h > 0.0 {
+                let dq = (q_d - prev) / h;
+                let raw = 2.0 * quat_mul(&quat_conj(&q_d), &dq);
+                let raw = Vector3::new(raw[1], raw[2], raw[3]);
+                let a = (h / g.tau_f).min(1.0);
+                w_d = self.w_d + a * (raw - self.w_d);
+                let dw_raw = (w_d - self.w_d) / h;
+                dw_d = self.dw_d + a * (dw_raw - self.dw_d);
+            }
+        }
+
+        // ---- Inner loop (§11) -------------------------------------------------------------
+        let mut q_e = quat_mul(&quat_conj(&q_d), &m.q);
+        if q_e[0] < 0.0 {
+            q_e = -q_e;
+        }
+        let q_ev = Vector3::new(q_e[1], q_e[2], q_e[3]);
+        let r_e = rquat(&q_e);
+        let w_d_body = r_e.transpose() * w_d;
+        let w_e = m.w - w_d_body;
+        let mut eta_q = Vector3::zeros();
+        let torque_cmd = if self.algorithm == Algorithm::Baseline {
+            -Vector3::from(g.kp0).component_mul(&q_ev) - Vector3::from(g.kd).component_mul(&w_e)
+                + m.w.cross(&j.component_mul(&m.w))
+        } else {
+            let mut kp = Vector3::zeros();
+            for i in 0..3 {
+                eta_q[i] = learning_rate(g.eta_max, g.b_e, q_ev[i], g.b_w, w_e[i]);
+                kp[i] = g.kp0[i] * (1.0 + eta_q[i]);
+            }
+            let ff = j.component_mul(&(r_e.transpose() * dw_d - w_e.cross(&w_d_body)));
+            let mut tau =
+                n_w - kp.component_mul(&q_ev) - Vector3::from(g.kd).component_mul(&w_e) + ff;
+            if use_do {
+                tau -= j.component_mul(&self.d_hat_w);
+            }
+            tau
+        };
+
+        // ---- Saturation (§6) ----------------------------------------------------------------
+        let thrust = thrust_cmd.clamp(0.0, g.thrust_max);
+        let torque = Vector3::new(
+            torque_cmd.x.clamp(-g.torque_max[0], g.torque_max[0]),
+            torque_cmd.y.clamp(-g.torque_max[1], g.torque_max[1]),
+            torque_cmd.z.clamp(-g.torque_max[2], g.torque_max[2]),
+        );
+        let saturated = thrust != u_virtual.norm() || torque != torque_cmd;
+
+        // Nominal predictions with what is actually applied.
+        let u_app = r * Vector3::new(0.0, 0.0, thrust);
+        let a_nominal = m_eta.try_inverse().unwrap_or_else(Matrix3::zeros) * (u_app - n_eta);
+        let dw_nominal = (torque - n_w).component_div(&j);
+
+        let cmd = Command {
+            thrust,
+            torque,
+            p_des: rf.p,
+            euler_des: q2euler(&q_d),
+            q_des: q_d,
+            e,
+            q_err: q_e,
+            d_hat_p: self.d_hat_p,
+            d_hat_w: self.d_hat_w,
+            rho_hat: self.rho_hat,
+            eta_p,
+            eta_q,
+            s,
+            a_nominal,
+            dw_nominal,
+            saturated,
+        };
+
+        // ---- Advance the state by dt with the pre-step values (§16 step 8) -----------------------
+        if dt > 0.0 {
+            let ep = m.v - self.v_hat_p;
+            self.v_hat_p += dt * (a_nominal + self.d_hat_p + g.l1 * ep);
+            self.d_hat_p += dt * g.l2 * ep;
+            let ew = m.w - self.w_hat;
+            self.w_hat += dt * (dw_nominal + self.d_hat_w + g.l1q * ew);
+            self.d_hat_w += dt * g.l2q * ew;
+            if self.algorithm != Algorithm::Baseline {
+                for i in 0..3 {
+                    self.rho_hat[i] += dt * g.gamma_rho * (s[i].abs() - g.sigma * self.rho_hat[i]);
+                }
+            }
+            self.int_e += dt * e;
+            self.q_d_prev = Some((q_d, t));
+            self.w_d = w_d;
+            self.dw_d = dw_d;
+        }
+        cmd
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn guard_is_continuous_at_e0_in_value_and_slope() {
+        let (gamma, e0) = (0.6, 0.01);
+        for side in [1.0, -1.0] {
+            let (a, da) = sig_gamma(side * e0 * (1.0 - 1e-12), gamma, e0);
+            let (b, db) = sig_gamma(side * e0, gamma, e0);
+            assert!((a - b).abs() < 1e-12, "value {a} vs {b}");
+            assert!((da - db).abs() < 1e-9 * db, "slope {da} vs {db}");
+        }
+        // Odd, monotone, finite slope everywhere (no singularity at 0).
+        let mut prev = f64::NEG_INFINITY;
+        for k in -3000..=3000 {
+            let e = k as f64 * 1e-5;
+            let (v, d) = sig_gamma(e, gamma, e0);
+            assert!(v > prev && d.is_finite() && d > 0.0, "e = {e}");
+            assert!((sig_gamma(-e, gamma, e0).0 + v).abs() < 1e-15);
+            prev = v;
+        }
+        // g′ is the derivative of sig^γ.
+        for e in [0.003, 0.0099, 0.02, -0.5] {
+            let h = 1e-7;
+            let num = (sig_gamma(e + h, gamma, e0).0 - sig_gamma(e - h, gamma, e0).0) / (2.0 * h);
+            assert!((num - sig_gamma(e, gamma, e0).1).abs() < 1e-5, "e = {e}");
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn decomposition_inverts_u(ux in -20.0..20.0f64, uy in -20.0..20.0f64, uz in 0.1..40.0f64, yaw in -3.0..3.0f64) {
+            let u = Vector3::new(ux, uy, uz);
+            // Within the clamps, R(q_d)[0, 0, T] reproduces U.
+            let (t, phi, theta) = decompose(&u, yaw, 1e9, std::f64::consts::FRAC_PI_2);
+            let back = rquat(&euler2q(phi, theta, yaw)) * Vector3::new(0.0, 0.0, t);
+            prop_assert!((back - u).norm() < 1e-9 * (1.0 + u.norm()), "{:?} vs {:?}", back, u);
+        }
+
+        #[test]
+        fn quaternion_error_of_q_with_itself_is_identity(a in -1.0..1.0f64, b in -1.0..1.0f64, c in -1.0..1.0f64, d in 0.1..1.0f64) {
+            let q = Vector4::new(d, a, b, c).normalize();
+            let e = quat_mul(&quat_conj(&q), &q);
+            prop_assert!((e - Vector4::new(1.0, 0.0, 0.0, 0.0)).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn observer_converges_on_a_second_order_system_with_constant_disturbance() {
+        // ẋ1 = x2, ẋ2 = u + d with d = 0.7 m/s²: the DO form of §9 with the default gains.
+        let g = Gains::default();
+        let d = 0.7;
+        let dt = 1e-3;
+        let (mut x2, mut x2_hat, mut d_hat) = (0.0f64, 0.0f64, 0.0f64);
+        for k in 0..2000 {
+            let u = (k as f64 * dt).sin();
+            let e = x2 - x2_hat;
+            let x2_next = x2 + dt * (u + d);
+            x2_hat += dt * (u + d_hat + g.l1 * e);
+            d_hat += dt * g.l2 * e;
+            x2 = x2_next;
+        }
+        assert!((d_hat - d).abs() < 0.01 * d, "d_hat = {d_hat} after 2 s");
+    }
+
+    #[test]
+    fn adaptive_gain_stays_bounded_with_sigma() {
+        let g = Gains::default();
+        // With |s| bounded by S, ρ̂ stays below max(ρ0, S/σ).
+        let mut rho = g.rho0;
+        let s_max = 0.5;
+        for k in 0..200_000 {
+            let s = s_max * (k as f64 * 1e-3).sin();
+            rho += 1e-3 * g.gamma_rho * (s.abs() - g.sigma * rho);
+            assert!(rho <= s_max / g.sigma + 1e-9);
+        }
+        assert!(rho > g.rho0);
+    }
+}

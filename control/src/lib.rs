@@ -1,0 +1,21 @@
+//! Controllers of the coaxial HAUV (spec §9–12), pure Rust, no FMI.
+//!
+//! - [`Algorithm::Proposed`]: disturbance-observer-enhanced adaptive terminal sliding-mode position
+//!   loop with learning-rate gains, and a quaternion feedforward PD attitude loop with its own
+//!   disturbance observer and learning-rate P gain;
+//! - [`Algorithm::NoObserver`]: the same laws with the observer estimates removed;
+//! - [`Algorithm::Baseline`]: the PID–PD comparison controller.
+//!
+//! Each works on the controller's nominal model ([`Nominal`]: the plant's structure with the spec's
+//! mismatch of added mass, damping and volume). [`sim`] closes the loop with the `dynamics` plant.
+
+pub mod controller;
+pub mod params;
+pub mod sim;
+pub mod trajectory;
+
+pub use controller::{
+    Command, Controller, Measurement, decompose, learning_rate, quat_conj, quat_mul, sig_gamma,
+};
+pub use params::{Algorithm, Gains, Mismatch, Nominal, validate};
+pub use trajectory::{Reference, Trajectory};

@@ -1,0 +1,85 @@
+//! The controllers closing the loop on the plant (no FMI): the paper's two cases, all three laws.
+#![allow(missing_docs)]
+
+use control::Algorithm;
+use control::sim::{Case, Sample, run};
+
+fn rms_after(s: &[Sample], t0: f64) -> [f64; 3] {
+    let tail: Vec<&Sample> = s.iter().filter(|x| x.t > t0).collect();
+    let mut out = [0.0; 3];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = (tail.iter().map(|x| x.cmd.e[i].powi(2)).sum::<f64>() / tail.len() as f64).sqrt();
+    }
+    out
+}
+
+fn mean_thrust(s: &[Sample], a: f64, b: f64) -> f64 {
+    let w: Vec<f64> = s
+        .iter()
+        .filter(|x| x.t >= a && x.t <= b)
+        .map(|x| x.cmd.thrust)
+        .collect();
+    w.iter().sum::<f64>() / w.len() as f64
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+#[test]
+fn ranking_thrust_and_saturation_in_both_cases() {
+    for case in [Case::Spiral, Case::Vertical] {
+        let runs: Vec<(Algorithm, Vec<Sample>)> = [
+            Algorithm::Proposed,
+            Algorithm::NoObserver,
+            Algorithm::Baseline,
+        ]
+        .into_iter()
+        .map(|a| (a, run(case, a, 0.002, 0.001)))
+        .collect();
+        let rms: Vec<[f64; 3]> = runs.iter().map(|(_, s)| rms_after(s, 5.0)).collect();
+        println!(
+            "{case:?}: RMS after 5 s (x, y, z) proposed {:?}, no DO {:?}, baseline {:?}",
+            rms[0], rms[1], rms[2]
+        );
+        assert!(
+            norm(rms[0]) < norm(rms[1]),
+            "{case:?}: proposed not better than DO-removed"
+        );
+        assert!(
+            norm(rms[1]) < norm(rms[2]),
+            "{case:?}: DO-removed not better than baseline"
+        );
+        for (a, s) in &runs {
+            assert!(s.iter().all(|x| x.state.is_finite()));
+            // Saturation is confined to the initial transient: in all it lasts less than a second
+            // and none happens after 1.5 s. (The spiral's transient reaches 1.3 s: at t ≈ 1 s the
+            // vertical thrust underwater falls to ≈ 0.6 N, so the direction of U, and with it the
+            // desired attitude, swings fast; see the issue note.)
+            let sat: Vec<f64> = s.iter().filter(|x| x.cmd.saturated).map(|x| x.t).collect();
+            let duration = sat.len() as f64 * 0.002;
+            println!(
+                "{case:?} {a:?}: saturated {duration:.3} s in all, last at {:?} s",
+                sat.last()
+            );
+            assert!(duration < 1.0, "{case:?} {a:?} saturates for {duration} s");
+            assert!(
+                sat.iter().all(|&t| t < 1.5),
+                "{case:?} {a:?} saturates after the transient: {sat:?}"
+            );
+        }
+        if case == Case::Spiral {
+            let (under, air) = (
+                mean_thrust(&runs[0].1, 2.0, 15.0),
+                mean_thrust(&runs[0].1, 25.0, 45.0),
+            );
+            println!(
+                "spiral, proposed: mean thrust {under:.2} N underwater (2-15 s), {air:.2} N in air (25-45 s)"
+            );
+            assert!(
+                under < 0.25 * air,
+                "thrust underwater {under} is not well below {air}"
+            );
+        }
+    }
+}
