@@ -3,7 +3,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-packages=(fmu-plant)
-[ -d fmu-controller ] && packages+=(fmu-controller)
-cargo run --quiet --release -p build-fmu -- --out out "${packages[@]}"
+cargo run --quiet --release -p build-fmu -- --out out fmu-plant fmu-controller
 .venv/bin/python examples/simulate_system.py

@@ -13,6 +13,6 @@ echo "== cargo test"
 # The fault-injection tests panic inside the FMU on purpose; without backtraces that is one line each.
 RUST_BACKTRACE=0 cargo test --workspace
 echo "== build-fmu"
-cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant
+cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller
 echo "== pytest"
 .venv/bin/python -m pytest -q tests

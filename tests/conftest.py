@@ -44,3 +44,21 @@ def direct_run(thrust, tx, ty, tz, stop, step, max_step=1e-3):
     names = lines[0].split(",")
     data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}
+
+
+@pytest.fixture(scope="session")
+def controller_fmu() -> pathlib.Path:
+    return fmu_path("HauvController")
+
+
+def rust_closed_loop(case, algorithm, step=0.002):
+    """The closed loop run by the Rust crates directly (no FMI), from the `closed_loop` example."""
+    import numpy as np
+    r = subprocess.run(
+        ["cargo", "run", "--quiet", "--release", "-p", "control", "--example", "closed_loop", "--",
+         str(case), str(algorithm), str(step)],
+        cwd=ROOT, capture_output=True, text=True, timeout=600, check=True)
+    lines = r.stdout.strip().splitlines()
+    names = lines[0].split(",")
+    data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}

@@ -189,6 +189,13 @@ impl Controller {
     /// Compute the command at time `t` and advance the controller's state to `t + dt`.
     /// With `dt = 0` nothing advances (used to give initial outputs).
     pub fn step(&mut self, m: &Measurement, rf: &Reference, t: f64, dt: f64) -> Command {
+        // A measured quaternion is renormalised here, in one place, whoever calls (the FMU or the
+        // FMI-free loop), so that both compute bit for bit the same.
+        let qn = m.q.norm();
+        let m = &Measurement {
+            q: if qn > 0.0 { m.q / qn } else { m.q },
+            ..*m
+        };
         let g = &self.gains;
         let r = rquat(&m.q);
         let v_body = r.transpose() * m.v;

@@ -112,7 +112,7 @@ impl Default for Gains {
             tau_f: 0.05,
             thrust_max: 54.0,
             torque_max: [3.0, 3.0, 0.3],
-            tilt_max: 60f64.to_radians(),
+            tilt_max: std::f64::consts::FRAC_PI_3,
             pid_kp: [1.2, 1.2, 2.0],
             pid_kd: [2.0, 2.0, 2.5],
             pid_ki: [0.1, 0.1, 0.2],

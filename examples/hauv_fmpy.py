@@ -1,0 +1,117 @@
+"""Couple the packaged HauvPlant and HauvController FMUs with fmpy, in a plain loop.
+
+The coupling order is Gauss-Seidel, controller first: at every communication point t the controller
+reads the plant's outputs at t and computes the command (its doStep from t to t + h), then the plant
+integrates from t to t + h with that command held. This is the sampling of the paper (spec section 16)
+and the order of the Rust closed loop in `control::sim`.
+"""
+import pathlib
+import time
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+# Plant outputs that are controller inputs (same names: the interface contract).
+MEASURED = ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "wx", "wy", "wz"]
+COMMANDS = ["thrust", "torque_x", "torque_y", "torque_z"]
+CASES = {
+    # trajectory code, plant start position, duration
+    1: (1, {"x0": 2.5, "y0": 0.5, "z0": -5.5}, 50.0),
+    2: (2, {"x0": 0.2, "y0": 0.2, "z0": -5.2}, 30.0),
+}
+
+
+class Unit:
+    """One FMU instance with name-based access."""
+
+    def __init__(self, path, name):
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.types = {v.name: v.type for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+
+    def refs(self, names):
+        return [self.vr[n] for n in names]
+
+    def set_start(self, values):
+        for n, x in values.items():
+            t = self.types[n]
+            if t == "Real":
+                self.fmu.setReal([self.vr[n]], [float(x)])
+            elif t == "Integer":
+                self.fmu.setInteger([self.vr[n]], [int(x)])
+            elif t == "Boolean":
+                self.fmu.setBoolean([self.vr[n]], [bool(x)])
+            else:
+                raise ValueError(f"cannot set {n} of type {t}")
+
+
+def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
+        plant_start=None, controller_start=None, record=None):
+    """Run one case; return a dict of numpy arrays (time first) and the wall time in seconds."""
+    trajectory, p0, duration = CASES[case]
+    stop = duration if stop is None else stop
+    plant = Unit(plant_path, "plant")
+    ctrl = Unit(controller_path, "controller")
+    record = record or {
+        "plant": ["x", "y", "z", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw", "submersion",
+                  "ax", "ay", "az", "dwx", "dwy", "dwz"],
+        "controller": COMMANDS + ["x_des", "y_des", "z_des", "roll_des", "pitch_des", "yaw_des",
+                                  "q0_des", "q1_des", "q2_des", "q3_des", "e_x", "e_y", "e_z",
+                                  "qe0", "qe1", "qe2", "qe3", "d_hat_p_x", "d_hat_p_y", "d_hat_p_z",
+                                  "d_hat_w_x", "d_hat_w_y", "d_hat_w_z", "rho_hat_x", "rho_hat_y",
+                                  "rho_hat_z", "eta_p_x", "eta_p_y", "eta_p_z", "eta_q_x", "eta_q_y",
+                                  "eta_q_z", "a_nom_x", "a_nom_y", "a_nom_z", "dw_nom_x", "dw_nom_y",
+                                  "dw_nom_z"],
+    }
+    t0 = time.perf_counter()
+    for u in (plant, ctrl):
+        u.fmu.instantiate()
+        u.fmu.setupExperiment(startTime=0.0, stopTime=stop)
+    plant.set_start({**p0, **(plant_start or {})})
+    ctrl.set_start({"algorithm": algorithm, "trajectory": trajectory, **(controller_start or {})})
+    for u in (plant, ctrl):
+        u.fmu.enterInitializationMode()
+    meas_p, meas_c = plant.refs(MEASURED), ctrl.refs(MEASURED)
+    cmd_c, cmd_p = ctrl.refs(COMMANDS), plant.refs(COMMANDS)
+    ctrl.fmu.setReal(meas_c, plant.fmu.getReal(meas_p))
+    for u in (plant, ctrl):
+        u.fmu.exitInitializationMode()
+    rec_p, rec_c = plant.refs(record["plant"]), ctrl.refs(record["controller"])
+    n = int(round(stop / step))
+    rows = []
+    for k in range(n + 1):
+        t = k * step
+        ctrl.fmu.setReal(meas_c, plant.fmu.getReal(meas_p))
+        if k < n:
+            ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            plant.fmu.setReal(cmd_p, ctrl.fmu.getReal(cmd_c))
+        # The row at t: plant state at t, command computed at t (held over [t, t + h]); the last row
+        # repeats the command of the final interval, as no step starts there.
+        rows.append([t] + plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c))
+        if k < n:
+            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+    for u in (plant, ctrl):
+        u.fmu.terminate()
+        u.fmu.freeInstance()
+    wall = time.perf_counter() - t0
+    data = np.array(rows)
+    names = ["time"] + record["plant"] + record["controller"]
+    return {nm: data[:, i] for i, nm in enumerate(names)}, wall
+
+
+def write_csv(path, res):
+    names = list(res)
+    data = np.column_stack([res[n] for n in names])
+    header = ",".join(f'"{n}"' for n in names)
+    np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
+
+
+def rms_after(res, t0=5.0):
+    m = res["time"] > t0
+    return [float(np.sqrt(np.mean(res[f"e_{a}"][m] ** 2))) for a in "xyz"]

@@ -1,0 +1,471 @@
+//! `HauvController`: the HAUV cascade controller of `control` as an FMI 2.0 Co-Simulation FMU.
+//!
+//! The variable table (the contract of `interface.md`, every gain and limit, the nominal model) and a
+//! thin [`fmi2::Model`] over [`control::Controller`].
+//!
+//! Timing: `fmi2DoStep(t, h)` reads the inputs (the plant's outputs at t), computes the command at t,
+//! and then advances the observers, adaptive gains, integral and filters from t to t + h. The
+//! outputs after the step are that command: the control to hold over [t, t + h]. The outputs do not
+//! depend on the inputs directly (no feedthrough), so `dependencies=""`; run the controller before the
+//! plant in a Gauss–Seidel master to get the paper's sampling with no extra delay (a Jacobi master
+//! adds one step).
+
+use control::{Algorithm, Command, Controller, Gains, Measurement, Mismatch, Nominal, Trajectory};
+use dynamics::{Environment, Vehicle};
+use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef};
+use nalgebra::{Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+
+fmi2::variable_table! {
+    /// HauvController's variables; the discriminant is the value reference.
+    pub enum Var {
+        X = VarDef::real("x", 0.0).input().unit("m").doc("measured position x, inertial (plant output x)"),
+        Y = VarDef::real("y", 0.0).input().unit("m").doc("measured position y, inertial (plant output y)"),
+        Z = VarDef::real("z", 0.0).input().unit("m").doc("measured position z, inertial (plant output z)"),
+        VX = VarDef::real("vx", 0.0).input().unit("m/s").doc("measured velocity along inertial x"),
+        VY = VarDef::real("vy", 0.0).input().unit("m/s").doc("measured velocity along inertial y"),
+        VZ = VarDef::real("vz", 0.0).input().unit("m/s").doc("measured velocity along inertial z"),
+        Q0 = VarDef::real("q0", 1.0).input().unit("1").doc("measured attitude quaternion, scalar part (body to inertial)"),
+        Q1 = VarDef::real("q1", 0.0).input().unit("1").doc("measured attitude quaternion, x part (body to inertial)"),
+        Q2 = VarDef::real("q2", 0.0).input().unit("1").doc("measured attitude quaternion, y part (body to inertial)"),
+        Q3 = VarDef::real("q3", 0.0).input().unit("1").doc("measured attitude quaternion, z part (body to inertial)"),
+        WX = VarDef::real("wx", 0.0).input().unit("rad/s").doc("measured angular rate about body x"),
+        WY = VarDef::real("wy", 0.0).input().unit("rad/s").doc("measured angular rate about body y"),
+        WZ = VarDef::real("wz", 0.0).input().unit("rad/s").doc("measured angular rate about body z"),
+        RefX = VarDef::real("x_ref", 0.0).input().unit("m").doc("external reference x, used when trajectory = 0"),
+        RefY = VarDef::real("y_ref", 0.0).input().unit("m").doc("external reference y, used when trajectory = 0"),
+        RefZ = VarDef::real("z_ref", 0.0).input().unit("m").doc("external reference z, used when trajectory = 0"),
+        YawRef = VarDef::real("yaw_ref", 0.0).input().unit("rad").display("deg").doc("external desired yaw, used when trajectory = 0"),
+        Thrust = VarDef::real("thrust", 0.0).output().unit("N").doc("total thrust command (saturated), computed at the step's start time"),
+        TorqueX = VarDef::real("torque_x", 0.0).output().unit("N.m").doc("torque command about body x (saturated)"),
+        TorqueY = VarDef::real("torque_y", 0.0).output().unit("N.m").doc("torque command about body y (saturated)"),
+        TorqueZ = VarDef::real("torque_z", 0.0).output().unit("N.m").doc("torque command about body z (saturated)"),
+        DesX = VarDef::real("x_des", 0.0).output().unit("m").doc("desired position x in use"),
+        DesY = VarDef::real("y_des", 0.0).output().unit("m").doc("desired position y in use"),
+        DesZ = VarDef::real("z_des", 0.0).output().unit("m").doc("desired position z in use"),
+        RollDes = VarDef::real("roll_des", 0.0).output().unit("rad").display("deg").doc("desired roll angle"),
+        PitchDes = VarDef::real("pitch_des", 0.0).output().unit("rad").display("deg").doc("desired pitch angle"),
+        YawDes = VarDef::real("yaw_des", 0.0).output().unit("rad").display("deg").doc("desired yaw angle"),
+        Q0Des = VarDef::real("q0_des", 0.0).output().unit("1").doc("desired quaternion component 0"),
+        Q1Des = VarDef::real("q1_des", 0.0).output().unit("1").doc("desired quaternion component 1"),
+        Q2Des = VarDef::real("q2_des", 0.0).output().unit("1").doc("desired quaternion component 2"),
+        Q3Des = VarDef::real("q3_des", 0.0).output().unit("1").doc("desired quaternion component 3"),
+        EX = VarDef::real("e_x", 0.0).output().unit("m").doc("position error x (measured minus desired)"),
+        EY = VarDef::real("e_y", 0.0).output().unit("m").doc("position error y (measured minus desired)"),
+        EZ = VarDef::real("e_z", 0.0).output().unit("m").doc("position error z (measured minus desired)"),
+        Qe0 = VarDef::real("qe0", 0.0).output().unit("1").doc("quaternion tracking error q_d* x q, component 0"),
+        Qe1 = VarDef::real("qe1", 0.0).output().unit("1").doc("quaternion tracking error q_d* x q, component 1"),
+        Qe2 = VarDef::real("qe2", 0.0).output().unit("1").doc("quaternion tracking error q_d* x q, component 2"),
+        Qe3 = VarDef::real("qe3", 0.0).output().unit("1").doc("quaternion tracking error q_d* x q, component 3"),
+        DHatPX = VarDef::real("d_hat_p_x", 0.0).output().unit("m/s2").doc("position-loop disturbance-observer estimate, inertial x"),
+        DHatPY = VarDef::real("d_hat_p_y", 0.0).output().unit("m/s2").doc("position-loop disturbance-observer estimate, inertial y"),
+        DHatPZ = VarDef::real("d_hat_p_z", 0.0).output().unit("m/s2").doc("position-loop disturbance-observer estimate, inertial z"),
+        DHatWX = VarDef::real("d_hat_w_x", 0.0).output().unit("rad/s2").doc("attitude-loop disturbance-observer estimate, body x"),
+        DHatWY = VarDef::real("d_hat_w_y", 0.0).output().unit("rad/s2").doc("attitude-loop disturbance-observer estimate, body y"),
+        DHatWZ = VarDef::real("d_hat_w_z", 0.0).output().unit("rad/s2").doc("attitude-loop disturbance-observer estimate, body z"),
+        RhoHatX = VarDef::real("rho_hat_x", 0.0).output().unit("m/s2").doc("adaptive switching gain rho_hat, x"),
+        RhoHatY = VarDef::real("rho_hat_y", 0.0).output().unit("m/s2").doc("adaptive switching gain rho_hat, y"),
+        RhoHatZ = VarDef::real("rho_hat_z", 0.0).output().unit("m/s2").doc("adaptive switching gain rho_hat, z"),
+        EtaPX = VarDef::real("eta_p_x", 0.0).output().unit("1").doc("position-loop learning rate, x"),
+        EtaPY = VarDef::real("eta_p_y", 0.0).output().unit("1").doc("position-loop learning rate, y"),
+        EtaPZ = VarDef::real("eta_p_z", 0.0).output().unit("1").doc("position-loop learning rate, z"),
+        EtaQX = VarDef::real("eta_q_x", 0.0).output().unit("1").doc("attitude-loop learning rate, body x"),
+        EtaQY = VarDef::real("eta_q_y", 0.0).output().unit("1").doc("attitude-loop learning rate, body y"),
+        EtaQZ = VarDef::real("eta_q_z", 0.0).output().unit("1").doc("attitude-loop learning rate, body z"),
+        SX = VarDef::real("s_x", 0.0).output().unit("m/s").doc("sliding variable, x"),
+        SY = VarDef::real("s_y", 0.0).output().unit("m/s").doc("sliding variable, y"),
+        SZ = VarDef::real("s_z", 0.0).output().unit("m/s").doc("sliding variable, z"),
+        ANomX = VarDef::real("a_nom_x", 0.0).output().unit("m/s2").doc("nominal-model acceleration with the applied thrust, inertial x (plant ax minus this is the true lumped disturbance)"),
+        ANomY = VarDef::real("a_nom_y", 0.0).output().unit("m/s2").doc("nominal-model acceleration with the applied thrust, inertial y (plant ax minus this is the true lumped disturbance)"),
+        ANomZ = VarDef::real("a_nom_z", 0.0).output().unit("m/s2").doc("nominal-model acceleration with the applied thrust, inertial z (plant ax minus this is the true lumped disturbance)"),
+        DwNomX = VarDef::real("dw_nom_x", 0.0).output().unit("rad/s2").doc("nominal-model angular acceleration with the applied torque, body x"),
+        DwNomY = VarDef::real("dw_nom_y", 0.0).output().unit("rad/s2").doc("nominal-model angular acceleration with the applied torque, body y"),
+        DwNomZ = VarDef::real("dw_nom_z", 0.0).output().unit("rad/s2").doc("nominal-model angular acceleration with the applied torque, body z"),
+        Saturated = VarDef::boolean("saturated", false).output().doc("true when the thrust or a torque command was clamped"),
+        Algorithm = VarDef::integer("algorithm", 1).parameter().min(1.0).max(3.0).doc("1 DO-enhanced SMC-PD (proposed), 2 the same without disturbance observers, 3 PID-PD baseline"),
+        TrajectoryP = VarDef::integer("trajectory", 1).parameter().min(0.0).max(2.0).doc("0 external reference inputs, 1 spiral climb (case 1), 2 vertical climb (case 2)"),
+        ModelMismatch = VarDef::boolean("model_mismatch", true).parameter().doc("use the spec's model mismatch in the nominal model (added mass x1.2, damping x0.8, volume x0.98)"),
+        LambdaX = VarDef::real("lambda_x", 0.8).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, x [RECON]"),
+        LambdaY = VarDef::real("lambda_y", 0.8).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, y [RECON]"),
+        LambdaZ = VarDef::real("lambda_z", 1.0).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, z [RECON]"),
+        Beta0X = VarDef::real("beta0_x", 0.3).parameter().unit("1").min(0.0).doc("base learning-rate gain beta0 of the terminal term, x [RECON]"),
+        Beta0Y = VarDef::real("beta0_y", 0.3).parameter().unit("1").min(0.0).doc("base learning-rate gain beta0 of the terminal term, y [RECON]"),
+        Beta0Z = VarDef::real("beta0_z", 0.3).parameter().unit("1").min(0.0).doc("base learning-rate gain beta0 of the terminal term, z [RECON]"),
+        Gamma = VarDef::real("gamma", 0.6).parameter().unit("1").min(1e-06).max(0.999999).doc("terminal exponent gamma, 0 < gamma < 1 [RECON]"),
+        E0 = VarDef::real("e0", 0.01).parameter().unit("m").min(1e-09).doc("singularity guard e0 [RECON]"),
+        KX = VarDef::real("k_x", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, x [RECON]"),
+        KY = VarDef::real("k_y", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, y [RECON]"),
+        KZ = VarDef::real("k_z", 2.0).parameter().unit("1/s").min(0.0).doc("reaching gain K, z [RECON]"),
+        EpsB = VarDef::real("eps_b", 0.05).parameter().unit("m/s").min(1e-09).doc("boundary layer of tanh(s/eps_b) [RECON]"),
+        GammaRho = VarDef::real("gamma_rho", 2.0).parameter().unit("1").min(1e-09).doc("adaptation rate gamma_rho [RECON]"),
+        Sigma = VarDef::real("sigma", 0.2).parameter().unit("1/s").min(0.0).doc("sigma-modification [RECON]"),
+        Rho0 = VarDef::real("rho0", 0.01).parameter().unit("m/s2").min(0.0).doc("initial adaptive gain rho0 [RECON]"),
+        EtaMax = VarDef::real("eta_max", 1.0).parameter().unit("1").min(0.0).doc("largest learning rate [RECON]"),
+        AE = VarDef::real("a_e", 2.0).parameter().unit("1/m").min(1e-09).doc("learning-rate weight of |e| [RECON]"),
+        AEdot = VarDef::real("a_edot", 2.0).parameter().unit("s/m").min(1e-09).doc("learning-rate weight of |de/dt| [RECON]"),
+        L1 = VarDef::real("L1", 8.0).parameter().unit("1/s").min(1e-09).doc("position disturbance-observer gain L1 [RECON]"),
+        L2 = VarDef::real("L2", 40.0).parameter().unit("1/s2").min(1e-09).doc("position disturbance-observer gain L2 [RECON]"),
+        Kp0X = VarDef::real("Kp0_x", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body x [RECON]"),
+        Kp0Y = VarDef::real("Kp0_y", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body y [RECON]"),
+        Kp0Z = VarDef::real("Kp0_z", 0.2).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body z [RECON]"),
+        KdX = VarDef::real("Kd_x", 0.6).parameter().unit("N.m.s").min(0.0).doc("attitude D gain, body x [RECON]"),
+        KdY = VarDef::real("Kd_y", 0.6).parameter().unit("N.m.s").min(0.0).doc("attitude D gain, body y [RECON]"),
+        KdZ = VarDef::real("Kd_z", 0.03).parameter().unit("N.m.s").min(0.0).doc("attitude D gain, body z [RECON]"),
+        BE = VarDef::real("b_e", 5.0).parameter().unit("1").min(1e-09).doc("attitude learning-rate weight of |q_ev| [RECON]"),
+        BW = VarDef::real("b_w", 1.0).parameter().unit("s").min(0.0).doc("attitude learning-rate weight of |omega_e| [RECON]"),
+        L1q = VarDef::real("L1q", 15.0).parameter().unit("1/s").min(1e-09).doc("attitude disturbance-observer gain L1q [RECON]"),
+        L2q = VarDef::real("L2q", 80.0).parameter().unit("1/s2").min(1e-09).doc("attitude disturbance-observer gain L2q [RECON]"),
+        TauF = VarDef::real("tau_f", 0.05).parameter().unit("s").min(1e-09).doc("time constant of the desired-rate filters [RECON]"),
+        ThrustMax = VarDef::real("thrust_max", 54.0).parameter().unit("N").min(1e-09).doc("thrust limit T_max [RECON]"),
+        TorqueMaxX = VarDef::real("torque_max_x", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body x [RECON]"),
+        TorqueMaxY = VarDef::real("torque_max_y", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body y [RECON]"),
+        TorqueMaxZ = VarDef::real("torque_max_z", 0.3).parameter().unit("N.m").min(0.0).doc("torque limit, body z [RECON]"),
+        TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.5).doc("clamp on the desired roll and pitch [RECON 60 deg]"),
+        PidKpX = VarDef::real("pid_kp_x", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, x [RECON]"),
+        PidKpY = VarDef::real("pid_kp_y", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, y [RECON]"),
+        PidKpZ = VarDef::real("pid_kp_z", 2.0).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, z [RECON]"),
+        PidKdX = VarDef::real("pid_kd_x", 2.0).parameter().unit("1/s").min(0.0).doc("baseline PID derivative gain, x [RECON]"),
+        PidKdY = VarDef::real("pid_kd_y", 2.0).parameter().unit("1/s").min(0.0).doc("baseline PID derivative gain, y [RECON]"),
+        PidKdZ = VarDef::real("pid_kd_z", 2.5).parameter().unit("1/s").min(0.0).doc("baseline PID derivative gain, z [RECON]"),
+        PidKiX = VarDef::real("pid_ki_x", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, x [RECON]"),
+        PidKiY = VarDef::real("pid_ki_y", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, y [RECON]"),
+        PidKiZ = VarDef::real("pid_ki_z", 0.2).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, z [RECON]"),
+        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(1e-06).doc("vehicle mass of the nominal model"),
+        Height = VarDef::real("height", 0.6).parameter().unit("m").min(1e-06).doc("body height H of the nominal model"),
+        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(1e-06).doc("hull radius of the nominal model"),
+        Volume = VarDef::real("volume", 0.0024).parameter().unit("m3").min(0.0).doc("chamber volume of the nominal model (before the mismatch factor)"),
+        IX = VarDef::real("Ix", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x of the nominal model"),
+        IY = VarDef::real("Iy", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y of the nominal model"),
+        IZ = VarDef::real("Iz", 0.004).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z of the nominal model"),
+        AmXudot = VarDef::real("X_udot", 2.4).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot of the nominal model (before the mismatch factor)"),
+        AmYvdot = VarDef::real("Y_vdot", 2.4).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot of the nominal model (before the mismatch factor)"),
+        AmZwdot = VarDef::real("Z_wdot", 0.25).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot of the nominal model (before the mismatch factor)"),
+        AmKpdot = VarDef::real("K_pdot", 0.045).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot of the nominal model (before the mismatch factor)"),
+        AmMqdot = VarDef::real("M_qdot", 0.045).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot of the nominal model (before the mismatch factor)"),
+        AmNrdot = VarDef::real("N_rdot", 0.0005).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot of the nominal model (before the mismatch factor)"),
+        DwU = VarDef::real("d_w_u", 16.0).parameter().unit("N.s2/m2").min(0.0).doc("water damping on u of the nominal model (before the mismatch factor)"),
+        DwV = VarDef::real("d_w_v", 16.0).parameter().unit("N.s2/m2").min(0.0).doc("water damping on v of the nominal model (before the mismatch factor)"),
+        DwW = VarDef::real("d_w_w", 2.0).parameter().unit("N.s2/m2").min(0.0).doc("water damping on w of the nominal model (before the mismatch factor)"),
+        DwP = VarDef::real("d_w_p", 0.07).parameter().unit("N.m.s2").min(0.0).doc("water damping on p of the nominal model (before the mismatch factor)"),
+        DwQ = VarDef::real("d_w_q", 0.07).parameter().unit("N.m.s2").min(0.0).doc("water damping on q of the nominal model (before the mismatch factor)"),
+        DwR = VarDef::real("d_w_r", 0.005).parameter().unit("N.m.s2").min(0.0).doc("water damping on r of the nominal model (before the mismatch factor)"),
+        DaU = VarDef::real("d_a_u", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("air damping on u of the nominal model (before the mismatch factor)"),
+        DaV = VarDef::real("d_a_v", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("air damping on v of the nominal model (before the mismatch factor)"),
+        DaW = VarDef::real("d_a_w", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("air damping on w of the nominal model (before the mismatch factor)"),
+        DaP = VarDef::real("d_a_p", 0.002).parameter().unit("N.m.s2").min(0.0).doc("air damping on p of the nominal model (before the mismatch factor)"),
+        DaQ = VarDef::real("d_a_q", 0.002).parameter().unit("N.m.s2").min(0.0).doc("air damping on q of the nominal model (before the mismatch factor)"),
+        DaR = VarDef::real("d_a_r", 0.001).parameter().unit("N.m.s2").min(0.0).doc("air damping on r of the nominal model (before the mismatch factor)"),
+        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").doc("buoyancy-centre height of the nominal model"),
+        Kappa = VarDef::real("kappa", 4.0).parameter().unit("1").min(1e-06).doc("switching sharpness of the nominal model"),
+        RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density of the nominal model"),
+        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1e-06).doc("gravity of the nominal model"),
+        MismatchAddedMass = VarDef::real("mismatch_added_mass", 1.2).parameter().unit("1").min(0.0).doc("factor on the added masses when model_mismatch is true [RECON]"),
+        MismatchDamping = VarDef::real("mismatch_damping", 0.8).parameter().unit("1").min(0.0).doc("factor on the damping when model_mismatch is true [RECON]"),
+        MismatchVolume = VarDef::real("mismatch_volume", 0.98).parameter().unit("1").min(0.0).doc("factor on the volume when model_mismatch is true [RECON]"),
+    }
+}
+
+use Var as V;
+
+fn r(v: &Values<Var>, x: Var) -> f64 {
+    v.real(x)
+}
+
+fn r3(v: &Values<Var>, xs: [Var; 3]) -> [f64; 3] {
+    [r(v, xs[0]), r(v, xs[1]), r(v, xs[2])]
+}
+
+/// Gains, nominal model, algorithm and trajectory from the parameter values.
+pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
+    let algorithm = Algorithm::from_code(v.integer(V::Algorithm)).ok_or_else(|| {
+        format!(
+            "algorithm = {}: use 1 (proposed), 2 (observers removed) or 3 (PID-PD baseline)",
+            v.integer(V::Algorithm)
+        )
+    })?;
+    let trajectory = Trajectory::from_code(v.integer(V::TrajectoryP)).ok_or_else(|| {
+        format!(
+            "trajectory = {}: use 0 (external reference), 1 (spiral climb) or 2 (vertical climb)",
+            v.integer(V::TrajectoryP)
+        )
+    })?;
+    let gains = Gains {
+        lambda: r3(v, [V::LambdaX, V::LambdaY, V::LambdaZ]),
+        beta0: r3(v, [V::Beta0X, V::Beta0Y, V::Beta0Z]),
+        gamma: r(v, V::Gamma),
+        e0: r(v, V::E0),
+        k: r3(v, [V::KX, V::KY, V::KZ]),
+        eps_b: r(v, V::EpsB),
+        gamma_rho: r(v, V::GammaRho),
+        sigma: r(v, V::Sigma),
+        rho0: r(v, V::Rho0),
+        eta_max: r(v, V::EtaMax),
+        a_e: r(v, V::AE),
+        a_edot: r(v, V::AEdot),
+        l1: r(v, V::L1),
+        l2: r(v, V::L2),
+        kp0: r3(v, [V::Kp0X, V::Kp0Y, V::Kp0Z]),
+        kd: r3(v, [V::KdX, V::KdY, V::KdZ]),
+        b_e: r(v, V::BE),
+        b_w: r(v, V::BW),
+        l1q: r(v, V::L1q),
+        l2q: r(v, V::L2q),
+        tau_f: r(v, V::TauF),
+        thrust_max: r(v, V::ThrustMax),
+        torque_max: r3(v, [V::TorqueMaxX, V::TorqueMaxY, V::TorqueMaxZ]),
+        tilt_max: r(v, V::TiltMax),
+        pid_kp: r3(v, [V::PidKpX, V::PidKpY, V::PidKpZ]),
+        pid_kd: r3(v, [V::PidKdX, V::PidKdY, V::PidKdZ]),
+        pid_ki: r3(v, [V::PidKiX, V::PidKiY, V::PidKiZ]),
+    };
+    control::validate(&gains)?;
+    let truth = Vehicle {
+        mass: r(v, V::Mass),
+        height: r(v, V::Height),
+        radius: r(v, V::Radius),
+        volume: r(v, V::Volume),
+        inertia: r3(v, [V::IX, V::IY, V::IZ]),
+        added_mass: [
+            r(v, V::AmXudot),
+            r(v, V::AmYvdot),
+            r(v, V::AmZwdot),
+            r(v, V::AmKpdot),
+            r(v, V::AmMqdot),
+            r(v, V::AmNrdot),
+        ],
+        damping_water: [
+            r(v, V::DwU),
+            r(v, V::DwV),
+            r(v, V::DwW),
+            r(v, V::DwP),
+            r(v, V::DwQ),
+            r(v, V::DwR),
+        ],
+        damping_air: [
+            r(v, V::DaU),
+            r(v, V::DaV),
+            r(v, V::DaW),
+            r(v, V::DaP),
+            r(v, V::DaQ),
+            r(v, V::DaR),
+        ],
+        z_b0: r(v, V::ZB0),
+        kappa: r(v, V::Kappa),
+        ..Vehicle::default()
+    };
+    let env = Environment {
+        rho_water: r(v, V::RhoWater),
+        gravity: r(v, V::Gravity),
+        ..Environment::default()
+    };
+    let check = dynamics::Params {
+        vehicle: truth.clone(),
+        env: env.clone(),
+        switches: dynamics::Switches::NONE,
+    };
+    check
+        .validate()
+        .map_err(|e| format!("nominal model: {e}"))?;
+    let mismatch = if v.boolean(V::ModelMismatch) {
+        Mismatch {
+            added_mass: r(v, V::MismatchAddedMass),
+            damping: r(v, V::MismatchDamping),
+            volume: r(v, V::MismatchVolume),
+        }
+    } else {
+        Mismatch::NONE
+    };
+    let nominal = Nominal::of(&truth, &env, mismatch);
+    Ok((Controller::new(algorithm, gains, nominal), trajectory))
+}
+
+/// The model behind the FMU.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct HauvController {
+    controller: Option<Controller>,
+    trajectory: Trajectory,
+}
+
+fn measurement(v: &Values<Var>) -> Measurement {
+    Measurement {
+        p: Vector3::new(r(v, V::X), r(v, V::Y), r(v, V::Z)),
+        v: Vector3::new(r(v, V::VX), r(v, V::VY), r(v, V::VZ)),
+        q: Vector4::new(r(v, V::Q0), r(v, V::Q1), r(v, V::Q2), r(v, V::Q3)),
+        w: Vector3::new(r(v, V::WX), r(v, V::WY), r(v, V::WZ)),
+    }
+}
+
+fn publish(v: &mut Values<Var>, c: &Command) {
+    let set3 = |v: &mut Values<Var>, vars: [Var; 3], x: &Vector3<f64>| {
+        for (k, var) in vars.into_iter().enumerate() {
+            v.set_real(var, x[k]);
+        }
+    };
+    let set4 = |v: &mut Values<Var>, vars: [Var; 4], x: &Vector4<f64>| {
+        for (k, var) in vars.into_iter().enumerate() {
+            v.set_real(var, x[k]);
+        }
+    };
+    v.set_real(V::Thrust, c.thrust);
+    set3(v, [V::TorqueX, V::TorqueY, V::TorqueZ], &c.torque);
+    set3(v, [V::DesX, V::DesY, V::DesZ], &c.p_des);
+    set3(v, [V::RollDes, V::PitchDes, V::YawDes], &c.euler_des);
+    set4(v, [V::Q0Des, V::Q1Des, V::Q2Des, V::Q3Des], &c.q_des);
+    set3(v, [V::EX, V::EY, V::EZ], &c.e);
+    set4(v, [V::Qe0, V::Qe1, V::Qe2, V::Qe3], &c.q_err);
+    set3(v, [V::DHatPX, V::DHatPY, V::DHatPZ], &c.d_hat_p);
+    set3(v, [V::DHatWX, V::DHatWY, V::DHatWZ], &c.d_hat_w);
+    set3(v, [V::RhoHatX, V::RhoHatY, V::RhoHatZ], &c.rho_hat);
+    set3(v, [V::EtaPX, V::EtaPY, V::EtaPZ], &c.eta_p);
+    set3(v, [V::EtaQX, V::EtaQY, V::EtaQZ], &c.eta_q);
+    set3(v, [V::SX, V::SY, V::SZ], &c.s);
+    set3(v, [V::ANomX, V::ANomY, V::ANomZ], &c.a_nominal);
+    set3(v, [V::DwNomX, V::DwNomY, V::DwNomZ], &c.dw_nominal);
+    v.set_boolean(V::Saturated, c.saturated);
+}
+
+impl HauvController {
+    fn command(&mut self, v: &Values<Var>, t: f64, dt: f64) -> Result<Command, String> {
+        let m = measurement(v);
+        let qn = m.q.norm();
+        if !(qn > 0.5 && qn < 1.5) {
+            return Err(format!(
+                "the measured quaternion (q0..q3 = {:?}) has norm {qn}, not 1: are the inputs connected?",
+                m.q.as_slice()
+            ));
+        }
+        let ext = (
+            Vector3::new(r(v, V::RefX), r(v, V::RefY), r(v, V::RefZ)),
+            r(v, V::YawRef),
+        );
+        let rf = self.trajectory.at(t, ext);
+        let ctl = self
+            .controller
+            .as_mut()
+            .ok_or_else(|| "the controller was not initialized".to_string())?;
+        Ok(ctl.step(&m, &rf, t, dt))
+    }
+}
+
+impl Model for HauvController {
+    type Var = Var;
+
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "HauvController",
+            model_name: "HauvController",
+            description: "Cascade controller of the coaxial HAUV: disturbance-observer-enhanced adaptive \
+                          terminal sliding-mode position loop and quaternion feedforward PD attitude \
+                          loop with learning-rate gains; also the observer-free variant and the PID-PD \
+                          baseline (after Lu et al., Appl. Sci. 2025, 15(2), 703)",
+            author: "HAUV FMU project",
+            version: env!("CARGO_PKG_VERSION"),
+            default_experiment: (0.0, 50.0, 0.002),
+        }
+    }
+
+    fn new() -> Self {
+        HauvController {
+            controller: None,
+            trajectory: Trajectory::Spiral,
+        }
+    }
+
+    fn initialize(&mut self, v: &mut Values<Var>, t0: f64, _log: &Logger) -> Result<(), String> {
+        let (ctl, traj) = configure(v)?;
+        self.controller = Some(ctl);
+        self.trajectory = traj;
+        // The initial outputs are the command for the initial inputs; nothing advances.
+        let c = self.command(v, t0, 0.0)?;
+        publish(v, &c);
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        v: &mut Values<Var>,
+        t: f64,
+        h: f64,
+        _log: &Logger,
+    ) -> Result<(), StepError> {
+        let c = self.command(v, t, h).map_err(StepError::Error)?;
+        publish(v, &c);
+        Ok(())
+    }
+
+    fn documentation() -> &'static str {
+        include_str!("documentation.html")
+    }
+}
+
+fmi2::export_fmu!(HauvController);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_is_sound_and_defaults_are_the_spec() {
+        assert!(
+            fmi2::check_table::<Var>().is_empty(),
+            "{:?}",
+            fmi2::check_table::<Var>()
+        );
+        let v = Values::<Var>::from_start();
+        let (ctl, traj) = configure(&v).unwrap();
+        assert_eq!(traj, Trajectory::Spiral);
+        assert_eq!(ctl.algorithm, Algorithm::Proposed);
+        assert_eq!(ctl.gains, Gains::default());
+        assert_eq!(ctl.nominal, Nominal::default());
+        let md = fmi2::model_description::<HauvController>(None).unwrap();
+        assert!(md.validate().is_empty(), "{:?}", md.validate());
+    }
+
+    #[test]
+    fn the_contract_names_exist() {
+        let names: Vec<&str> = <Var as fmi2::Variables>::ALL
+            .iter()
+            .map(|v| fmi2::Variables::def(*v).name)
+            .collect();
+        for n in [
+            "x",
+            "y",
+            "z",
+            "vx",
+            "vy",
+            "vz",
+            "q0",
+            "q1",
+            "q2",
+            "q3",
+            "wx",
+            "wy",
+            "wz",
+            "x_ref",
+            "y_ref",
+            "z_ref",
+            "yaw_ref",
+            "thrust",
+            "torque_x",
+            "torque_y",
+            "torque_z",
+            "x_des",
+            "y_des",
+            "z_des",
+            "roll_des",
+            "pitch_des",
+            "yaw_des",
+            "q0_des",
+            "q1_des",
+            "q2_des",
+            "q3_des",
+            "e_x",
+            "e_y",
+            "e_z",
+            "algorithm",
+            "trajectory",
+        ] {
+            assert!(names.contains(&n), "{n} is missing");
+        }
+    }
+}

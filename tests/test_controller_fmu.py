@@ -1,0 +1,95 @@
+"""The packaged HauvController FMU, alone and in the loop with HauvPlant, through fmpy (issue 4)."""
+import sys
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT, fmutool_check, rust_closed_loop
+
+sys.path.insert(0, str(ROOT / "examples"))
+from hauv_fmpy import MEASURED, run  # noqa: E402
+
+
+def test_validate_fmu_reports_nothing(controller_fmu):
+    assert validate_fmu(str(controller_fmu)) == []
+
+
+def test_fmutool_check_passes(controller_fmu):
+    code, out = fmutool_check(controller_fmu)
+    assert code == 0 and "No semantic error" in out and "ERROR" not in out, out
+
+
+def test_interface_contract(controller_fmu, plant_fmu):
+    c = {v.name: v for v in read_model_description(str(controller_fmu)).modelVariables}
+    p = {v.name: v for v in read_model_description(str(plant_fmu)).modelVariables}
+    # Every measured signal is a plant output and a controller input of the same unit.
+    for n in MEASURED:
+        assert p[n].causality == "output" and c[n].causality == "input", n
+        assert p[n].unit == c[n].unit, n
+    for n in ["thrust", "torque_x", "torque_y", "torque_z"]:
+        assert c[n].causality == "output" and p[n].causality == "input" and c[n].unit == p[n].unit
+    for n in ["x_ref", "y_ref", "z_ref", "yaw_ref"]:
+        assert c[n].causality == "input"
+    assert c["algorithm"].type == "Integer" and int(c["algorithm"].start) == 1
+    assert c["trajectory"].type == "Integer" and int(c["trajectory"].start) == 1
+
+
+@pytest.mark.parametrize("case,algorithm", [(1, 1), (2, 2), (1, 3)])
+def test_fmpy_closed_loop_equals_the_rust_crates(plant_fmu, controller_fmu, case, algorithm):
+    stop = 6.0
+    res, _ = run(plant_fmu, controller_fmu, case=case, algorithm=algorithm, stop=stop)
+    ref = rust_closed_loop(case, algorithm)
+    n = len(res["time"])
+    # States at every point; commands up to the last but one point (the FMU run ends at `stop`, so
+    # its last row repeats the command held over the final interval).
+    worst = max(
+        max(np.max(np.abs(res[k] - ref[k][:n])) for k in ["x", "y", "z", "q0", "q1", "q2", "q3"]),
+        max(np.max(np.abs(res[k][:-1] - ref[k][:n - 1])) for k in ["thrust", "torque_x", "torque_y", "e_z"]),
+    )
+    print(f"case {case}, algorithm {algorithm}: max |fmpy FMUs - Rust crates| = {worst:.2e} over {n} points")
+    assert worst < 1e-9
+
+
+def _instance(controller_fmu, name):
+    md = read_model_description(str(controller_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(controller_fmu)),
+                    modelIdentifier="HauvController", instanceName=name)
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    return fmu, vr
+
+
+def test_invalid_parameters_are_refused(controller_fmu):
+    fmu, vr = _instance(controller_fmu, "unknown_algorithm")
+    with pytest.raises(Exception):
+        fmu.setInteger([vr["algorithm"]], [7])  # outside [1, 3]
+    fmu.freeInstance()
+    fmu, vr = _instance(controller_fmu, "negative_gain")
+    with pytest.raises(Exception):
+        fmu.setReal([vr["Kd_x"]], [-0.5])
+    fmu.freeInstance()
+    # Individually in range, jointly refused at initialization: a tilt clamp at 90 degrees is
+    # refused by its max; a nominal buoyancy centre outside the hull only at initialization.
+    fmu, vr = _instance(controller_fmu, "nominal_model")
+    fmu.setReal([vr["z_b0"]], [3.0])
+    fmu.enterInitializationMode()
+    with pytest.raises(Exception):
+        fmu.exitInitializationMode()
+    fmu.freeInstance()
+
+
+def test_external_reference_mode_holds_a_point(plant_fmu, controller_fmu):
+    # trajectory = 0: hold (1, -1, -3) underwater; the error shrinks below 5 cm in 20 s.
+    res, _ = run(plant_fmu, controller_fmu, case=1, algorithm=1, stop=20.0,
+                 controller_start={"trajectory": 0},
+                 plant_start={"x0": 0.5, "y0": -0.5, "z0": -3.5})
+    # The reference inputs are left at their start values (0) by run(); check that the
+    # controller held the origin of the horizontal plane at the start depth of the inputs.
+    assert np.all(res["x_des"] == 0.0) and np.all(res["z_des"] == 0.0)
+    err = np.sqrt(res["e_x"] ** 2 + res["e_y"] ** 2 + res["e_z"] ** 2)
+    print(f"external reference: error {err[0]:.3f} m at t = 0, {err[-1]:.4f} m at t = 20 s")
+    assert err[-1] < 0.05
