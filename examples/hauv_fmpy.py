@@ -79,23 +79,26 @@ def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
         u.fmu.enterInitializationMode()
     meas_p, meas_c = plant.refs(MEASURED), ctrl.refs(MEASURED)
     cmd_c, cmd_p = ctrl.refs(COMMANDS), plant.refs(COMMANDS)
+    # Initial values flow once, in the stepping order.
     ctrl.fmu.setReal(meas_c, plant.fmu.getReal(meas_p))
+    plant.fmu.setReal(cmd_p, ctrl.fmu.getReal(cmd_c))
     for u in (plant, ctrl):
         u.fmu.exitInitializationMode()
     rec_p, rec_c = plant.refs(record["plant"]), ctrl.refs(record["controller"])
     n = int(round(stop / step))
-    rows = []
-    for k in range(n + 1):
-        t = k * step
+    # Time in whole nanoseconds, as libcosim and the Rust master count it: t_k = k * step_ns / 1e9.
+    step_ns = int(round(step * 1e9))
+    # Row k holds every output at t_k = k * step once both instances reached it: the plant's state at
+    # t_k and the controller's command computed at t_(k-1) and held over [t_(k-1), t_k] (row 0: the
+    # initial values).
+    rows = [[0.0] + plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c)]
+    for k in range(n):
+        t = k * step_ns / 1e9
         ctrl.fmu.setReal(meas_c, plant.fmu.getReal(meas_p))
-        if k < n:
-            ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-            plant.fmu.setReal(cmd_p, ctrl.fmu.getReal(cmd_c))
-        # The row at t: plant state at t, command computed at t (held over [t, t + h]); the last row
-        # repeats the command of the final interval, as no step starts there.
-        rows.append([t] + plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c))
-        if k < n:
-            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        plant.fmu.setReal(cmd_p, ctrl.fmu.getReal(cmd_c))
+        plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        rows.append([(k + 1) * step_ns / 1e9] + plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c))
     for u in (plant, ctrl):
         u.fmu.terminate()
         u.fmu.freeInstance()

@@ -9,10 +9,11 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
+cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller
+cargo build --quiet --release -p cosim
 echo "== cargo test"
 # The fault-injection tests panic inside the FMU on purpose; without backtraces that is one line each.
 RUST_BACKTRACE=0 cargo test --workspace
-echo "== build-fmu"
-cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller
 echo "== pytest"
 .venv/bin/python -m pytest -q tests

@@ -43,11 +43,11 @@ def test_fmpy_closed_loop_equals_the_rust_crates(plant_fmu, controller_fmu, case
     res, _ = run(plant_fmu, controller_fmu, case=case, algorithm=algorithm, stop=stop)
     ref = rust_closed_loop(case, algorithm)
     n = len(res["time"])
-    # States at every point; commands up to the last but one point (the FMU run ends at `stop`, so
-    # its last row repeats the command held over the final interval).
+    # States at every point. A row of the FMU run holds the command of the interval that ends there
+    # (computed one step earlier); the Rust samples hold the command computed at their time.
     worst = max(
         max(np.max(np.abs(res[k] - ref[k][:n])) for k in ["x", "y", "z", "q0", "q1", "q2", "q3"]),
-        max(np.max(np.abs(res[k][:-1] - ref[k][:n - 1])) for k in ["thrust", "torque_x", "torque_y", "e_z"]),
+        max(np.max(np.abs(res[k][1:] - ref[k][:n - 1])) for k in ["thrust", "torque_x", "torque_y", "e_z"]),
     )
     print(f"case {case}, algorithm {algorithm}: max |fmpy FMUs - Rust crates| = {worst:.2e} over {n} points")
     assert worst < 1e-9

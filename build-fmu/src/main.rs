@@ -261,6 +261,114 @@ fn package(
     Ok(path)
 }
 
+/// The plant–controller contract of `interface.md`: measured signals and commands.
+const MEASURED: [&str; 13] = [
+    "x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "wx", "wy", "wz",
+];
+const COMMANDS: [&str; 4] = ["thrust", "torque_x", "torque_y", "torque_z"];
+
+/// Write `HauvSystem.ssp`: controller and plant wired by the interface contract, case 1 defaults.
+fn write_system_ssp(out: &Path) -> Result<PathBuf> {
+    use cosim::ssp::{ComponentOut, write};
+    use cosim::{Connection, Port, Value};
+    let component =
+        |name: &str, file: &str, parameters: Vec<(String, Value)>| -> Result<ComponentOut> {
+            let fmu = out.join(file);
+            let md = read_md(&fmu)?;
+            let connectors = md
+                .model_variables
+                .variables
+                .iter()
+                .filter(|v| {
+                    matches!(
+                        v.causality,
+                        model_description::Causality::Input | model_description::Causality::Output
+                    )
+                })
+                .map(|v| {
+                    let kind = if v.causality == model_description::Causality::Input {
+                        "input"
+                    } else {
+                        "output"
+                    };
+                    let ty = match v.base_type() {
+                        model_description::BaseType::Real => "Real",
+                        model_description::BaseType::Boolean => "Boolean",
+                        model_description::BaseType::String => "String",
+                        _ => "Integer",
+                    };
+                    (v.name.clone(), kind.to_string(), ty.to_string())
+                })
+                .collect();
+            Ok(ComponentOut {
+                name: name.into(),
+                fmu,
+                connectors,
+                parameters,
+            })
+        };
+    let controller = component(
+        "controller",
+        "HauvController.fmu",
+        vec![
+            ("algorithm".into(), Value::Integer(1)),
+            ("trajectory".into(), Value::Integer(1)),
+        ],
+    )?;
+    let plant = component(
+        "plant",
+        "HauvPlant.fmu",
+        vec![
+            ("x0".into(), Value::Real(2.5)),
+            ("y0".into(), Value::Real(0.5)),
+            ("z0".into(), Value::Real(-5.5)),
+        ],
+    )?;
+    let port = |i: &str, v: &str| Port {
+        instance: i.into(),
+        variable: v.into(),
+    };
+    let mut connections: Vec<Connection> = MEASURED
+        .iter()
+        .map(|v| Connection {
+            from: port("plant", v),
+            to: port("controller", v),
+        })
+        .collect();
+    connections.extend(COMMANDS.iter().map(|v| Connection {
+        from: port("controller", v),
+        to: port("plant", v),
+    }));
+    let path = out.join("HauvSystem.ssp");
+    write(
+        &path,
+        "HauvSystem",
+        &[controller, plant],
+        &connections,
+        0.0,
+        50.0,
+    )
+    .with_context(|| format!("cannot write {}", path.display()))?;
+    println!(
+        "wrote {} (controller + plant, {} connections, case 1 defaults)",
+        path.display(),
+        connections.len()
+    );
+    Ok(path)
+}
+
+fn read_md(fmu: &Path) -> Result<ModelDescription> {
+    let f = std::fs::File::open(fmu).with_context(|| format!("cannot open {}", fmu.display()))?;
+    let mut z = zip::ZipArchive::new(f)
+        .with_context(|| format!("{} is not a ZIP archive", fmu.display()))?;
+    let mut e = z
+        .by_name("modelDescription.xml")
+        .with_context(|| format!("{} has no modelDescription.xml", fmu.display()))?;
+    let mut xml = String::new();
+    std::io::Read::read_to_string(&mut e, &mut xml)?;
+    Ok(ModelDescription::from_xml(&xml)?)
+}
+
 fn run(cli: Cli) -> Result<()> {
     let names: Vec<String> = if cli.packages.is_empty() {
         DEFAULT_PACKAGES.iter().map(|s| s.to_string()).collect()
@@ -292,6 +400,14 @@ fn run(cli: Cli) -> Result<()> {
     let (date, unix) = build_date()?;
     for p in &pkgs {
         package(p, &bin_dir, &cli.out, &date, unix)?;
+    }
+    if pkgs
+        .iter()
+        .any(|p| p.name == "fmu-plant" || p.name == "fmu-controller")
+        && cli.out.join("HauvPlant.fmu").is_file()
+        && cli.out.join("HauvController.fmu").is_file()
+    {
+        write_system_ssp(&cli.out)?;
     }
     Ok(())
 }

@@ -50,9 +50,12 @@ pub fn run(case: Case, algorithm: Algorithm, dt: f64, max_step: f64) -> Vec<Samp
     let mut ctl = Controller::new(algorithm, Gains::default(), nominal);
     let mut s = State::at_rest(p0, initial_euler());
     let n = (stop / dt).round() as usize;
+    // Time in whole nanoseconds, as the master (and libcosim) count it, so that every runner passes
+    // bit-identical times to the same code.
+    let step_ns = (dt * 1e9).round() as i64;
     let mut out = Vec::with_capacity(n + 1);
     for k in 0..=n {
-        let t = k as f64 * dt;
+        let t = (k as i64 * step_ns) as f64 / 1e9;
         let meas = Measurement {
             p: s.p,
             v: s.inertial_velocity(),

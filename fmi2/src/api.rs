@@ -63,6 +63,8 @@ struct SnapshotBox<M: Model> {
 /// One FMU instance; `fmi2Component` points to it.
 pub struct Instance<M: Model> {
     magic: u64,
+    /// The table's declarations, evaluated once per instance (the hot paths look them up by vr).
+    defs: Vec<crate::VarDef>,
     log: Logger,
     guid: String,
     resource_dir: Option<PathBuf>,
@@ -75,6 +77,7 @@ impl<M: Model> Instance<M> {
     fn fresh(log: Logger, guid: String, resource_dir: Option<PathBuf>) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
+            defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
             log,
             guid,
             resource_dir,
@@ -134,13 +137,12 @@ impl<M: Model> Instance<M> {
         ty_name: &str,
     ) -> Result<(), Fail> {
         for &vr in vrs {
-            let Some(v) = M::Var::ALL.get(vr as usize) else {
+            let Some(d) = self.defs.get(vr as usize) else {
                 return err(format!(
                     "unknown value reference {vr} (this FMU has 0..{})",
-                    M::Var::ALL.len()
+                    self.defs.len()
                 ));
             };
-            let d = v.def();
             if !ty(&d.start) {
                 return err(format!(
                     "value reference {vr} (\"{}\") is not of type {ty_name}",
@@ -159,7 +161,7 @@ impl<M: Model> Instance<M> {
             ));
         };
         for &vr in vrs {
-            let d = M::Var::ALL[vr as usize].def();
+            let d = &self.defs[vr as usize];
             if !d.settable_in(phase) {
                 return err(format!(
                     "\"{}\" (causality {:?}, variability {:?}) cannot be set in state {:?}",
@@ -171,7 +173,7 @@ impl<M: Model> Instance<M> {
     }
 
     fn check_range(&self, vr: u32, x: f64) -> Result<(), Fail> {
-        let d = M::Var::ALL[vr as usize].def();
+        let d = &self.defs[vr as usize];
         if let Some(m) = d.min.filter(|m| x < *m) {
             return err(format!("\"{}\" = {x} is below its minimum {m}", d.name));
         }
@@ -670,7 +672,7 @@ pub unsafe fn set_real<M: Model>(
             inst.check_settable(vrs)?;
             for (&r, &x) in vrs.iter().zip(vals) {
                 if !x.is_finite() {
-                    let name = M::Var::ALL[r as usize].def().name;
+                    let name = inst.defs[r as usize].name;
                     return err(format!("\"{name}\" = {x}: non-finite values are refused"));
                 }
                 inst.check_range(r, x)?;
@@ -1126,13 +1128,12 @@ pub unsafe fn do_step<M: Model>(
                 }
                 Err(StepError::Error(reason)) => return err(reason),
             }
-            for (v, x) in M::Var::ALL.iter().zip(&cur.values.reals) {
-                if matches!(v.def().start, Start::Real(_)) && !x.is_finite() {
-                    return err(format!(
-                        "\"{}\" became {x} in the step from {t} to {end}",
-                        v.def().name
-                    ));
-                }
+            // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
+            if let Some(i) = cur.values.reals.iter().position(|x| !x.is_finite()) {
+                return err(format!(
+                    "\"{}\" became {} in the step from {t} to {end}",
+                    inst.defs[i].name, cur.values.reals[i]
+                ));
             }
             cur.time = end;
             cur.last_successful_time = end;

@@ -1,0 +1,505 @@
+//! Loading an FMI 2.0 Co-Simulation FMU and driving one instance of it.
+
+use crate::Error;
+use crate::archive::{Limits, extract};
+use fmi_sys::fmi2 as sys;
+use model_description::ModelDescription;
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+macro_rules! api {
+    ($($f:ident : $ty:ident),* $(,)?) => {
+        /// Every FMI 2.0 CS function of a loaded binary. All are resolved at open time, so an FMU
+        /// that lacks one is refused with its name, even if this master never calls it.
+        #[allow(non_snake_case, dead_code)]
+        struct Api { $($f: <sys::$ty as FnOf>::F,)* }
+
+        impl Api {
+            fn resolve(lib: &libloading::Library, path: &Path) -> Result<Api, Error> {
+                Ok(Api { $($f: {
+                    // SAFETY: the symbol, when present, has the header's type (an FMU's contract).
+                    let sym = unsafe { lib.get::<sys::$ty>(concat!(stringify!($f), "\0").as_bytes()) };
+                    match sym.ok().and_then(|s| *s) {
+                        Some(f) => f,
+                        None => return Err(Error::MissingSymbol {
+                            path: path.to_path_buf(),
+                            symbol: stringify!($f).into(),
+                        }),
+                    }
+                },)* })
+            }
+        }
+    };
+}
+
+/// The function type inside bindgen's `Option<fn>` aliases.
+trait FnOf {
+    type F: Copy;
+}
+impl<F: Copy> FnOf for Option<F> {
+    type F = F;
+}
+
+api! {
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
+    fmi2GetVersion: fmi2GetVersionTYPE,
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
+    fmi2Instantiate: fmi2InstantiateTYPE,
+    fmi2FreeInstance: fmi2FreeInstanceTYPE,
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
+    fmi2Terminate: fmi2TerminateTYPE,
+    fmi2Reset: fmi2ResetTYPE,
+    fmi2GetReal: fmi2GetRealTYPE,
+    fmi2GetInteger: fmi2GetIntegerTYPE,
+    fmi2GetBoolean: fmi2GetBooleanTYPE,
+    fmi2GetString: fmi2GetStringTYPE,
+    fmi2SetReal: fmi2SetRealTYPE,
+    fmi2SetInteger: fmi2SetIntegerTYPE,
+    fmi2SetBoolean: fmi2SetBooleanTYPE,
+    fmi2SetString: fmi2SetStringTYPE,
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
+    fmi2DoStep: fmi2DoStepTYPE,
+    fmi2CancelStep: fmi2CancelStepTYPE,
+    fmi2GetStatus: fmi2GetStatusTYPE,
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
+}
+
+/// The platform folder of FMI 2.0 binaries for this host, and the library extension.
+pub fn platform() -> (&'static str, &'static str) {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86") => ("linux32", "so"),
+        ("macos", "aarch64") => ("aarch64-darwin", "dylib"),
+        ("macos", _) => ("darwin64", "dylib"),
+        ("windows", "x86") => ("win32", "dll"),
+        ("windows", _) => ("win64", "dll"),
+        _ => ("linux64", "so"),
+    }
+}
+
+/// An opened FMU: its extracted folder, its description and its loaded binary.
+pub struct Fmu {
+    /// The .fmu file.
+    pub path: PathBuf,
+    /// The parsed modelDescription.xml.
+    pub md: ModelDescription,
+    /// modelIdentifier of the Co-Simulation interface.
+    pub model_identifier: String,
+    api: Api,
+    // Dropped after `api` (whose pointers point into it) and before the folder is removed.
+    _lib: libloading::Library,
+    dir: tempfile::TempDir,
+}
+
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Fmu({}, {})", self.path.display(), self.model_identifier)
+    }
+}
+
+impl Fmu {
+    /// Unpack, read and load an FMU. Errors name the file and what is wrong with it.
+    pub fn open(path: &Path) -> Result<Arc<Fmu>, Error> {
+        let dir = tempfile::Builder::new()
+            .prefix("cosim-fmu-")
+            .tempdir()
+            .map_err(|e| Error::Io(format!("cannot create a temporary folder: {e}")))?;
+        extract(path, dir.path(), Limits::default())?;
+        let xml_path = dir.path().join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&xml_path).map_err(|_| Error::Archive {
+            path: path.to_path_buf(),
+            reason: "contains no modelDescription.xml".into(),
+        })?;
+        let md = ModelDescription::from_xml(&xml).map_err(|e| Error::ModelDescription {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        let id = md
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.clone())
+            .ok_or_else(|| Error::ModelDescription {
+                path: path.to_path_buf(),
+                reason: "the FMU has no CoSimulation interface".into(),
+            })?;
+        let (plat, ext) = platform();
+        let bin = dir
+            .path()
+            .join("binaries")
+            .join(plat)
+            .join(format!("{id}.{ext}"));
+        if !bin.is_file() {
+            return Err(Error::Library {
+                path: path.to_path_buf(),
+                reason: format!("no binary binaries/{plat}/{id}.{ext} for this platform"),
+            });
+        }
+        // SAFETY: loading a shared library runs its initialisers; that is what opening an FMU means,
+        // and the archive came from the user who asked to run it.
+        let lib = unsafe { libloading::Library::new(&bin) }.map_err(|e| Error::Library {
+            path: path.to_path_buf(),
+            reason: format!("cannot load binaries/{plat}/{id}.{ext}: {e}"),
+        })?;
+        let api = Api::resolve(&lib, path)?;
+        // SAFETY: fmi2GetVersion takes no arguments and returns a static string.
+        let version = unsafe { CStr::from_ptr((api.fmi2GetVersion)()) }
+            .to_string_lossy()
+            .into_owned();
+        if version != "2.0" {
+            return Err(Error::Library {
+                path: path.to_path_buf(),
+                reason: format!("fmi2GetVersion returns \"{version}\", expected \"2.0\""),
+            });
+        }
+        Ok(Arc::new(Fmu {
+            path: path.to_path_buf(),
+            md,
+            model_identifier: id,
+            api,
+            _lib: lib,
+            dir,
+        }))
+    }
+
+    /// The `file://` URI of the extracted resources folder.
+    pub fn resource_uri(&self) -> String {
+        let p = self.dir.path().join("resources");
+        let mut s = String::from("file://");
+        for b in p.to_string_lossy().bytes() {
+            match b {
+                b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
+                    s.push(b as char)
+                }
+                _ => s.push_str(&format!("%{b:02X}")),
+            }
+        }
+        s
+    }
+}
+
+/// Messages an instance logged.
+#[derive(Debug, Default)]
+pub struct LogBook {
+    /// (status, category, message).
+    pub messages: Mutex<Vec<(i32, String, String)>>,
+    /// Also print messages with status warning and worse to stderr.
+    pub echo: bool,
+}
+
+unsafe extern "C" {
+    /// The variadic logger of `logger.c`, declared with the header's types (an `fmi2Status` is a C
+    /// enum, passed like the shim's `int`).
+    fn cosim_logger(
+        env: sys::fmi2ComponentEnvironment,
+        instance: sys::fmi2String,
+        status: sys::fmi2Status,
+        category: sys::fmi2String,
+        format: sys::fmi2String,
+        ...
+    );
+}
+
+/// Called by the C shim with the formatted message.
+///
+/// # Safety
+/// `env` is the `LogBook` pointer given at instantiation; the strings are NUL-terminated or null.
+#[unsafe(no_mangle)]
+unsafe extern "C" fn cosim_log_sink(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: i32,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: non-null and NUL-terminated, per the FMI logger contract.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: `env` is the Arc<LogBook> pointer the instance keeps alive while it exists.
+    let book = unsafe { &*(env as *const LogBook) };
+    let (inst, cat, msg) = (text(instance), text(category), text(message));
+    if book.echo && status >= 1 {
+        eprintln!("[{inst}] {cat}: {msg}");
+    }
+    if let Ok(mut m) = book.messages.lock()
+        && m.len() < 10_000
+    {
+        m.push((status, cat, msg));
+    }
+}
+
+/// How often each kind of call was made.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Counts {
+    /// fmi2DoStep calls.
+    pub do_step: u64,
+    /// fmi2Get* calls.
+    pub get: u64,
+    /// fmi2Set* calls.
+    pub set: u64,
+}
+
+/// One running instance of an FMU.
+pub struct Instance {
+    /// The FMU.
+    pub fmu: Arc<Fmu>,
+    /// The instance name.
+    pub name: String,
+    comp: sys::fmi2Component,
+    _cname: CString,
+    _callbacks: Box<sys::fmi2CallbackFunctions>,
+    /// What the FMU logged.
+    pub log: Arc<LogBook>,
+    /// Call counts.
+    pub counts: Counts,
+}
+
+// SAFETY: an FMU with canBeInstantiatedOnlyOncePerProcess = false lets separate instances run in
+// separate threads; one Instance is only ever used by the thread that owns it.
+unsafe impl Send for Instance {}
+
+fn status_name(s: sys::fmi2Status) -> &'static str {
+    match s {
+        sys::fmi2Status_fmi2OK => "fmi2OK",
+        sys::fmi2Status_fmi2Warning => "fmi2Warning",
+        sys::fmi2Status_fmi2Discard => "fmi2Discard",
+        sys::fmi2Status_fmi2Error => "fmi2Error",
+        sys::fmi2Status_fmi2Fatal => "fmi2Fatal",
+        sys::fmi2Status_fmi2Pending => "fmi2Pending",
+        _ => "unknown status",
+    }
+}
+
+impl Instance {
+    /// Instantiate `fmu` as a Co-Simulation slave named `name`.
+    pub fn new(fmu: Arc<Fmu>, name: &str, echo: bool) -> Result<Instance, Error> {
+        let log = Arc::new(LogBook {
+            messages: Mutex::new(Vec::new()),
+            echo,
+        });
+        let logger: sys::fmi2CallbackLogger = Some(cosim_logger);
+        let callbacks = Box::new(sys::fmi2CallbackFunctions {
+            logger,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: Arc::as_ptr(&log) as *mut c_void,
+        });
+        let cname = CString::new(name)
+            .map_err(|_| Error::System(format!("instance name \"{name}\" contains NUL")))?;
+        let guid = CString::new(fmu.md.guid.clone()).map_err(|_| Error::ModelDescription {
+            path: fmu.path.clone(),
+            reason: "the GUID contains NUL".into(),
+        })?;
+        let uri = CString::new(fmu.resource_uri()).unwrap_or_default();
+        // SAFETY: every pointer is valid for the call; the callbacks and name outlive the instance.
+        let comp = unsafe {
+            (fmu.api.fmi2Instantiate)(
+                cname.as_ptr(),
+                sys::fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        if comp.is_null() {
+            let msgs: Vec<String> = log
+                .messages
+                .lock()
+                .map(|m| m.iter().map(|x| x.2.clone()).collect())
+                .unwrap_or_default();
+            return Err(Error::Instantiate {
+                instance: name.into(),
+                path: fmu.path.clone(),
+                reason: if msgs.is_empty() {
+                    "fmi2Instantiate returned NULL".into()
+                } else {
+                    msgs.join("; ")
+                },
+            });
+        }
+        Ok(Instance {
+            fmu,
+            name: name.into(),
+            comp,
+            _cname: cname,
+            _callbacks: callbacks,
+            log,
+            counts: Counts::default(),
+        })
+    }
+
+    /// The last message the FMU logged, for error reports.
+    pub fn last_message(&self) -> Option<String> {
+        self.log
+            .messages
+            .lock()
+            .ok()
+            .and_then(|m| m.last().map(|x| x.2.clone()))
+    }
+
+    fn check(&self, function: &str, s: sys::fmi2Status) -> Result<(), Error> {
+        if s == sys::fmi2Status_fmi2OK || s == sys::fmi2Status_fmi2Warning {
+            return Ok(());
+        }
+        Err(Error::Fmi {
+            instance: self.name.clone(),
+            function: function.into(),
+            status: status_name(s).into(),
+            message: self.last_message().unwrap_or_default(),
+        })
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error> {
+        // SAFETY: live instance.
+        let s = unsafe {
+            (self.fmu.api.fmi2SetupExperiment)(
+                self.comp,
+                0,
+                0.0,
+                start,
+                i32::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi2SetupExperiment", s)
+    }
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<(), Error> {
+        // SAFETY: live instance.
+        let s = unsafe { (self.fmu.api.fmi2EnterInitializationMode)(self.comp) };
+        self.check("fmi2EnterInitializationMode", s)
+    }
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), Error> {
+        // SAFETY: live instance.
+        let s = unsafe { (self.fmu.api.fmi2ExitInitializationMode)(self.comp) };
+        self.check("fmi2ExitInitializationMode", s)
+    }
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<(), Error> {
+        // SAFETY: live instance.
+        let s = unsafe { (self.fmu.api.fmi2Terminate)(self.comp) };
+        self.check("fmi2Terminate", s)
+    }
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        self.counts.do_step += 1;
+        // SAFETY: live instance.
+        let s = unsafe { (self.fmu.api.fmi2DoStep)(self.comp, t, h, 1) };
+        self.check("fmi2DoStep", s)
+    }
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
+        debug_assert_eq!(vr.len(), out.len());
+        self.counts.get += 1;
+        // SAFETY: arrays of equal length.
+        let s = unsafe {
+            (self.fmu.api.fmi2GetReal)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
+        };
+        self.check("fmi2GetReal", s)
+    }
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), Error> {
+        self.counts.set += 1;
+        // SAFETY: arrays of equal length.
+        let s = unsafe { (self.fmu.api.fmi2SetReal)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetReal", s)
+    }
+    /// fmi2GetInteger.
+    pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        self.counts.get += 1;
+        // SAFETY: arrays of equal length.
+        let s = unsafe {
+            (self.fmu.api.fmi2GetInteger)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
+        };
+        self.check("fmi2GetInteger", s)
+    }
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<(), Error> {
+        self.counts.set += 1;
+        // SAFETY: arrays of equal length.
+        let s =
+            unsafe { (self.fmu.api.fmi2SetInteger)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetInteger", s)
+    }
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        self.counts.get += 1;
+        // SAFETY: arrays of equal length.
+        let s = unsafe {
+            (self.fmu.api.fmi2GetBoolean)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
+        };
+        self.check("fmi2GetBoolean", s)
+    }
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vr: &[u32], v: &[i32]) -> Result<(), Error> {
+        self.counts.set += 1;
+        // SAFETY: arrays of equal length.
+        let s =
+            unsafe { (self.fmu.api.fmi2SetBoolean)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetBoolean", s)
+    }
+    /// fmi2SetString (one value).
+    pub fn set_string(&mut self, vr: u32, v: &str) -> Result<(), Error> {
+        self.counts.set += 1;
+        let c = CString::new(v)
+            .map_err(|_| Error::System(format!("string value \"{v}\" contains NUL")))?;
+        let p = [c.as_ptr()];
+        // SAFETY: one valid string pointer.
+        let s = unsafe { (self.fmu.api.fmi2SetString)(self.comp, [vr].as_ptr(), 1, p.as_ptr()) };
+        self.check("fmi2SetString", s)
+    }
+    /// fmi2GetString (one value, copied).
+    pub fn get_string(&mut self, vr: u32) -> Result<String, Error> {
+        self.counts.get += 1;
+        let mut p: [sys::fmi2String; 1] = [std::ptr::null()];
+        // SAFETY: one out pointer.
+        let s =
+            unsafe { (self.fmu.api.fmi2GetString)(self.comp, [vr].as_ptr(), 1, p.as_mut_ptr()) };
+        self.check("fmi2GetString", s)?;
+        if p[0].is_null() {
+            return Ok(String::new());
+        }
+        // SAFETY: the FMU returned a NUL-terminated string valid until the next call.
+        Ok(unsafe { CStr::from_ptr(p[0]) }
+            .to_string_lossy()
+            .into_owned())
+    }
+    /// fmi2Reset.
+    pub fn reset(&mut self) -> Result<(), Error> {
+        // SAFETY: live instance.
+        let s = unsafe { (self.fmu.api.fmi2Reset)(self.comp) };
+        self.check("fmi2Reset", s)
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // SAFETY: live instance, freed exactly once.
+        unsafe { (self.fmu.api.fmi2FreeInstance)(self.comp) };
+    }
+}

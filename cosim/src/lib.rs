@@ -1,0 +1,128 @@
+//! A small FMI 2.0 Co-Simulation master.
+//!
+//! - [`fmu`]: open any FMI 2.0 CS FMU (safe unzip in [`archive`], modelDescription.xml through the
+//!   `model-description` crate, every function resolved from the binary), instantiate it with a
+//!   logger, drive it, unload it;
+//! - [`system`]: a system of instances, parameters and connections from a TOML file, or from an
+//!   SSP 1.0 archive ([`ssp`]);
+//! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
+//!   Jacobi or Gauss–Seidel coupling and record CSV;
+//! - [`sweep`]: run N variants of a system in parallel.
+
+pub mod archive;
+pub mod execution;
+pub mod fmu;
+pub mod ssp;
+pub mod sweep;
+pub mod system;
+
+pub use execution::{Outcome, Plan, RunOptions, open_fmus, plan};
+pub use fmu::{Fmu, Instance};
+pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong, with the file, instance, variable or time it concerns.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A bad archive.
+    #[error("{path}: {reason}")]
+    Archive {
+        /// The archive.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A bad modelDescription.xml.
+    #[error("{path}: modelDescription.xml: {reason}")]
+    ModelDescription {
+        /// The FMU.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The binary cannot be loaded.
+    #[error("{path}: {reason}")]
+    Library {
+        /// The FMU.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A function is missing from the binary.
+    #[error("{path}: the binary does not export {symbol}")]
+    MissingSymbol {
+        /// The FMU.
+        path: PathBuf,
+        /// The function.
+        symbol: String,
+    },
+    /// fmi2Instantiate failed.
+    #[error("instance \"{instance}\" of {path}: {reason}")]
+    Instantiate {
+        /// Instance name.
+        instance: String,
+        /// The FMU.
+        path: PathBuf,
+        /// What the FMU logged.
+        reason: String,
+    },
+    /// An FMI call returned an error status.
+    #[error("instance \"{instance}\": {function} returned {status}{}", if message.is_empty() { String::new() } else { format!(": {message}") })]
+    Fmi {
+        /// Instance name.
+        instance: String,
+        /// The function, with the time for fmi2DoStep.
+        function: String,
+        /// The status.
+        status: String,
+        /// The FMU's last log message.
+        message: String,
+    },
+    /// The run passed its wall-clock limit.
+    #[error("stopped at t = {time} s: the wall-clock limit was reached")]
+    Deadline {
+        /// Simulated time reached.
+        time: f64,
+    },
+    /// A bad system description or command line.
+    #[error("{0}")]
+    System(String),
+    /// Input/output.
+    #[error("{0}")]
+    Io(String),
+}
+
+impl Error {
+    /// Attach the communication point to an FMI error.
+    pub fn at(self, t: f64) -> Error {
+        match self {
+            Error::Fmi {
+                instance,
+                function,
+                status,
+                message,
+            } => Error::Fmi {
+                instance,
+                function: format!("{function} at t = {t}"),
+                status,
+                message,
+            },
+            e => e,
+        }
+    }
+
+    /// The process exit code the CLI uses for this error (documented in the README).
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Fmi { .. } | Error::Instantiate { .. } => 1,
+            Error::Deadline { .. } => 3,
+            Error::Archive { .. }
+            | Error::ModelDescription { .. }
+            | Error::Library { .. }
+            | Error::MissingSymbol { .. } => 4,
+            Error::System(_) => 2,
+            Error::Io(_) => 5,
+        }
+    }
+}

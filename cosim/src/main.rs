@@ -1,0 +1,236 @@
+//! `cosim`: run FMI 2.0 Co-Simulation systems from a TOML system file or an SSP archive.
+//!
+//! Exit codes: 0 success; 1 an FMU failed during the run (the CSV keeps the rows so far);
+//! 2 a bad system file or command line; 3 the wall-clock limit was reached (rows kept);
+//! 4 a bad or unloadable FMU/SSP archive; 5 an input/output error.
+
+use clap::{Parser, Subcommand};
+use cosim::{Algorithm, Error, RunOptions, System, open_fmus, plan};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(version, about = "A small FMI 2.0 Co-Simulation master")]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(clap::Args, Clone)]
+struct Common {
+    /// The system: a .toml system file or a .ssp archive.
+    system: PathBuf,
+    /// Override a parameter or start value: instance.variable=value (repeatable).
+    #[arg(long = "set", value_name = "INST.VAR=VALUE")]
+    set: Vec<String>,
+    /// Coupling scheme (overrides the file).
+    #[arg(long, value_parser = ["jacobi", "gauss-seidel"])]
+    algorithm: Option<String>,
+    /// Communication step in s (required for an SSP without one; overrides the file).
+    #[arg(long)]
+    step: Option<f64>,
+    /// Stop time in s (overrides the file).
+    #[arg(long)]
+    stop: Option<f64>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Check a system against its FMUs without running it.
+    Check {
+        #[command(flatten)]
+        common: Common,
+    },
+    /// Run a system and write its CSV.
+    Run {
+        #[command(flatten)]
+        common: Common,
+        /// CSV output (overrides the file's `output`).
+        #[arg(long, short)]
+        output: Option<PathBuf>,
+        /// Stop with exit code 3 if the run takes longer than this many seconds of wall time.
+        #[arg(long)]
+        timeout: Option<f64>,
+        /// Print FMU warnings and errors as they are logged.
+        #[arg(long)]
+        verbose: bool,
+    },
+    /// Run variants of a system in parallel: one CSV per run and a summary.csv.
+    Sweep {
+        #[command(flatten)]
+        common: Common,
+        /// inst.var=a:b (integers a..=b) or inst.var=v1,v2,... ; several --vary give their product.
+        #[arg(long, required = true)]
+        vary: Vec<String>,
+        /// Folder for the CSV files.
+        #[arg(long, default_value = "sweep")]
+        out_dir: PathBuf,
+        /// Worker threads.
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
+    },
+}
+
+/// A system file read, with an SSP's temporary folder kept alive.
+fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
+    let is_ssp = c
+        .system
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
+    let (mut sys, keep) = if is_ssp {
+        let ssp = cosim::ssp::read(&c.system, c.step.unwrap_or(0.002))?;
+        (ssp.system.clone(), Some(ssp))
+    } else {
+        (System::from_toml_file(&c.system)?, None)
+    };
+    if let Some(h) = c.step {
+        sys.step = h;
+    }
+    if let Some(t) = c.stop {
+        sys.stop = t;
+    }
+    if let Some(a) = &c.algorithm {
+        sys.algorithm = if a == "jacobi" {
+            Algorithm::Jacobi
+        } else {
+            Algorithm::GaussSeidel
+        };
+    }
+    for s in &c.set {
+        sys.set(s)?;
+    }
+    Ok((sys, keep))
+}
+
+fn summary_line(name: &str, counts: &cosim::fmu::Counts) -> String {
+    format!(
+        "  {name}: {} doStep, {} get, {} set",
+        counts.do_step, counts.get, counts.set
+    )
+}
+
+fn run(cli: Cli) -> Result<(), Error> {
+    match cli.command {
+        Cmd::Check { common } => {
+            let (sys, _keep) = load(&common)?;
+            let fmus = open_fmus(&sys)?;
+            let p = plan(&sys, &fmus)?;
+            for w in &p.warnings {
+                eprintln!("warning: {w}");
+            }
+            println!(
+                "{}: {} instances, {} connections, {} steps of {} s; Gauss-Seidel order {:?}: OK",
+                common.system.display(),
+                sys.instances.len(),
+                sys.connections.len(),
+                ((sys.stop - sys.start) / sys.step).round(),
+                sys.step,
+                p.order
+                    .iter()
+                    .map(|&k| sys.instances[k].name.as_str())
+                    .collect::<Vec<_>>()
+            );
+            Ok(())
+        }
+        Cmd::Run {
+            common,
+            output,
+            timeout,
+            verbose,
+        } => {
+            let t_open = Instant::now();
+            let (sys, _keep) = load(&common)?;
+            let fmus = open_fmus(&sys)?;
+            let open_s = t_open.elapsed().as_secs_f64();
+            let mut p = plan(&sys, &fmus)?;
+            for w in &p.warnings {
+                eprintln!("warning: {w}");
+            }
+            let out = output.or(sys.output.clone());
+            let mut file = match &out {
+                Some(path) => {
+                    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                        std::fs::create_dir_all(d)
+                            .map_err(|e| Error::Io(format!("{}: {e}", d.display())))?;
+                    }
+                    Some(std::io::BufWriter::new(
+                        std::fs::File::create(path)
+                            .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?,
+                    ))
+                }
+                None => None,
+            };
+            let opts = RunOptions {
+                deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
+                progress: std::io::stderr().is_terminal(),
+                echo_log: verbose,
+            };
+            let o = p.run(file.as_mut().map(|f| f as &mut dyn std::io::Write), &opts)?;
+            let sim = o.time - sys.start;
+            println!(
+                "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {} rows{}",
+                common.system.display(),
+                o.time,
+                o.wall.as_secs_f64(),
+                sim / o.wall.as_secs_f64().max(1e-12),
+                open_s,
+                o.rows,
+                out.as_ref()
+                    .map(|p| format!(" -> {}", p.display()))
+                    .unwrap_or_default()
+            );
+            for (n, c) in &o.counts {
+                println!("{}", summary_line(n, c));
+            }
+            match o.error {
+                Some(e) => Err(e),
+                None => Ok(()),
+            }
+        }
+        Cmd::Sweep {
+            common,
+            vary,
+            out_dir,
+            jobs,
+        } => {
+            let (sys, _keep) = load(&common)?;
+            let mut variants: Vec<Vec<String>> = vec![vec![]];
+            for v in &vary {
+                let values = cosim::sweep::expand(v)?;
+                variants = variants
+                    .into_iter()
+                    .flat_map(|prefix| {
+                        values
+                            .iter()
+                            .map(move |a| [prefix.clone(), vec![a.clone()]].concat())
+                    })
+                    .collect();
+            }
+            let t0 = Instant::now();
+            let res = cosim::sweep::run(&sys, &variants, &out_dir, jobs)?;
+            let failed = res.iter().filter(|r| r.error.is_some()).count();
+            println!(
+                "{} runs on {jobs} threads in {:.3} s wall; {failed} failed; summary: {}",
+                res.len(),
+                t0.elapsed().as_secs_f64(),
+                Path::new(&out_dir).join("summary.csv").display()
+            );
+            if failed > 0 {
+                return Err(Error::System(format!(
+                    "{failed} of {} runs failed (see summary.csv)",
+                    res.len()
+                )));
+            }
+            Ok(())
+        }
+    }
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("cosim: error: {e}");
+        std::process::exit(e.exit_code());
+    }
+}

@@ -1,0 +1,303 @@
+//! SSP 1.0: read a `.ssp` (SystemStructure.ssd with components, connections and parameter bindings
+//! to `.ssv` files) into a [`System`], and write one.
+
+use crate::Error;
+use crate::archive::{Limits, extract};
+use crate::system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
+use quick_xml::events::{BytesStart, Event};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+
+fn attrs(e: &BytesStart) -> Result<BTreeMap<String, String>, String> {
+    let mut m = BTreeMap::new();
+    for a in e.attributes() {
+        let a = a.map_err(|e| e.to_string())?;
+        let key = a.key.local_name().as_ref().to_owned();
+        let val = a
+            .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+            .map_err(|e| e.to_string())?
+            .into_owned();
+        m.insert(key, val);
+    }
+    Ok(m)
+}
+
+fn local(e: &BytesStart) -> String {
+    e.local_name().as_ref().to_owned()
+}
+
+/// Parameter values of an `.ssv` file.
+fn read_ssv(path: &Path) -> Result<BTreeMap<String, Value>, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::System(format!("cannot read {}: {e}", path.display())))?;
+    let mut r = quick_xml::Reader::from_str(&text);
+    let mut out = BTreeMap::new();
+    let mut current: Option<String> = None;
+    loop {
+        let ev = r
+            .read_event()
+            .map_err(|e| Error::System(format!("{}: {e}", path.display())))?;
+        match ev {
+            Event::Start(e) | Event::Empty(e) => {
+                let a = attrs(&e).map_err(|m| Error::System(format!("{}: {m}", path.display())))?;
+                let name = local(&e);
+                match name.as_str() {
+                    "Parameter" => current = a.get("name").cloned(),
+                    "Real" | "Integer" | "Boolean" | "String" | "Enumeration" => {
+                        if let (Some(p), Some(v)) = (&current, a.get("value")) {
+                            let value = match name.as_str() {
+                                "Real" => Value::Real(v.parse().map_err(|_| {
+                                    Error::System(format!(
+                                        "{}: {p} = \"{v}\" is not a Real",
+                                        path.display()
+                                    ))
+                                })?),
+                                "Integer" => Value::Integer(v.parse().map_err(|_| {
+                                    Error::System(format!(
+                                        "{}: {p} = \"{v}\" is not an Integer",
+                                        path.display()
+                                    ))
+                                })?),
+                                "Boolean" => Value::Boolean(matches!(v.as_str(), "true" | "1")),
+                                _ => Value::String(v.clone()),
+                            };
+                            out.insert(p.clone(), value);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Event::End(e) if e.local_name().as_ref() == "Parameter" => current = None,
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+/// An SSP unpacked into a temporary folder, and the system it describes. Keep it alive while the
+/// system runs: the FMUs live in its folder.
+pub struct Ssp {
+    /// The system (Gauss–Seidel order = order of the components in the file).
+    pub system: System,
+    _dir: tempfile::TempDir,
+}
+
+/// Read `path` (.ssp). SSP 1.0 has no communication step; `step` gives it.
+pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
+    let dir = tempfile::Builder::new()
+        .prefix("cosim-ssp-")
+        .tempdir()
+        .map_err(|e| Error::Io(format!("cannot create a temporary folder: {e}")))?;
+    extract(path, dir.path(), Limits::default())?;
+    let ssd = dir.path().join("SystemStructure.ssd");
+    let text = std::fs::read_to_string(&ssd).map_err(|_| Error::Archive {
+        path: path.to_path_buf(),
+        reason: "contains no SystemStructure.ssd".into(),
+    })?;
+    let err = |m: String| Error::System(format!("{}: SystemStructure.ssd: {m}", path.display()));
+    let mut r = quick_xml::Reader::from_str(&text);
+    let mut instances: Vec<InstanceSpec> = Vec::new();
+    let mut connections = Vec::new();
+    let (mut start, mut stop) = (0.0, None::<f64>);
+    let mut depth_in_component = false;
+    loop {
+        match r.read_event().map_err(|e| err(e.to_string()))? {
+            Event::Start(e) | Event::Empty(e) => {
+                let a = attrs(&e).map_err(err)?;
+                match local(&e).as_str() {
+                    "Component" => {
+                        let name = a
+                            .get("name")
+                            .cloned()
+                            .ok_or_else(|| err("a Component has no name".into()))?;
+                        let source = a
+                            .get("source")
+                            .ok_or_else(|| err(format!("Component \"{name}\" has no source")))?;
+                        instances.push(InstanceSpec {
+                            name,
+                            fmu: dir.path().join(source),
+                            parameters: BTreeMap::new(),
+                        });
+                        depth_in_component = true;
+                    }
+                    "ParameterBinding" if depth_in_component => {
+                        if let (Some(src), Some(inst)) = (a.get("source"), instances.last_mut()) {
+                            let values = read_ssv(&dir.path().join(src))?;
+                            inst.parameters.extend(values);
+                        }
+                    }
+                    "Connection" => {
+                        let get = |k: &str| {
+                            a.get(k).cloned().ok_or_else(|| err(format!("a Connection has no {k} (system-level connectors are not supported)")))
+                        };
+                        connections.push(Connection {
+                            from: Port {
+                                instance: get("startElement")?,
+                                variable: get("startConnector")?,
+                            },
+                            to: Port {
+                                instance: get("endElement")?,
+                                variable: get("endConnector")?,
+                            },
+                        });
+                    }
+                    "DefaultExperiment" => {
+                        if let Some(s) = a.get("startTime") {
+                            start = s
+                                .parse()
+                                .map_err(|_| err(format!("startTime \"{s}\" is not a number")))?;
+                        }
+                        if let Some(s) = a.get("stopTime") {
+                            stop =
+                                Some(s.parse().map_err(|_| {
+                                    err(format!("stopTime \"{s}\" is not a number"))
+                                })?);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Event::End(e) if e.local_name().as_ref() == "Component" => depth_in_component = false,
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    let stop =
+        stop.ok_or_else(|| err("no DefaultExperiment stopTime; give one with --stop".into()))?;
+    let system = System {
+        instances,
+        connections,
+        start,
+        stop,
+        step,
+        algorithm: Algorithm::GaussSeidel,
+        order: None,
+        record: Vec::new(),
+        output: None,
+    };
+    system.check_shape()?;
+    Ok(Ssp { system, _dir: dir })
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// One component of an SSP to write: name, the .fmu file, its connectors (name, kind, type) and
+/// parameter values.
+pub struct ComponentOut {
+    /// Instance name.
+    pub name: String,
+    /// The .fmu to embed.
+    pub fmu: PathBuf,
+    /// (name, "input" | "output" | "parameter", "Real" | "Integer" | "Boolean" | "String").
+    pub connectors: Vec<(String, String, String)>,
+    /// Parameter values, written to `resources/<name>.ssv`.
+    pub parameters: Vec<(String, Value)>,
+}
+
+fn value_xml(v: &Value) -> String {
+    match v {
+        Value::Real(x) => format!("<ssv:Real value=\"{x}\"/>"),
+        Value::Integer(i) => format!("<ssv:Integer value=\"{i}\"/>"),
+        Value::Boolean(b) => format!("<ssv:Boolean value=\"{b}\"/>"),
+        Value::String(s) => format!("<ssv:String value=\"{}\"/>", esc(s)),
+    }
+}
+
+/// Write an SSP 1.0 archive with the FMUs embedded under `resources/`.
+pub fn write(
+    path: &Path,
+    name: &str,
+    components: &[ComponentOut],
+    connections: &[Connection],
+    start: f64,
+    stop: f64,
+) -> Result<(), Error> {
+    let io = |e: std::io::Error| Error::Io(format!("{}: {e}", path.display()));
+    let mut ssd = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" version=\"1.0\" name=\"{n}\">\n  <ssd:System name=\"{n}\">\n    <ssd:Elements>\n",
+        n = esc(name)
+    );
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    for c in components {
+        let file = c
+            .fmu
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        ssd.push_str(&format!(
+            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\">\n        <ssd:Connectors>\n",
+            esc(&c.name),
+            esc(&file)
+        ));
+        for (cn, kind, ty) in &c.connectors {
+            ssd.push_str(&format!(
+                "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>\n",
+                esc(cn)
+            ));
+        }
+        ssd.push_str("        </ssd:Connectors>\n");
+        if !c.parameters.is_empty() {
+            let ssv_name = format!("resources/{}.ssv", c.name);
+            ssd.push_str(&format!(
+                "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding source=\"{}\"/>\n        </ssd:ParameterBindings>\n",
+                esc(&ssv_name)
+            ));
+            let mut ssv = format!(
+                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssv:ParameterSet xmlns:ssc=\"{NS_SSC}\" xmlns:ssv=\"{NS_SSV}\" version=\"1.0\" name=\"{}\">\n  <ssv:Parameters>\n",
+                esc(&c.name)
+            );
+            for (pn, v) in &c.parameters {
+                ssv.push_str(&format!(
+                    "    <ssv:Parameter name=\"{}\">{}</ssv:Parameter>\n",
+                    esc(pn),
+                    value_xml(v)
+                ));
+            }
+            ssv.push_str("  </ssv:Parameters>\n</ssv:ParameterSet>\n");
+            files.push((ssv_name, ssv.into_bytes()));
+        }
+        ssd.push_str("      </ssd:Component>\n");
+        let bytes =
+            std::fs::read(&c.fmu).map_err(|e| Error::Io(format!("{}: {e}", c.fmu.display())))?;
+        files.push((format!("resources/{file}"), bytes));
+    }
+    ssd.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
+    for c in connections {
+        ssd.push_str(&format!(
+            "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"/>\n",
+            esc(&c.from.instance),
+            esc(&c.from.variable),
+            esc(&c.to.instance),
+            esc(&c.to.variable)
+        ));
+    }
+    ssd.push_str(&format!(
+        "    </ssd:Connections>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n"
+    ));
+    files.insert(0, ("SystemStructure.ssd".into(), ssd.into_bytes()));
+    let tmp = path.with_extension("ssp.partial");
+    let f = std::fs::File::create(&tmp).map_err(io)?;
+    let mut z = zip::ZipWriter::new(f);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for (n, data) in &files {
+        z.start_file(n.as_str(), opts)
+            .map_err(|e| Error::Io(e.to_string()))?;
+        z.write_all(data).map_err(io)?;
+    }
+    z.finish().map_err(|e| Error::Io(e.to_string()))?;
+    std::fs::rename(&tmp, path).map_err(io)?;
+    Ok(())
+}

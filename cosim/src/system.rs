@@ -1,0 +1,329 @@
+//! A system: instances of FMUs, parameter values, connections, the experiment and what to record,
+//! read from the master's own TOML file or from an SSP 1.0 archive (see [`crate::ssp`]).
+
+use crate::Error;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A start or parameter value.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Value {
+    /// Boolean.
+    Boolean(bool),
+    /// Integer (also accepted for Real variables).
+    Integer(i64),
+    /// Real.
+    Real(f64),
+    /// String.
+    String(String),
+}
+
+impl Value {
+    /// Parse the right-hand side of `--set inst.var=VALUE`.
+    pub fn parse(text: &str) -> Value {
+        match text {
+            "true" => Value::Boolean(true),
+            "false" => Value::Boolean(false),
+            _ => text
+                .parse::<i64>()
+                .map(Value::Integer)
+                .or_else(|_| text.parse::<f64>().map(Value::Real))
+                .unwrap_or_else(|_| Value::String(text.to_owned())),
+        }
+    }
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Boolean(b) => write!(f, "{b}"),
+            Value::Integer(i) => write!(f, "{i}"),
+            Value::Real(x) => write!(f, "{x}"),
+            Value::String(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+/// How the instances are stepped together.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// All instances step from the same inputs (values at t_n), then all outputs are transferred.
+    Jacobi,
+    /// Instances step one after another in order; each reads the latest outputs of the others.
+    GaussSeidel,
+}
+
+/// One instance of an FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InstanceSpec {
+    /// Unique instance name.
+    pub name: String,
+    /// The .fmu file.
+    pub fmu: PathBuf,
+    /// Start and parameter values, set before initialization.
+    pub parameters: BTreeMap<String, Value>,
+}
+
+/// A variable of an instance, `instance.variable`.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Port {
+    /// Instance name.
+    pub instance: String,
+    /// Variable name.
+    pub variable: String,
+}
+
+impl Port {
+    /// Parse `instance.variable` (the variable may itself contain dots).
+    pub fn parse(text: &str) -> Result<Port, Error> {
+        let (i, v) = text.split_once('.').ok_or_else(|| {
+            Error::System(format!("\"{text}\" is not of the form instance.variable"))
+        })?;
+        if i.is_empty() || v.is_empty() {
+            return Err(Error::System(format!(
+                "\"{text}\" is not of the form instance.variable"
+            )));
+        }
+        Ok(Port {
+            instance: i.into(),
+            variable: v.into(),
+        })
+    }
+}
+
+impl std::fmt::Display for Port {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}", self.instance, self.variable)
+    }
+}
+
+/// An output → input connection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Connection {
+    /// The output.
+    pub from: Port,
+    /// The input.
+    pub to: Port,
+}
+
+/// A whole system and its experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct System {
+    /// Instances in declaration order.
+    pub instances: Vec<InstanceSpec>,
+    /// Connections.
+    pub connections: Vec<Connection>,
+    /// Start time, s.
+    pub start: f64,
+    /// Stop time, s.
+    pub stop: f64,
+    /// Communication step, s.
+    pub step: f64,
+    /// Coupling scheme.
+    pub algorithm: Algorithm,
+    /// Gauss–Seidel order (instance names); default: see [`crate::execution::gauss_seidel_order`].
+    pub order: Option<Vec<String>>,
+    /// Variables to record (all outputs of all instances when empty).
+    pub record: Vec<Port>,
+    /// CSV file, if any (relative to the current directory).
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileInstance {
+    name: String,
+    fmu: PathBuf,
+    #[serde(default)]
+    parameters: BTreeMap<String, Value>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileConnection {
+    from: String,
+    to: String,
+    /// When given, `from` and `to` are instance names and each listed variable is connected to
+    /// the variable of the same name.
+    #[serde(default)]
+    variables: Option<Vec<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    #[serde(default)]
+    start: f64,
+    stop: f64,
+    step: f64,
+    #[serde(default = "default_algorithm")]
+    algorithm: Algorithm,
+    #[serde(default)]
+    order: Option<Vec<String>>,
+    #[serde(default)]
+    record: Vec<String>,
+    #[serde(default)]
+    output: Option<PathBuf>,
+    #[serde(rename = "instance", default)]
+    instances: Vec<FileInstance>,
+    #[serde(rename = "connection", default)]
+    connections: Vec<FileConnection>,
+}
+
+fn default_algorithm() -> Algorithm {
+    Algorithm::GaussSeidel
+}
+
+impl System {
+    /// Read a TOML system file; FMU paths are relative to the file's folder.
+    pub fn from_toml_file(path: &Path) -> Result<System, Error> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::System(format!("cannot read {}: {e}", path.display())))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml(&text, base).map_err(|e| match e {
+            Error::System(m) => Error::System(format!("{}: {m}", path.display())),
+            other => other,
+        })
+    }
+
+    /// Parse TOML text; FMU paths are relative to `base`.
+    pub fn from_toml(text: &str, base: &Path) -> Result<System, Error> {
+        let f: File = toml::from_str(text).map_err(|e| Error::System(e.to_string()))?;
+        let mut connections = Vec::new();
+        for c in f.connections {
+            match c.variables {
+                Some(vars) => {
+                    for v in vars {
+                        connections.push(Connection {
+                            from: Port {
+                                instance: c.from.clone(),
+                                variable: v.clone(),
+                            },
+                            to: Port {
+                                instance: c.to.clone(),
+                                variable: v,
+                            },
+                        });
+                    }
+                }
+                None => connections.push(Connection {
+                    from: Port::parse(&c.from)?,
+                    to: Port::parse(&c.to)?,
+                }),
+            }
+        }
+        let record = f
+            .record
+            .iter()
+            .map(|r| Port::parse(r))
+            .collect::<Result<_, _>>()?;
+        let sys = System {
+            instances: f
+                .instances
+                .into_iter()
+                .map(|i| InstanceSpec {
+                    name: i.name,
+                    fmu: base.join(i.fmu),
+                    parameters: i.parameters,
+                })
+                .collect(),
+            connections,
+            start: f.start,
+            stop: f.stop,
+            step: f.step,
+            algorithm: f.algorithm,
+            order: f.order,
+            record,
+            output: f.output,
+        };
+        sys.check_shape()?;
+        Ok(sys)
+    }
+
+    /// Checks that need no FMU: times, unique names, known instance names.
+    pub fn check_shape(&self) -> Result<(), Error> {
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return Err(Error::System(format!(
+                "step = {} must be positive",
+                self.step
+            )));
+        }
+        if !(self.start.is_finite() && self.stop.is_finite() && self.stop >= self.start) {
+            return Err(Error::System(format!(
+                "stop = {} must be a finite time at or after start = {}",
+                self.stop, self.start
+            )));
+        }
+        if self.instances.is_empty() {
+            return Err(Error::System("the system has no instances".into()));
+        }
+        let mut names = std::collections::HashSet::new();
+        for i in &self.instances {
+            if !names.insert(i.name.as_str()) {
+                return Err(Error::System(format!(
+                    "instance name \"{}\" is used twice",
+                    i.name
+                )));
+            }
+        }
+        let known = |n: &str| names.contains(n);
+        for c in &self.connections {
+            for p in [&c.from, &c.to] {
+                if !known(&p.instance) {
+                    return Err(Error::System(format!(
+                        "connection {} -> {}: no instance \"{}\"",
+                        c.from, c.to, p.instance
+                    )));
+                }
+            }
+        }
+        for p in &self.record {
+            if !known(&p.instance) {
+                return Err(Error::System(format!(
+                    "record {p}: no instance \"{}\"",
+                    p.instance
+                )));
+            }
+        }
+        if let Some(order) = &self.order {
+            let mut seen = std::collections::HashSet::new();
+            for n in order {
+                if !known(n) || !seen.insert(n.as_str()) {
+                    return Err(Error::System(format!(
+                        "order: \"{n}\" is unknown or repeated"
+                    )));
+                }
+            }
+            if seen.len() != self.instances.len() {
+                return Err(Error::System("order must list every instance once".into()));
+            }
+        }
+        Ok(())
+    }
+
+    /// Apply `instance.variable=value` overrides (from `--set`).
+    pub fn set(&mut self, assignment: &str) -> Result<(), Error> {
+        let (lhs, rhs) = assignment.split_once('=').ok_or_else(|| {
+            Error::System(format!(
+                "--set \"{assignment}\" is not of the form instance.variable=value"
+            ))
+        })?;
+        let port = Port::parse(lhs.trim())?;
+        let inst = self
+            .instances
+            .iter_mut()
+            .find(|i| i.name == port.instance)
+            .ok_or_else(|| {
+                Error::System(format!(
+                    "--set {assignment}: no instance \"{}\"",
+                    port.instance
+                ))
+            })?;
+        inst.parameters
+            .insert(port.variable, Value::parse(rhs.trim()));
+        Ok(())
+    }
+}

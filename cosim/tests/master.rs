@@ -1,0 +1,422 @@
+//! The master against hostile archives, bad system files and the packaged FMUs in `out/` (made by
+//! `cargo run --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller`, which the
+//! test command runs first).
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use cosim::{Error, Fmu, Instance, RunOptions, System, open_fmus, plan};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+fn out_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../out")
+}
+
+fn packaged(id: &str) -> PathBuf {
+    let p = out_dir().join(format!("{id}.fmu"));
+    assert!(
+        p.is_file(),
+        "{} is missing: run build-fmu first (scripts/test.sh does)",
+        p.display()
+    );
+    p
+}
+
+/// Unpack an FMU's files, change them, and zip them again.
+fn remake(
+    src: &Path,
+    dst: &Path,
+    edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
+    extra: &[(&str, &[u8])],
+) {
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    let opts = zip::write::SimpleFileOptions::default();
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        let name = e.name().unwrap().into_owned();
+        let mut data = Vec::new();
+        std::io::Read::read_to_end(&mut e, &mut data).unwrap();
+        if let Some((n, d)) = edit(&name, data) {
+            zout.start_file(n.as_str(), opts).unwrap();
+            zout.write_all(&d).unwrap();
+        }
+    }
+    for (n, d) in extra {
+        zout.start_file(*n, opts).unwrap();
+        zout.write_all(d).unwrap();
+    }
+    zout.finish().unwrap();
+}
+
+fn open_err(path: &Path) -> String {
+    match Fmu::open(path) {
+        Ok(f) => match Instance::new(f, "probe", false) {
+            Ok(_) => "opened and instantiated".into(),
+            Err(e) => e.to_string(),
+        },
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
+    let osc = packaged("Oscillator");
+    let tmp = tempfile::tempdir().unwrap();
+    let sentinel = std::env::temp_dir().join("cosim-zip-slip-sentinel.txt");
+    let _ = std::fs::remove_file(&sentinel);
+    let cases: Vec<(&str, PathBuf, &str)> = {
+        let mut v = Vec::new();
+        let p = tmp.path().join("slip.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| Some((n.into(), d)),
+            &[("../../../../../../tmp/cosim-zip-slip-sentinel.txt", b"x")],
+        );
+        v.push(("zip-slip", p, "climbs out of the archive"));
+        let p = tmp.path().join("absolute.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| Some((n.into(), d)),
+            &[("/tmp/cosim-zip-slip-sentinel.txt", b"x")],
+        );
+        v.push(("absolute path", p, "absolute path"));
+        let p = tmp.path().join("nomd.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| (n != "modelDescription.xml").then(|| (n.into(), d)),
+            &[],
+        );
+        v.push((
+            "no modelDescription.xml",
+            p,
+            "contains no modelDescription.xml",
+        ));
+        let p = tmp.path().join("badxml.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| {
+                Some((
+                    n.into(),
+                    if n == "modelDescription.xml" {
+                        d[..d.len() / 2].to_vec()
+                    } else {
+                        d
+                    },
+                ))
+            },
+            &[],
+        );
+        v.push(("malformed XML", p, "modelDescription.xml"));
+        let p = tmp.path().join("guid.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| {
+                if n == "modelDescription.xml" {
+                    let s = String::from_utf8(d).unwrap();
+                    let i = s.find("guid=\"{").unwrap() + 7;
+                    let mut s = s.into_bytes();
+                    s[i] = if s[i] == b'0' { b'1' } else { b'0' };
+                    Some((n.into(), s))
+                } else {
+                    Some((n.into(), d))
+                }
+            },
+            &[],
+        );
+        v.push(("GUID mismatch", p, "does not match this binary's GUID"));
+        let p = tmp.path().join("nobin.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| (!n.starts_with("binaries/")).then(|| (n.into(), d)),
+            &[],
+        );
+        v.push((
+            "missing binary",
+            p,
+            "no binary binaries/linux64/Oscillator.so",
+        ));
+        let libm = [
+            "/lib/x86_64-linux-gnu/libm.so.6",
+            "/usr/lib/x86_64-linux-gnu/libm.so.6",
+        ]
+        .into_iter()
+        .find(|p| Path::new(p).exists())
+        .expect("libm");
+        let foreign = std::fs::read(libm).unwrap();
+        let p = tmp.path().join("nosym.fmu");
+        remake(
+            &osc,
+            &p,
+            |n, d| {
+                Some((
+                    n.into(),
+                    if n.ends_with("Oscillator.so") {
+                        foreign.clone()
+                    } else {
+                        d
+                    },
+                ))
+            },
+            &[],
+        );
+        v.push(("missing symbol", p, "does not export fmi2GetTypesPlatform"));
+        let p = tmp.path().join("notzip.fmu");
+        std::fs::write(&p, b"this is not a zip").unwrap();
+        v.push(("not a ZIP", p, "not a ZIP archive"));
+        v
+    };
+    for (what, path, expect) in cases {
+        let msg = open_err(&path);
+        println!("{what}: {msg}");
+        assert!(msg.contains(expect), "{what}: {msg}");
+        assert!(
+            msg.contains(path.file_name().unwrap().to_str().unwrap()) || what == "GUID mismatch",
+            "{what}: the message names the file: {msg}"
+        );
+    }
+    assert!(
+        !sentinel.exists(),
+        "an entry was written outside the extraction folder"
+    );
+
+    // A symbolic link entry.
+    let p = tmp.path().join("symlink.fmu");
+    {
+        let mut z = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
+        z.add_symlink(
+            "modelDescription.xml",
+            "/etc/passwd",
+            zip::write::SimpleFileOptions::default(),
+        )
+        .unwrap();
+        z.finish().unwrap();
+    }
+    let msg = open_err(&p);
+    assert!(msg.contains("symbolic link"), "{msg}");
+}
+
+fn hauv_system(extra: &str) -> System {
+    let text = format!(
+        r#"
+stop = 1.0
+step = 0.002
+{extra}
+[[instance]]
+name = "controller"
+fmu = "HauvController.fmu"
+[[instance]]
+name = "plant"
+fmu = "HauvPlant.fmu"
+[[connection]]
+from = "plant"
+to = "controller"
+variables = ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "wx", "wy", "wz"]
+[[connection]]
+from = "controller"
+to = "plant"
+variables = ["thrust", "torque_x", "torque_y", "torque_z"]
+"#
+    );
+    System::from_toml(&text, &out_dir()).unwrap()
+}
+
+#[test]
+fn bad_systems_are_refused_with_a_message_that_names_the_problem() {
+    let base = hauv_system("");
+    packaged("HauvPlant");
+    packaged("HauvController");
+    let fmus = open_fmus(&base).unwrap();
+    assert!(plan(&base, &fmus).is_ok());
+    let osc_sys = |conn: &str| -> Result<(), Error> {
+        let text = format!(
+            "stop = 1.0\nstep = 0.01\n[[instance]]\nname = \"a\"\nfmu = \"Oscillator.fmu\"\n[[instance]]\nname = \"b\"\nfmu = \"HauvPlant.fmu\"\n{conn}"
+        );
+        let s = System::from_toml(&text, &out_dir())?;
+        let f = open_fmus(&s)?;
+        plan(&s, &f).map(|_| ())
+    };
+    let cases: Vec<(Result<(), Error>, &str)> = vec![
+        // Unit mismatch: position (m) into a force input (N).
+        (
+            osc_sys("[[connection]]\nfrom = \"b.x\"\nto = \"a.force\""),
+            "unit mismatch, \"m\" -> \"N\"",
+        ),
+        // Type mismatch: an Integer output into a Real input.
+        (
+            osc_sys("[[connection]]\nfrom = \"a.steps\"\nto = \"b.thrust\""),
+            "type mismatch, Integer -> Real",
+        ),
+        (
+            osc_sys("[[connection]]\nfrom = \"a.nope\"\nto = \"b.thrust\""),
+            "has no variable \"nope\"",
+        ),
+        (
+            osc_sys("[[connection]]\nfrom = \"a.force\"\nto = \"b.thrust\""),
+            "a.force is not an output",
+        ),
+        (
+            osc_sys("[[connection]]\nfrom = \"zz.x\"\nto = \"b.thrust\""),
+            "no instance \"zz\"",
+        ),
+        (
+            osc_sys("[[connection]]\nfrom = \"b.thrust\"\nto = \"a.force\"\n"),
+            "b.thrust is not an output",
+        ),
+    ];
+    for (r, expect) in cases {
+        let msg = r
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_else(|| "accepted".into());
+        println!("{expect}: {msg}");
+        assert!(msg.contains(expect), "expected \"{expect}\", got \"{msg}\"");
+    }
+    // Parameters: unknown, wrong type, not settable.
+    for (set, expect) in [
+        ("plant.nope=1", "has no variable \"nope\""),
+        ("plant.enable_waves=3", "the variable is Boolean"),
+        ("plant.x=1.0", "cannot be given a value"),
+    ] {
+        let mut s = base.clone();
+        s.set(set).unwrap();
+        let msg = plan(&s, &fmus)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(msg.contains(expect), "{set}: {msg}");
+    }
+    // A missing FMU file.
+    let text = "stop = 1\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"Missing.fmu\"\n";
+    let s = System::from_toml(text, &out_dir()).unwrap();
+    let msg = open_fmus(&s).unwrap_err().to_string();
+    assert!(msg.contains("Missing.fmu does not exist"), "{msg}");
+    // Unknown keys and bad times in the file itself.
+    assert!(
+        System::from_toml("stop = 1\nstep = 0.1\nstpe = 3\n", &out_dir())
+            .unwrap_err()
+            .to_string()
+            .contains("stpe")
+    );
+    assert!(
+        System::from_toml(
+            "stop = 1\nstep = -0.1\n[[instance]]\nname=\"a\"\nfmu=\"x.fmu\"\n",
+            &out_dir()
+        )
+        .unwrap_err()
+        .to_string()
+        .contains("step = -0.1")
+    );
+}
+
+#[test]
+fn an_unconnected_input_without_start_is_refused() {
+    // Make a copy of the Oscillator whose input has no start value.
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("Oscillator.fmu");
+    remake(
+        &packaged("Oscillator"),
+        &p,
+        |n, d| {
+            if n == "modelDescription.xml" {
+                let s = String::from_utf8(d).unwrap().replacen(
+                    "<Real unit=\"N\" start=\"0\"/>",
+                    "<Real unit=\"N\"/>",
+                    1,
+                );
+                Some((n.into(), s.into_bytes()))
+            } else {
+                Some((n.into(), d))
+            }
+        },
+        &[],
+    );
+    let s = System::from_toml(
+        "stop = 1\nstep = 0.1\n[[instance]]\nname = \"osc\"\nfmu = \"Oscillator.fmu\"\n",
+        tmp.path(),
+    )
+    .unwrap();
+    let f = open_fmus(&s).unwrap();
+    let msg = plan(&s, &f).unwrap_err().to_string();
+    assert!(
+        msg.contains("osc.force: the input is not connected and has no start value"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_failing_fmu_stops_the_run_keeping_the_rows_and_naming_instance_and_time() {
+    let text = "stop = 1.0\nstep = 0.1\nrecord = [\"osc.x\"]\n[[instance]]\nname = \"osc\"\nfmu = \"Oscillator.fmu\"\n";
+    packaged("Oscillator");
+    let s = System::from_toml(text, &out_dir()).unwrap();
+    let fmus = open_fmus(&s).unwrap();
+    // fault = 4 makes every step fail; it is tunable, so set it as a parameter from the start.
+    let mut s2 = s.clone();
+    s2.set("osc.fault=4").unwrap();
+    let mut p = plan(&s2, &fmus).unwrap();
+    let mut buf = Vec::new();
+    let o = p.run(Some(&mut buf), &RunOptions::default()).unwrap();
+    let e = o.error.expect("the run fails");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("instance \"osc\"")
+            && msg.contains("fmi2DoStep at t = 0")
+            && msg.contains("fmi2Error"),
+        "{msg}"
+    );
+    assert_eq!(e.exit_code(), 1);
+    let csv = String::from_utf8(buf).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        2,
+        "header and the initial row are kept: {csv}"
+    );
+    // The same system without the fault runs to the end, 11 rows.
+    let mut p = plan(&s, &fmus).unwrap();
+    let mut buf = Vec::new();
+    let o = p.run(Some(&mut buf), &RunOptions::default()).unwrap();
+    assert!(o.error.is_none());
+    assert_eq!(String::from_utf8(buf).unwrap().lines().count(), 12);
+    // A wall-clock limit that has already passed stops after the first step, rows kept.
+    let mut p = plan(&s, &fmus).unwrap();
+    let mut buf = Vec::new();
+    let opts = RunOptions {
+        deadline: Some(std::time::Instant::now()),
+        ..Default::default()
+    };
+    let o = p.run(Some(&mut buf), &opts).unwrap();
+    let e = o.error.expect("deadline");
+    assert_eq!(e.exit_code(), 3);
+    assert!(e.to_string().contains("wall-clock limit"), "{e}");
+    assert_eq!(String::from_utf8(buf).unwrap().lines().count(), 3);
+}
+
+#[test]
+fn jacobi_delays_every_connection_and_gauss_seidel_only_backward_ones() {
+    packaged("HauvPlant");
+    packaged("HauvController");
+    let gs =
+        hauv_system("algorithm = \"gauss-seidel\"\nrecord = [\"plant.z\", \"controller.thrust\"]");
+    let jac = hauv_system("algorithm = \"jacobi\"\nrecord = [\"plant.z\", \"controller.thrust\"]");
+    let fmus = open_fmus(&gs).unwrap();
+    let run = |s: &System| {
+        let mut p = plan(s, &fmus).unwrap();
+        let mut buf = Vec::new();
+        let o = p.run(Some(&mut buf), &RunOptions::default()).unwrap();
+        assert!(o.error.is_none());
+        String::from_utf8(buf).unwrap()
+    };
+    let (a, b) = (run(&gs), run(&jac));
+    let row = |s: &str, k: usize| s.lines().nth(k + 1).unwrap().to_owned();
+    assert_eq!(row(&a, 0), row(&b, 0), "the same initial values");
+    // After one step the plant has integrated with the command of t = 0 in Gauss-Seidel, and with the
+    // controller's initial output (the same command) in Jacobi; later they differ.
+    assert_ne!(a, b);
+    let p = plan(&gs, &fmus).unwrap();
+    assert_eq!(p.order, vec![0, 1], "file order: controller, then plant");
+}

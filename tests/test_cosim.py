@@ -1,0 +1,167 @@
+"""The Rust master (cosim) against a plain fmpy loop and against libcosim (issue 5)."""
+import csv
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "examples"))
+from hauv_fmpy import COMMANDS, MEASURED, run  # noqa: E402
+
+COSIM = ROOT / "target" / "release" / "cosim"
+
+
+def cosim(*args, check=True):
+    r = subprocess.run([str(COSIM), *map(str, args)], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    if check and r.returncode != 0:
+        raise AssertionError(f"cosim {' '.join(map(str, args))} exited {r.returncode}:\n{r.stdout}\n{r.stderr}")
+    return r
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    data = np.array([[float(x) for x in r] for r in rows[1:]])
+    return {h: data[:, i] for i, h in enumerate(header)}
+
+
+@pytest.fixture(scope="session", autouse=True)
+def built_master():
+    subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "cosim"], cwd=ROOT, check=True, timeout=900)
+
+
+@pytest.mark.parametrize("case", [1, 2])
+def test_master_equals_a_plain_fmpy_loop(plant_fmu, controller_fmu, tmp_path, case):
+    out = tmp_path / f"case{case}.csv"
+    r = cosim("run", ROOT / "examples" / "systems" / f"case{case}.toml", "--output", out)
+    print(r.stdout.strip())
+    m = read_csv(out)
+    cols = [c for c in m if c != "time"]
+    record = {"plant": [c.split(".", 1)[1] for c in cols if c.startswith("plant.")],
+              "controller": [c.split(".", 1)[1] for c in cols if c.startswith("controller.")]}
+    f, _ = run(plant_fmu, controller_fmu, case=case, algorithm=1, record=record)
+    assert len(m["time"]) == len(f["time"])
+    worst = 0.0
+    for col in m:
+        if col == "time":
+            continue
+        inst, var = col.split(".", 1)
+        worst = max(worst, float(np.max(np.abs(m[col] - f[var]))))
+    assert np.array_equal(m["time"], f["time"])
+    print(f"case {case}: max |cosim - fmpy loop| over {len(m) - 1} columns and {len(f['time'])} rows = {worst:.2e}")
+    assert worst < 1e-12
+
+
+def libcosim_jacobi(plant_fmu, controller_fmu, stop, step, p0, ctrl_params, names):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    from fmpy import read_model_description
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    log_output_level(CosimLogLevel.ERROR)
+
+    vr_p = {v.name: v.valueReference for v in read_model_description(str(plant_fmu)).modelVariables}
+    vr_c = {v.name: v.valueReference for v in read_model_description(str(controller_fmu)).modelVariables}
+    ex = CosimExecution.from_step_size(step_size=int(round(step * 1e9)))
+    ci = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=str(controller_fmu), instance_name="controller"))
+    pi = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=str(plant_fmu), instance_name="plant"))
+    for n in MEASURED:
+        ex.connect_real_variables(pi, vr_p[n], ci, vr_c[n])
+    for n in COMMANDS:
+        ex.connect_real_variables(ci, vr_c[n], pi, vr_p[n])
+    for n, x in p0.items():
+        ex.real_initial_value(pi, vr_p[n], float(x))
+    for n, x in ctrl_params.items():
+        ex.integer_initial_value(ci, vr_c[n], int(x))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(observer=obs)
+    rows = []
+    steps = int(round(stop / step))
+    for k in range(steps):
+        ex.step(step_count=1)
+        vals = {}
+        vals.update(zip([f"plant.{n}" for n in names["plant"]], obs.last_real_values(pi, [vr_p[n] for n in names["plant"]])))
+        vals.update(zip([f"controller.{n}" for n in names["controller"]],
+                        obs.last_real_values(ci, [vr_c[n] for n in names["controller"]])))
+        rows.append(vals)
+    return rows
+
+
+@pytest.mark.parametrize("case,stop", [(2, 10.0), (1, 0.9)])
+def test_master_jacobi_agrees_with_libcosim(plant_fmu, controller_fmu, tmp_path, case, stop):
+    # libcosim counts time in integer nanoseconds and passes t = n * 2e6 ns / 1e9 to fmi2DoStep, which
+    # can differ from our n * 0.002 in the last bit. Case 1's initial transient saturates the torques
+    # in a bang-bang manner around t = 1 s, which amplifies last-bit differences of the time into
+    # different saturation switches; the comparison there stops at 0.9 s. Case 2 has no such
+    # transient and is compared over 10 s.
+    step = 0.002
+    out = tmp_path / "jacobi.csv"
+    cosim("run", ROOT / "examples" / "systems" / f"case{case}.toml", "--algorithm", "jacobi", "--stop", stop,
+          "--output", out)
+    m = read_csv(out)
+    names = {"plant": ["x", "y", "z", "q0", "q1", "q2", "q3"], "controller": ["thrust", "torque_x", "torque_y"]}
+    p0 = {1: {"x0": 2.5, "y0": 0.5, "z0": -5.5}, 2: {"x0": 0.2, "y0": 0.2, "z0": -5.2}}[case]
+    lc = libcosim_jacobi(plant_fmu, controller_fmu, stop, step, p0, {"algorithm": 1, "trajectory": case}, names)
+    state = command = 0.0
+    for k, row in enumerate(lc):
+        for col, x in row.items():
+            d = abs(m[col][k + 1] - x)
+            if col.startswith("plant."):
+                state = max(state, d)
+            else:
+                command = max(command, d)
+    print(f"Jacobi, case {case}, {len(lc)} steps: max |cosim - libcosim| = {state:.2e} (plant states), "
+          f"{command:.2e} (commands)")
+    # The plant's states agree to 1e-9. The commands come from a high-gain attitude loop (the desired
+    # rates are finite differences over one 2 ms step, twice), which turns state differences of 1e-11
+    # into torque differences of up to 1e-7 N.m; they are bounded at 1e-6 (see the README).
+    assert state < 1e-9
+    assert command < 1e-6
+
+
+def test_a_sweep_equals_single_runs(tmp_path):
+    system = ROOT / "examples" / "systems" / "case2.toml"
+    r = cosim("sweep", system, "--vary", "plant.seed=1:8", "--stop", "2", "--out-dir", tmp_path / "sweep", "--jobs", "2")
+    print(r.stdout.strip())
+    for k, seed in enumerate(range(1, 9)):
+        single = tmp_path / f"single{seed}.csv"
+        cosim("run", system, "--set", f"plant.seed={seed}", "--stop", "2", "--output", single)
+        assert (tmp_path / "sweep" / f"run_{k}.csv").read_bytes() == single.read_bytes(), f"seed {seed}"
+    summary = read_csv_text(tmp_path / "sweep" / "summary.csv")
+    assert len(summary) == 9 and "final plant.z" in summary[0]
+    # Different seeds give different disturbances, so different runs.
+    assert (tmp_path / "sweep" / "run_0.csv").read_bytes() != (tmp_path / "sweep" / "run_1.csv").read_bytes()
+
+
+def read_csv_text(path):
+    with open(path) as f:
+        return list(csv.reader(f))
+
+
+def test_the_ssp_runs_like_the_toml_system(tmp_path):
+    ssp = ROOT / "out" / "HauvSystem.ssp"
+    assert ssp.exists(), "build-fmu writes out/HauvSystem.ssp"
+    a, b = tmp_path / "ssp.csv", tmp_path / "toml.csv"
+    cosim("run", ssp, "--step", "0.002", "--stop", "3", "--output", a)
+    cosim("run", ROOT / "examples" / "systems" / "case1.toml", "--stop", "3", "--output", b)
+    sa, sb = read_csv(a), read_csv(b)
+    for col in ["plant.x", "plant.z", "plant.q0", "controller.thrust"]:
+        assert np.array_equal(sa[col], sb[col]), col
+
+
+def test_cli_errors_are_clear_and_exit_non_zero(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('stop = 1\nstep = 0.1\n[[instance]]\nname = "a"\nfmu = "nothere.fmu"\n')
+    r = cosim("run", bad, check=False)
+    assert r.returncode == 2 and "nothere.fmu does not exist" in r.stderr, r.stderr
+    r = cosim("run", ROOT / "examples" / "systems" / "case1.toml", "--set", "plant.nope=1", check=False)
+    assert r.returncode == 2 and "has no variable \"nope\"" in r.stderr, r.stderr
+    r = cosim("run", ROOT / "examples" / "systems" / "case1.toml", "--timeout", "0", "--output", tmp_path / "t.csv",
+              check=False)
+    assert r.returncode == 3 and "wall-clock limit" in r.stderr, r.stderr
+    assert len((tmp_path / "t.csv").read_text().splitlines()) >= 2, "rows so far are kept"
