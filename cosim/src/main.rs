@@ -33,6 +33,9 @@ struct Common {
     /// Stop time in s (overrides the file).
     #[arg(long)]
     stop: Option<f64>,
+    /// Record every output of every instance (instead of the file's `record` list).
+    #[arg(long)]
+    all_outputs: bool,
 }
 
 #[derive(Subcommand)]
@@ -99,6 +102,9 @@ fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
     }
     for s in &c.set {
         sys.set(s)?;
+    }
+    if c.all_outputs {
+        sys.record.clear();
     }
     Ok((sys, keep))
 }

@@ -1,0 +1,105 @@
+"""The paper's claims (spec section 15, C1-C8) as assertions on the packaged FMUs run through fmpy
+(issue 6). Each check prints the measured numbers, so that a failure says by how much. The spec's
+[PROTO] magnitudes are allowed +-30 %."""
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "examples"))
+from hauv_analysis import metrics  # noqa: E402
+from hauv_fmpy import run  # noqa: E402
+
+RECORD = {
+    "plant": ["x", "y", "z", "q0", "q1", "q2", "q3", "roll", "pitch", "yaw", "ax", "ay", "az"],
+    "controller": ["thrust", "e_x", "e_y", "e_z", "roll_des", "pitch_des", "yaw_des", "qe0",
+                   "eta_p_x", "eta_p_y", "eta_p_z", "rho_hat_x", "rho_hat_y", "rho_hat_z",
+                   "d_hat_p_x", "d_hat_p_y", "d_hat_p_z", "a_nom_x", "a_nom_y", "a_nom_z"],
+}
+
+
+@pytest.fixture(scope="module")
+def m(plant_fmu, controller_fmu):
+    out = {}
+    for case, alg in [(1, 1), (1, 2), (1, 3), (2, 1), (2, 2)]:
+        res, _ = run(plant_fmu, controller_fmu, case=case, algorithm=alg, record=RECORD)
+        out[(case, alg)] = metrics(res, case)
+    return out
+
+
+def test_c1_ranking_proposed_do_removed_baseline(m):
+    for case, algs in [(1, (1, 2, 3)), (2, (1, 2))]:
+        rms = [m[(case, a)]["rms_norm"] for a in algs]
+        print(f"case {case}: RMS |e| after 5 s, algorithms {algs}: " + ", ".join(f"{x * 1e3:.2f} mm" for x in rms))
+        assert all(a < b for a, b in zip(rms, rms[1:])), rms
+    # During the surface crossing of case 1.
+    p, b = m[(1, 1)]["cross_max_h"], m[(1, 3)]["cross_max_h"]
+    print(f"case 1 crossing, max horizontal error: proposed {p * 1e3:.1f} mm, baseline {b * 1e3:.1f} mm")
+    assert p < 0.015 * 1.3 and b > 0.25 * 0.7 and p < m[(1, 2)]["cross_max_h"] < b
+    # The spec's [PROTO] RMS magnitudes, +-30 %.
+    for (case, alg), proto in {(1, 1): (0.004, 0.003, 0.002), (1, 3): (0.11, 0.09, 0.06),
+                               (1, 2): (0.024, 0.017, 0.009), (2, 1): (0.004, 0.003, 0.010)}.items():
+        got = m[(case, alg)]["rms"]
+        print(f"case {case} algorithm {alg}: RMS {[round(g, 4) for g in got]} vs [PROTO] {proto}")
+        for g, p_ in zip(got, proto):
+            assert g < 1.3 * p_
+
+
+def test_c2_observer_converges_and_tracks_the_disturbance(m):
+    for case in (1, 2):
+        err, true = m[(case, 1)]["do_err_rms"], m[(case, 1)]["do_true_rms"]
+        print(f"case {case}: position-DO RMS error after 2 s {[round(e, 4) for e in err]} m/s², "
+              f"true disturbance RMS {[round(t, 3) for t in true]} m/s²")
+        for e, t in zip(err, true):
+            assert e < 0.5 * t and e < 0.04 * 1.3
+
+
+def test_c3_adaptive_gains_bounded_and_larger_without_observer(m):
+    for case in (1, 2):
+        with_do, without = m[(case, 1)]["rho_final"], m[(case, 2)]["rho_final"]
+        print(f"case {case}: final rho_hat with DO {[round(x, 3) for x in with_do]}, without {[round(x, 3) for x in without]}")
+        assert all(a < b for a, b in zip(with_do, without))
+        assert m[(case, 1)]["rho_max"] < 1.0 and m[(case, 2)]["rho_max"] < 1.0
+    assert max(m[(1, 1)]["rho_final"]) < 0.02 * 1.3 * 1.3
+
+
+def test_c4_learning_rates_peak_early_and_settle(m):
+    for case in (1, 2):
+        r = m[(case, 1)]
+        print(f"case {case}: learning-rate peak {r['eta_peak']:.2f} at t = {r['eta_peak_time']:.2f} s, "
+              f"mean after 10 s {r['eta_mean_after10']:.4f}")
+        assert r["eta_peak_time"] < 2.0 and r["eta_peak"] > 0.3
+        assert r["eta_mean_after10"] < 0.03 * 1.3
+
+
+def test_c5_thrust_underwater_well_below_air(m):
+    for case in (1, 2):
+        r = m[(case, 1)]
+        print(f"case {case}: mean thrust underwater {r['thrust_under']:.2f} N, in air {r['thrust_air']:.2f} N")
+        assert r["thrust_under"] < 0.15 * r["thrust_air"]
+    assert abs(m[(1, 1)]["thrust_under"] - 1.8) < 0.3 * 1.8 and abs(m[(1, 1)]["thrust_air"] - 25.5) < 0.3 * 25.5
+
+
+def test_c6_tilt_large_underwater_small_in_air(m):
+    for case, proto in [(1, 50.0), (2, 27.0)]:
+        r = m[(case, 1)]
+        print(f"case {case}: peak tilt underwater {r['tilt_under_deg']:.1f} deg, in air {r['tilt_air_deg']:.1f} deg")
+        assert abs(r["tilt_under_deg"] - proto) < 0.3 * proto and r["tilt_air_deg"] < 2.6 * 1.3
+
+
+def test_c7_attitude_error_small_and_smaller_than_baseline(m):
+    p, b = m[(1, 1)]["att_rms_deg"], m[(1, 3)]["att_rms_deg"]
+    print(f"case 1: Euler-error RMS after 5 s, proposed {[round(x, 2) for x in p]} deg, baseline {[round(x, 2) for x in b]} deg")
+    assert max(p) < 0.6 * 1.3 and min(b) > 4.0 * 0.7 and max(p) < min(b)
+
+
+def test_c8_quaternion_norm_stays_one(m):
+    worst = max(r["q_norm_err"] for r in m.values())
+    print(f"max | |q| - 1 | over all runs: {worst:.1e}")
+    assert worst < 1e-12
+
+
+def test_c9_vertical_crossing_needs_smaller_attitude_changes(m):
+    print(f"peak tilt underwater: spiral {m[(1, 1)]['tilt_under_deg']:.1f} deg, vertical {m[(2, 1)]['tilt_under_deg']:.1f} deg")
+    assert m[(2, 1)]["tilt_under_deg"] < m[(1, 1)]["tilt_under_deg"]
