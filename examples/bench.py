@@ -1,0 +1,71 @@
+"""Whole-run benchmark of issue 5: case 1 (50 s, 2 ms steps, plant + controller) computed
+(a) by the Rust crates directly (no FMI), (b) through the Rust master with the packaged FMUs,
+(c) through a plain fmpy loop; and a sweep of 64 runs on 1 and on 2 threads. Each figure is the
+best of several repetitions. Prints a markdown table and writes it into README.md."""
+import os
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "examples"))
+from hauv_fmpy import run  # noqa: E402
+
+COSIM = ROOT / "target" / "release" / "cosim"
+SYSTEM = ROOT / "examples" / "systems" / "case1.toml"
+
+
+def best(f, n):
+    return min(f() for _ in range(n))
+
+
+def direct():
+    out = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "control", "--example", "closed_loop",
+                          "--", "1", "1", "--summary"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    return float(re.search(r"in ([0-9.]+) s", out).group(1))
+
+
+def master():
+    out = subprocess.run([str(COSIM), "run", str(SYSTEM), "--output", os.devnull], cwd=ROOT,
+                         capture_output=True, text=True, check=True).stdout
+    return float(re.search(r"in ([0-9.]+) s wall", out).group(1))
+
+
+def fmpy_loop():
+    _, wall = run(ROOT / "out" / "HauvPlant.fmu", ROOT / "out" / "HauvController.fmu", case=1, algorithm=1,
+                  record={"plant": ["z"], "controller": ["thrust"]})
+    return wall
+
+
+def sweep(jobs):
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        subprocess.run([str(COSIM), "sweep", str(SYSTEM), "--vary", "plant.seed=1:64", "--stop", "10",
+                        "--out-dir", d, "--jobs", str(jobs)], cwd=ROOT, capture_output=True, check=True)
+        return time.perf_counter() - t0
+
+
+def main():
+    d, m, f = best(direct, 5), best(master, 5), best(fmpy_loop, 2)
+    s1, s2 = best(lambda: sweep(1), 2), best(lambda: sweep(2), 2)
+    rows = [
+        ("case 1, 50 s: Rust crates directly, no FMI", f"{d * 1e3:.1f} ms", "1.00x"),
+        ("case 1, 50 s: Rust master with the FMUs (stepping, without opening the FMUs)", f"{m * 1e3:.1f} ms",
+         f"{m / d:.2f}x direct"),
+        ("case 1, 50 s: plain fmpy loop with the FMUs", f"{f * 1e3:.0f} ms", f"{f / m:.0f}x the master"),
+        ("sweep, 64 runs of case 1 to 10 s, 1 thread", f"{s1:.2f} s", ""),
+        ("sweep, 64 runs of case 1 to 10 s, 2 threads", f"{s2:.2f} s", f"{s1 / s2:.2f}x speed-up"),
+    ]
+    md = "| run | wall time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
+    print(md)
+    readme = ROOT / "README.md"
+    text = readme.read_text()
+    readme.write_text(re.sub(r"(<!-- perf:begin -->\n).*?(<!-- perf:end -->)", lambda x: x.group(1) + md + x.group(2),
+                             text, flags=re.S))
+
+
+if __name__ == "__main__":
+    main()

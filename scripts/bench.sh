@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Benchmarks: criterion for the plant and the controller, and the whole-run harness of the master
+# (examples/bench.py, which also updates the table in README.md). Run on an otherwise idle machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+cargo run --quiet --release -p build-fmu -- --out out fmu-plant fmu-controller
+cargo build --quiet --release -p cosim
+cargo bench -p dynamics --bench plant
+cargo bench -p control --bench controller
+.venv/bin/python examples/bench.py
