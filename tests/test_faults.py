@@ -75,6 +75,11 @@ def test_tiny_and_huge_communication_steps(plant_fmu):
     z = p.fmu.getReal([p.vr["z"], p.vr["q0"]])
     assert all(np.isfinite(z))
     p.fmu.freeInstance()
+    # A step that would need more than 10 million RK4 sub-steps is refused, not left to hang the host.
+    p = Slave(plant_fmu, "endless").start()
+    with pytest.raises(Exception):
+        p.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e5)
+    p.fmu.freeInstance()
     # With a stop time defined, a step past it is an error with a reason.
     p = Slave(plant_fmu, "past_stop").start(stop=50.0)
     with pytest.raises(Exception):

@@ -113,10 +113,14 @@ impl std::fmt::Debug for Fmu {
 impl Fmu {
     /// Unpack, read and load an FMU. Errors name the file and what is wrong with it.
     pub fn open(path: &Path) -> Result<Arc<Fmu>, Error> {
-        let dir = tempfile::Builder::new()
+        let mut dir = tempfile::Builder::new()
             .prefix("cosim-fmu-")
             .tempdir()
             .map_err(|e| Error::Io(format!("cannot create a temporary folder: {e}")))?;
+        // COSIM_KEEP_EXTRACTED=1 keeps the unpacked FMU (to debug or profile its binary).
+        if std::env::var_os("COSIM_KEEP_EXTRACTED").is_some() {
+            dir.disable_cleanup(true);
+        }
         extract(path, dir.path(), Limits::default())?;
         let xml_path = dir.path().join("modelDescription.xml");
         let xml = std::fs::read_to_string(&xml_path).map_err(|_| Error::Archive {

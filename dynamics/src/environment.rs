@@ -162,22 +162,99 @@ fn noise_sample(seed: u64, i: usize, k: i64) -> f64 {
     ((z >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
 }
 
-/// The lumped uncertainty Δ_i(t) = a_i sin(Ω_i t) + b_i n_i(t), body frame (spec §7.4); n_i is drawn
-/// at `noise_rate` Hz from the seeded generator and linearly interpolated between draws.
-pub fn uncertainty(env: &Environment, t: f64) -> Vector6<f64> {
+/// The noise part b_i n_i(t) of the lumped uncertainty: n_i is drawn at `noise_rate` Hz from the
+/// seeded generator and linearly interpolated between draws.
+pub fn uncertainty_noise(env: &Environment, t: f64) -> Vector6<f64> {
     let s = t * env.noise_rate;
     let k = s.floor();
     let frac = s - k;
     let k = k as i64;
-    let mut d = Vector6::zeros();
-    for i in 0..6 {
+    Vector6::from_fn(|i, _| {
         let n0 = noise_sample(env.seed, i, k);
         let n1 = noise_sample(env.seed, i, k + 1);
-        let n = n0 + frac * (n1 - n0);
-        d[i] = env.uncertainty_amplitude[i] * (env.uncertainty_omega[i] * t).sin()
-            + env.uncertainty_noise[i] * n;
+        env.uncertainty_noise[i] * (n0 + frac * (n1 - n0))
+    })
+}
+
+/// The lumped uncertainty Δ_i(t) = a_i sin(Ω_i t) + b_i n_i(t), body frame (spec §7.4).
+pub fn uncertainty(env: &Environment, t: f64) -> Vector6<f64> {
+    uncertainty_noise(env, t)
+        + Vector6::from_fn(|i, _| {
+            env.uncertainty_amplitude[i] * (env.uncertainty_omega[i] * t).sin()
+        })
+}
+
+/// The twelve sinusoids of the time-only loads (three gust components along x and along y, six
+/// uncertainty sines), stepped by exact rotations of their (sin, cos) pairs instead of fresh `sin`
+/// calls: within one communication step the RK4 stages need them at t0 + j·dt/2, and a rotation costs
+/// four multiplications where a `sin` costs a range reduction and a polynomial. Each communication step
+/// starts again from `sin_cos`, so rounding cannot accumulate beyond a few rotations.
+#[derive(Debug, Clone, Copy)]
+pub struct Sinusoids {
+    s: [f64; 12],
+    c: [f64; 12],
+    rs: [f64; 12],
+    rc: [f64; 12],
+}
+
+impl Sinusoids {
+    /// The sinusoids at `t0`, to be advanced in increments of `dt`.
+    pub fn new(env: &Environment, t0: f64, dt: f64) -> Self {
+        let mut w = [0.0; 12];
+        let mut phase = [0.0; 12];
+        for j in 0..3 {
+            w[j] = env.gust_omega[j];
+            w[3 + j] = env.gust_omega[j];
+            phase[j] = env.gust_phase_x[j];
+            phase[3 + j] = env.gust_phase_y[j];
+        }
+        w[6..].copy_from_slice(&env.uncertainty_omega);
+        let mut o = Sinusoids {
+            s: [0.0; 12],
+            c: [0.0; 12],
+            rs: [0.0; 12],
+            rc: [0.0; 12],
+        };
+        for k in 0..12 {
+            let (s, c) = (w[k] * t0 + phase[k]).sin_cos();
+            let (rs, rc) = (w[k] * dt).sin_cos();
+            o.s[k] = s;
+            o.c[k] = c;
+            o.rs[k] = rs;
+            o.rc[k] = rc;
+        }
+        o
     }
-    d
+
+    /// Advance every sinusoid by `dt`.
+    #[inline]
+    pub fn rotate(&mut self) {
+        for k in 0..12 {
+            let (s, c) = (self.s[k], self.c[k]);
+            self.s[k] = s * self.rc[k] + c * self.rs[k];
+            self.c[k] = c * self.rc[k] - s * self.rs[k];
+        }
+    }
+
+    /// Inertial wind velocity V̄_w + V_g from the current sinusoids.
+    pub fn wind(&self, env: &Environment) -> Vector3<f64> {
+        let mut g = [0.0; 2];
+        for j in 0..3 {
+            g[0] += env.gust_amplitude[j] * self.s[j];
+            g[1] += env.gust_amplitude[j] * self.s[3 + j];
+        }
+        Vector3::new(
+            env.wind_mean[0] + g[0],
+            env.wind_mean[1] + g[1],
+            env.wind_mean[2],
+        )
+    }
+
+    /// The lumped uncertainty at `t` (the sines from the sinusoids, the noise evaluated at `t`).
+    pub fn uncertainty(&self, env: &Environment, t: f64) -> Vector6<f64> {
+        uncertainty_noise(env, t)
+            + Vector6::from_fn(|i, _| env.uncertainty_amplitude[i] * self.s[6 + i])
+    }
 }
 
 #[cfg(test)]
@@ -268,5 +345,24 @@ mod tests {
         other.seed = 7;
         assert_ne!(uncertainty(&env, 1.234), uncertainty(&other, 1.234));
         assert_eq!(uncertainty(&env, 1.234), uncertainty(&env.clone(), 1.234));
+    }
+
+    #[test]
+    fn rotated_sinusoids_match_direct_evaluation() {
+        let env = Environment::default();
+        let (t0, dt) = (37.123, 0.0005);
+        let mut o = Sinusoids::new(&env, t0, dt);
+        for j in 0..=40 {
+            let t = t0 + j as f64 * dt;
+            assert!(
+                (o.wind(&env) - wind_velocity(&env, t)).norm() < 1e-12,
+                "j = {j}"
+            );
+            assert!(
+                (o.uncertainty(&env, t) - uncertainty(&env, t)).norm() < 1e-12,
+                "j = {j}"
+            );
+            o.rotate();
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! The 6-DOF plant: state, the pure derivative, and the fixed-step RK4 integrator (spec §5.5, §13).
 
-use crate::environment::{quadratic, uncertainty, wave_force, wind_velocity};
+use crate::environment::{Sinusoids, quadratic, uncertainty, wave_force, wind_velocity};
 use crate::kinematics::{quat_rate, rquat};
 use crate::params::Params;
 use crate::rigid_body::{
@@ -215,27 +215,25 @@ pub fn derivative_with(
 /// of the quaternion (spec §3, §13).
 pub fn rk4_step(prm: &Params, s: &State, u: &Input, t: f64, h: f64) -> State {
     let t1 = t + h;
-    let tl0 = time_loads(prm, t);
-    rk4_step_with(prm, s, u, [t, t1], h, &tl0, &time_loads(prm, t1))
+    let tm = t + 0.5 * h;
+    let tl = [time_loads(prm, t), time_loads(prm, tm), time_loads(prm, t1)];
+    rk4_step_with(prm, s, u, [t, tm, t1], h, &tl)
 }
 
-/// RK4 from `t[0]` to `t[1]` (= t[0] + h, passed in so a caller can keep times on its own grid) with
-/// the time-only loads at both ends given; the midpoint ones are evaluated once for both stages.
+/// RK4 over [t[0], t[2]] (midpoint t[1]; passed in so a caller can keep times on its own grid) with
+/// the time-only loads at the three times given.
 fn rk4_step_with(
     prm: &Params,
     s: &State,
     u: &Input,
-    t: [f64; 2],
+    t: [f64; 3],
     h: f64,
-    tl0: &TimeLoads,
-    tl1: &TimeLoads,
+    tl: &[TimeLoads; 3],
 ) -> State {
-    let tm = t[0] + 0.5 * h;
-    let tlm = time_loads(prm, tm);
-    let (k1, _) = derivative_with(prm, s, u, t[0], tl0);
-    let (k2, _) = derivative_with(prm, &s.add_scaled(0.5 * h, &k1), u, tm, &tlm);
-    let (k3, _) = derivative_with(prm, &s.add_scaled(0.5 * h, &k2), u, tm, &tlm);
-    let (k4, _) = derivative_with(prm, &s.add_scaled(h, &k3), u, t[1], tl1);
+    let (k1, _) = derivative_with(prm, s, u, t[0], &tl[0]);
+    let (k2, _) = derivative_with(prm, &s.add_scaled(0.5 * h, &k1), u, t[1], &tl[1]);
+    let (k3, _) = derivative_with(prm, &s.add_scaled(0.5 * h, &k2), u, t[1], &tl[1]);
+    let (k4, _) = derivative_with(prm, &s.add_scaled(h, &k3), u, t[2], &tl[2]);
     let mut next = State {
         p: s.p + h / 6.0 * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p),
         q: s.q + h / 6.0 * (k1.q + 2.0 * k2.q + 2.0 * k3.q + k4.q),
@@ -260,17 +258,37 @@ pub fn substeps(h: f64, max_step: f64) -> u64 {
 pub fn advance(prm: &Params, s: &State, u: &Input, t: f64, h: f64, max_step: f64) -> State {
     let n = substeps(h, max_step);
     let dt = h / n as f64;
+    let sw = prm.switches;
+    let env = &prm.env;
+    // The time-only loads at the 2n + 1 stage times t + j·dt/2, from rotated sinusoids.
+    let mut osc = Sinusoids::new(env, t, 0.5 * dt);
+    let loads = |osc: &Sinusoids, time: f64| TimeLoads {
+        wind: if sw.wind {
+            osc.wind(env)
+        } else {
+            Vector3::zeros()
+        },
+        delta: if sw.uncertainty {
+            osc.uncertainty(env, time)
+        } else {
+            Vector6::zeros()
+        },
+    };
     let mut x = *s;
     let mut t0 = t;
-    let mut tl0 = time_loads(prm, t0);
+    let mut tl0 = loads(&osc, t0);
     for k in 0..n {
         let t1 = if k + 1 == n {
             t + h
         } else {
             t + (k + 1) as f64 * dt
         };
-        let tl1 = time_loads(prm, t1);
-        x = rk4_step_with(prm, &x, u, [t0, t1], t1 - t0, &tl0, &tl1);
+        let tm = t + (k as f64 + 0.5) * dt;
+        osc.rotate();
+        let tlm = loads(&osc, tm);
+        osc.rotate();
+        let tl1 = loads(&osc, t1);
+        x = rk4_step_with(prm, &x, u, [t0, tm, t1], t1 - t0, &[tl0, tlm, tl1]);
         t0 = t1;
         tl0 = tl1;
     }

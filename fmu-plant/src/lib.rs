@@ -309,6 +309,10 @@ pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
     Ok(prm)
 }
 
+/// Most RK4 sub-steps one communication step may take (about 12 s of computing): a step that would
+/// need more is refused rather than hanging the host.
+pub const MAX_SUBSTEPS: u64 = 10_000_000;
+
 /// The model behind the FMU: parameters, the integrated state and the input of the last step.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct HauvPlant {
@@ -417,6 +421,14 @@ impl Model for HauvPlant {
         _log: &Logger,
     ) -> Result<(), StepError> {
         let u = self.input(v);
+        let n = dynamics::plant::substeps(h, self.max_step);
+        if n > MAX_SUBSTEPS {
+            return Err(StepError::Error(format!(
+                "a step of {h} s needs {n} RK4 sub-steps of at most max_step = {} s, more than the \
+                 limit of {MAX_SUBSTEPS}; use shorter communication steps or a larger max_step",
+                self.max_step
+            )));
+        }
         let next = dynamics::advance(&self.params, &self.state, &u, t, h, self.max_step);
         if !next.is_finite() {
             return Err(StepError::Error(format!(

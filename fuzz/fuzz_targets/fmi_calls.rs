@@ -1,0 +1,207 @@
+// Shared body of the FMI call-sequence fuzz targets: random sequences of FMI 2.0 calls with random
+// arguments into one FMU, through its C ABI (the exported symbols, linked from the FMU's rlib).
+// Included by fmi_calls_plant.rs and fmi_calls_controller.rs, which define `GUID`.
+
+use fmi_sys::fmi2 as sys;
+use std::ffi::c_char;
+use std::ptr::{null, null_mut};
+
+unsafe extern "C" {
+    fn fmi2Instantiate(n: sys::fmi2String, t: sys::fmi2Type, g: sys::fmi2String, r: sys::fmi2String, f: *const sys::fmi2CallbackFunctions, v: sys::fmi2Boolean, l: sys::fmi2Boolean) -> sys::fmi2Component;
+    fn fmi2FreeInstance(c: sys::fmi2Component);
+    fn fmi2SetupExperiment(c: sys::fmi2Component, td: sys::fmi2Boolean, tol: f64, t0: f64, sd: sys::fmi2Boolean, t1: f64) -> sys::fmi2Status;
+    fn fmi2EnterInitializationMode(c: sys::fmi2Component) -> sys::fmi2Status;
+    fn fmi2ExitInitializationMode(c: sys::fmi2Component) -> sys::fmi2Status;
+    fn fmi2Terminate(c: sys::fmi2Component) -> sys::fmi2Status;
+    fn fmi2Reset(c: sys::fmi2Component) -> sys::fmi2Status;
+    fn fmi2DoStep(c: sys::fmi2Component, t: f64, h: f64, ns: sys::fmi2Boolean) -> sys::fmi2Status;
+    fn fmi2SetReal(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const f64) -> sys::fmi2Status;
+    fn fmi2GetReal(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> sys::fmi2Status;
+    fn fmi2SetInteger(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const i32) -> sys::fmi2Status;
+    fn fmi2GetInteger(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut i32) -> sys::fmi2Status;
+    fn fmi2SetBoolean(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const i32) -> sys::fmi2Status;
+    fn fmi2GetBoolean(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut i32) -> sys::fmi2Status;
+    fn fmi2GetString(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut sys::fmi2String) -> sys::fmi2Status;
+    fn fmi2GetFMUstate(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status;
+    fn fmi2SetFMUstate(c: sys::fmi2Component, s: sys::fmi2FMUstate) -> sys::fmi2Status;
+    fn fmi2FreeFMUstate(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status;
+    fn fmi2SerializedFMUstateSize(c: sys::fmi2Component, s: sys::fmi2FMUstate, n: *mut usize) -> sys::fmi2Status;
+    fn fmi2SerializeFMUstate(c: sys::fmi2Component, s: sys::fmi2FMUstate, b: *mut c_char, n: usize) -> sys::fmi2Status;
+    fn fmi2DeSerializeFMUstate(c: sys::fmi2Component, b: *const c_char, n: usize, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status;
+    fn fmi2GetRealStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, v: *mut f64) -> sys::fmi2Status;
+    fn fmi2GetBooleanStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, v: *mut i32) -> sys::fmi2Status;
+    fn fmi2SetDebugLogging(c: sys::fmi2Component, on: sys::fmi2Boolean, n: usize, cats: *const sys::fmi2String) -> sys::fmi2Status;
+}
+
+struct Bytes<'a>(&'a [u8]);
+
+impl Bytes<'_> {
+    fn u8(&mut self) -> u8 {
+        let (h, t) = self.0.split_first().map(|(h, t)| (*h, t)).unwrap_or((0, &[]));
+        self.0 = t;
+        h
+    }
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes([self.u8(), self.u8(), self.u8(), self.u8()])
+    }
+    fn f64(&mut self) -> f64 {
+        match self.u8() % 8 {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => -1.0,
+            3 => 0.0,
+            4 => f64::from(self.u8()) * 1e-3,
+            _ => f64::from_le_bytes(std::array::from_fn(|_| self.u8())),
+        }
+    }
+    fn vr(&mut self) -> u32 {
+        if self.u8() % 16 == 0 { self.u32() } else { u32::from(self.u8()) }
+    }
+    fn empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+fn check(s: sys::fmi2Status) {
+    assert!(s <= sys::fmi2Status_fmi2Fatal, "status {s} is not an fmi2Status");
+}
+
+pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
+    let mut b = Bytes(data);
+    let cb = sys::fmi2CallbackFunctions {
+        logger: Some(sys::logger::callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    };
+    let fmu_type = if b.u8() % 32 == 0 { sys::fmi2Type_fmi2ModelExchange } else { sys::fmi2Type_fmi2CoSimulation };
+    let g = if b.u8() % 32 == 0 { c"{wrong}".as_ptr() } else { guid.as_ptr() };
+    // SAFETY: valid strings and callbacks for the call.
+    let c = unsafe { fmi2Instantiate(c"fuzz".as_ptr(), fmu_type, g, c"file:///tmp/x%20y".as_ptr(), &cb, 0, i32::from(b.u8() % 2 == 0)) };
+    if c.is_null() {
+        return;
+    }
+    let mut states: Vec<sys::fmi2FMUstate> = Vec::new();
+    let mut t = 0.0f64;
+    for _ in 0..48 {
+        if b.empty() {
+            break;
+        }
+        // SAFETY: every pointer passed is valid for the length passed (the fuzzer varies the
+        // values, the lengths stay within the buffers); `c` is live until the end.
+        unsafe {
+            match b.u8() % 22 {
+                0 => check(fmi2SetupExperiment(c, i32::from(b.u8() % 2 == 0), b.f64(), b.f64(), i32::from(b.u8() % 2 == 0), b.f64())),
+                1 => check(fmi2EnterInitializationMode(c)),
+                2 => check(fmi2ExitInitializationMode(c)),
+                3 => {
+                    let h = match b.u8() % 4 { 0 => b.f64(), _ => f64::from(b.u8() % 20) * 1e-3 };
+                    let tt = if b.u8() % 8 == 0 { b.f64() } else { t };
+                    let s = fmi2DoStep(c, tt, h, 1);
+                    check(s);
+                    if s == sys::fmi2Status_fmi2OK {
+                        t = tt + h;
+                    }
+                }
+                4 | 5 => {
+                    let n = usize::from(b.u8() % 9);
+                    let vrs: Vec<u32> = (0..n).map(|_| b.vr()).collect();
+                    let mut vals: Vec<f64> = (0..n).map(|_| b.f64()).collect();
+                    if b.u8() % 2 == 0 {
+                        check(fmi2SetReal(c, vrs.as_ptr(), n, vals.as_ptr()));
+                    } else {
+                        check(fmi2GetReal(c, vrs.as_ptr(), n, vals.as_mut_ptr()));
+                    }
+                }
+                6 => {
+                    let n = usize::from(b.u8() % 5);
+                    let vrs: Vec<u32> = (0..n).map(|_| b.vr()).collect();
+                    let mut vals: Vec<i32> = (0..n).map(|_| b.u32() as i32).collect();
+                    match b.u8() % 4 {
+                        0 => check(fmi2SetInteger(c, vrs.as_ptr(), n, vals.as_ptr())),
+                        1 => check(fmi2GetInteger(c, vrs.as_ptr(), n, vals.as_mut_ptr())),
+                        2 => check(fmi2SetBoolean(c, vrs.as_ptr(), n, vals.as_ptr())),
+                        _ => check(fmi2GetBoolean(c, vrs.as_ptr(), n, vals.as_mut_ptr())),
+                    }
+                }
+                7 => {
+                    let mut out: [sys::fmi2String; 2] = [null(); 2];
+                    check(fmi2GetString(c, [b.vr(), b.vr()].as_ptr(), 2, out.as_mut_ptr()));
+                }
+                8 => {
+                    let mut s: sys::fmi2FMUstate = null_mut();
+                    check(fmi2GetFMUstate(c, &mut s));
+                    if !s.is_null() {
+                        states.push(s);
+                    }
+                }
+                9 => {
+                    let s = if states.is_empty() || b.u8() % 8 == 0 { null_mut() } else { states[usize::from(b.u8()) % states.len()] };
+                    check(fmi2SetFMUstate(c, s));
+                }
+                10 => {
+                    if !states.is_empty() {
+                        let mut s = states.swap_remove(usize::from(b.u8()) % states.len());
+                        check(fmi2FreeFMUstate(c, &mut s));
+                    }
+                }
+                11 => {
+                    if let Some(&s) = states.last() {
+                        let mut n = 0usize;
+                        check(fmi2SerializedFMUstateSize(c, s, &mut n));
+                        let mut buf = vec![0 as c_char; n];
+                        check(fmi2SerializeFMUstate(c, s, buf.as_mut_ptr(), n));
+                        // Flip one byte now and then: the deserializer must refuse or accept, never crash.
+                        if n > 0 && b.u8() % 2 == 0 {
+                            let i = usize::from(b.u8()) % n;
+                            buf[i] ^= b.u8() as c_char;
+                        }
+                        let mut s2: sys::fmi2FMUstate = null_mut();
+                        check(fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s2));
+                        if !s2.is_null() {
+                            states.push(s2);
+                        }
+                    }
+                }
+                12 => {
+                    let n = usize::from(b.u8());
+                    let buf: Vec<c_char> = (0..n).map(|_| b.u8() as c_char).collect();
+                    let mut s2: sys::fmi2FMUstate = null_mut();
+                    check(fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s2));
+                    if !s2.is_null() {
+                        states.push(s2);
+                    }
+                }
+                13 => check(fmi2Reset(c)),
+                14 => check(fmi2Terminate(c)),
+                15 => {
+                    let mut x = 0.0;
+                    let mut y = 0;
+                    check(fmi2GetRealStatus(c, u32::from(b.u8() % 5), &mut x));
+                    check(fmi2GetBooleanStatus(c, u32::from(b.u8() % 5), &mut y));
+                }
+                16 => {
+                    let cats = [c"logCalls".as_ptr(), c"logAll".as_ptr(), c"nonsense".as_ptr()];
+                    let n = usize::from(b.u8() % 4);
+                    check(fmi2SetDebugLogging(c, i32::from(b.u8() % 2 == 0), n, cats.as_ptr()));
+                }
+                17 => check(fmi2SetReal(c, null(), usize::from(b.u8() % 3), null())),
+                18 => check(fmi2GetReal(c, [b.vr()].as_ptr(), 1, null_mut())),
+                _ => {
+                    // A burst of steps, as a master would do.
+                    for _ in 0..usize::from(b.u8() % 16) {
+                        let s = fmi2DoStep(c, t, 0.002, 1);
+                        check(s);
+                        if s != sys::fmi2Status_fmi2OK {
+                            break;
+                        }
+                        t += 0.002;
+                    }
+                }
+            }
+        }
+    }
+    // SAFETY: live instance, freed once (it frees the FMU states still held).
+    unsafe { fmi2FreeInstance(c) };
+}
