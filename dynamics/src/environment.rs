@@ -202,13 +202,11 @@ impl Sinusoids {
     pub fn new(env: &Environment, t0: f64, dt: f64) -> Self {
         let mut w = [0.0; 12];
         let mut phase = [0.0; 12];
-        for j in 0..3 {
-            w[j] = env.gust_omega[j];
-            w[3 + j] = env.gust_omega[j];
-            phase[j] = env.gust_phase_x[j];
-            phase[3 + j] = env.gust_phase_y[j];
-        }
+        w[..3].copy_from_slice(&env.gust_omega);
+        w[3..6].copy_from_slice(&env.gust_omega);
         w[6..].copy_from_slice(&env.uncertainty_omega);
+        phase[..3].copy_from_slice(&env.gust_phase_x);
+        phase[3..6].copy_from_slice(&env.gust_phase_y);
         let mut o = Sinusoids {
             s: [0.0; 12],
             c: [0.0; 12],
