@@ -165,3 +165,32 @@ def test_cli_errors_are_clear_and_exit_non_zero(tmp_path):
               check=False)
     assert r.returncode == 3 and "wall-clock limit" in r.stderr, r.stderr
     assert len((tmp_path / "t.csv").read_text().splitlines()) >= 2, "rows so far are kept"
+
+
+@pytest.mark.parametrize("fmu,start,outputs", [
+    ("HauvPlant", ["thrust", "20", "torque_x", "0.01"], ["x", "z", "q0", "q1", "submersion"]),
+    ("HauvController", ["trajectory", "2", "z", "-1.0", "q0", "1.0"], ["thrust", "torque_x", "e_z", "d_hat_p_z"]),
+])
+def test_each_fmu_alone_in_the_fmpy_cli_equals_the_master(tmp_path, fmu, start, outputs):
+    """`fmpy simulate` from the command line against the Rust master (Jacobi; one FMU alone)."""
+    path = ROOT / "out" / f"{fmu}.fmu"
+    cli_csv = tmp_path / "fmpy.csv"
+    subprocess.run([str(pathlib.Path(sys.executable).parent / "fmpy"), "simulate", str(path),
+                    "--stop-time", "2", "--output-interval", "0.002", "--start-values", *start,
+                    "--output-variables", *outputs, "--output-file", str(cli_csv)],
+                   check=True, capture_output=True, timeout=300)
+    system = tmp_path / "alone.toml"
+    params = ", ".join(f"{start[i]} = {start[i + 1]}" for i in range(0, len(start), 2))
+    system.write_text(
+        f'stop = 2.0\nstep = 0.002\nalgorithm = "jacobi"\n'
+        f'record = [{", ".join(chr(34) + "u." + o + chr(34) for o in outputs)}]\n'
+        f'[[instance]]\nname = "u"\nfmu = "{path}"\nparameters = {{ {params} }}\n')
+    ours = tmp_path / "cosim.csv"
+    cosim("run", system, "--output", ours)
+    a = read_csv(cli_csv)
+    b = read_csv(ours)
+    n = min(len(a["time"]), len(b["time"]))
+    assert n == 1001, (len(a["time"]), len(b["time"]))
+    worst = max(float(np.max(np.abs(a[o][:n] - b[f"u.{o}"][:n]))) for o in outputs)
+    print(f"{fmu} alone, fmpy CLI vs cosim over {n} points: max difference {worst:.2e}")
+    assert worst < 1e-9
