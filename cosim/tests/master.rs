@@ -63,6 +63,8 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
     let osc = packaged("Oscillator");
     let tmp = tempfile::tempdir().unwrap();
     let sentinel = std::env::temp_dir().join("cosim-zip-slip-sentinel.txt");
+    let slip_entry = format!("../../../../../..{}", sentinel.display());
+    let absolute_entry = sentinel.display().to_string();
     let _ = std::fs::remove_file(&sentinel);
     let cases: Vec<(&str, PathBuf, &str)> = {
         let mut v = Vec::new();
@@ -71,7 +73,7 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
             &osc,
             &p,
             |n, d| Some((n.into(), d)),
-            &[("../../../../../../tmp/cosim-zip-slip-sentinel.txt", b"x")],
+            &[(slip_entry.as_str(), b"x")],
         );
         v.push(("zip-slip", p, "climbs out of the archive"));
         let p = tmp.path().join("absolute.fmu");
@@ -79,7 +81,7 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
             &osc,
             &p,
             |n, d| Some((n.into(), d)),
-            &[("/tmp/cosim-zip-slip-sentinel.txt", b"x")],
+            &[(absolute_entry.as_str(), b"x")],
         );
         v.push(("absolute path", p, "absolute path"));
         let p = tmp.path().join("nomd.fmu");

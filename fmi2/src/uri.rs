@@ -83,8 +83,8 @@ mod tests {
     #[test]
     fn decodes_the_forms_masters_send() {
         assert_eq!(
-            resource_path("file:///tmp/a%20b/%7Bx%7D/resources").unwrap(),
-            PathBuf::from("/tmp/a b/{x}/resources")
+            resource_path("file:///data/a%20b/%7Bx%7D/resources").unwrap(),
+            PathBuf::from("/data/a b/{x}/resources")
         );
         assert_eq!(
             resource_path("file://localhost/opt/r").unwrap(),
@@ -95,12 +95,12 @@ mod tests {
             PathBuf::from("/opt/r/")
         );
         assert_eq!(
-            resource_path("file:///tmp/with space/{b}").unwrap(),
-            PathBuf::from("/tmp/with space/{b}")
+            resource_path("file:///data/with space/{b}").unwrap(),
+            PathBuf::from("/data/with space/{b}")
         );
         assert_eq!(
-            resource_path("file:///tmp/%C3%A9t%C3%A9").unwrap(),
-            PathBuf::from("/tmp/été")
+            resource_path("file:///data/%C3%A9t%C3%A9").unwrap(),
+            PathBuf::from("/data/été")
         );
         assert_eq!(
             resource_path("file:///C:/Users/x").unwrap(),

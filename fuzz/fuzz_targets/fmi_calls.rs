@@ -78,7 +78,7 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
     let fmu_type = if b.u8() % 32 == 0 { sys::fmi2Type_fmi2ModelExchange } else { sys::fmi2Type_fmi2CoSimulation };
     let g = if b.u8() % 32 == 0 { c"{wrong}".as_ptr() } else { guid.as_ptr() };
     // SAFETY: valid strings and callbacks for the call.
-    let c = unsafe { fmi2Instantiate(c"fuzz".as_ptr(), fmu_type, g, c"file:///tmp/x%20y".as_ptr(), &cb, 0, i32::from(b.u8() % 2 == 0)) };
+    let c = unsafe { fmi2Instantiate(c"fuzz".as_ptr(), fmu_type, g, c"file:///data/x%20y".as_ptr(), &cb, 0, i32::from(b.u8() % 2 == 0)) };
     if c.is_null() {
         return;
     }

@@ -160,7 +160,7 @@ impl<'a> Inst<'a> {
                 n.as_ptr(),
                 sys::fmi2Type_fmi2CoSimulation,
                 g.as_ptr(),
-                c"file:///tmp/some%20dir/resources".as_ptr(),
+                c"file:///data/some%20dir/resources".as_ptr(),
                 &*cb,
                 0,
                 1,
