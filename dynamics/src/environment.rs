@@ -107,6 +107,28 @@ pub fn wave_force(
     p: &Vector3<f64>,
     t: f64,
 ) -> (Vector3<f64>, f64) {
+    wave_force_with(env, veh, p, t, None)
+}
+
+/// e^{k_i H} of every wave component (x-travelling first, then y), for [`wave_force_with`].
+pub fn wave_exp_kh<'a>(env: &'a Environment, veh: &Vehicle) -> impl Iterator<Item = f64> + 'a {
+    let h = veh.height;
+    env.waves_x
+        .iter()
+        .chain(&env.waves_y)
+        .map(move |c| (wave_number(c.omega, env.gravity) * h).exp())
+}
+
+/// [`wave_force`] with e^{k_i H} of the components given (when `exp_kh` covers them), which saves one
+/// `exp` per component when the hull is fully wet: then e^{k z_top} = e^{k z_bot} · e^{kH}. When the
+/// hull pierces the surface, z_top = 0 and e^{k z_top} = 1.
+pub fn wave_force_with(
+    env: &Environment,
+    veh: &Vehicle,
+    p: &Vector3<f64>,
+    t: f64,
+    exp_kh: Option<&[f64]>,
+) -> (Vector3<f64>, f64) {
     let Some((bot, top)) = wetted_span(veh.height, p.z) else {
         return (Vector3::zeros(), 0.0);
     };
@@ -114,36 +136,34 @@ pub fn wave_force(
     let rho = env.rho_water;
     let r = veh.radius;
     let area = std::f64::consts::PI * r * r;
+    let fully_wet = top < 0.0;
     let mut f = Vector3::zeros();
-    let mut add = |c: &WaveComponent, s: f64, horizontal: &mut dyn FnMut(f64)| {
+    let nx = env.waves_x.len();
+    for (i, c) in env.waves_x.iter().chain(&env.waves_y).enumerate() {
         if c.amplitude == 0.0 {
-            return;
+            continue;
         }
+        let (s, axis) = if i < nx { (p.x, 0) } else { (p.y, 1) };
         let k = wave_number(c.omega, g);
-        let th = phase(c, g, s, t);
-        let (sn, cs) = th.sin_cos();
-        let (e_top, e_bot) = ((k * top).exp(), (k * bot).exp());
+        let (sn, cs) = phase(c, g, s, t).sin_cos();
+        let e_bot = (k * bot).exp();
+        let e_top = if !fully_wet {
+            1.0
+        } else {
+            match exp_kh.and_then(|e| e.get(i)) {
+                Some(e) => e_bot * e,
+                None => (k * top).exp(),
+            }
+        };
         let i1 = (e_top - e_bot) / k;
         let i2 = (e_top * e_top - e_bot * e_bot) / (2.0 * k);
         let aw2 = c.amplitude * c.omega * c.omega;
         let a2w2 = c.amplitude * aw2;
-        let fh =
+        f[axis] +=
             rho * env.c_m * area * aw2 * sn * i1 + rho * env.c_d * r * a2w2 * cs.abs() * cs * i2;
-        let fz = rho * env.c_mz * area * (-aw2 * cs) * i1
+        f.z += rho * env.c_mz * area * (-aw2 * cs) * i1
             + rho * env.c_dz * r * a2w2 * sn.abs() * sn * i2;
-        horizontal(fh);
-        f.z += fz;
-    };
-    let mut fx = 0.0;
-    let mut fy = 0.0;
-    for c in &env.waves_x {
-        add(c, p.x, &mut |h| fx += h);
     }
-    for c in &env.waves_y {
-        add(c, p.y, &mut |h| fy += h);
-    }
-    f.x += fx;
-    f.y += fy;
     (f, 0.5 * (bot + top) - p.z)
 }
 
@@ -318,6 +338,15 @@ mod tests {
         }
         assert!((f - q).norm() < 1e-6 * (1.0 + q.norm()), "{f:?} vs {q:?}");
         assert!((zc - (0.5 * (bot + top) - p.z)).abs() < 1e-15);
+        // With the cached e^{kH}, fully wet, the same force.
+        let deep = Vector3::new(0.4, -0.3, -2.0);
+        let cache: Vec<f64> = wave_exp_kh(&env, &veh).collect();
+        let (a, _) = wave_force(&env, &veh, &deep, t);
+        let (b, _) = wave_force_with(&env, &veh, &deep, t, Some(&cache));
+        assert!(
+            (a - b).norm() < 1e-12 * a.norm().max(1e-12),
+            "{a:?} vs {b:?}"
+        );
     }
 
     #[test]

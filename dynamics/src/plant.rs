@@ -1,6 +1,8 @@
 //! The 6-DOF plant: state, the pure derivative, and the fixed-step RK4 integrator (spec §5.5, §13).
 
-use crate::environment::{Sinusoids, quadratic, uncertainty, wave_force, wind_velocity};
+use crate::environment::{
+    Sinusoids, quadratic, uncertainty, wave_exp_kh, wave_force_with, wind_velocity,
+};
 use crate::kinematics::{quat_rate, rquat};
 use crate::params::Params;
 use crate::rigid_body::{
@@ -107,17 +109,37 @@ pub struct Loads {
 }
 
 /// The loads that depend on time only (inertial wind velocity, lumped uncertainty), evaluated once
-/// per distinct time of an RK4 step instead of once per stage.
+/// per distinct time of an RK4 step instead of once per stage, and constants of the wave components.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeLoads {
     /// Inertial wind velocity V̄_w + V_g(t), m/s (zero when wind is off).
     pub wind: Vector3<f64>,
     /// Lumped uncertainty Δ(t), body frame (zero when off).
     pub delta: Vector6<f64>,
+    /// e^{k_i H} of the first [`WAVE_CACHE`] wave components (0 where not computed).
+    pub wave_exp_kh: [f64; WAVE_CACHE],
+    /// How many entries of `wave_exp_kh` are valid.
+    pub wave_cached: usize,
+}
+
+/// Number of wave components whose e^{kH} a [`TimeLoads`] carries.
+pub const WAVE_CACHE: usize = 8;
+
+fn wave_cache(prm: &Params) -> ([f64; WAVE_CACHE], usize) {
+    let mut out = [0.0; WAVE_CACHE];
+    let mut n = 0;
+    if prm.switches.waves {
+        for (slot, e) in out.iter_mut().zip(wave_exp_kh(&prm.env, &prm.vehicle)) {
+            *slot = e;
+            n += 1;
+        }
+    }
+    (out, n)
 }
 
 /// [`TimeLoads`] at time `t`, honouring the switches.
 pub fn time_loads(prm: &Params, t: f64) -> TimeLoads {
+    let (wave_exp_kh, wave_cached) = wave_cache(prm);
     TimeLoads {
         wind: if prm.switches.wind {
             wind_velocity(&prm.env, t)
@@ -129,6 +151,8 @@ pub fn time_loads(prm: &Params, t: f64) -> TimeLoads {
         } else {
             Vector6::zeros()
         },
+        wave_exp_kh,
+        wave_cached,
     }
 }
 
@@ -170,7 +194,7 @@ pub fn derivative_with(
         t_env += Vector3::new(0.0, 0.0, buoyancy_centre(veh, lambda)).cross(&f);
     }
     if sw.waves {
-        let (f_e, zc) = wave_force(env, veh, &s.p, t);
+        let (f_e, zc) = wave_force_with(env, veh, &s.p, t, Some(&tl.wave_exp_kh[..tl.wave_cached]));
         if f_e != Vector3::zeros() {
             let f = rt * f_e;
             f_env += f;
@@ -262,6 +286,7 @@ pub fn advance(prm: &Params, s: &State, u: &Input, t: f64, h: f64, max_step: f64
     let env = &prm.env;
     // The time-only loads at the 2n + 1 stage times t + j·dt/2, from rotated sinusoids.
     let mut osc = Sinusoids::new(env, t, 0.5 * dt);
+    let (wave_exp_kh, wave_cached) = wave_cache(prm);
     let loads = |osc: &Sinusoids, time: f64| TimeLoads {
         wind: if sw.wind {
             osc.wind(env)
@@ -273,6 +298,8 @@ pub fn advance(prm: &Params, s: &State, u: &Input, t: f64, h: f64, max_step: f64
         } else {
             Vector6::zeros()
         },
+        wave_exp_kh,
+        wave_cached,
     };
     let mut x = *s;
     let mut t0 = t;
