@@ -28,9 +28,17 @@ def direct():
     return float(re.search(r"in ([0-9.]+) s", out).group(1))
 
 
-def master():
-    out = subprocess.run([str(COSIM), "run", str(SYSTEM), "--output", os.devnull], cwd=ROOT,
-                         capture_output=True, text=True, check=True).stdout
+def master(record=True):
+    """The stepping time of the master; without `record`, the same system with no CSV at all (the
+    FMI-free loop formats nothing either)."""
+    with tempfile.TemporaryDirectory() as d:
+        text = SYSTEM.read_text().replace('"../../out/', f'"{ROOT / "out"}/')
+        if not record:
+            text = "\n".join(line for line in text.splitlines() if not line.startswith("output"))
+        system = pathlib.Path(d) / "system.toml"
+        system.write_text(text)
+        args = [str(COSIM), "run", str(system)] + (["--output", os.devnull] if record else [])
+        out = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, check=True).stdout
     return float(re.search(r"in ([0-9.]+) s wall", out).group(1))
 
 
@@ -49,12 +57,13 @@ def sweep(jobs):
 
 
 def main():
-    d, m, f = best(direct, 5), best(master, 5), best(fmpy_loop, 2)
+    d, m, mr, f = best(direct, 5), best(lambda: master(False), 5), best(master, 5), best(fmpy_loop, 2)
     s1, s2 = best(lambda: sweep(1), 2), best(lambda: sweep(2), 2)
     rows = [
         ("case 1, 50 s: Rust crates directly, no FMI", f"{d * 1e3:.1f} ms", "1.00x"),
-        ("case 1, 50 s: Rust master with the FMUs (stepping, without opening the FMUs)", f"{m * 1e3:.1f} ms",
-         f"{m / d:.2f}x direct"),
+        ("case 1, 50 s: Rust master with the FMUs, no recording (stepping, without opening the FMUs)",
+         f"{m * 1e3:.1f} ms", f"{m / d:.2f}x direct"),
+        ("case 1, 50 s: the same, recording 22 variables to CSV", f"{mr * 1e3:.1f} ms", f"{mr / d:.2f}x direct"),
         ("case 1, 50 s: plain fmpy loop with the FMUs", f"{f * 1e3:.0f} ms", f"{f / m:.0f}x the master"),
         ("sweep, 64 runs of case 1 to 10 s, 1 thread", f"{s1:.2f} s", ""),
         ("sweep, 64 runs of case 1 to 10 s, 2 threads", f"{s2:.2f} s", f"{s1 / s2:.2f}x speed-up"),

@@ -94,10 +94,11 @@ def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
     rows = [[0.0] + plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c)]
     for k in range(n):
         t = k * step_ns / 1e9
+        h = (k + 1) * step_ns / 1e9 - t  # the step as the difference of tick times, like libcosim
         ctrl.fmu.setReal(meas_c, plant.fmu.getReal(meas_p))
-        ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         plant.fmu.setReal(cmd_p, ctrl.fmu.getReal(cmd_c))
-        plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+        plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         rows.append([(k + 1) * step_ns / 1e9] + plant.fmu.getReal(rec_p) + ctrl.fmu.getReal(rec_c))
     for u in (plant, ctrl):
         u.fmu.terminate()

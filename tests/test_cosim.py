@@ -92,13 +92,12 @@ def libcosim_jacobi(plant_fmu, controller_fmu, stop, step, p0, ctrl_params, name
     return rows
 
 
-@pytest.mark.parametrize("case,stop", [(2, 10.0), (1, 0.9)])
+@pytest.mark.parametrize("case,stop", [(1, 50.0), (2, 30.0)])
 def test_master_jacobi_agrees_with_libcosim(plant_fmu, controller_fmu, tmp_path, case, stop):
-    # libcosim counts time in integer nanoseconds and passes t = n * 2e6 ns / 1e9 to fmi2DoStep, which
-    # can differ from our n * 0.002 in the last bit. Case 1's initial transient saturates the torques
-    # in a bang-bang manner around t = 1 s, which amplifies last-bit differences of the time into
-    # different saturation switches; the comparison there stops at 0.9 s. Case 2 has no such
-    # transient and is compared over 10 s.
+    # libcosim counts time in integer nanoseconds and passes t_n = n * step_ns / 1e9 with the step
+    # h = t_(n+1) - t_n (not the constant step); the master does the same, so both pass the FMUs the
+    # same bits and the runs agree exactly. (With a constant h the commands differed by up to 4e-7
+    # N.m, amplified from last-bit differences by the high-gain attitude loop.)
     step = 0.002
     out = tmp_path / "jacobi.csv"
     cosim("run", ROOT / "examples" / "systems" / f"case{case}.toml", "--algorithm", "jacobi", "--stop", stop,
@@ -107,21 +106,12 @@ def test_master_jacobi_agrees_with_libcosim(plant_fmu, controller_fmu, tmp_path,
     names = {"plant": ["x", "y", "z", "q0", "q1", "q2", "q3"], "controller": ["thrust", "torque_x", "torque_y"]}
     p0 = {1: {"x0": 2.5, "y0": 0.5, "z0": -5.5}, 2: {"x0": 0.2, "y0": 0.2, "z0": -5.2}}[case]
     lc = libcosim_jacobi(plant_fmu, controller_fmu, stop, step, p0, {"algorithm": 1, "trajectory": case}, names)
-    state = command = 0.0
+    worst = 0.0
     for k, row in enumerate(lc):
         for col, x in row.items():
-            d = abs(m[col][k + 1] - x)
-            if col.startswith("plant."):
-                state = max(state, d)
-            else:
-                command = max(command, d)
-    print(f"Jacobi, case {case}, {len(lc)} steps: max |cosim - libcosim| = {state:.2e} (plant states), "
-          f"{command:.2e} (commands)")
-    # The plant's states agree to 1e-9. The commands come from a high-gain attitude loop (the desired
-    # rates are finite differences over one 2 ms step, twice), which turns state differences of 1e-11
-    # into torque differences of up to 1e-7 N.m; they are bounded at 1e-6 (see the README).
-    assert state < 1e-9
-    assert command < 1e-6
+            worst = max(worst, abs(m[col][k + 1] - x))
+    print(f"Jacobi, case {case}, {len(lc)} steps: max |cosim - libcosim| = {worst:.2e}")
+    assert worst < 1e-9
 
 
 def test_a_sweep_equals_single_runs(tmp_path):

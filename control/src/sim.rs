@@ -56,6 +56,8 @@ pub fn run(case: Case, algorithm: Algorithm, dt: f64, max_step: f64) -> Vec<Samp
     let mut out = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let t = (k as i64 * step_ns) as f64 / 1e9;
+        // The step is the difference of the tick times, as the master and libcosim pass it.
+        let h = ((k as i64 + 1) * step_ns) as f64 / 1e9 - t;
         let meas = Measurement {
             p: s.p,
             v: s.inertial_velocity(),
@@ -63,14 +65,14 @@ pub fn run(case: Case, algorithm: Algorithm, dt: f64, max_step: f64) -> Vec<Samp
             w: s.w,
         };
         let rf = traj.at(t, (Vector3::zeros(), 0.0));
-        let cmd = ctl.step(&meas, &rf, t, if k < n { dt } else { 0.0 });
+        let cmd = ctl.step(&meas, &rf, t, if k < n { h } else { 0.0 });
         out.push(Sample { t, state: s, cmd });
         if k < n {
             let u = Input {
                 thrust: cmd.thrust,
                 torque: cmd.torque,
             };
-            s = dynamics::advance(&prm, &s, &u, t, dt, max_step);
+            s = dynamics::advance(&prm, &s, &u, t, h, max_step);
         }
     }
     out

@@ -109,7 +109,6 @@ pub struct Plan {
     pub warnings: Vec<String>,
     algorithm: Algorithm,
     start: f64,
-    step: f64,
     start_ns: i64,
     step_ns: i64,
     steps: u64,
@@ -389,7 +388,6 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         warnings,
         algorithm: sys.algorithm,
         start: sys.start,
-        step: sys.step,
         start_ns,
         step_ns,
         steps,
@@ -577,7 +575,8 @@ pub fn ticks(start: f64, step: f64, stop: f64) -> Result<(i64, i64, u64), Error>
     Ok((start_ns, step_ns, (span / step_ns) as u64))
 }
 
-/// The communication point of tick `n`: (start + n·step) in nanoseconds, as seconds.
+/// The communication point of tick `n`: (start + n·step) in nanoseconds, as seconds. The step passed
+/// to fmi2DoStep is `tick_time(n + 1) - tick_time(n)`.
 pub fn tick_time(start_ns: i64, step_ns: i64, n: u64) -> f64 {
     (start_ns + n as i64 * step_ns) as f64 / 1e9
 }
@@ -666,15 +665,21 @@ impl Plan {
         let mut row = Vec::new();
         let mut rows = 0u64;
         let mut time = self.start;
-        let write_row =
+        // Shortest round-trip formatting (ryu): every value reads back bit for bit.
+        let mut fmt = ryu::Buffer::new();
+        let mut line = String::with_capacity(32 * (self.columns.len() + 1));
+        let mut write_row =
             |t: f64, row: &[f64], out: &mut Option<&mut dyn Write>| -> Result<(), Error> {
                 if let Some(w) = out.as_mut() {
-                    let mut line = format!("{t}");
+                    line.clear();
+                    line.push_str(fmt.format(t));
                     for x in row {
                         line.push(',');
-                        line.push_str(&format!("{x}"));
+                        line.push_str(fmt.format(*x));
                     }
-                    writeln!(w, "{line}").map_err(|e| Error::Io(e.to_string()))?;
+                    line.push('\n');
+                    w.write_all(line.as_bytes())
+                        .map_err(|e| Error::Io(e.to_string()))?;
                 }
                 Ok(())
             };
@@ -696,13 +701,16 @@ impl Plan {
             let mut last_progress = Instant::now();
             for n in 0..self.steps {
                 let t = self.time_of(n);
+                // The step is the difference of the two tick times, as libcosim passes it, so the
+                // FMU's own end time t + h lands on the next tick.
+                let h = self.time_of(n + 1) - t;
                 match self.algorithm {
                     Algorithm::Jacobi => {
                         for tr in self.transfers.iter_mut() {
                             transfer(&mut insts, tr)?;
                         }
                         for i in insts.iter_mut() {
-                            i.do_step(t, self.step).map_err(|e| e.at(t))?;
+                            i.do_step(t, h).map_err(|e| e.at(t))?;
                         }
                     }
                     Algorithm::GaussSeidel => {
@@ -710,7 +718,7 @@ impl Plan {
                             for tr in self.transfers.iter_mut().filter(|tr| tr.dst == k) {
                                 transfer(&mut insts, tr)?;
                             }
-                            insts[k].do_step(t, self.step).map_err(|e| e.at(t))?;
+                            insts[k].do_step(t, h).map_err(|e| e.at(t))?;
                         }
                     }
                 }

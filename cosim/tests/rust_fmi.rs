@@ -103,12 +103,13 @@ variables = {COMMANDS:?}
     row(&mut plant, &mut ctrl, 0);
     for k in 0..steps {
         let t = (k as i64 * 2_000_000) as f64 / 1e9;
+        let h = ((k as i64 + 1) * 2_000_000) as f64 / 1e9 - t;
         plant.get_real(&mp, &mut m).unwrap();
         ctrl.set_real(&mc, &m).unwrap();
-        ctrl.do_step(t, 0.002, true).unwrap();
+        ctrl.do_step(t, h, true).unwrap();
         ctrl.get_real(&cc, &mut c).unwrap();
         plant.set_real(&cpv, &c).unwrap();
-        plant.do_step(t, 0.002, true).unwrap();
+        plant.do_step(t, h, true).unwrap();
         row(&mut plant, &mut ctrl, k + 1);
     }
     println!(
