@@ -123,29 +123,7 @@ fn build_date() -> Result<(String, u64)> {
             .map(|d| d.as_secs())
             .unwrap_or(0),
     };
-    Ok((xs_date_time(secs), secs))
-}
-
-fn xs_date_time(unix: u64) -> String {
-    // Same civil-from-days algorithm as the export layer (H. Hinnant); kept here so build-fmu does
-    // not link the export layer.
-    let days = (unix / 86_400) as i64;
-    let s = unix % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        s / 3600,
-        (s / 60) % 60,
-        s % 60
-    )
+    Ok((fmi2::description::xs_date_time(secs), secs))
 }
 
 /// Write the archive next to its final name, then rename, so a failed run leaves no half FMU.
@@ -173,7 +151,7 @@ fn write_fmu(path: &Path, files: &[(String, Vec<u8>, u32)], unix_time: u64) -> R
 }
 
 fn zip_time(unix: u64) -> zip::DateTime {
-    let t = xs_date_time(unix.max(315_532_800)); // ZIP dates start in 1980
+    let t = fmi2::description::xs_date_time(unix.max(315_532_800)); // ZIP dates start in 1980
     let n = |r: std::ops::Range<usize>| t[r].parse::<u16>().unwrap_or(0);
     zip::DateTime::from_date_and_time(
         n(0..4),
