@@ -119,12 +119,7 @@ pub struct Plan {
 /// connection graph (an instance after those it reads from), ties and cycles broken by declaration
 /// order. For the HAUV loop plant ⇄ controller this is the order of the file.
 pub fn gauss_seidel_order(sys: &System) -> Vec<usize> {
-    let idx: HashMap<&str, usize> = sys
-        .instances
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.name.as_str(), i))
-        .collect();
+    let idx = sys.instance_index();
     if let Some(o) = &sys.order {
         return o
             .iter()
@@ -171,12 +166,7 @@ fn value_fits(v: &ScalarVariable, val: &Value) -> bool {
 /// feedthrough are reported as warnings.
 pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Error> {
     sys.check_shape()?;
-    let idx: HashMap<&str, usize> = sys
-        .instances
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.name.as_str(), i))
-        .collect();
+    let idx = sys.instance_index();
     let fmu_of: Vec<Arc<Fmu>> = sys
         .instances
         .iter()

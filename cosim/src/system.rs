@@ -243,6 +243,15 @@ impl System {
         Ok(sys)
     }
 
+    /// Instance name → position in [`System::instances`].
+    pub fn instance_index(&self) -> std::collections::HashMap<&str, usize> {
+        self.instances
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.name.as_str(), i))
+            .collect()
+    }
+
     /// Checks that need no FMU: times, unique names, known instance names.
     pub fn check_shape(&self) -> Result<(), Error> {
         if !(self.step.is_finite() && self.step > 0.0) {
