@@ -1,22 +1,51 @@
 #!/usr/bin/env bash
-# Shared set-up for the project's commands: system packages (libclang for bindgen), the Rust
-# toolchain check, and the pinned Python virtual environment in .venv. Safe to run repeatedly.
+# Shared set-up for the project's commands: system packages (libclang for bindgen, a C compiler,
+# Python's venv), the Rust toolchain check, and the pinned Python virtual environment in .venv.
+# Safe to run repeatedly. Every check below tests the very thing that is used later, so that it
+# cannot pass on a machine where the build would then fail (issue 10: a check that matched
+# libclang-cpp.so.14, which bindgen cannot load, hid a missing libclang-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-need_apt=()
-if ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1 && ! ldconfig -p 2>/dev/null | grep -q libclang; then
-  need_apt+=(libclang-dev)
-fi
-command -v cc >/dev/null 2>&1 || need_apt+=(build-essential)
-python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need_apt+=(python3-venv)
-if [ ${#need_apt[@]} -gt 0 ]; then
-  if [ "$(id -u)" = 0 ]; then
-    echo "setup: installing ${need_apt[*]}"
+# bindgen (through clang-sys) loads the C library libclang itself: libclang.so, libclang-N.so* or
+# libclang.so.N. libclang-cpp.so.N is the C++ library and does not count. LIBCLANG_PATH, when a
+# user sets it, is where clang-sys looks first.
+have_libclang() {
+  local dirs=() d f
+  [ -n "${LIBCLANG_PATH:-}" ] && dirs+=("$LIBCLANG_PATH")
+  dirs+=(/usr/lib/llvm-*/lib /usr/lib/x86_64-linux-gnu /usr/lib /usr/local/lib)
+  for d in "${dirs[@]}"; do
+    [ -d "$d" ] || continue
+    for f in "$d"/libclang.so "$d"/libclang.so.* "$d"/libclang-[0-9]*.so "$d"/libclang-[0-9]*.so.*; do
+      [ -e "$f" ] && return 0
+    done
+  done
+  return 1
+}
+
+# Each missing prerequisite: a Debian package and why it is needed, one line each when installed.
+need_pkgs=()
+need_why=()
+need() { need_pkgs+=("$1"); need_why+=("setup: installing $1 ($2)"); }
+
+have_libclang || need libclang-dev "bindgen needs libclang.so to read the FMI 2.0 headers"
+# The cc crate (the master's logger shim) and rustc's linker call cc.
+command -v cc >/dev/null 2>&1 || need build-essential "cc links the crates and builds the C shim"
+# .venv is made with `python3 -m venv`, which needs both venv and ensurepip (pip in the venv).
+python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need python3-venv "python3 -m venv makes .venv"
+
+if [ ${#need_pkgs[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    printf '%s\n' "${need_why[@]}"
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_pkgs[@]}" >/dev/null
+    # Check again what was asked for, so a package that does not provide it is caught here.
+    if ! have_libclang; then
+      echo "setup: libclang.so is still missing after installing libclang-dev" >&2
+      exit 1
+    fi
   else
-    echo "setup: please install these Debian packages first: ${need_apt[*]} (sudo apt-get install ...)" >&2
+    echo "setup: please install these Debian packages first: ${need_pkgs[*]} (sudo apt-get install ${need_pkgs[*]})" >&2
     exit 1
   fi
 fi
