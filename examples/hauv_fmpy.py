@@ -52,8 +52,13 @@ class Unit:
 
 
 def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
-        plant_start=None, controller_start=None, record=None):
-    """Run one case; return a dict of numpy arrays (time first) and the wall time in seconds."""
+        plant_start=None, controller_start=None, record=None, reference=None):
+    """Run one case; return a dict of numpy arrays (time first) and the wall time in seconds.
+
+    `reference`, if given, is a function of time returning a dict of controller inputs (for example
+    x_ref, y_ref, z_ref, yaw_ref and the feed-forward vx_ref .. az_ref of a guidance model, with
+    `trajectory = 0`); they are set before each controller step, at that step's start time.
+    """
     trajectory, p0, duration = CASES[case]
     stop = duration if stop is None else stop
     plant = Unit(plant_path, "plant")
@@ -75,6 +80,8 @@ def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
         u.fmu.setupExperiment(startTime=0.0, stopTime=stop)
     plant.set_start({**p0, **(plant_start or {})})
     ctrl.set_start({"algorithm": algorithm, "trajectory": trajectory, **(controller_start or {})})
+    if reference is not None:
+        ctrl.set_start(reference(0.0))
     for u in (plant, ctrl):
         u.fmu.enterInitializationMode()
     meas_p, meas_c = plant.refs(MEASURED), ctrl.refs(MEASURED)
@@ -96,6 +103,9 @@ def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
         t = k * step_ns / 1e9
         h = (k + 1) * step_ns / 1e9 - t  # the step as the difference of tick times, like libcosim
         ctrl.fmu.setReal(meas_c, plant.fmu.getReal(meas_p))
+        if reference is not None:
+            ref = reference(t)
+            ctrl.fmu.setReal(ctrl.refs(ref), list(ref.values()))
         ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         plant.fmu.setReal(cmd_p, ctrl.fmu.getReal(cmd_c))
         plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)

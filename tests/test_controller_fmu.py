@@ -99,8 +99,13 @@ def test_external_reference_mode_holds_a_point_in_air(plant_fmu, controller_fmu)
     assert err[0] > 0.5 and err[-1] < 0.01
 
 
-@pytest.mark.xfail(strict=True, reason="known problem: with the spec's gains the vehicle cannot keep station "
-                   "underwater; it tumbles within 4 s (see the issue note). strict: a fix makes this fail loudly")
-def test_external_reference_mode_holds_a_point_underwater(plant_fmu, controller_fmu):
+def test_issue_11_external_reference_mode_holds_a_point_underwater(plant_fmu, controller_fmu):
+    # Was a strict xfail: with the first version of spec section 10 the vehicle tilted past 90 degrees
+    # within 3 s and climbed out of the water. With the revised decomposition it holds the point.
     err = _hold(plant_fmu, controller_fmu, (1.0, -1.0, -3.0), (0.5, -0.5, -3.5))
-    assert err[-1] < 0.05
+    res, _ = run(plant_fmu, controller_fmu, case=1, algorithm=1, stop=20.0,
+                 controller_start={"trajectory": 0, "x_ref": 1.0, "y_ref": -1.0, "z_ref": -3.0},
+                 plant_start={"x0": 0.5, "y0": -0.5, "z0": -3.5})
+    tilt = np.degrees(np.arccos(np.clip(1 - 2 * (res["q1"] ** 2 + res["q2"] ** 2), -1, 1)))
+    assert err[0] > 0.5 and np.max(err[res["time"] >= 10.0]) < 0.15 and err[-1] < 0.05
+    assert np.max(tilt) < 75.0 and np.all(res["z"] < -1.0), "tumbled or left the water"

@@ -18,7 +18,7 @@ fn bench(c: &mut Criterion) {
         let mut t = 0.0;
         c.bench_function(&format!("controller step ({a:?})"), |b| {
             b.iter(|| {
-                let rf = Trajectory::Spiral.at(t, (Vector3::zeros(), 0.0));
+                let rf = Trajectory::Spiral.at(t, &control::Reference::hold(Vector3::zeros(), 0.0));
                 let cmd = ctl.step(black_box(&meas), &rf, t, 0.002);
                 t += 0.002;
                 black_box(cmd)

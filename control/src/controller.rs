@@ -7,7 +7,7 @@
 //! pre-step values (spec §16, steps 1–8).
 
 use crate::params::{Algorithm, Gains, Nominal};
-use crate::trajectory::Reference;
+use crate::trajectory::{Reference, Shaper, Trajectory};
 use dynamics::kinematics::{euler2q, q2euler, rquat};
 use dynamics::rigid_body::{coriolis, damping, mass_diagonal, restoring, switching};
 use nalgebra::{Matrix3, Vector3, Vector4, Vector6};
@@ -62,6 +62,11 @@ pub struct Command {
     pub dw_nominal: Vector3<f64>,
     /// Whether any of thrust or torques was clamped.
     pub saturated: bool,
+    /// Whether the decomposition limited the virtual force (vertical floor or total tilt) or
+    /// clamped the thrust (§10); the adaptive gains hold still then.
+    pub force_limited: bool,
+    /// The virtual force U of the outer loop before the limits of §10, inertial, N.
+    pub u_virtual: Vector3<f64>,
 }
 
 /// The state that integrates.
@@ -82,6 +87,8 @@ pub struct Controller {
     q_d_prev: Option<(Vector4<f64>, f64)>,
     w_d: Vector3<f64>,
     dw_d: Vector3<f64>,
+    att: Option<(Vector4<f64>, Vector3<f64>)>,
+    shaper: Shaper,
 }
 
 /// Hamilton product of scalar-first quaternions.
@@ -128,20 +135,54 @@ pub fn learning_rate(eta_max: f64, a: f64, x: f64, b: f64, y: f64) -> f64 {
     eta_max * (1.0 - (-(a * x.abs() + b * y.abs())).exp())
 }
 
-/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d, with the tilt clamp (spec §10).
-pub fn decompose(u: &Vector3<f64>, yaw: f64, thrust_max: f64, tilt_max: f64) -> (f64, f64, f64) {
-    let norm = u.norm();
-    if norm == 0.0 {
-        return (0.0, 0.0, 0.0);
-    }
+/// What the decomposition of §10 makes of the virtual control U.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decomposition {
+    /// Thrust T = U′ · R(q)e₃, clamped to [0, T_max], N.
+    pub thrust: f64,
+    /// Desired roll φ_d, rad.
+    pub roll: f64,
+    /// Desired pitch θ_d, rad.
+    pub pitch: f64,
+    /// The limited force U′ (vertical floor, total-tilt limit), inertial, N.
+    pub force: Vector3<f64>,
+    /// Whether U′ ≠ U or T was clamped (the adaptive gains do not integrate then).
+    pub limited: bool,
+}
+
+/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d (spec §10, revised 2026-12-14).
+///
+/// The vertical component is floored at `uz_min` > 0 (never ask for a downward push: the rotors
+/// cannot give one, and a pitch beyond 90° would follow); the horizontal part is scaled down, keeping
+/// its direction, so that the total tilt stays within `tilt_max`; the thrust is the limited force
+/// projected on the current body axis `body_z` = R(q)e₃, so that while the attitude lags the
+/// desired one the rotors withhold thrust instead of pushing the wrong way.
+pub fn decompose(
+    u: &Vector3<f64>,
+    yaw: f64,
+    body_z: &Vector3<f64>,
+    thrust_max: f64,
+    tilt_max: f64,
+    uz_min: f64,
+) -> Decomposition {
+    let uz = u.z.max(uz_min);
+    let uh = (u.x * u.x + u.y * u.y).sqrt();
+    let uh_max = uz * tilt_max.tan();
+    let scale = if uh > uh_max { uh_max / uh } else { 1.0 };
+    let f = Vector3::new(u.x * scale, u.y * scale, uz);
+    let norm = f.norm();
     let (sy, cy) = yaw.sin_cos();
-    let phi = ((u.x * sy - u.y * cy) / norm).clamp(-1.0, 1.0).asin();
-    let theta = (u.x * cy + u.y * sy).atan2(u.z);
-    (
-        norm.min(thrust_max),
-        phi.clamp(-tilt_max, tilt_max),
-        theta.clamp(-tilt_max, tilt_max),
-    )
+    let roll = ((f.x * sy - f.y * cy) / norm).clamp(-1.0, 1.0).asin();
+    let pitch = (f.x * cy + f.y * sy).atan2(f.z);
+    let projected = f.dot(body_z);
+    let thrust = projected.clamp(0.0, thrust_max);
+    Decomposition {
+        thrust,
+        roll,
+        pitch,
+        force: f,
+        limited: f != *u || thrust != projected,
+    }
 }
 
 impl Controller {
@@ -161,7 +202,30 @@ impl Controller {
             q_d_prev: None,
             w_d: Vector3::zeros(),
             dw_d: Vector3::zeros(),
+            att: None,
+            shaper: Shaper::default(),
         }
+    }
+
+    /// One sample along `trajectory`: the reference at `t` (for [`Trajectory::External`] the
+    /// given `external` one, shaped by [`Shaper`] when `gains.shaper.enabled`), then [`Self::step`].
+    pub fn track(
+        &mut self,
+        m: &Measurement,
+        trajectory: Trajectory,
+        external: &Reference,
+        t: f64,
+        dt: f64,
+    ) -> Command {
+        let raw = trajectory.at(t, external);
+        let rf = if trajectory == Trajectory::External {
+            let lambda = switching(&self.nominal.vehicle, m.p.z);
+            let g = self.gains.shaper;
+            self.shaper.shape(&raw, &m.p, &m.v, lambda, &g, dt)
+        } else {
+            raw
+        };
+        self.step(m, &rf, t, dt)
     }
 
     /// Nominal n̂ = Ĉν + D̂ν + ĝ split into translation (body) and rotation, and the mass diagonal.
@@ -244,11 +308,29 @@ impl Controller {
         };
 
         // ---- Decomposition and desired attitude (§10) ----------------------------------------
-        let (thrust_cmd, phi_d, theta_d) = decompose(&u_virtual, rf.yaw, g.thrust_max, g.tilt_max);
-        let mut q_d = euler2q(phi_d, theta_d, rf.yaw);
+        let body_z = Vector3::new(r[(0, 2)], r[(1, 2)], r[(2, 2)]);
+        let dec = decompose(
+            &u_virtual,
+            rf.yaw,
+            &body_z,
+            g.thrust_max,
+            lambda * g.tilt_max_water + (1.0 - lambda) * g.tilt_max,
+            g.uz_min,
+        );
+        let mut q_d = euler2q(dec.roll, dec.pitch, rf.yaw);
         let mut w_d = self.w_d;
         let mut dw_d = self.dw_d;
-        if let Some((prev, t_prev)) = self.q_d_prev {
+        let mut att_next = None;
+        if g.attitude_filter.enabled {
+            // Command filter [RECON, deviation from §10]: the inner loop tracks a filtered attitude
+            // whose rate and angular acceleration are bounded, and exactly its own derivatives.
+            let (qf, wf) = self.att.unwrap_or((q_d, Vector3::zeros()));
+            let (dwf, next) = g.attitude_filter.advance(&qf, &wf, &q_d, lambda, dt);
+            att_next = Some(next);
+            q_d = qf;
+            w_d = wf;
+            dw_d = dwf;
+        } else if let Some((prev, t_prev)) = self.q_d_prev {
             if q_d.dot(&prev) < 0.0 {
                 q_d = -q_d;
             }
@@ -274,18 +356,21 @@ impl Controller {
         let w_d_body = r_e.transpose() * w_d;
         let w_e = m.w - w_d_body;
         let mut eta_q = Vector3::zeros();
+        // Attitude gains scheduled by the submersion [RECON]: underwater the inertia is 1.7 times
+        // that in air (added inertia) and the desired tilt moves with every horizontal load.
+        let kp_sched = 1.0 + lambda * (g.water_attitude_gain[0] - 1.0);
+        let kd = Vector3::from(g.kd) * (1.0 + lambda * (g.water_attitude_gain[1] - 1.0));
         let torque_cmd = if self.algorithm == Algorithm::Baseline {
-            -Vector3::from(g.kp0).component_mul(&q_ev) - Vector3::from(g.kd).component_mul(&w_e)
+            -Vector3::from(g.kp0).component_mul(&q_ev) * kp_sched - kd.component_mul(&w_e)
                 + m.w.cross(&j.component_mul(&m.w))
         } else {
             let mut kp = Vector3::zeros();
             for i in 0..3 {
                 eta_q[i] = learning_rate(g.eta_max, g.b_e, q_ev[i], g.b_w, w_e[i]);
-                kp[i] = g.kp0[i] * (1.0 + eta_q[i]);
+                kp[i] = g.kp0[i] * kp_sched * (1.0 + eta_q[i]);
             }
             let ff = j.component_mul(&(r_e.transpose() * dw_d - w_e.cross(&w_d_body)));
-            let mut tau =
-                n_w - kp.component_mul(&q_ev) - Vector3::from(g.kd).component_mul(&w_e) + ff;
+            let mut tau = n_w - kp.component_mul(&q_ev) - kd.component_mul(&w_e) + ff;
             if use_do {
                 tau -= j.component_mul(&self.d_hat_w);
             }
@@ -293,13 +378,14 @@ impl Controller {
         };
 
         // ---- Saturation (§6) ----------------------------------------------------------------
-        let thrust = thrust_cmd.clamp(0.0, g.thrust_max);
+        // The thrust is clamped to [0, T_max] by the decomposition.
+        let thrust = dec.thrust;
         let torque = Vector3::new(
             torque_cmd.x.clamp(-g.torque_max[0], g.torque_max[0]),
             torque_cmd.y.clamp(-g.torque_max[1], g.torque_max[1]),
             torque_cmd.z.clamp(-g.torque_max[2], g.torque_max[2]),
         );
-        let saturated = thrust != u_virtual.norm() || torque != torque_cmd;
+        let saturated = thrust != dec.force.dot(&body_z) || torque != torque_cmd;
 
         // Nominal predictions with what is actually applied.
         let u_app = r * Vector3::new(0.0, 0.0, thrust);
@@ -323,6 +409,8 @@ impl Controller {
             a_nominal,
             dw_nominal,
             saturated,
+            force_limited: dec.limited,
+            u_virtual,
         };
 
         // ---- Advance the state by dt with the pre-step values (§16 step 8) -----------------------
@@ -333,7 +421,8 @@ impl Controller {
             let ew = m.w - self.w_hat;
             self.w_hat += dt * (dw_nominal + self.d_hat_w + g.l1q * ew);
             self.d_hat_w += dt * g.l2q * ew;
-            if self.algorithm != Algorithm::Baseline {
+            // Anti-windup (§10): ρ̂ does not integrate while the force is limited or T clamped.
+            if self.algorithm != Algorithm::Baseline && !dec.limited {
                 for i in 0..3 {
                     self.rho_hat[i] += dt * g.gamma_rho * (s[i].abs() - g.sigma * self.rho_hat[i]);
                 }
@@ -342,6 +431,9 @@ impl Controller {
             self.q_d_prev = Some((q_d, t));
             self.w_d = w_d;
             self.dw_d = dw_d;
+            if att_next.is_some() {
+                self.att = att_next;
+            }
         }
         cmd
     }
@@ -382,10 +474,36 @@ mod tests {
         #[test]
         fn decomposition_inverts_u(ux in -20.0..20.0f64, uy in -20.0..20.0f64, uz in 0.1..40.0f64, yaw in -3.0..3.0f64) {
             let u = Vector3::new(ux, uy, uz);
-            // Within the clamps, R(q_d)[0, 0, T] reproduces U.
-            let (t, phi, theta) = decompose(&u, yaw, 1e9, std::f64::consts::FRAC_PI_2);
-            let back = rquat(&euler2q(phi, theta, yaw)) * Vector3::new(0.0, 0.0, t);
-            prop_assert!((back - u).norm() < 1e-9 * (1.0 + u.norm()), "{:?} vs {:?}", back, u);
+            // Within the limits, with the body axis along U, R(q_d)[0, 0, T] reproduces U.
+            let d = decompose(&u, yaw, &u.normalize(), 1e9, 1.5, 0.05);
+            prop_assert!(!d.limited || uz < 20.0f64.hypot(20.0) / 1.5f64.tan());
+            if !d.limited {
+                let back = rquat(&euler2q(d.roll, d.pitch, yaw)) * Vector3::new(0.0, 0.0, d.thrust);
+                prop_assert!((back - u).norm() < 1e-9 * (1.0 + u.norm()), "{:?} vs {:?}", back, u);
+            }
+        }
+
+        #[test]
+        fn decomposition_never_asks_for_a_push_down_or_too_much_tilt(
+            ux in -20.0..20.0f64, uy in -20.0..20.0f64, uz in -30.0..30.0f64, yaw in -3.0..3.0f64,
+            bx in -1.0..1.0f64, by in -1.0..1.0f64, bz in -1.0..1.0f64,
+        ) {
+            let (tilt_max, uz_min) = (std::f64::consts::FRAC_PI_3, 0.2);
+            let u = Vector3::new(ux, uy, uz);
+            let b = Vector3::new(bx, by, bz + 1e-3).normalize();
+            let d = decompose(&u, yaw, &b, 54.0, tilt_max, uz_min);
+            // The desired thrust direction points up and within the tilt limit: no pitch beyond
+            // 90 degrees, so no sign flip of the clamped angle with U_x or U_y (issue 11).
+            let dir = rquat(&euler2q(d.roll, d.pitch, yaw)) * Vector3::z();
+            prop_assert!(dir.z >= tilt_max.cos() - 1e-9, "tilt {}", dir.z.acos());
+            prop_assert!(d.force.z >= uz_min && d.force.z >= u.z);
+            // The horizontal direction of U is kept.
+            let (h, hp) = (Vector3::new(u.x, u.y, 0.0), Vector3::new(d.force.x, d.force.y, 0.0));
+            prop_assert!(h.cross(&hp).norm() <= 1e-9 * (1.0 + h.norm() * hp.norm()) && h.dot(&hp) >= 0.0);
+            prop_assert!((dir - d.force.normalize()).norm() < 1e-9);
+            // The thrust is the limited force on the current body axis, within [0, T_max].
+            prop_assert!(d.thrust == d.force.dot(&b).clamp(0.0, 54.0));
+            prop_assert!(d.limited == (d.force != u || d.force.dot(&b) < 0.0 || d.force.dot(&b) > 54.0));
         }
 
         #[test]
@@ -394,6 +512,116 @@ mod tests {
             let e = quat_mul(&quat_conj(&q), &q);
             prop_assert!((e - Vector4::new(1.0, 0.0, 0.0, 0.0)).norm() < 1e-12);
         }
+    }
+
+    #[test]
+    fn a_wish_to_go_down_underwater_keeps_the_vehicle_upright() {
+        // Issue 11: U_z = -0.21 N with a small U_x. The first §10 gave a pitch beyond 90 degrees,
+        // clamped to ±60 and flipping sign with U_x; the revision floors U_z and keeps the tilt.
+        for ux in [1e-3, -1e-3, 0.05, -0.05] {
+            let d = decompose(
+                &Vector3::new(ux, 0.0, -0.21),
+                0.0,
+                &Vector3::z(),
+                54.0,
+                std::f64::consts::FRAC_PI_3,
+                0.2,
+            );
+            assert!(d.limited);
+            assert_eq!(d.force.z, 0.2);
+            assert_eq!(
+                d.pitch.signum(),
+                ux.signum(),
+                "pitch {} for U_x {ux}",
+                d.pitch
+            );
+            assert!(d.pitch.abs() < 0.25, "pitch {} for U_x {ux}", d.pitch);
+            assert!((d.thrust - 0.2).abs() < 1e-12);
+        }
+        // With the body axis upside down the rotors give nothing rather than push the wrong way.
+        let d = decompose(
+            &Vector3::new(0.0, 0.0, 5.0),
+            0.0,
+            &-Vector3::z(),
+            54.0,
+            1.0,
+            0.2,
+        );
+        assert_eq!(d.thrust, 0.0);
+        assert!(d.limited);
+    }
+
+    fn hover_measurement(z: f64) -> Measurement {
+        Measurement {
+            p: Vector3::new(0.0, 0.0, z),
+            v: Vector3::zeros(),
+            q: Vector4::new(1.0, 0.0, 0.0, 0.0),
+            w: Vector3::zeros(),
+        }
+    }
+
+    #[test]
+    fn adaptive_gains_hold_still_while_the_force_is_limited() {
+        // Underwater, 5 m beside the reference: the horizontal force is far beyond the tilt limit.
+        let mut c = Controller::new(Algorithm::Proposed, Gains::default(), Nominal::default());
+        let rf = Reference::hold(Vector3::new(5.0, 0.0, -3.0), 0.0);
+        let m = hover_measurement(-3.0);
+        let before = c.step(&m, &rf, 0.0, 0.002);
+        assert!(before.force_limited);
+        let after = c.step(&m, &rf, 0.002, 0.002);
+        assert_eq!(
+            after.rho_hat, before.rho_hat,
+            "rho_hat integrated while limited"
+        );
+        // Right on the reference nothing is limited and rho_hat moves (σ-modification and |s|).
+        let mut c = Controller::new(Algorithm::Proposed, Gains::default(), Nominal::default());
+        let rf = Reference::hold(Vector3::new(0.02, 0.0, -3.0), 0.0);
+        let before = c.step(&m, &rf, 0.0, 0.002);
+        assert!(!before.force_limited);
+        let after = c.step(&m, &rf, 0.002, 0.002);
+        assert_ne!(after.rho_hat, before.rho_hat);
+    }
+
+    #[test]
+    fn attitude_filter_follows_with_bounded_rate_and_its_own_derivatives() {
+        let f = crate::params::AttitudeFilter::default();
+        let target = euler2q(0.9, -0.4, 0.3);
+        let (mut q, mut w) = (Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros());
+        let dt = 0.002;
+        let mut peak_rate = 0.0f64;
+        let mut peak_acc = 0.0f64;
+        for k in 0..2000 {
+            let lambda = if k < 1000 { 1.0 } else { 0.0 };
+            let (dw, (q1, w1)) = f.advance(&q, &w, &target, lambda, dt);
+            peak_rate = peak_rate.max(w.norm());
+            peak_acc = peak_acc.max(dw.norm());
+            // ω_f integrates to q_f: the step of q is exactly the rotation by ω_f dt.
+            let dq = quat_mul(&quat_conj(&q), &q1);
+            let v = Vector3::new(dq[1], dq[2], dq[3]);
+            let rot = if v.norm() > 0.0 {
+                v * (2.0 * v.norm().atan2(dq[0]) / v.norm())
+            } else {
+                v
+            };
+            assert!((rot - w * dt).norm() < 1e-12, "step {k}");
+            assert!((w1 - (w + dt * dw)).norm() < 1e-15);
+            q = q1;
+            w = w1;
+        }
+        assert!(peak_rate <= f.rate_max[0] + 1e-9, "rate {peak_rate}");
+        assert!(peak_acc <= f.accel_max[1] + 1e-9 && peak_acc > 0.9 * f.accel_max[0]);
+        let e = quat_mul(&quat_conj(&q), &target);
+        assert!(e[0].abs() > 1.0 - 1e-9, "not converged: {e:?}");
+        assert!(w.norm() < 1e-6);
+        // A slow controller (20 Hz) stays stable: the gains are capped by the step.
+        let (mut q, mut w) = (Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros());
+        for _ in 0..400 {
+            let (_, (q1, w1)) = f.advance(&q, &w, &target, 1.0, 0.05);
+            q = q1;
+            w = w1;
+            assert!(w.norm() <= f.rate_max[0] + 1e-9);
+        }
+        assert!(quat_mul(&quat_conj(&q), &target)[0].abs() > 1.0 - 1e-6);
     }
 
     #[test]

@@ -11,11 +11,13 @@
 
 pub mod controller;
 pub mod params;
+pub mod scenarios;
 pub mod sim;
 pub mod trajectory;
 
 pub use controller::{
-    Command, Controller, Measurement, decompose, learning_rate, quat_conj, quat_mul, sig_gamma,
+    Command, Controller, Decomposition, Measurement, decompose, learning_rate, quat_conj, quat_mul,
+    sig_gamma,
 };
-pub use params::{Algorithm, Gains, Mismatch, Nominal, validate};
-pub use trajectory::{Reference, Trajectory};
+pub use params::{Algorithm, AttitudeFilter, Gains, Mismatch, Nominal, validate};
+pub use trajectory::{Reference, Shaper, ShaperGains, Trajectory};

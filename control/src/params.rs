@@ -1,11 +1,14 @@
 //! Controller gains, limits and the nominal model (spec §8 "model mismatch", §9–12; all values
 //! [RECON] stand-ins for the paper's lost Table 1).
 
+use crate::controller::{quat_conj, quat_mul};
+use crate::trajectory::ShaperGains;
 use dynamics::{Environment, Vehicle};
+use nalgebra::{Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 /// Which control law runs (interface.md: Integer `algorithm`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Algorithm {
     /// 1: DO-enhanced adaptive terminal SMC + quaternion feedforward PD (the paper's controller).
     Proposed,
@@ -76,14 +79,112 @@ pub struct Gains {
     pub thrust_max: f64,
     /// Torque limits |τx|, |τy|, |τz|, N·m.
     pub torque_max: [f64; 3],
-    /// Clamp on the desired roll and pitch, rad.
+    /// Limit on the total tilt of the desired thrust direction, rad (§10, revised).
     pub tilt_max: f64,
+    /// Limit on the total tilt fully underwater, rad (blended with `tilt_max` by λ) [RECON].
+    pub tilt_max_water: f64,
+    /// Factors on Kp0 and Kd fully underwater (blended with 1 by λ) [RECON].
+    pub water_attitude_gain: [f64; 2],
+    /// Floor U_z,min on the vertical component of the virtual force, N (§10, revised).
+    pub uz_min: f64,
     /// Baseline PID: K_P (1/s²), K_D (1/s), K_I (1/s³), diagonal.
     pub pid_kp: [f64; 3],
     /// See `pid_kp`.
     pub pid_kd: [f64; 3],
     /// See `pid_kp`.
     pub pid_ki: [f64; 3],
+    /// Shaping of an external reference (trajectory 0).
+    pub shaper: ShaperGains,
+    /// The attitude command filter (replaces the desired-rate estimate of §10 when enabled).
+    pub attitude_filter: AttitudeFilter,
+}
+
+/// Attitude command filter [RECON, a deviation from §10, which estimates ω_d by a low-passed finite
+/// difference of q_d]: a second-order filter on the unit sphere whose output q_f follows q_d,
+/// ```text
+/// φ    = rotation vector of q_f* ⊗ q_d      (shortest way)
+/// ω̇_f  = sat(k_w (sat(k_q φ, ω_max) − ω_f), α_max),   q̇_f = ½ q_f ⊗ [0, ω_f]
+/// ```
+/// The inner loop tracks (q_f, ω_f, ω̇_f): rates and accelerations that are exactly those of the
+/// attitude it is asked to follow, bounded by ω_max and α_max (blended by the submersion λ). A
+/// finite difference of q_d instead turns every fast swing of the desired tilt (underwater a small
+/// change of the horizontal force tilts the vehicle far) into a feed-forward torque far beyond
+/// the ±3 N·m limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AttitudeFilter {
+    /// Whether the filter is used (false: the spec's finite difference with τ_f).
+    pub enabled: bool,
+    /// Gain k_q of the attitude error, 1/s.
+    pub k_q: f64,
+    /// Gain k_w of the rate error, 1/s.
+    pub k_w: f64,
+    /// Largest filtered rate ω_max underwater and in air, rad/s.
+    pub rate_max: [f64; 2],
+    /// Largest filtered angular acceleration α_max underwater and in air, rad/s².
+    pub accel_max: [f64; 2],
+}
+
+impl Default for AttitudeFilter {
+    fn default() -> Self {
+        AttitudeFilter {
+            enabled: true,
+            k_q: 40.0,
+            k_w: 100.0,
+            rate_max: [3.0, 4.0],
+            accel_max: [20.0, 30.0],
+        }
+    }
+}
+
+fn saturate(x: Vector3<f64>, max: f64) -> Vector3<f64> {
+    let n = x.norm();
+    if n > max { x * (max / n) } else { x }
+}
+
+impl AttitudeFilter {
+    /// From the filter state (q_f, ω_f) at this sample and the new target q_d: the filtered
+    /// angular acceleration ω̇_f now, and the state after `dt`.
+    pub fn advance(
+        &self,
+        qf: &Vector4<f64>,
+        wf: &Vector3<f64>,
+        q_d: &Vector4<f64>,
+        lambda: f64,
+        dt: f64,
+    ) -> (Vector3<f64>, (Vector4<f64>, Vector3<f64>)) {
+        let blend = |x: [f64; 2]| lambda * x[0] + (1.0 - lambda) * x[1];
+        let mut e = quat_mul(&quat_conj(qf), q_d);
+        if e[0] < 0.0 {
+            e = -e;
+        }
+        let ev = Vector3::new(e[1], e[2], e[3]);
+        let s = ev.norm();
+        // Rotation vector: angle 2 atan2(|ε|, η) about ε/|ε| (→ 2ε for small angles).
+        let phi = if s > 1e-12 {
+            ev * (2.0 * s.atan2(e[0]) / s)
+        } else {
+            2.0 * ev
+        };
+        // Gains capped at what one explicit step of dt can take without overshooting, so a
+        // controller sampled slowly stays stable (at the spec's 2 ms the caps never act).
+        let (k_q, k_w) = if dt > 0.0 {
+            (self.k_q.min(0.5 / dt), self.k_w.min(1.0 / dt))
+        } else {
+            (self.k_q, self.k_w)
+        };
+        let w_cmd = saturate(k_q * phi, blend(self.rate_max));
+        let dw = saturate(k_w * (w_cmd - wf), blend(self.accel_max));
+        let half = 0.5 * dt * wf;
+        let a = half.norm();
+        let dq = if a > 1e-12 {
+            let k = a.sin() / a;
+            Vector4::new(a.cos(), k * half.x, k * half.y, k * half.z)
+        } else {
+            Vector4::new(1.0, half.x, half.y, half.z)
+        };
+        let q_next = quat_mul(qf, &dq).normalize();
+        (dw, (q_next, wf + dt * dw))
+    }
 }
 
 impl Default for Gains {
@@ -113,9 +214,14 @@ impl Default for Gains {
             thrust_max: 54.0,
             torque_max: [3.0, 3.0, 0.3],
             tilt_max: std::f64::consts::FRAC_PI_3,
+            uz_min: 0.2,
+            tilt_max_water: std::f64::consts::FRAC_PI_3,
+            water_attitude_gain: [3.0, 2.0],
             pid_kp: [1.2, 1.2, 2.0],
             pid_kd: [2.0, 2.0, 2.5],
             pid_ki: [0.1, 0.1, 0.2],
+            shaper: ShaperGains::default(),
+            attitude_filter: AttitudeFilter::default(),
         }
     }
 }
@@ -182,7 +288,8 @@ impl Default for Nominal {
 
 /// Check the gains; the error names the first bad one.
 pub fn validate(g: &Gains) -> Result<(), String> {
-    let positive: [(&str, f64); 14] = [
+    let positive: [(&str, f64); 15] = [
+        ("uz_min", g.uz_min),
         ("gamma", g.gamma),
         ("e0", g.e0),
         ("eps_b", g.eps_b),
@@ -206,8 +313,54 @@ pub fn validate(g: &Gains) -> Result<(), String> {
     if g.gamma >= 1.0 {
         return Err(format!("gamma = {} must lie in (0, 1)", g.gamma));
     }
-    if g.tilt_max >= std::f64::consts::FRAC_PI_2 {
-        return Err(format!("tilt_max = {} must be below pi/2", g.tilt_max));
+    for (n, x) in [
+        ("tilt_max", g.tilt_max),
+        ("tilt_max_water", g.tilt_max_water),
+    ] {
+        if !(x.is_finite() && x > 0.0 && x < 1.5) {
+            return Err(format!("{n} = {x} must lie in (0, 1.5) rad"));
+        }
+    }
+    for (n, x) in [
+        ("kp_water_factor", g.water_attitude_gain[0]),
+        ("kd_water_factor", g.water_attitude_gain[1]),
+    ] {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("{n} = {x} must be positive"));
+        }
+    }
+    let sh = &g.shaper;
+    for (n, x) in [
+        ("ref_bandwidth", sh.bandwidth),
+        ("ref_speed_max_water", sh.speed_max[0]),
+        ("ref_speed_max_air", sh.speed_max[1]),
+        ("ref_accel_max_water", sh.accel_max[0]),
+        ("ref_accel_max_air", sh.accel_max[1]),
+    ] {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("{n} = {x} must be positive"));
+        }
+    }
+    if !(sh.capture.is_finite() && sh.capture >= 0.0) {
+        return Err(format!("ref_capture = {} must be non-negative", sh.capture));
+    }
+    for (n, x) in [("uz_min", g.uz_min)] {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("{n} = {x} must be positive"));
+        }
+    }
+    let af = &g.attitude_filter;
+    for (n, x) in [
+        ("att_k_q", af.k_q),
+        ("att_k_w", af.k_w),
+        ("att_rate_max_water", af.rate_max[0]),
+        ("att_rate_max_air", af.rate_max[1]),
+        ("att_accel_max_water", af.accel_max[0]),
+        ("att_accel_max_air", af.accel_max[1]),
+    ] {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("{n} = {x} must be positive"));
+        }
     }
     let non_negative: [(&str, f64); 5] = [
         ("sigma", g.sigma),

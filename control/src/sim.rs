@@ -3,7 +3,7 @@
 
 use crate::controller::{Command, Controller, Measurement};
 use crate::params::{Algorithm, Gains, Mismatch, Nominal};
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Reference, Trajectory};
 use dynamics::{Input, Params, State};
 use nalgebra::Vector3;
 
@@ -42,14 +42,59 @@ pub fn initial_euler() -> Vector3<f64> {
     Vector3::new(5f64.to_radians(), 5f64.to_radians(), 10f64.to_radians())
 }
 
+/// A closed-loop scenario: plant, start, controller, reference and duration.
+pub struct Scenario<'a> {
+    /// Plant parameters (vehicle, environment, switches).
+    pub plant: Params,
+    /// Initial position, m.
+    pub p0: Vector3<f64>,
+    /// Initial Euler angles (roll, pitch, yaw), rad.
+    pub euler0: Vector3<f64>,
+    /// Which law.
+    pub algorithm: Algorithm,
+    /// Controller gains.
+    pub gains: Gains,
+    /// Which reference.
+    pub trajectory: Trajectory,
+    /// The external reference at time t (used with [`Trajectory::External`]).
+    pub external: &'a dyn Fn(f64) -> Reference,
+    /// Duration, s.
+    pub stop: f64,
+}
+
+fn no_reference(_: f64) -> Reference {
+    Reference::hold(Vector3::zeros(), 0.0)
+}
+
+impl Scenario<'static> {
+    /// One of the paper's cases with the spec's defaults.
+    pub fn case(case: Case, algorithm: Algorithm) -> Self {
+        let (trajectory, p0, stop) = case.setup();
+        Scenario {
+            plant: Params::default(),
+            p0,
+            euler0: initial_euler(),
+            algorithm,
+            gains: Gains::default(),
+            trajectory,
+            external: &no_reference,
+            stop,
+        }
+    }
+}
+
 /// Run a case with an algorithm at communication step `dt` (plant sub-steps of at most `max_step`).
 pub fn run(case: Case, algorithm: Algorithm, dt: f64, max_step: f64) -> Vec<Sample> {
-    let prm = Params::default();
-    let (traj, p0, stop) = case.setup();
+    simulate(&Scenario::case(case, algorithm), dt, max_step)
+}
+
+/// Run a scenario at communication step `dt` (plant sub-steps of at most `max_step`).
+pub fn simulate(sc: &Scenario, dt: f64, max_step: f64) -> Vec<Sample> {
+    let prm = &sc.plant;
     let nominal = Nominal::of(&prm.vehicle, &prm.env, Mismatch::SPEC);
-    let mut ctl = Controller::new(algorithm, Gains::default(), nominal);
-    let mut s = State::at_rest(p0, initial_euler());
-    let n = (stop / dt).round() as usize;
+    let mut ctl = Controller::new(sc.algorithm, sc.gains.clone(), nominal);
+    let mut s = State::at_rest(sc.p0, sc.euler0);
+    let n = (sc.stop / dt).round() as usize;
     // Time in whole nanoseconds, as the master (and libcosim) count it, so that every runner passes
     // bit-identical times to the same code.
     let step_ns = (dt * 1e9).round() as i64;
@@ -64,15 +109,15 @@ pub fn run(case: Case, algorithm: Algorithm, dt: f64, max_step: f64) -> Vec<Samp
             q: s.q,
             w: s.w,
         };
-        let rf = traj.at(t, (Vector3::zeros(), 0.0));
-        let cmd = ctl.step(&meas, &rf, t, if k < n { h } else { 0.0 });
+        let ext = (sc.external)(t);
+        let cmd = ctl.track(&meas, sc.trajectory, &ext, t, if k < n { h } else { 0.0 });
         out.push(Sample { t, state: s, cmd });
         if k < n {
             let u = Input {
                 thrust: cmd.thrust,
                 torque: cmd.torque,
             };
-            s = dynamics::advance(&prm, &s, &u, t, h, max_step);
+            s = dynamics::advance(prm, &s, &u, t, h, max_step);
         }
     }
     out

@@ -52,20 +52,31 @@ fn ranking_thrust_and_saturation_in_both_cases() {
         );
         for (a, s) in &runs {
             assert!(s.iter().all(|x| x.state.is_finite()));
-            // Saturation is confined to the initial transient: in all it lasts less than a second
-            // and none happens after 1.5 s. (The spiral's transient reaches 1.3 s: at t ≈ 1 s the
-            // vertical thrust underwater falls to ≈ 0.6 N, so the direction of U, and with it the
-            // desired attitude, swings fast; see the issue note.)
+            // Saturation is confined to the initial transient, apart from clamps of a few samples
+            // when the desired tilt swings fast underwater (the attitude filter lets the feed-forward
+            // use most of the ±3 N·m, issue 11): in all less than a second, and after 1.5 s no
+            // unbroken stretch longer than 50 ms. (The spiral's transient reaches 1.3 s: at t ≈ 1 s
+            // the vertical thrust underwater falls to ≈ 0.6 N, so the direction of U, and with it
+            // the desired attitude, swings fast.)
             let sat: Vec<f64> = s.iter().filter(|x| x.cmd.saturated).map(|x| x.t).collect();
             let duration = sat.len() as f64 * 0.002;
+            let mut longest_late = 0.0f64;
+            let mut stretch = 0.0;
+            for x in s.iter().filter(|x| x.t >= 1.5) {
+                stretch = if x.cmd.saturated {
+                    stretch + 0.002
+                } else {
+                    0.0
+                };
+                longest_late = longest_late.max(stretch);
+            }
             println!(
-                "{case:?} {a:?}: saturated {duration:.3} s in all, last at {:?} s",
-                sat.last()
+                "{case:?} {a:?}: saturated {duration:.3} s in all, longest after 1.5 s {longest_late:.3} s"
             );
             assert!(duration < 1.0, "{case:?} {a:?} saturates for {duration} s");
             assert!(
-                sat.iter().all(|&t| t < 1.5),
-                "{case:?} {a:?} saturates after the transient: {sat:?}"
+                longest_late <= 0.05,
+                "{case:?} {a:?} saturates for {longest_late} s at a stretch after the transient"
             );
         }
         if case == Case::Spiral {

@@ -10,7 +10,10 @@
 //! plant in a Gauss–Seidel master to get the paper's sampling with no extra delay (a Jacobi master
 //! adds one step).
 
-use control::{Algorithm, Command, Controller, Gains, Measurement, Mismatch, Nominal, Trajectory};
+use control::{
+    Algorithm, AttitudeFilter, Command, Controller, Gains, Measurement, Mismatch, Nominal,
+    Reference, ShaperGains, Trajectory,
+};
 use dynamics::{Environment, Vehicle};
 use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef};
 use nalgebra::{Vector3, Vector4};
@@ -115,12 +118,12 @@ fmi2::variable_table! {
         BW = VarDef::real("b_w", 1.0).parameter().unit("s").min(0.0).doc("attitude learning-rate weight of |omega_e| [RECON]"),
         L1q = VarDef::real("L1q", 15.0).parameter().unit("1/s").min(1e-09).doc("attitude disturbance-observer gain L1q [RECON]"),
         L2q = VarDef::real("L2q", 80.0).parameter().unit("1/s2").min(1e-09).doc("attitude disturbance-observer gain L2q [RECON]"),
-        TauF = VarDef::real("tau_f", 0.05).parameter().unit("s").min(1e-09).doc("time constant of the desired-rate filters [RECON]"),
+        TauF = VarDef::real("tau_f", 0.05).parameter().unit("s").min(1e-09).doc("time constant of the desired-rate filters of spec 10, used when attitude_filter is false [RECON]"),
         ThrustMax = VarDef::real("thrust_max", 54.0).parameter().unit("N").min(1e-09).doc("thrust limit T_max [RECON]"),
         TorqueMaxX = VarDef::real("torque_max_x", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body x [RECON]"),
         TorqueMaxY = VarDef::real("torque_max_y", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body y [RECON]"),
         TorqueMaxZ = VarDef::real("torque_max_z", 0.3).parameter().unit("N.m").min(0.0).doc("torque limit, body z [RECON]"),
-        TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.5).doc("clamp on the desired roll and pitch [RECON 60 deg]"),
+        TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.5).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction [RECON 60 deg, spec 10 revised]"),
         PidKpX = VarDef::real("pid_kp_x", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, x [RECON]"),
         PidKpY = VarDef::real("pid_kp_y", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, y [RECON]"),
         PidKpZ = VarDef::real("pid_kp_z", 2.0).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, z [RECON]"),
@@ -162,6 +165,31 @@ fmi2::variable_table! {
         MismatchAddedMass = VarDef::real("mismatch_added_mass", 1.2).parameter().unit("1").min(0.0).doc("factor on the added masses when model_mismatch is true [RECON]"),
         MismatchDamping = VarDef::real("mismatch_damping", 0.8).parameter().unit("1").min(0.0).doc("factor on the damping when model_mismatch is true [RECON]"),
         MismatchVolume = VarDef::real("mismatch_volume", 0.98).parameter().unit("1").min(0.0).doc("factor on the volume when model_mismatch is true [RECON]"),
+        RefVX = VarDef::real("vx_ref", 0.0).input().unit("m/s").doc("feed-forward velocity of the external reference, inertial x (trajectory = 0; 0 for a fixed point)"),
+        RefVY = VarDef::real("vy_ref", 0.0).input().unit("m/s").doc("feed-forward velocity of the external reference, inertial y (trajectory = 0)"),
+        RefVZ = VarDef::real("vz_ref", 0.0).input().unit("m/s").doc("feed-forward velocity of the external reference, inertial z (trajectory = 0)"),
+        RefAX = VarDef::real("ax_ref", 0.0).input().unit("m/s2").doc("feed-forward acceleration of the external reference, inertial x (trajectory = 0)"),
+        RefAY = VarDef::real("ay_ref", 0.0).input().unit("m/s2").doc("feed-forward acceleration of the external reference, inertial y (trajectory = 0)"),
+        RefAZ = VarDef::real("az_ref", 0.0).input().unit("m/s2").doc("feed-forward acceleration of the external reference, inertial z (trajectory = 0)"),
+        ForceLimited = VarDef::boolean("force_limited", false).output().doc("true when the virtual force was limited (vertical floor uz_min or total tilt tilt_max) or the thrust clamped; the adaptive gains hold still then"),
+        UzMin = VarDef::real("uz_min", 0.2).parameter().unit("N").min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg [RECON, spec 10 revised]"),
+        RefShaping = VarDef::boolean("ref_shaping", true).parameter().doc("shape the external reference (trajectory = 0): start at the vehicle, approach far points and steps at a bounded speed and acceleration, pass a consistent feed-forward reference through unchanged [RECON, not in the paper]"),
+        RefBandwidth = VarDef::real("ref_bandwidth", 0.6).parameter().unit("1/s").min(0.01).max(10.0).doc("bandwidth of the reference shaper's position correction [RECON]"),
+        RefSpeedMaxWater = VarDef::real("ref_speed_max_water", 0.25).parameter().unit("m/s").min(0.001).max(20.0).doc("largest speed of the reference shaper's correction underwater [RECON]"),
+        RefSpeedMaxAir = VarDef::real("ref_speed_max_air", 1.0).parameter().unit("m/s").min(0.001).max(20.0).doc("largest speed of the reference shaper's correction in air [RECON]"),
+        RefAccelMaxWater = VarDef::real("ref_accel_max_water", 0.1).parameter().unit("m/s2").min(0.001).max(20.0).doc("largest acceleration of the reference shaper's correction underwater [RECON]"),
+        RefAccelMaxAir = VarDef::real("ref_accel_max_air", 1.0).parameter().unit("m/s2").min(0.001).max(20.0).doc("largest acceleration of the reference shaper's correction in air [RECON]"),
+        RefCapture = VarDef::real("ref_capture", 1.0).parameter().unit("m").min(0.0).max(1000.0).doc("a vehicle starting within this distance of the external reference starts the shaper on the reference (a guidance path is followed from its first sample), one farther away starts it at the vehicle [RECON]"),
+        AttFilter = VarDef::boolean("attitude_filter", true).parameter().doc("track a second-order filtered desired attitude with bounded rate and angular acceleration (its exact derivatives as feed-forward) instead of the spec's low-passed finite difference of q_d [RECON, deviation from spec 10]"),
+        AttKq = VarDef::real("att_k_q", 40.0).parameter().unit("1/s").min(0.01).max(200.0).doc("attitude filter gain on the attitude error [RECON]"),
+        AttKw = VarDef::real("att_k_w", 100.0).parameter().unit("1/s").min(0.01).max(400.0).doc("attitude filter gain on the rate error (keep att_k_w * step below 1) [RECON]"),
+        AttRateMaxWater = VarDef::real("att_rate_max_water", 3.0).parameter().unit("rad/s").min(0.01).max(50.0).doc("largest filtered desired rate underwater [RECON]"),
+        AttRateMaxAir = VarDef::real("att_rate_max_air", 4.0).parameter().unit("rad/s").min(0.01).max(50.0).doc("largest filtered desired rate in air [RECON]"),
+        AttAccelMaxWater = VarDef::real("att_accel_max_water", 20.0).parameter().unit("rad/s2").min(0.01).max(1000.0).doc("largest filtered desired angular acceleration underwater (x inertia = feed-forward torque) [RECON]"),
+        AttAccelMaxAir = VarDef::real("att_accel_max_air", 30.0).parameter().unit("rad/s2").min(0.01).max(1000.0).doc("largest filtered desired angular acceleration in air [RECON]"),
+        TiltMaxWater = VarDef::real("tilt_max_water", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.5).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion [RECON 60 deg]"),
+        KpWaterFactor = VarDef::real("kp_water_factor", 3.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn) [RECON]"),
+        KdWaterFactor = VarDef::real("kd_water_factor", 2.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion [RECON]"),
     }
 }
 
@@ -217,6 +245,23 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
         pid_kp: r3(v, [V::PidKpX, V::PidKpY, V::PidKpZ]),
         pid_kd: r3(v, [V::PidKdX, V::PidKdY, V::PidKdZ]),
         pid_ki: r3(v, [V::PidKiX, V::PidKiY, V::PidKiZ]),
+        uz_min: r(v, V::UzMin),
+        shaper: ShaperGains {
+            enabled: v.boolean(V::RefShaping),
+            bandwidth: r(v, V::RefBandwidth),
+            speed_max: [r(v, V::RefSpeedMaxWater), r(v, V::RefSpeedMaxAir)],
+            accel_max: [r(v, V::RefAccelMaxWater), r(v, V::RefAccelMaxAir)],
+            capture: r(v, V::RefCapture),
+        },
+        tilt_max_water: r(v, V::TiltMaxWater),
+        water_attitude_gain: [r(v, V::KpWaterFactor), r(v, V::KdWaterFactor)],
+        attitude_filter: AttitudeFilter {
+            enabled: v.boolean(V::AttFilter),
+            k_q: r(v, V::AttKq),
+            k_w: r(v, V::AttKw),
+            rate_max: [r(v, V::AttRateMaxWater), r(v, V::AttRateMaxAir)],
+            accel_max: [r(v, V::AttAccelMaxWater), r(v, V::AttAccelMaxAir)],
+        },
     };
     control::validate(&gains)?;
     let truth = Vehicle {
@@ -322,6 +367,7 @@ fn publish(v: &mut Values<Var>, c: &Command) {
     set3(v, [V::ANomX, V::ANomY, V::ANomZ], &c.a_nominal);
     set3(v, [V::DwNomX, V::DwNomY, V::DwNomZ], &c.dw_nominal);
     v.set_boolean(V::Saturated, c.saturated);
+    v.set_boolean(V::ForceLimited, c.force_limited);
 }
 
 impl HauvController {
@@ -334,16 +380,17 @@ impl HauvController {
                 m.q.as_slice()
             ));
         }
-        let ext = (
-            Vector3::new(r(v, V::RefX), r(v, V::RefY), r(v, V::RefZ)),
-            r(v, V::YawRef),
-        );
-        let rf = self.trajectory.at(t, ext);
+        let ext = Reference {
+            p: Vector3::new(r(v, V::RefX), r(v, V::RefY), r(v, V::RefZ)),
+            v: Vector3::new(r(v, V::RefVX), r(v, V::RefVY), r(v, V::RefVZ)),
+            a: Vector3::new(r(v, V::RefAX), r(v, V::RefAY), r(v, V::RefAZ)),
+            yaw: r(v, V::YawRef),
+        };
         let ctl = self
             .controller
             .as_mut()
             .ok_or_else(|| "the controller was not initialized".to_string())?;
-        Ok(ctl.step(&m, &rf, t, dt))
+        Ok(ctl.track(&m, self.trajectory, &ext, t, dt))
     }
 }
 
@@ -445,6 +492,12 @@ mod tests {
             "y_ref",
             "z_ref",
             "yaw_ref",
+            "vx_ref",
+            "vy_ref",
+            "vz_ref",
+            "ax_ref",
+            "ay_ref",
+            "az_ref",
             "thrust",
             "torque_x",
             "torque_y",
