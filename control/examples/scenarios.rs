@@ -46,6 +46,14 @@ fn main() {
                 "ref_v_w" => g.shaper.speed_max[0] = x,
                 "ref_a_w" => g.shaper.accel_max[0] = x,
                 "l1" => g.l1 = x,
+                "eta_max" => g.eta_max = x,
+                "rho0" => g.rho0 = x,
+                "gamma_rho" => g.gamma_rho = x,
+                "eps_b" => g.eps_b = x,
+                "k" => g.k = [x, x, g.k[2]],
+                "lam" => g.lambda = [x, x, g.lambda[2]],
+                "beta0" => g.beta0 = [x; 3],
+                "e0" => g.e0 = x,
                 "l2" => g.l2 = x,
                 "kpx" => {
                     g.kp0[0] = x;

@@ -317,11 +317,15 @@ impl Controller {
             lambda * g.tilt_max_water + (1.0 - lambda) * g.tilt_max,
             g.uz_min,
         );
+
         let mut q_d = euler2q(dec.roll, dec.pitch, rf.yaw);
         let mut w_d = self.w_d;
         let mut dw_d = self.dw_d;
         let mut att_next = None;
-        if g.attitude_filter.enabled {
+        // The baseline keeps the spec's desired rates and its constant attitude gains (§12); it
+        // shares only the decomposition and the saturations.
+        let baseline = self.algorithm == Algorithm::Baseline;
+        if g.attitude_filter.enabled && !baseline {
             // Command filter [RECON, deviation from §10]: the inner loop tracks a filtered attitude
             // whose rate and angular acceleration are bounded, and exactly its own derivatives.
             let (qf, wf) = self.att.unwrap_or((q_d, Vector3::zeros()));
@@ -358,10 +362,17 @@ impl Controller {
         let mut eta_q = Vector3::zeros();
         // Attitude gains scheduled by the submersion [RECON]: underwater the inertia is 1.7 times
         // that in air (added inertia) and the desired tilt moves with every horizontal load.
-        let kp_sched = 1.0 + lambda * (g.water_attitude_gain[0] - 1.0);
-        let kd = Vector3::from(g.kd) * (1.0 + lambda * (g.water_attitude_gain[1] - 1.0));
-        let torque_cmd = if self.algorithm == Algorithm::Baseline {
-            -Vector3::from(g.kp0).component_mul(&q_ev) * kp_sched - kd.component_mul(&w_e)
+        let (kp_sched, kd_sched) = if baseline {
+            (1.0, 1.0)
+        } else {
+            (
+                1.0 + lambda * (g.water_attitude_gain[0] - 1.0),
+                1.0 + lambda * (g.water_attitude_gain[1] - 1.0),
+            )
+        };
+        let kd = Vector3::from(g.kd) * kd_sched;
+        let torque_cmd = if baseline {
+            -Vector3::from(g.kp0).component_mul(&q_ev) - kd.component_mul(&w_e)
                 + m.w.cross(&j.component_mul(&m.w))
         } else {
             let mut kp = Vector3::zeros();

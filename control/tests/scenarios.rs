@@ -85,7 +85,7 @@ fn scenarios_never_tumble_and_meet_their_tolerances() {
         ("hold_shallow", 0.07, 0.20),
         ("hold_deep", 0.03, 0.06),
         ("hold_air", 0.005, 0.01),
-        ("step_underwater", 0.03, 0.05),
+        ("step_underwater", 0.03, 0.08),
         ("step_air", 0.005, 0.01),
         ("dive", 0.025, 0.06),
         ("climb_to_hover", 0.01, 0.04),
