@@ -75,7 +75,7 @@ def test_tiny_and_huge_communication_steps(plant_fmu):
     z = p.fmu.getReal([p.vr["z"], p.vr["q0"]])
     assert all(np.isfinite(z))
     p.fmu.freeInstance()
-    # A step that would need more than 10 million RK4 sub-steps is refused, not left to hang the host.
+    # A step that would need more than a million RK4 sub-steps is refused, not left to stall the host.
     p = Slave(plant_fmu, "endless").start()
     with pytest.raises(Exception):
         p.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e5)

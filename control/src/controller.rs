@@ -207,6 +207,35 @@ impl Controller {
         }
     }
 
+    /// Whether every number of the controller's state is finite and its gains valid (a restored
+    /// FMU state is checked with this).
+    pub fn check(&self) -> Result<(), String> {
+        crate::params::validate(&self.gains)?;
+        let vectors = [
+            self.v_hat_p,
+            self.d_hat_p,
+            self.w_hat,
+            self.d_hat_w,
+            self.rho_hat,
+            self.int_e,
+            self.w_d,
+            self.dw_d,
+        ];
+        let finite = vectors.iter().all(|v| v.iter().all(|x| x.is_finite()))
+            && self
+                .q_d_prev
+                .is_none_or(|(q, t)| t.is_finite() && q.iter().all(|x| x.is_finite()))
+            && self
+                .att
+                .is_none_or(|(q, w)| q.iter().chain(w.iter()).all(|x| x.is_finite()))
+            && self.shaper.is_finite();
+        if finite {
+            Ok(())
+        } else {
+            Err("the controller's state holds a non-finite number".into())
+        }
+    }
+
     /// One sample along `trajectory`: the reference at `t` (for [`Trajectory::External`] the
     /// given `external` one, shaped by [`Shaper`] when `gains.shaper.enabled`), then [`Self::step`].
     pub fn track(

@@ -85,6 +85,16 @@ fn saturate(x: Vector3<f64>, max: f64) -> Vector3<f64> {
 }
 
 impl Shaper {
+    /// Whether the filter's state is finite.
+    pub fn is_finite(&self) -> bool {
+        self.state.is_none_or(|(p, v, c)| {
+            p.iter()
+                .chain(v.iter())
+                .chain(c.iter())
+                .all(|x| x.is_finite())
+        })
+    }
+
     /// The shaped reference at this sample, then the filter advanced by `dt` (nothing advances
     /// with `dt = 0`). `p`, `v` are the measured position and velocity (the start of the filter),
     /// `lambda` the submersion.

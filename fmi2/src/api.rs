@@ -9,11 +9,12 @@ use crate::state::{Func, State, allowed};
 use crate::vars::{SetPhase, Start, Values, Variables, to_cstring};
 use crate::{Model, StepError, sys};
 use serde::{Deserialize, Serialize};
+use std::any::TypeId;
 use std::collections::HashSet;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 const INSTANCE_MAGIC: u64 = 0x4649_324d_494e_5354; // "FI2MINST"
 const SNAPSHOT_MAGIC: u64 = 0x4649_324d_5354_4154; // "FI2MSTAT"
@@ -21,15 +22,76 @@ const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 
 /// Header of a serialized FMU state.
 const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
-/// Version of the serialized layout; bump when [`Snapshot`] changes.
-pub const SERIAL_VERSION: u32 = 1;
+/// Version of the serialized layout; bump when [`Snapshot`] changes. Version 2 added the SHA-256 of
+/// the payload to the header (issue 18).
+pub const SERIAL_VERSION: u32 = 2;
 
 /// Largest number of value references accepted in one get/set call. The C API cannot tell us how long
 /// the host's arrays are; a count beyond this is taken as a corrupted argument, not read.
 pub const MAX_VALUE_REFERENCES: usize = 1 << 20;
 
-/// How far `currentCommunicationPoint` may be from the FMU's own time, relative to max(1, |t|).
+/// How far `currentCommunicationPoint` may be from the FMU's own time, relative to max(1, |t|); see
+/// [`time_tolerance`].
 pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The tolerance on a communication point near `t` for a step `h`: 1e-9 relative to max(1, |t|),
+/// but never more than a thousandth of the step (at t = 1e9 the relative bound alone would accept a
+/// point 450 steps of 2 ms away), and never less than four units in the last place of `t`, which a
+/// host that adds up its steps in floating point can always be off by.
+pub fn time_tolerance(t: f64, h: f64) -> f64 {
+    let ulp = f64::from_bits(t.abs().to_bits() + 1) - t.abs();
+    (TIME_TOLERANCE * t.abs().max(1.0))
+        .min(1e-3 * h)
+        .max(4.0 * ulp)
+}
+
+/// The live instances of this library: address and model type (issue 18). A handle is checked
+/// against this set before anything behind it is read, so a freed, foreign or made-up
+/// `fmi2Component` gets fmi2Error instead of a crash. The vector is emptied to no capacity when the
+/// last instance goes, so a host that unloads the library leaves no heap memory behind.
+static LIVE: Mutex<Vec<(usize, TypeId)>> = Mutex::new(Vec::new());
+
+fn live_set() -> std::sync::MutexGuard<'static, Vec<(usize, TypeId)>> {
+    LIVE.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+fn register<M: Model>(p: usize) {
+    live_set().push((p, TypeId::of::<M>()));
+}
+
+fn is_live<M: Model>(p: usize) -> bool {
+    live_set().contains(&(p, TypeId::of::<M>()))
+}
+
+fn unregister<M: Model>(p: usize) {
+    let mut set = live_set();
+    set.retain(|e| *e != (p, TypeId::of::<M>()));
+    if set.is_empty() {
+        set.shrink_to_fit();
+    }
+}
+
+/// Where the last panic inside this library happened (set by its panic hook, read once).
+static PANIC_LOCATION: Mutex<Option<String>> = Mutex::new(None);
+
+/// Route panics inside the FMU to the FMI logger only: the library's own panic hook records where
+/// it happened and prints nothing, so a host's console stays clean (the message and place reach
+/// the host through its logger as an fmi2Fatal line). Each cdylib has its own standard library, so
+/// this hook governs this library's panics only.
+fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            if let Some(l) = info.location() {
+                let mut slot = PANIC_LOCATION
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                *slot = Some(format!("{}:{}", l.file(), l.line()));
+            }
+        }));
+    });
+}
 
 /// An error to report: the status and the reason.
 struct Fail(Status, String);
@@ -124,9 +186,24 @@ impl<M: Model> Instance<M> {
                 .model
                 .initialize(&mut self.cur.values, start, &self.log)
                 .or_else(|e| err(format!("initialization failed: {e}")))?;
+            // No state whose outputs are not finite is accepted (issue 18): the host gets the reason
+            // now, not a NaN with fmi2OK or a failure at the first step.
+            self.check_finite("initialization")?;
             self.cur.dirty = false;
         }
         Ok(())
+    }
+
+    /// Refuse a state in which any Real is not finite, naming the first such variable.
+    fn check_finite(&self, when: &str) -> Result<(), Fail> {
+        // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
+        match self.cur.values.reals.iter().position(|x| !x.is_finite()) {
+            Some(i) => err(format!(
+                "{when} gives \"{}\" = {}: the parameters and inputs lead to a non-finite value",
+                self.defs[i].name, self.cur.values.reals[i]
+            )),
+            None => Ok(()),
+        }
     }
 
     /// Check value references for a get/set of the given base type; return them as indices.
@@ -221,12 +298,14 @@ unsafe fn with_instance<M: Model>(
     f: Func,
     body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fail>,
 ) -> sys::fmi2Status {
-    if c.is_null() {
+    // A handle that is not a live instance of this library has no logger to report to: the FMI
+    // logger is part of the instance. It gets fmi2Error and nothing behind it is read.
+    if c.is_null() || !is_live::<M>(c as usize) {
         return sys::fmi2Status_fmi2Error;
     }
     let ptr = c.cast::<Instance<M>>();
-    // SAFETY: per this function's contract `c` is a live instance of `M` created by `instantiate`;
-    // reading the magic first rejects most stale or foreign pointers before anything else is touched.
+    // SAFETY: `c` is in the live set, so it is an instance of `M` created by `instantiate` and not
+    // yet freed. The magic is a second line of defence against memory corruption.
     if unsafe { (*ptr).magic } != INSTANCE_MAGIC {
         return sys::fmi2Status_fmi2Error;
     }
@@ -258,10 +337,16 @@ unsafe fn with_instance<M: Model>(
         }
         Err(p) => {
             let msg = panic_message(&*p);
+            let place = PANIC_LOCATION
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .take()
+                .map(|l| format!(" at {l}"))
+                .unwrap_or_default();
             inst.log.log(
                 Status::Fatal,
                 Category::Fatal,
-                &format!("{}: internal error (panic): {msg}", f.c_name()),
+                &format!("{}: internal error (panic{place}): {msg}", f.c_name()),
             );
             Status::Fatal
         }
@@ -359,6 +444,7 @@ pub unsafe fn instantiate<M: Model>(
     _visible: sys::fmi2Boolean,
     logging_on: sys::fmi2Boolean,
 ) -> sys::fmi2Component {
+    install_panic_hook();
     let r = catch_unwind(AssertUnwindSafe(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
@@ -369,9 +455,8 @@ pub unsafe fn instantiate<M: Model>(
             return std::ptr::null_mut();
         }
         // SAFETY: null or NUL-terminated per the C API.
-        let name = unsafe { host_str(instance_name, "instanceName") }
-            .map(str::to_owned)
-            .unwrap_or_default();
+        let named = unsafe { host_str(instance_name, "instanceName") }.map(str::to_owned);
+        let name = named.as_deref().unwrap_or("").to_owned();
         let log = Logger::new(cb.logger, cb.componentEnvironment, &name, logging_on != 0);
         let fail = |msg: String| {
             log.log(
@@ -381,8 +466,10 @@ pub unsafe fn instantiate<M: Model>(
             );
             std::ptr::null_mut()
         };
-        if name.is_empty() {
-            return fail("instanceName is null or empty".into());
+        match &named {
+            Err(Fail(_, m)) => return fail(m.clone()),
+            Ok(n) if n.is_empty() => return fail("instanceName is empty".into()),
+            Ok(_) => {}
         }
         if fmu_type != sys::fmi2Type_fmi2CoSimulation {
             return fail(format!(
@@ -440,7 +527,9 @@ pub unsafe fn instantiate<M: Model>(
             ));
         }
         let inst = Box::new(Instance::<M>::fresh(log, ours, resource_dir));
-        Box::into_raw(inst).cast::<std::ffi::c_void>()
+        let p = Box::into_raw(inst);
+        register::<M>(p as usize);
+        p.cast::<std::ffi::c_void>()
     }));
     r.unwrap_or(std::ptr::null_mut())
 }
@@ -470,6 +559,7 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
         // SAFETY: with_instance accepted `c` as a live instance; the host must not use it after this
         // call, so taking back the box here is the one and only free.
         let mut b = unsafe { Box::from_raw(ptr) };
+        unregister::<M>(c as usize);
         b.magic = FREED_MAGIC;
         drop(b);
     }
@@ -605,8 +695,27 @@ pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     }
 }
 
+/// No getter returns fmi2OK with a non-finite Real (issue 18), from any state (fmi2GetReal is also
+/// allowed after an error, for diagnosis).
+fn reals_finite<M: Model>(inst: &Instance<M>, vrs: &[sys::fmi2ValueReference]) -> Result<(), Fail> {
+    match vrs
+        .iter()
+        .find(|&&r| !inst.cur.values.reals[r as usize].is_finite())
+    {
+        Some(&r) => err(format!(
+            "\"{}\" is {}: no finite value to return (state {:?})",
+            inst.defs[r as usize].name, inst.cur.values.reals[r as usize], inst.cur.state
+        )),
+        None => Ok(()),
+    }
+}
+
+fn nothing_to_check<M: Model>(_: &Instance<M>, _: &[sys::fmi2ValueReference]) -> Result<(), Fail> {
+    Ok(())
+}
+
 macro_rules! getter {
-    ($(#[$doc:meta])* $name:ident, $func:expr, $cty:ty, $check:ident, $tyname:literal, |$inst:ident, $i:ident| $read:expr) => {
+    ($(#[$doc:meta])* $name:ident, $func:expr, $cty:ty, $check:ident, $check_out:ident, $tyname:literal, |$inst:ident, $i:ident| $read:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -628,6 +737,7 @@ macro_rules! getter {
                         let $i = r as usize;
                         *o = $read;
                     }
+                    $check_out(&$inst, vrs)?;
                     Ok(Status::Ok)
                 })
             }
@@ -637,19 +747,19 @@ macro_rules! getter {
 
 getter!(
     /// fmi2GetReal.
-    get_real, Func::GetReal, f64, is_real, "Real", |inst, i| inst.cur.values.reals[i]
+    get_real, Func::GetReal, f64, is_real, reals_finite, "Real", |inst, i| inst.cur.values.reals[i]
 );
 getter!(
     /// fmi2GetInteger.
-    get_integer, Func::GetInteger, sys::fmi2Integer, is_integer, "Integer", |inst, i| inst.cur.values.integers[i]
+    get_integer, Func::GetInteger, sys::fmi2Integer, is_integer, nothing_to_check, "Integer", |inst, i| inst.cur.values.integers[i]
 );
 getter!(
     /// fmi2GetBoolean.
-    get_boolean, Func::GetBoolean, sys::fmi2Boolean, is_boolean, "Boolean", |inst, i| sys::fmi2Boolean::from(inst.cur.values.booleans[i])
+    get_boolean, Func::GetBoolean, sys::fmi2Boolean, is_boolean, nothing_to_check, "Boolean", |inst, i| sys::fmi2Boolean::from(inst.cur.values.booleans[i])
 );
 getter!(
     /// fmi2GetString: the pointers stay valid until the next call that sets a string or frees the instance.
-    get_string, Func::GetString, sys::fmi2String, is_string, "String", |inst, i| inst.cur.values.strings[i].as_ptr()
+    get_string, Func::GetString, sys::fmi2String, is_string, nothing_to_check, "String", |inst, i| inst.cur.values.strings[i].as_ptr()
 );
 
 /// fmi2SetReal: refuses non-finite values, values outside [min, max] and variables that cannot be set
@@ -876,16 +986,23 @@ pub unsafe fn free_fmu_state<M: Model>(
     }
 }
 
-/// The serialized bytes of a snapshot: tag, layout version, GUID, payload length, payload.
+fn payload_digest(payload: &[u8]) -> [u8; 32] {
+    use sha2::Digest;
+    sha2::Sha256::digest(payload).into()
+}
+
+/// The serialized bytes of a snapshot: tag, layout version, GUID, payload length, SHA-256 of the
+/// payload, payload.
 fn encode<M: Model>(guid: &str, snap: &Snapshot<M>) -> Result<Vec<u8>, Fail> {
     let payload =
         postcard::to_allocvec(snap).or_else(|e| err(format!("cannot serialize state: {e}")))?;
-    let mut out = Vec::with_capacity(payload.len() + 64);
+    let mut out = Vec::with_capacity(payload.len() + 96);
     out.extend_from_slice(SERIAL_TAG);
     out.extend_from_slice(&SERIAL_VERSION.to_le_bytes());
     out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload_digest(&payload));
     out.extend_from_slice(&payload);
     Ok(out)
 }
@@ -925,12 +1042,19 @@ fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Fail> {
     let mut u64b = [0u8; 8];
     u64b.copy_from_slice(take(8, "payload length")?);
     let plen = usize::try_from(u64::from_le_bytes(u64b)).unwrap_or(usize::MAX);
+    let mut digest = [0u8; 32];
+    digest.copy_from_slice(take(32, "checksum")?);
     let payload = take(plen, "payload")?;
     if at != bytes.len() {
         return err(format!(
             "serialized state has {} trailing bytes",
             bytes.len() - at
         ));
+    }
+    if payload_digest(payload) != digest {
+        return err(
+            "serialized state is corrupted: its SHA-256 checksum does not match the payload",
+        );
     }
     let snap: Snapshot<M> = postcard::from_bytes(payload)
         .or_else(|e| err(format!("serialized state payload is malformed: {e}")))?;
@@ -943,6 +1067,27 @@ fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Fail> {
             v.reals.len()
         ));
     }
+    // A well-formed state must also be one the FMU could have been in: finite values and times,
+    // and whatever the model checks of its own state (a quaternion's norm, say).
+    if let Some(i) = v.reals.iter().position(|x| !x.is_finite()) {
+        return err(format!(
+            "serialized state holds a non-finite value for \"{}\"",
+            M::Var::ALL[i].def().name
+        ));
+    }
+    let times = [
+        ("time", snap.time),
+        ("start time", snap.start_time),
+        ("last successful time", snap.last_successful_time),
+    ];
+    if let Some((what, x)) = times.iter().find(|(_, x)| !x.is_finite()) {
+        return err(format!("serialized state holds a non-finite {what} ({x})"));
+    }
+    snap.model.check_state().or_else(|e| {
+        err(format!(
+            "serialized state is not a valid state of this model: {e}"
+        ))
+    })?;
     Ok(snap)
 }
 
@@ -983,16 +1128,17 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         with_instance::<M>(c, Func::SerializeFMUstate, |inst| {
             let b = own_snapshot(inst, state)?;
             let bytes = encode(&inst.guid, &b.snap)?;
-            if bytes.len() != size {
+            if size < bytes.len() {
                 return err(format!(
-                    "buffer of {size} bytes given, the state needs exactly {} (fmi2SerializedFMUstateSize)",
+                    "buffer of {size} bytes given, the state needs {} (fmi2SerializedFMUstateSize)",
                     bytes.len()
                 ));
             }
             if out.is_null() {
                 return err("serializedState is a null pointer");
             }
-            std::ptr::copy_nonoverlapping(bytes.as_ptr(), out.cast::<u8>(), size);
+            // A larger buffer is fine: the bytes past the state are left as they are.
+            std::ptr::copy_nonoverlapping(bytes.as_ptr(), out.cast::<u8>(), bytes.len());
             Ok(Status::Ok)
         })
     }
@@ -1098,7 +1244,7 @@ pub unsafe fn do_step<M: Model>(
                 return err(format!("currentCommunicationPoint {t} is not finite"));
             }
             let now = inst.cur.time;
-            let tol = TIME_TOLERANCE * now.abs().max(1.0);
+            let tol = time_tolerance(now, h);
             if (t - now).abs() > tol {
                 return err(format!(
                     "currentCommunicationPoint {t} does not match the FMU's time {now} (tolerance {tol:e})"
@@ -1106,7 +1252,7 @@ pub unsafe fn do_step<M: Model>(
             }
             let end = t + h;
             if let Some(stop) = inst.cur.stop_time
-                && end > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+                && end > stop + time_tolerance(stop, h)
             {
                 return err(format!("a step to {end} passes the stop time {stop}"));
             }
@@ -1128,13 +1274,8 @@ pub unsafe fn do_step<M: Model>(
                 }
                 Err(StepError::Error(reason)) => return err(reason),
             }
-            // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
-            if let Some(i) = cur.values.reals.iter().position(|x| !x.is_finite()) {
-                return err(format!(
-                    "\"{}\" became {} in the step from {t} to {end}",
-                    inst.defs[i].name, cur.values.reals[i]
-                ));
-            }
+            inst.check_finite(&format!("the step from {t} to {end}"))?;
+            let cur = &mut inst.cur;
             cur.time = end;
             cur.last_successful_time = end;
             Ok(Status::Ok)

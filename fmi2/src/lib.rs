@@ -82,6 +82,13 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
         log: &Logger,
     ) -> Result<(), StepError>;
 
+    /// Check a state restored by fmi2DeSerializeFMUstate beyond its form: that the model's own state
+    /// could have been reached (finite numbers, a unit quaternion, ...). The export layer has
+    /// already checked the checksum, the variable count and that every Real value is finite.
+    fn check_state(&self) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Extra HTML for `documentation/index.html` (equations, conventions, sources).
     fn documentation() -> &'static str {
         ""

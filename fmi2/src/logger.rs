@@ -147,7 +147,9 @@ impl Logger {
             return;
         }
         let Some(cb) = self.callback else { return };
-        let msg = crate::vars::to_cstring(message);
+        // In FMI 2.0 logging '#' starts a value-reference escape (#r12#); user text (names, paths,
+        // numbers) is written with "##" so the host shows a '#'.
+        let msg = crate::vars::to_cstring(&message.replace('#', "##"));
         let cat_name = crate::vars::to_cstring(LOG_CATEGORIES[cat as usize].0);
         // SAFETY: `cb` is the host's fmi2CallbackLogger given at instantiation; every pointer passed is
         // a valid NUL-terminated string that lives for the call, and the format is the literal "%s"

@@ -22,23 +22,23 @@ use serde::{Deserialize, Serialize};
 fmi2::variable_table! {
     /// HauvController's variables; the discriminant is the value reference.
     pub enum Var {
-        X = VarDef::real("x", 0.0).input().unit("m").doc("measured position x, inertial (plant output x)"),
-        Y = VarDef::real("y", 0.0).input().unit("m").doc("measured position y, inertial (plant output y)"),
-        Z = VarDef::real("z", 0.0).input().unit("m").doc("measured position z, inertial (plant output z)"),
-        VX = VarDef::real("vx", 0.0).input().unit("m/s").doc("measured velocity along inertial x"),
-        VY = VarDef::real("vy", 0.0).input().unit("m/s").doc("measured velocity along inertial y"),
-        VZ = VarDef::real("vz", 0.0).input().unit("m/s").doc("measured velocity along inertial z"),
-        Q0 = VarDef::real("q0", 1.0).input().unit("1").doc("measured attitude quaternion, scalar part (body to inertial)"),
-        Q1 = VarDef::real("q1", 0.0).input().unit("1").doc("measured attitude quaternion, x part (body to inertial)"),
-        Q2 = VarDef::real("q2", 0.0).input().unit("1").doc("measured attitude quaternion, y part (body to inertial)"),
-        Q3 = VarDef::real("q3", 0.0).input().unit("1").doc("measured attitude quaternion, z part (body to inertial)"),
-        WX = VarDef::real("wx", 0.0).input().unit("rad/s").doc("measured angular rate about body x"),
-        WY = VarDef::real("wy", 0.0).input().unit("rad/s").doc("measured angular rate about body y"),
-        WZ = VarDef::real("wz", 0.0).input().unit("rad/s").doc("measured angular rate about body z"),
-        RefX = VarDef::real("x_ref", 0.0).input().unit("m").doc("external reference x, used when trajectory = 0"),
-        RefY = VarDef::real("y_ref", 0.0).input().unit("m").doc("external reference y, used when trajectory = 0"),
-        RefZ = VarDef::real("z_ref", 0.0).input().unit("m").doc("external reference z, used when trajectory = 0"),
-        YawRef = VarDef::real("yaw_ref", 0.0).input().unit("rad").display("deg").doc("external desired yaw, used when trajectory = 0"),
+        X = VarDef::real("x", 0.0).input().unit("m").min(-1e6).max(1e6).doc("measured position x, inertial (plant output x)"),
+        Y = VarDef::real("y", 0.0).input().unit("m").min(-1e6).max(1e6).doc("measured position y, inertial (plant output y)"),
+        Z = VarDef::real("z", 0.0).input().unit("m").min(-1e6).max(1e6).doc("measured position z, inertial (plant output z)"),
+        VX = VarDef::real("vx", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("measured velocity along inertial x"),
+        VY = VarDef::real("vy", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("measured velocity along inertial y"),
+        VZ = VarDef::real("vz", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("measured velocity along inertial z"),
+        Q0 = VarDef::real("q0", 1.0).input().unit("1").min(-1.5).max(1.5).doc("measured attitude quaternion, scalar part (body to inertial)"),
+        Q1 = VarDef::real("q1", 0.0).input().unit("1").min(-1.5).max(1.5).doc("measured attitude quaternion, x part (body to inertial)"),
+        Q2 = VarDef::real("q2", 0.0).input().unit("1").min(-1.5).max(1.5).doc("measured attitude quaternion, y part (body to inertial)"),
+        Q3 = VarDef::real("q3", 0.0).input().unit("1").min(-1.5).max(1.5).doc("measured attitude quaternion, z part (body to inertial)"),
+        WX = VarDef::real("wx", 0.0).input().unit("rad/s").min(-1000.0).max(1000.0).doc("measured angular rate about body x"),
+        WY = VarDef::real("wy", 0.0).input().unit("rad/s").min(-1000.0).max(1000.0).doc("measured angular rate about body y"),
+        WZ = VarDef::real("wz", 0.0).input().unit("rad/s").min(-1000.0).max(1000.0).doc("measured angular rate about body z"),
+        RefX = VarDef::real("x_ref", 0.0).input().unit("m").min(-1e6).max(1e6).doc("external reference x, used when trajectory = 0"),
+        RefY = VarDef::real("y_ref", 0.0).input().unit("m").min(-1e6).max(1e6).doc("external reference y, used when trajectory = 0"),
+        RefZ = VarDef::real("z_ref", 0.0).input().unit("m").min(-1e6).max(1e6).doc("external reference z, used when trajectory = 0"),
+        YawRef = VarDef::real("yaw_ref", 0.0).input().unit("rad").display("deg").min(-1000.0).max(1000.0).doc("external desired yaw, used when trajectory = 0"),
         Thrust = VarDef::real("thrust", 0.0).output().unit("N").doc("total thrust command (saturated), computed at the step's start time"),
         TorqueX = VarDef::real("torque_x", 0.0).output().unit("N.m").doc("torque command about body x (saturated)"),
         TorqueY = VarDef::real("torque_y", 0.0).output().unit("N.m").doc("torque command about body y (saturated)"),
@@ -123,7 +123,7 @@ fmi2::variable_table! {
         TorqueMaxX = VarDef::real("torque_max_x", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body x [RECON]"),
         TorqueMaxY = VarDef::real("torque_max_y", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body y [RECON]"),
         TorqueMaxZ = VarDef::real("torque_max_z", 0.3).parameter().unit("N.m").min(0.0).doc("torque limit, body z [RECON]"),
-        TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.5).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction [RECON 60 deg, spec 10 revised]"),
+        TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.4).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction [RECON 60 deg, spec 10 revised]"),
         PidKpX = VarDef::real("pid_kp_x", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, x [RECON]"),
         PidKpY = VarDef::real("pid_kp_y", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, y [RECON]"),
         PidKpZ = VarDef::real("pid_kp_z", 2.0).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, z [RECON]"),
@@ -133,9 +133,9 @@ fmi2::variable_table! {
         PidKiX = VarDef::real("pid_ki_x", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, x [RECON]"),
         PidKiY = VarDef::real("pid_ki_y", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, y [RECON]"),
         PidKiZ = VarDef::real("pid_ki_z", 0.2).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, z [RECON]"),
-        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(1e-06).doc("vehicle mass of the nominal model"),
-        Height = VarDef::real("height", 0.6).parameter().unit("m").min(1e-06).doc("body height H of the nominal model"),
-        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(1e-06).doc("hull radius of the nominal model"),
+        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(0.01).max(10000.0).doc("vehicle mass of the nominal model"),
+        Height = VarDef::real("height", 0.6).parameter().unit("m").min(0.01).max(100.0).doc("body height H of the nominal model"),
+        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(0.001).max(10.0).doc("hull radius of the nominal model"),
         Volume = VarDef::real("volume", 0.0024).parameter().unit("m3").min(0.0).doc("chamber volume of the nominal model (before the mismatch factor)"),
         IX = VarDef::real("Ix", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x of the nominal model"),
         IY = VarDef::real("Iy", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y of the nominal model"),
@@ -158,19 +158,19 @@ fmi2::variable_table! {
         DaP = VarDef::real("d_a_p", 0.002).parameter().unit("N.m.s2").min(0.0).doc("air damping on p of the nominal model (before the mismatch factor)"),
         DaQ = VarDef::real("d_a_q", 0.002).parameter().unit("N.m.s2").min(0.0).doc("air damping on q of the nominal model (before the mismatch factor)"),
         DaR = VarDef::real("d_a_r", 0.001).parameter().unit("N.m.s2").min(0.0).doc("air damping on r of the nominal model (before the mismatch factor)"),
-        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").doc("buoyancy-centre height of the nominal model"),
+        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height of the nominal model"),
         Kappa = VarDef::real("kappa", 4.0).parameter().unit("1").min(1e-06).doc("switching sharpness of the nominal model"),
         RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density of the nominal model"),
-        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1e-06).doc("gravity of the nominal model"),
-        MismatchAddedMass = VarDef::real("mismatch_added_mass", 1.2).parameter().unit("1").min(0.0).doc("factor on the added masses when model_mismatch is true [RECON]"),
-        MismatchDamping = VarDef::real("mismatch_damping", 0.8).parameter().unit("1").min(0.0).doc("factor on the damping when model_mismatch is true [RECON]"),
-        MismatchVolume = VarDef::real("mismatch_volume", 0.98).parameter().unit("1").min(0.0).doc("factor on the volume when model_mismatch is true [RECON]"),
-        RefVX = VarDef::real("vx_ref", 0.0).input().unit("m/s").doc("feed-forward velocity of the external reference, inertial x (trajectory = 0; 0 for a fixed point)"),
-        RefVY = VarDef::real("vy_ref", 0.0).input().unit("m/s").doc("feed-forward velocity of the external reference, inertial y (trajectory = 0)"),
-        RefVZ = VarDef::real("vz_ref", 0.0).input().unit("m/s").doc("feed-forward velocity of the external reference, inertial z (trajectory = 0)"),
-        RefAX = VarDef::real("ax_ref", 0.0).input().unit("m/s2").doc("feed-forward acceleration of the external reference, inertial x (trajectory = 0)"),
-        RefAY = VarDef::real("ay_ref", 0.0).input().unit("m/s2").doc("feed-forward acceleration of the external reference, inertial y (trajectory = 0)"),
-        RefAZ = VarDef::real("az_ref", 0.0).input().unit("m/s2").doc("feed-forward acceleration of the external reference, inertial z (trajectory = 0)"),
+        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1.0).max(30.0).doc("gravity of the nominal model"),
+        MismatchAddedMass = VarDef::real("mismatch_added_mass", 1.2).parameter().unit("1").min(0.0).max(100.0).doc("factor on the added masses when model_mismatch is true [RECON]"),
+        MismatchDamping = VarDef::real("mismatch_damping", 0.8).parameter().unit("1").min(0.0).max(100.0).doc("factor on the damping when model_mismatch is true [RECON]"),
+        MismatchVolume = VarDef::real("mismatch_volume", 0.98).parameter().unit("1").min(0.0).max(100.0).doc("factor on the volume when model_mismatch is true [RECON]"),
+        RefVX = VarDef::real("vx_ref", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("feed-forward velocity of the external reference, inertial x (trajectory = 0; 0 for a fixed point)"),
+        RefVY = VarDef::real("vy_ref", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("feed-forward velocity of the external reference, inertial y (trajectory = 0)"),
+        RefVZ = VarDef::real("vz_ref", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("feed-forward velocity of the external reference, inertial z (trajectory = 0)"),
+        RefAX = VarDef::real("ax_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial x (trajectory = 0)"),
+        RefAY = VarDef::real("ay_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial y (trajectory = 0)"),
+        RefAZ = VarDef::real("az_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial z (trajectory = 0)"),
         ForceLimited = VarDef::boolean("force_limited", false).output().doc("true when the virtual force was limited (vertical floor uz_min or total tilt tilt_max) or the thrust clamped; the adaptive gains hold still then"),
         UzMin = VarDef::real("uz_min", 0.2).parameter().unit("N").min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg [RECON, spec 10 revised]"),
         RefShaping = VarDef::boolean("ref_shaping", true).parameter().doc("shape the external reference (trajectory = 0): start at the vehicle, approach far points and steps at a bounded speed and acceleration, pass a consistent feed-forward reference through unchanged [RECON, not in the paper]"),
@@ -187,7 +187,7 @@ fmi2::variable_table! {
         AttRateMaxAir = VarDef::real("att_rate_max_air", 4.0).parameter().unit("rad/s").min(0.01).max(50.0).doc("largest filtered desired rate in air [RECON]"),
         AttAccelMaxWater = VarDef::real("att_accel_max_water", 20.0).parameter().unit("rad/s2").min(0.01).max(1000.0).doc("largest filtered desired angular acceleration underwater (x inertia = feed-forward torque) [RECON]"),
         AttAccelMaxAir = VarDef::real("att_accel_max_air", 30.0).parameter().unit("rad/s2").min(0.01).max(1000.0).doc("largest filtered desired angular acceleration in air [RECON]"),
-        TiltMaxWater = VarDef::real("tilt_max_water", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.5).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion [RECON 60 deg]"),
+        TiltMaxWater = VarDef::real("tilt_max_water", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.4).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion [RECON 60 deg]"),
         KpWaterFactor = VarDef::real("kp_water_factor", 3.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn) [RECON]"),
         KdWaterFactor = VarDef::real("kd_water_factor", 2.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion [RECON]"),
     }
@@ -374,7 +374,7 @@ impl HauvController {
     fn command(&mut self, v: &Values<Var>, t: f64, dt: f64) -> Result<Command, String> {
         let m = measurement(v);
         let qn = m.q.norm();
-        if !(qn > 0.5 && qn < 1.5) {
+        if !(0.5..=1.5).contains(&qn) {
             return Err(format!(
                 "the measured quaternion (q0..q3 = {:?}) has norm {qn}, not 1: are the inputs connected?",
                 m.q.as_slice()
@@ -438,6 +438,13 @@ impl Model for HauvController {
         let c = self.command(v, t, h).map_err(StepError::Error)?;
         publish(v, &c);
         Ok(())
+    }
+
+    fn check_state(&self) -> Result<(), String> {
+        match &self.controller {
+            Some(c) => c.check(),
+            None => Ok(()),
+        }
     }
 
     fn documentation() -> &'static str {

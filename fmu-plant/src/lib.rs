@@ -52,9 +52,9 @@ fmi2::variable_table! {
         DWX = VarDef::real("dwx", 0.0).output().unit("rad/s2").doc("angular acceleration about body x (same evaluation)"),
         DWY = VarDef::real("dwy", 0.0).output().unit("rad/s2").doc("angular acceleration about body y (same evaluation)"),
         DWZ = VarDef::real("dwz", 0.0).output().unit("rad/s2").doc("angular acceleration about body z (same evaluation)"),
-        X0 = VarDef::real("x0", 2.5).parameter().unit("m").doc("initial position x (case 1)"),
-        Y0 = VarDef::real("y0", 0.5).parameter().unit("m").doc("initial position y (case 1)"),
-        Z0 = VarDef::real("z0", -5.5).parameter().unit("m").doc("initial position z (case 1; negative is underwater)"),
+        X0 = VarDef::real("x0", 2.5).parameter().unit("m").min(-1e6).max(1e6).doc("initial position x (case 1)"),
+        Y0 = VarDef::real("y0", 0.5).parameter().unit("m").min(-1e6).max(1e6).doc("initial position y (case 1)"),
+        Z0 = VarDef::real("z0", -5.5).parameter().unit("m").min(-1e6).max(1e6).doc("initial position z (case 1; negative is underwater)"),
         Roll0 = VarDef::real("roll0", 0.08726646259971647).parameter().unit("rad").display("deg").doc("initial roll angle [RECON 5 deg]"),
         Pitch0 = VarDef::real("pitch0", 0.08726646259971647).parameter().unit("rad").display("deg").doc("initial pitch angle [RECON 5 deg]"),
         Yaw0 = VarDef::real("yaw0", 0.17453292519943295).parameter().unit("rad").display("deg").doc("initial yaw angle [RECON 10 deg]"),
@@ -63,10 +63,10 @@ fmi2::variable_table! {
         EnableWaves = VarDef::boolean("enable_waves", true).parameter().doc("apply Airy waves (Morison loads) on the wetted part"),
         EnableUncertainty = VarDef::boolean("enable_uncertainty", true).parameter().doc("apply the lumped uncertainty Delta(t)"),
         Seed = VarDef::integer("seed", 42).parameter().min(0.0).doc("seed of the lumped-uncertainty random function"),
-        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(1e-06).doc("dry mass m [RECON]"),
-        MaxStep = VarDef::real("max_step", 0.001).parameter().unit("s").min(1e-09).max(1.0).doc("largest internal RK4 step"),
-        Height = VarDef::real("height", 0.6).parameter().unit("m").min(1e-06).doc("body height H (switching length) [RECON]"),
-        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(1e-06).doc("hull radius R [RECON]"),
+        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(0.01).max(10000.0).doc("dry mass m [RECON]"),
+        MaxStep = VarDef::real("max_step", 0.001).parameter().unit("s").min(1e-09).max(1.0).doc("largest internal RK4 step; a communication step may take at most 1,000,000 sub-steps (about 0.6 s of computing), a longer one is refused"),
+        Height = VarDef::real("height", 0.6).parameter().unit("m").min(0.01).max(100.0).doc("body height H (switching length) [RECON]"),
+        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(0.001).max(10.0).doc("hull radius R [RECON]"),
         Volume = VarDef::real("volume", 0.0024).parameter().unit("m3").min(0.0).doc("watertight-chamber volume V [RECON]"),
         IX = VarDef::real("Ix", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x [RECON]"),
         IY = VarDef::real("Iy", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y [RECON]"),
@@ -89,7 +89,7 @@ fmi2::variable_table! {
         DaP = VarDef::real("d_a_p", 0.002).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on p [RECON]"),
         DaQ = VarDef::real("d_a_q", 0.002).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on q [RECON]"),
         DaR = VarDef::real("d_a_r", 0.001).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on r [RECON]"),
-        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").doc("buoyancy-centre height above the CG when fully submerged [RECON]"),
+        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height above the CG when fully submerged [RECON]"),
         Kappa = VarDef::real("kappa", 4.0).parameter().unit("1").min(1e-06).doc("sharpness of the tanh switching function [RECON]"),
         SwitchingForm = VarDef::integer("switching_form", 1).parameter().min(1.0).max(3.0).doc("switching function: 1 tanh (paper), 2 step, 3 linear"),
         ThrustMax = VarDef::real("thrust_max", 54.0).parameter().unit("N").min(0.0).doc("largest rotor thrust [RECON]"),
@@ -97,7 +97,7 @@ fmi2::variable_table! {
         TorqueMaxZ = VarDef::real("torque_max_z", 0.3).parameter().unit("N.m").min(0.0).doc("largest |torque_z| [RECON]"),
         RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density"),
         RhoAir = VarDef::real("rho_air", 1.225).parameter().unit("kg/m3").min(1e-09).doc("air density"),
-        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1e-06).doc("gravitational acceleration"),
+        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1.0).max(30.0).doc("gravitational acceleration"),
         WindMeanX = VarDef::real("wind_mean_x", 4.0).parameter().unit("m/s").doc("mean wind along inertial x [RECON]"),
         WindMeanY = VarDef::real("wind_mean_y", 3.0).parameter().unit("m/s").doc("mean wind along inertial y [RECON]"),
         WindMeanZ = VarDef::real("wind_mean_z", 0.0).parameter().unit("m/s").doc("mean wind along inertial z [RECON]"),
@@ -116,23 +116,23 @@ fmi2::variable_table! {
         KWindX = VarDef::real("K_wind_x", 0.0294).parameter().unit("N.s2/m2").min(0.0).doc("wind damping coefficient along body x [RECON]"),
         KWindY = VarDef::real("K_wind_y", 0.0294).parameter().unit("N.s2/m2").min(0.0).doc("wind damping coefficient along body y [RECON]"),
         KWindZ = VarDef::real("K_wind_z", 0.0025).parameter().unit("N.s2/m2").min(0.0).doc("wind damping coefficient along body z [RECON]"),
-        CurrentX = VarDef::real("current_x", 0.3).parameter().unit("m/s").doc("ocean current along inertial x [RECON]"),
-        CurrentY = VarDef::real("current_y", 0.2).parameter().unit("m/s").doc("ocean current along inertial y [RECON]"),
-        CurrentZ = VarDef::real("current_z", 0.0).parameter().unit("m/s").doc("ocean current along inertial z [RECON]"),
+        CurrentX = VarDef::real("current_x", 0.3).parameter().unit("m/s").min(-100.0).max(100.0).doc("ocean current along inertial x [RECON]"),
+        CurrentY = VarDef::real("current_y", 0.2).parameter().unit("m/s").min(-100.0).max(100.0).doc("ocean current along inertial y [RECON]"),
+        CurrentZ = VarDef::real("current_z", 0.0).parameter().unit("m/s").min(-100.0).max(100.0).doc("ocean current along inertial z [RECON]"),
         KCurrentX = VarDef::real("K_current_x", 10.0).parameter().unit("N.s2/m2").min(0.0).doc("current load coefficient along body x [RECON]"),
         KCurrentY = VarDef::real("K_current_y", 10.0).parameter().unit("N.s2/m2").min(0.0).doc("current load coefficient along body y [RECON]"),
         KCurrentZ = VarDef::real("K_current_z", 1.0).parameter().unit("N.s2/m2").min(0.0).doc("current load coefficient along body z [RECON]"),
-        WaveXAmp1 = VarDef::real("wave_x_amplitude_1", 0.15).parameter().unit("m").min(0.0).doc("amplitude of wave component 1 travelling along x [RECON]"),
-        WaveXOmega1 = VarDef::real("wave_x_omega_1", 1.5).parameter().unit("rad/s").min(1e-06).doc("frequency of wave component 1 along x (k = omega^2/g) [RECON]"),
+        WaveXAmp1 = VarDef::real("wave_x_amplitude_1", 0.15).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 1 travelling along x [RECON]"),
+        WaveXOmega1 = VarDef::real("wave_x_omega_1", 1.5).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 1 along x (k = omega^2/g) [RECON]"),
         WaveXPhase1 = VarDef::real("wave_x_phase_1", 0.0).parameter().unit("rad").doc("phase of wave component 1 along x [RECON]"),
-        WaveXAmp2 = VarDef::real("wave_x_amplitude_2", 0.0).parameter().unit("m").min(0.0).doc("amplitude of wave component 2 travelling along x [RECON]"),
-        WaveXOmega2 = VarDef::real("wave_x_omega_2", 2.0).parameter().unit("rad/s").min(1e-06).doc("frequency of wave component 2 along x (k = omega^2/g) [RECON]"),
+        WaveXAmp2 = VarDef::real("wave_x_amplitude_2", 0.0).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 2 travelling along x [RECON]"),
+        WaveXOmega2 = VarDef::real("wave_x_omega_2", 2.0).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 2 along x (k = omega^2/g) [RECON]"),
         WaveXPhase2 = VarDef::real("wave_x_phase_2", 0.0).parameter().unit("rad").doc("phase of wave component 2 along x [RECON]"),
-        WaveYAmp1 = VarDef::real("wave_y_amplitude_1", 0.1).parameter().unit("m").min(0.0).doc("amplitude of wave component 1 travelling along y [RECON]"),
-        WaveYOmega1 = VarDef::real("wave_y_omega_1", 1.8).parameter().unit("rad/s").min(1e-06).doc("frequency of wave component 1 along y (k = omega^2/g) [RECON]"),
+        WaveYAmp1 = VarDef::real("wave_y_amplitude_1", 0.1).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 1 travelling along y [RECON]"),
+        WaveYOmega1 = VarDef::real("wave_y_omega_1", 1.8).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 1 along y (k = omega^2/g) [RECON]"),
         WaveYPhase1 = VarDef::real("wave_y_phase_1", std::f64::consts::FRAC_PI_4).parameter().unit("rad").doc("phase of wave component 1 along y [RECON]"),
-        WaveYAmp2 = VarDef::real("wave_y_amplitude_2", 0.0).parameter().unit("m").min(0.0).doc("amplitude of wave component 2 travelling along y [RECON]"),
-        WaveYOmega2 = VarDef::real("wave_y_omega_2", 2.2).parameter().unit("rad/s").min(1e-06).doc("frequency of wave component 2 along y (k = omega^2/g) [RECON]"),
+        WaveYAmp2 = VarDef::real("wave_y_amplitude_2", 0.0).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 2 travelling along y [RECON]"),
+        WaveYOmega2 = VarDef::real("wave_y_omega_2", 2.2).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 2 along y (k = omega^2/g) [RECON]"),
         WaveYPhase2 = VarDef::real("wave_y_phase_2", 0.0).parameter().unit("rad").doc("phase of wave component 2 along y [RECON]"),
         CM = VarDef::real("C_M", 2.0).parameter().unit("1").min(0.0).doc("Morison inertia coefficient, horizontal [RECON]"),
         CD = VarDef::real("C_D", 1.0).parameter().unit("1").min(0.0).doc("Morison drag coefficient, horizontal [RECON]"),
@@ -309,9 +309,10 @@ pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
     Ok(prm)
 }
 
-/// Most RK4 sub-steps one communication step may take (about 12 s of computing): a step that would
-/// need more is refused rather than hanging the host.
-pub const MAX_SUBSTEPS: u64 = 10_000_000;
+/// Most RK4 sub-steps one communication step may take: about 0.6 s of computing (0.56 µs a
+/// sub-step measured), so one fmi2DoStep stays under a second; a step that would need more is
+/// refused rather than stalling the host (issue 18).
+pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
 /// The model behind the FMU: parameters, the integrated state and the input of the last step.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -444,6 +445,27 @@ impl Model for HauvPlant {
         self.last_input = u;
         self.publish(v, t + h);
         Ok(())
+    }
+
+    fn check_state(&self) -> Result<(), String> {
+        if !self.state.is_finite() {
+            return Err("the vehicle's state holds a non-finite number".into());
+        }
+        let qn = self.state.q.norm();
+        if (qn - 1.0).abs() > 1e-6 {
+            return Err(format!("the attitude quaternion has norm {qn}, not 1"));
+        }
+        if !(self.max_step.is_finite() && self.max_step > 0.0) {
+            return Err(format!(
+                "max_step = {} is not a positive number",
+                self.max_step
+            ));
+        }
+        let u = &self.last_input;
+        if !(u.thrust.is_finite() && u.torque.iter().all(|x| x.is_finite())) {
+            return Err("the held input holds a non-finite number".into());
+        }
+        self.params.validate()
     }
 
     fn documentation() -> &'static str {

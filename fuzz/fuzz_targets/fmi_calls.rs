@@ -66,6 +66,26 @@ fn check(s: sys::fmi2Status) {
     assert!(s <= sys::fmi2Status_fmi2Fatal, "status {s} is not an fmi2Status");
 }
 
+/// Oracle (issue 18): a getter that reports fmi2OK or fmi2Warning returns finite Reals only.
+fn check_get(s: sys::fmi2Status, vals: &[f64]) {
+    check(s);
+    if s <= sys::fmi2Status_fmi2Warning {
+        assert!(vals.iter().all(|x| x.is_finite()), "fmi2GetReal returned {vals:?} with status {s}");
+    }
+}
+
+/// Oracle: every Real of the instance is finite or refused, one value reference at a time.
+///
+/// # Safety
+/// `c` must be a live instance.
+unsafe fn check_all_reals(c: sys::fmi2Component) {
+    for vr in 0..400u32 {
+        let mut x = 0.0;
+        // SAFETY: one value reference and one output, both valid.
+        check_get(unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, &[x]);
+    }
+}
+
 pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
     let mut b = Bytes(data);
     let cb = sys::fmi2CallbackFunctions {
@@ -91,7 +111,7 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
         // SAFETY: every pointer passed is valid for the length passed (the fuzzer varies the
         // values, the lengths stay within the buffers); `c` is live until the end.
         unsafe {
-            match b.u8() % 22 {
+            match b.u8() % 24 {
                 0 => check(fmi2SetupExperiment(c, i32::from(b.u8() % 2 == 0), b.f64(), b.f64(), i32::from(b.u8() % 2 == 0), b.f64())),
                 1 => check(fmi2EnterInitializationMode(c)),
                 2 => check(fmi2ExitInitializationMode(c)),
@@ -111,7 +131,8 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
                     if b.u8() % 2 == 0 {
                         check(fmi2SetReal(c, vrs.as_ptr(), n, vals.as_ptr()));
                     } else {
-                        check(fmi2GetReal(c, vrs.as_ptr(), n, vals.as_mut_ptr()));
+                        let s = fmi2GetReal(c, vrs.as_ptr(), n, vals.as_mut_ptr());
+                        check_get(s, &vals);
                     }
                 }
                 6 => {
@@ -158,9 +179,14 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
                             buf[i] ^= b.u8() as c_char;
                         }
                         let mut s2: sys::fmi2FMUstate = null_mut();
-                        check(fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s2));
+                        let st = fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s2);
+                        check(st);
                         if !s2.is_null() {
                             states.push(s2);
+                            // Oracle: a restored state is either refused or has finite values.
+                            if st == sys::fmi2Status_fmi2OK && fmi2SetFMUstate(c, s2) == sys::fmi2Status_fmi2OK {
+                                check_all_reals(c);
+                            }
                         }
                     }
                 }
@@ -188,6 +214,14 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
                 }
                 17 => check(fmi2SetReal(c, null(), usize::from(b.u8() % 3), null())),
                 18 => check(fmi2GetReal(c, [b.vr()].as_ptr(), 1, null_mut())),
+                19 => {
+                    // Oracle: a foreign handle is refused, never dereferenced.
+                    let bogus = (usize::from(b.u8()) << 12 | 0x10) as sys::fmi2Component;
+                    assert_eq!(fmi2DoStep(bogus, t, 0.002, 1), sys::fmi2Status_fmi2Error);
+                    let mut x = 0.0;
+                    assert_eq!(fmi2GetReal(bogus, &0u32, 1, &mut x), sys::fmi2Status_fmi2Error);
+                }
+                20 => check_all_reals(c),
                 _ => {
                     // A burst of steps, as a master would do.
                     for _ in 0..usize::from(b.u8() % 16) {
@@ -204,4 +238,10 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
     }
     // SAFETY: live instance, freed once (it frees the FMU states still held).
     unsafe { fmi2FreeInstance(c) };
+    // Oracle: the freed handle is refused, not used (and a second free is harmless).
+    // SAFETY: the registry of live instances makes calls on a freed handle defined: fmi2Error.
+    unsafe {
+        assert_eq!(fmi2DoStep(c, t, 0.002, 1), sys::fmi2Status_fmi2Error);
+        fmi2FreeInstance(c);
+    }
 }

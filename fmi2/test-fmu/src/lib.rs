@@ -19,8 +19,8 @@ fmi2::variable_table! {
         Mass = VarDef::real("mass", 1.0).parameter().unit("kg").min(1e-9).doc("mass"),
         Stiffness = VarDef::real("k", 4.0).parameter().unit("N/m").min(0.0).doc("spring stiffness"),
         Damping = VarDef::real("c", 0.0).tunable().unit("N.s/m").min(0.0).doc("damping coefficient"),
-        X0 = VarDef::real("x0", 1.0).parameter().unit("m").doc("initial position"),
-        V0 = VarDef::real("v0", 0.0).parameter().unit("m/s").doc("initial velocity"),
+        X0 = VarDef::real("x0", 1.0).parameter().unit("m").min(-1e6).max(1e6).doc("initial position"),
+        V0 = VarDef::real("v0", 0.0).parameter().unit("m/s").min(-1e6).max(1e6).doc("initial velocity"),
         Substeps = VarDef::integer("substeps", 10).parameter().min(1.0).max(100000.0).doc("RK4 sub-steps per communication step"),
         DampingOn = VarDef::boolean("damping_on", true).tunable().doc("apply the damper"),
         Label = VarDef::string("label", "oscillator").tunable().doc("free text, echoed in log messages"),
@@ -72,6 +72,17 @@ impl Model for Oscillator {
 
     fn new() -> Self {
         Self::default()
+    }
+
+    fn check_state(&self) -> Result<(), String> {
+        if self.x.is_finite() && self.v.is_finite() && self.steps >= 0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "x = {}, v = {}, steps = {}",
+                self.x, self.v, self.steps
+            ))
+        }
     }
 
     fn initialize(

@@ -86,7 +86,7 @@ fn instantiate_refuses_bad_arguments() {
             c"",
             sys::fmi2Type_fmi2CoSimulation,
             good.as_ptr(),
-            "instanceName is null or empty",
+            "instanceName is empty",
         ),
     ];
     for (name, ty, g, expect) in cases {
@@ -572,7 +572,7 @@ fn fault_outcomes_have_the_right_status() {
     i.init();
     assert_eq!(i.set_ints(&[FAULT], &[3]), OK);
     assert_eq!(i.step(0.0, 0.1), ERROR);
-    assert!(i.last_log().contains("\"x\" became NaN"), "{:?}", i.log());
+    assert!(i.last_log().contains("\"x\" = NaN"), "{:?}", i.log());
 
     // Discard: step failed, last successful time and terminated are reported.
     let i = Inst::new(&f, "fault_discard");
