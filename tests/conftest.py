@@ -62,3 +62,38 @@ def rust_closed_loop(case, algorithm, step=0.002):
     names = lines[0].split(",")
     data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def log_callbacks():
+    """fmi2CallbackFunctions whose logger appends (status, message) to the returned list. fmpy's
+    proxy formats the FMU's printf-style message first; it forwards to the callbacks registered
+    last, so keep one such instance alive at a time when reading its messages."""
+    from ctypes import byref
+
+    from fmpy.fmi2 import (calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
+    from fmpy.logging import addLoggerProxy
+
+    messages = []
+
+    def logger(env, name, status, category, message):
+        messages.append((status, message.decode(errors="replace")))
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(cb))
+    return cb, messages
+
+
+def refused(messages, text, call, *args, **kwargs):
+    """Assert that `call` fails with fmi2Error and that the FMU logged a message containing `text`."""
+    from fmpy.fmi1 import FMICallException
+
+    n = len(messages)
+    with pytest.raises(FMICallException) as e:
+        call(*args, **kwargs)
+    assert e.value.status == 3, f"status {e.value.status}"
+    new = [m for s, m in messages[n:] if s == 3]
+    assert any(text in m for m in new), f"expected a logged error with {text!r}, got {new}"

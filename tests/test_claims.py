@@ -1,8 +1,9 @@
-"""The paper's claims (spec section 15, C1-C8) as assertions on the packaged FMUs run through fmpy
+"""The paper's claims (spec section 15, C1-C9) as assertions on the packaged FMUs run through fmpy
 (issue 6). Each check prints the measured numbers, so that a failure says by how much. The spec's
 [PROTO] magnitudes are allowed +-30 %."""
 import sys
 
+import numpy as np
 import pytest
 
 from conftest import ROOT
@@ -20,12 +21,17 @@ RECORD = {
 
 
 @pytest.fixture(scope="module")
-def m(plant_fmu, controller_fmu):
+def runs(plant_fmu, controller_fmu):
     out = {}
-    for case, alg in [(1, 1), (1, 2), (1, 3), (2, 1), (2, 2)]:
-        res, _ = run(plant_fmu, controller_fmu, case=case, algorithm=alg, record=RECORD)
-        out[(case, alg)] = metrics(res, case)
+    for case in (1, 2):
+        for alg in (1, 2, 3):
+            out[(case, alg)], _ = run(plant_fmu, controller_fmu, case=case, algorithm=alg, record=RECORD)
     return out
+
+
+@pytest.fixture(scope="module")
+def m(runs):
+    return {k: metrics(res, k[0]) for k, res in runs.items()}
 
 
 def test_c1_ranking_proposed_do_removed_baseline(m):
@@ -37,13 +43,14 @@ def test_c1_ranking_proposed_do_removed_baseline(m):
     p, b = m[(1, 1)]["cross_max_h"], m[(1, 3)]["cross_max_h"]
     print(f"case 1 crossing, max horizontal error: proposed {p * 1e3:.1f} mm, baseline {b * 1e3:.1f} mm")
     assert p < 0.015 * 1.3 and b > 0.25 * 0.7 and p < m[(1, 2)]["cross_max_h"] < b
-    # The spec's [PROTO] RMS magnitudes, +-30 %.
+    # The spec's [PROTO] RMS magnitudes, +-30 % on both sides, every case and algorithm.
     for (case, alg), proto in {(1, 1): (0.004, 0.003, 0.002), (1, 3): (0.11, 0.09, 0.06),
-                               (1, 2): (0.024, 0.017, 0.009), (2, 1): (0.004, 0.003, 0.010)}.items():
+                               (1, 2): (0.024, 0.017, 0.009), (2, 1): (0.004, 0.003, 0.010),
+                               (2, 2): (0.024, 0.016, 0.013), (2, 3): (0.07, 0.07, 0.05)}.items():
         got = m[(case, alg)]["rms"]
         print(f"case {case} algorithm {alg}: RMS {[round(g, 4) for g in got]} vs [PROTO] {proto}")
         for g, p_ in zip(got, proto):
-            assert g < 1.3 * p_
+            assert 0.7 * p_ < g < 1.3 * p_, (case, alg, got, proto)
 
 
 def test_c2_observer_converges_and_tracks_the_disturbance(m):
@@ -73,6 +80,22 @@ def test_c4_learning_rates_peak_early_and_settle(m):
         assert r["eta_mean_after10"] < 0.03 * 1.3
 
 
+def test_c4_the_learning_rates_make_the_initial_transient_faster(runs, plant_fmu, controller_fmu):
+    """The learning rates are the paper's novelty: with eta_max = 0 (beta = beta0, Kp = Kp0 while
+    the rest is the same) the first seconds track worse, in both cases."""
+    for case in (1, 2):
+        without, _ = run(plant_fmu, controller_fmu, case=case, algorithm=1, stop=5.0, record=RECORD,
+                         controller_start={"eta_max": 0.0})
+        with_ = {k: v[:len(without["time"])] for k, v in runs[(case, 1)].items()}
+
+        def iae(res):
+            e = np.sqrt(res["e_x"] ** 2 + res["e_y"] ** 2 + res["e_z"] ** 2)
+            return float(np.sum(e[res["time"] < 5.0]) * 0.002)
+        a, b = iae(with_), iae(without)
+        print(f"case {case}: integral of |e| over 0-5 s {a:.4f} m s with learning rates, {b:.4f} m s without")
+        assert np.all(without["eta_p_x"] == 0.0)
+        assert a < 0.95 * b
+
 def test_c5_thrust_underwater_well_below_air(m):
     for case in (1, 2):
         r = m[(case, 1)]
@@ -91,13 +114,26 @@ def test_c6_tilt_large_underwater_small_in_air(m):
 def test_c7_attitude_error_small_and_smaller_than_baseline(m):
     p, b = m[(1, 1)]["att_rms_deg"], m[(1, 3)]["att_rms_deg"]
     print(f"case 1: Euler-error RMS after 5 s, proposed {[round(x, 2) for x in p]} deg, baseline {[round(x, 2) for x in b]} deg")
-    assert max(p) < 0.6 * 1.3 and min(b) > 4.0 * 0.7 and max(p) < min(b)
+    # The proposed controller tracks the command-filtered attitude (README, deviation 4), so its
+    # error is below the [PROTO] 0.3-0.6 deg: only the upper bound applies to it.
+    assert max(p) < 0.6 * 1.3 and max(p) < min(b)
+    assert 4.0 * 0.7 < min(b) and max(b) < 5.6 * 1.3
 
 
-def test_c8_quaternion_norm_stays_one(m):
-    worst = max(r["q_norm_err"] for r in m.values())
-    print(f"max | |q| - 1 | over all runs: {worst:.1e}")
-    assert worst < 1e-12
+def test_c8_similar_control_trends_the_proposed_more_precise(runs, m):
+    """C8: both controllers give similar control-signal trends (the thrust follows the medium in the
+    same way), and the proposed controller's are the more precise (smaller tracking error with the
+    same thrust budget)."""
+    for case, other in [(1, 3), (2, 2)]:
+        p, o = runs[(case, 1)], runs[(case, other)]
+        corr = float(np.corrcoef(p["thrust"], o["thrust"])[0, 1])
+        under = m[(case, 1)]["thrust_under"], m[(case, other)]["thrust_under"]
+        air = m[(case, 1)]["thrust_air"], m[(case, other)]["thrust_air"]
+        print(f"case {case}: thrust correlation proposed vs algorithm {other} {corr:.4f}; mean thrust "
+              f"underwater {under[0]:.2f} / {under[1]:.2f} N, in air {air[0]:.2f} / {air[1]:.2f} N")
+        assert corr > 0.95
+        assert abs(under[0] - under[1]) < 0.15 * under[1] and abs(air[0] - air[1]) < 0.05 * air[1]
+        assert m[(case, 1)]["rms_norm"] < 0.5 * m[(case, other)]["rms_norm"]
 
 
 def test_c9_vertical_crossing_needs_smaller_attitude_changes(m):

@@ -7,7 +7,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT, fmutool_check, rust_closed_loop
+from conftest import ROOT, fmutool_check, log_callbacks, refused, rust_closed_loop
 
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import MEASURED, run  # noqa: E402
@@ -58,27 +58,26 @@ def _instance(controller_fmu, name):
     vr = {v.name: v.valueReference for v in md.modelVariables}
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(controller_fmu)),
                     modelIdentifier="HauvController", instanceName=name)
-    fmu.instantiate()
+    cb, log = log_callbacks()
+    fmu.instantiate(callbacks=cb)
     fmu.setupExperiment(startTime=0.0)
-    return fmu, vr
+    fmu.keep = cb  # the callbacks must outlive the instance
+    return fmu, vr, log
 
 
 def test_invalid_parameters_are_refused(controller_fmu):
-    fmu, vr = _instance(controller_fmu, "unknown_algorithm")
-    with pytest.raises(Exception):
-        fmu.setInteger([vr["algorithm"]], [7])  # outside [1, 3]
+    fmu, vr, log = _instance(controller_fmu, "unknown_algorithm")
+    refused(log, '"algorithm" = 7 is above its maximum 3', fmu.setInteger, [vr["algorithm"]], [7])
     fmu.freeInstance()
-    fmu, vr = _instance(controller_fmu, "negative_gain")
-    with pytest.raises(Exception):
-        fmu.setReal([vr["Kd_x"]], [-0.5])
+    fmu, vr, log = _instance(controller_fmu, "negative_gain")
+    refused(log, '"Kd_x" = -0.5 is below its minimum 0', fmu.setReal, [vr["Kd_x"]], [-0.5])
     fmu.freeInstance()
     # Individually in range, jointly refused at initialization: a tilt clamp at 90 degrees is
     # refused by its max; a nominal buoyancy centre outside the hull only at initialization.
-    fmu, vr = _instance(controller_fmu, "nominal_model")
+    fmu, vr, log = _instance(controller_fmu, "nominal_model")
     fmu.setReal([vr["z_b0"]], [3.0])
     fmu.enterInitializationMode()
-    with pytest.raises(Exception):
-        fmu.exitInitializationMode()
+    refused(log, "nominal model", fmu.exitInitializationMode)
     fmu.freeInstance()
 
 

@@ -7,7 +7,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import ROOT
+from conftest import ROOT, log_callbacks, refused
 
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import COMMANDS, MEASURED, Unit, run  # noqa: E402
@@ -18,17 +18,15 @@ class Slave:
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.dir = unzipdir or extract(str(path))
-        self.messages = []
-
-        def logger(env, inst, status, category, message):
-            self.messages.append((status, message.decode(errors="replace")))
-
+        self.callbacks, self.messages = log_callbacks()
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
                              modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
-        self.logger = logger
+
+    def instantiate(self):
+        self.fmu.instantiate(loggingOn=False, callbacks=self.callbacks)
 
     def start(self, stop=None, **params):
-        self.fmu.instantiate(loggingOn=False)
+        self.instantiate()
         self.fmu.setupExperiment(startTime=0.0, stopTime=stop)
         for k, v in params.items():
             if isinstance(v, bool):
@@ -48,8 +46,8 @@ def test_nan_input_mid_run_is_refused_and_the_state_is_kept(plant_fmu):
         p.fmu.setReal([p.vr["thrust"]], [2.0])
         p.fmu.doStep(currentCommunicationPoint=k * 0.002, communicationStepSize=0.002)
     z = p.fmu.getReal([p.vr["z"]])
-    with pytest.raises(Exception):
-        p.fmu.setReal([p.vr["thrust"]], [float("nan")])
+    refused(p.messages, '"thrust" = NaN: non-finite values are refused', p.fmu.setReal, [p.vr["thrust"]],
+            [float("nan")])
     # Refused before anything changed: the input keeps its value, the state is untouched.
     assert p.fmu.getReal([p.vr["thrust"]]) == [2.0] and p.fmu.getReal([p.vr["z"]]) == z
     p.fmu.freeInstance()
@@ -60,10 +58,9 @@ def test_absurd_parameters_are_refused(plant_fmu, controller_fmu):
                               (plant_fmu, "g", float("inf")), (controller_fmu, "gamma", 1.5),
                               (controller_fmu, "L1", 0.0)]:
         s = Slave(path, f"absurd_{name}")
-        s.fmu.instantiate()
+        s.instantiate()
         s.fmu.setupExperiment(startTime=0.0)
-        with pytest.raises(Exception):
-            s.fmu.setReal([s.vr[name]], [value])
+        refused(s.messages, f'"{name}" = ', s.fmu.setReal, [s.vr[name]], [value])
         s.fmu.freeInstance()
 
 
@@ -77,13 +74,13 @@ def test_tiny_and_huge_communication_steps(plant_fmu):
     p.fmu.freeInstance()
     # A step that would need more than a million RK4 sub-steps is refused, not left to stall the host.
     p = Slave(plant_fmu, "endless").start()
-    with pytest.raises(Exception):
-        p.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e5)
+    refused(p.messages, "RK4 sub-steps", p.fmu.doStep, currentCommunicationPoint=0.0,
+            communicationStepSize=1e5)
     p.fmu.freeInstance()
     # With a stop time defined, a step past it is an error with a reason.
     p = Slave(plant_fmu, "past_stop").start(stop=50.0)
-    with pytest.raises(Exception):
-        p.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=100.0)
+    refused(p.messages, "passes the stop time 50", p.fmu.doStep, currentCommunicationPoint=0.0,
+            communicationStepSize=100.0)
     p.fmu.freeInstance()
 
 

@@ -4,7 +4,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import direct_run, fmutool_check
+from conftest import log_callbacks, refused, direct_run, fmutool_check
 
 INPUT_NAMES = ["thrust", "torque_x", "torque_y", "torque_z"]
 
@@ -87,19 +87,19 @@ def test_invalid_parameters_are_refused(plant_fmu):
 
     def fresh(name):
         fmu = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="HauvPlant", instanceName=name)
-        fmu.instantiate()
+        cb, log = log_callbacks()
+        fmu.instantiate(callbacks=cb)
         fmu.setupExperiment(startTime=0.0)
-        return fmu
+        fmu.keep = cb
+        return fmu, log
 
     # Outside a declared bound: refused by the setter.
-    fmu = fresh("negative_mass")
-    with pytest.raises(Exception):
-        fmu.setReal([vr["mass"]], [-1.0])
+    fmu, log = fresh("negative_mass")
+    refused(log, '"mass" = -1 is below its minimum 0.01', fmu.setReal, [vr["mass"]], [-1.0])
     fmu.freeInstance()
     # Within the bounds of each variable but not physical together: refused at initialization.
-    fmu = fresh("buoyancy_centre_outside_hull")
+    fmu, log = fresh("buoyancy_centre_outside_hull")
     fmu.setReal([vr["z_b0"]], [5.0])
     fmu.enterInitializationMode()
-    with pytest.raises(Exception):
-        fmu.exitInitializationMode()
+    refused(log, "z_B0 = 5 must lie within the hull", fmu.exitInitializationMode)
     fmu.freeInstance()

@@ -665,34 +665,126 @@ mod tests {
     }
 
     #[test]
-    fn observer_converges_on_a_second_order_system_with_constant_disturbance() {
-        // ẋ1 = x2, ẋ2 = u + d with d = 0.7 m/s²: the DO form of §9 with the default gains.
-        let g = Gains::default();
-        let d = 0.7;
-        let dt = 1e-3;
-        let (mut x2, mut x2_hat, mut d_hat) = (0.0f64, 0.0f64, 0.0f64);
-        for k in 0..2000 {
-            let u = (k as f64 * dt).sin();
-            let e = x2 - x2_hat;
-            let x2_next = x2 + dt * (u + d);
-            x2_hat += dt * (u + d_hat + g.l1 * e);
-            d_hat += dt * g.l2 * e;
-            x2 = x2_next;
-        }
-        assert!((d_hat - d).abs() < 0.01 * d, "d_hat = {d_hat} after 2 s");
+    fn quaternion_product_is_hamiltons_and_composes_rotations() {
+        // 90° about z after 90° about x: Hamilton's product gives [½, ½, ½, ½] (JPL's would give
+        // [½, ½, −½, ½]); and R(a ⊗ b) = R(a) R(b) for body-to-inertial rotations.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let a = Vector4::new(h, 0.0, 0.0, h);
+        let b = Vector4::new(h, h, 0.0, 0.0);
+        let ab = quat_mul(&a, &b);
+        assert!(
+            (ab - Vector4::new(0.5, 0.5, 0.5, 0.5)).norm() < 1e-15,
+            "{ab:?}"
+        );
+        assert!((rquat(&ab) - rquat(&a) * rquat(&b)).norm() < 1e-14);
+        // x goes to y under a (z rotation) and stays x under b: the composition maps x to y.
+        assert!((rquat(&ab) * Vector3::x() - Vector3::y()).norm() < 1e-14);
+    }
+
+    /// The closed loop of the real controller and plant holding a point at 20 m depth, with the
+    /// environment off and the spec's model mismatch (nominal volume 0.98 V): what is left for
+    /// the position observer to find is the mismatch itself.
+    fn deep_hover(algorithm: Algorithm) -> Vec<crate::sim::Sample> {
+        let p = Vector3::new(0.0, 0.0, -20.0);
+        let mut plant = dynamics::Params::default();
+        plant.switches = dynamics::Switches::NONE;
+        let reference = move |_: f64| Reference::hold(p, 0.0);
+        let sc = crate::sim::Scenario {
+            plant,
+            p0: p,
+            euler0: Vector3::zeros(),
+            algorithm,
+            gains: Gains::default(),
+            trajectory: Trajectory::External,
+            external: &reference,
+            stop: 20.0,
+        };
+        crate::sim::simulate(&sc, 0.002, 0.001)
     }
 
     #[test]
-    fn adaptive_gain_stays_bounded_with_sigma() {
+    fn the_position_observer_of_the_real_controller_finds_the_model_mismatch() {
+        let s = deep_hover(Algorithm::Proposed);
+        let last = s.last().expect("samples");
+        // At rest the true lumped disturbance is minus the nominal model's acceleration: the
+        // nominal volume is 2 % short, so the model expects the vehicle to sink.
+        let d_true = -last.cmd.a_nominal;
+        println!("d_hat_p {:?}, true {:?}", last.cmd.d_hat_p, d_true);
+        assert!(
+            d_true.z > 0.1,
+            "the mismatch leaves a disturbance: {d_true:?}"
+        );
+        assert!((last.cmd.d_hat_p - d_true).norm() < 1e-3 * d_true.norm());
+        assert!(last.cmd.e.norm() < 1e-4, "error {:?}", last.cmd.e);
+        // Without the observer in the law the mismatch shows up as an error instead.
+        let n = deep_hover(Algorithm::NoObserver);
+        assert!(n.last().expect("samples").cmd.e.norm() > 10.0 * last.cmd.e.norm());
+    }
+
+    #[test]
+    fn the_adaptive_gain_of_the_real_controller_follows_its_law() {
+        // A constant measurement 2 cm off the reference in air: s is constant, so ρ̂ follows the
+        // discrete law ρ_{k+1} = ρ_k + dt γ_ρ (|s| − σ ρ_k), whose closed form is
+        // ρ_k = S + (ρ0 − S)(1 − dt γ_ρ σ)^k with S = |s|/σ.
         let g = Gains::default();
-        // With |s| bounded by S, ρ̂ stays below max(ρ0, S/σ).
-        let mut rho = g.rho0;
-        let s_max = 0.5;
-        for k in 0..200_000 {
-            let s = s_max * (k as f64 * 1e-3).sin();
-            rho += 1e-3 * g.gamma_rho * (s.abs() - g.sigma * rho);
-            assert!(rho <= s_max / g.sigma + 1e-9);
+        let mut c = Controller::new(Algorithm::Proposed, g.clone(), Nominal::default());
+        let m = hover_measurement(5.0);
+        let rf = Reference::hold(Vector3::new(0.02, -0.01, 5.0), 0.0);
+        let dt = 0.002;
+        let first = c.step(&m, &rf, 0.0, dt);
+        let s_abs = first.s.abs();
+        assert!(s_abs.x > 0.0 && s_abs.y > 0.0 && !first.force_limited);
+        let r = 1.0 - dt * g.gamma_rho * g.sigma;
+        for k in 1..=2000u32 {
+            let cmd = c.step(&m, &rf, f64::from(k) * dt, dt);
+            assert_eq!(cmd.s, first.s);
+            assert!(!cmd.force_limited);
+            for i in 0..3 {
+                let big_s = s_abs[i] / g.sigma;
+                let expected = big_s + (g.rho0 - big_s) * r.powi(k as i32);
+                assert!(
+                    (cmd.rho_hat[i] - expected).abs() < 1e-12 * (1.0 + expected),
+                    "k = {k}, axis {i}: {} vs {expected}",
+                    cmd.rho_hat[i]
+                );
+            }
         }
-        assert!(rho > g.rho0);
+    }
+
+    #[test]
+    fn the_attitude_observer_estimate_enters_the_torque_as_minus_j_times_it() {
+        // A measured rate the nominal model cannot explain: the attitude observer's estimate grows.
+        // The position observer is made inert (tiny gains), so the observer-free copy differs only
+        // in the attitude observer term of the torque law.
+        let mut g = Gains::default();
+        g.l1 = 1e-12;
+        g.l2 = 1e-12;
+        let nominal = Nominal::default();
+        let mut c = Controller::new(Algorithm::Proposed, g, nominal.clone());
+        let mut m = hover_measurement(5.0);
+        m.w = Vector3::new(0.05, -0.03, 0.01);
+        let rf = Reference::hold(Vector3::new(0.0, 0.0, 5.0), 0.0);
+        let mut checked = 0;
+        for k in 0..400u32 {
+            let t = f64::from(k) * 0.002;
+            let mut without = c.clone();
+            without.algorithm = Algorithm::NoObserver;
+            let a = c.step(&m, &rf, t, 0.002);
+            let b = without.step(&m, &rf, t, 0.002);
+            let j = mass_diagonal(&nominal.vehicle, 0.0);
+            let expected = b.torque - Vector3::new(j[3], j[4], j[5]).component_mul(&a.d_hat_w);
+            if !a.saturated && !b.saturated && a.d_hat_w.norm() > 1e-3 {
+                assert!(
+                    (a.torque - expected).norm() < 1e-9,
+                    "k = {k}: {:?} vs {expected:?}",
+                    a.torque
+                );
+                checked += 1;
+            }
+        }
+        assert!(
+            checked > 100,
+            "only {checked} samples with a sizeable estimate"
+        );
     }
 }

@@ -94,3 +94,41 @@ fn ranking_thrust_and_saturation_in_both_cases() {
         }
     }
 }
+
+/// Issue 12: the learning rates change the control. With η_max = 0 (β = β0, Kp = Kp0) the initial
+/// transient of both cases is slower: the paper's reason for the learning-rate gains.
+#[test]
+fn the_learning_rates_speed_up_the_initial_transient() {
+    use control::sim::{Scenario, simulate};
+    for case in [Case::Spiral, Case::Vertical] {
+        let run_with = |eta_max: f64| {
+            let mut sc = Scenario::case(case, Algorithm::Proposed);
+            sc.gains.eta_max = eta_max;
+            simulate(&sc, 0.002, 0.001)
+        };
+        let (with, without) = (run_with(1.0), run_with(0.0));
+        let iae = |s: &[Sample]| {
+            s.iter()
+                .filter(|x| x.t < 5.0)
+                .map(|x| x.cmd.e.norm() * 0.002)
+                .sum::<f64>()
+        };
+        let settle = |s: &[Sample]| {
+            s.iter()
+                .rev()
+                .find(|x| x.t < 10.0 && x.cmd.e.norm() > 0.05)
+                .map_or(0.0, |x| x.t)
+        };
+        let (a, b) = (iae(&with), iae(&without));
+        let (ta, tb) = (settle(&with), settle(&without));
+        let peak = with.iter().map(|x| x.cmd.eta_p.max()).fold(0.0, f64::max);
+        println!(
+            "{case:?}: integral of |e| over 0-5 s {a:.4} m s with learning rates, {b:.4} without; \
+             last |e| > 5 cm at {ta:.2} s and {tb:.2} s; peak eta_p {peak:.2}"
+        );
+        assert!(peak > 0.3, "{case:?}: the learning rate never rose");
+        assert!(without.iter().all(|x| x.cmd.eta_p.max() == 0.0));
+        assert!(a < 0.95 * b, "{case:?}: {a} vs {b}");
+        assert!(ta < tb, "{case:?}: settles at {ta} s with, {tb} s without");
+    }
+}

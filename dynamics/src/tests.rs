@@ -22,6 +22,34 @@ fn run(prm: &Params, s0: State, u: Input, t_end: f64, h: f64) -> Vec<State> {
 }
 
 #[test]
+fn a_spinning_body_keeps_its_inertial_horizontal_velocity() {
+    // Issue 12: with no horizontal force, the inertial horizontal velocity of a body spinning about
+    // its vertical axis stays constant, while its body-frame velocity turns the other way at the
+    // spin rate (v̇_b = −ω × v_b). A flipped Coriolis sign turns the inertial velocity at twice
+    // the spin rate instead.
+    let mut prm = quiet();
+    prm.vehicle.damping_air = [0.0; 6];
+    let mut s0 = State::at_rest(Vector3::new(0.0, 0.0, 100.0), Vector3::zeros());
+    s0.v = Vector3::new(1.0, 0.0, 0.0);
+    s0.w = Vector3::new(0.0, 0.0, 1.0);
+    let traj = run(&prm, s0, Input::default(), 1.5, 1e-3);
+    for (k, s) in traj.iter().enumerate().step_by(100) {
+        let t = k as f64 * 1e-3;
+        let v = s.inertial_velocity();
+        assert!(
+            (v.x - 1.0).abs() < 1e-9 && v.y.abs() < 1e-9,
+            "t = {t}: inertial velocity {v:?}"
+        );
+        // The body has turned by t about z, so its own velocity is [cos t, −sin t, ·].
+        assert!(
+            (s.v.x - t.cos()).abs() < 1e-6 && (s.v.y + t.sin()).abs() < 1e-6,
+            "t = {t}"
+        );
+        assert!((v.z + 9.81 * t).abs() < 1e-6, "t = {t}: falls at g");
+    }
+}
+
+#[test]
 fn free_fall_in_air_drops_g_over_two() {
     let mut prm = quiet();
     prm.vehicle.damping_air = [0.0; 6];

@@ -349,6 +349,136 @@ fn call(f: &Fmu, i: &Inst, func: Func) -> sys::fmi2Status {
     }
 }
 
+/// The FMI 2.0 Co-Simulation calling-sequence table (standard, section 4.2.4), written out here
+/// independently of `fmi2::state`: one row per function, one column per state, in the order
+/// instantiated, initializationMode, stepComplete, stepInProgress, stepFailed, stepCanceled,
+/// terminated, error, fatal ('x' = may be called). Transcribed from the standard's table (as the
+/// Reference FMUs encode it in their MASK_ constants).
+const STANDARD: [(Func, &str); 31] = [
+    (Func::SetDebugLogging, "xxxxxxxx."),
+    (Func::FreeInstance, "xxx.xxxx."),
+    (Func::SetupExperiment, "x........"),
+    (Func::EnterInitializationMode, "x........"),
+    (Func::ExitInitializationMode, ".x......."),
+    (Func::Terminate, "..x.x...."),
+    (Func::Reset, "xxx.xxxx."),
+    (Func::GetReal, ".xx.xxxx."),
+    (Func::GetInteger, ".xx.xxxx."),
+    (Func::GetBoolean, ".xx.xxxx."),
+    (Func::GetString, ".xx.xxxx."),
+    (Func::SetReal, "xxx......"),
+    (Func::SetInteger, "xxx......"),
+    (Func::SetBoolean, "xxx......"),
+    (Func::SetString, "xxx......"),
+    (Func::GetFMUstate, "xxx.xxxx."),
+    (Func::SetFMUstate, "xxx.xxxx."),
+    (Func::FreeFMUstate, "xxx.xxxx."),
+    (Func::SerializedFMUstateSize, "xxx.xxxx."),
+    (Func::SerializeFMUstate, "xxx.xxxx."),
+    (Func::DeSerializeFMUstate, "xxx.xxxx."),
+    (Func::GetDirectionalDerivative, ".xx.xxxx."),
+    (Func::SetRealInputDerivatives, "xxx......"),
+    (Func::GetRealOutputDerivatives, "..x.xxxx."),
+    (Func::DoStep, "..x......"),
+    (Func::CancelStep, "...x....."),
+    (Func::GetStatus, "..xxx.x.."),
+    (Func::GetRealStatus, "..xxx.x.."),
+    (Func::GetIntegerStatus, "..xxx.x.."),
+    (Func::GetBooleanStatus, "..xxx.x.."),
+    (Func::GetStringStatus, "..xxx.x.."),
+];
+
+/// Where this FMU departs from the standard's table on purpose, with the reason. States this FMU
+/// can never enter (stepInProgress, stepCanceled: canRunAsynchronuously = false) are listed too.
+const DEVIATIONS: [(Func, usize, bool, &str); 7] = [
+    (
+        Func::FreeInstance,
+        8,
+        true,
+        "a host can always release the memory of a fatal instance",
+    ),
+    (
+        Func::FreeInstance,
+        3,
+        true,
+        "stepInProgress is never entered",
+    ),
+    (Func::GetStatus, 5, true, "stepCanceled is never entered"),
+    (
+        Func::GetRealStatus,
+        5,
+        true,
+        "stepCanceled is never entered",
+    ),
+    (
+        Func::GetIntegerStatus,
+        5,
+        true,
+        "stepCanceled is never entered",
+    ),
+    (
+        Func::GetBooleanStatus,
+        5,
+        true,
+        "stepCanceled is never entered",
+    ),
+    (
+        Func::GetStringStatus,
+        5,
+        true,
+        "stepCanceled is never entered",
+    ),
+];
+
+fn standard_allows(func: Func, state: usize) -> bool {
+    if let Some(d) = DEVIATIONS.iter().find(|d| d.0 == func && d.1 == state) {
+        return d.2;
+    }
+    let row = STANDARD
+        .iter()
+        .find(|r| r.0 == func)
+        .expect("every function has a row");
+    row.1.as_bytes()[state] == b'x'
+}
+
+fn column(r: Reach) -> usize {
+    match r {
+        Reach::Instantiated => 0,
+        Reach::Init => 1,
+        Reach::StepComplete => 2,
+        Reach::StepFailed => 4,
+        Reach::Terminated => 6,
+        Reach::Error => 7,
+        Reach::Fatal => 8,
+    }
+}
+
+#[test]
+fn the_state_table_is_the_standards_in_every_cell() {
+    use fmi2::state::State as S;
+    let states = [
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepInProgress,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+        S::Fatal,
+    ];
+    assert_eq!(STANDARD.len(), Func::ALL.len());
+    for func in Func::ALL {
+        for (k, s) in states.iter().enumerate() {
+            assert_eq!(
+                allowed(func, *s),
+                standard_allows(func, k),
+                "{func:?} in {s:?}: the table differs from the standard's"
+            );
+        }
+    }
+}
+
 #[test]
 fn every_function_in_every_state_follows_the_table() {
     let f = fmu();
@@ -372,7 +502,8 @@ fn every_function_in_every_state_follows_the_table() {
             let before = i.log().len();
             let status = call(&f, &i, func);
             let log = i.log()[before..].join(" | ");
-            if allowed(func, state_of(r)) {
+            assert!(allowed(func, state_of(r)) == standard_allows(func, column(r)));
+            if standard_allows(func, column(r)) {
                 assert!(
                     !log.contains("illegal call"),
                     "{name}: allowed but refused: {log}"
@@ -755,6 +886,7 @@ fn serialized_state_continues_in_another_process() {
         .args([
             "--exact",
             "child_continues_from_serialized_state",
+            "--ignored",
             "--nocapture",
             "--test-threads=1",
         ])
@@ -775,12 +907,13 @@ fn serialized_state_continues_in_another_process() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// Runs only as the child of `serialized_state_continues_in_another_process`.
+/// Runs only as the child of `serialized_state_continues_in_another_process` (ignored otherwise,
+/// so it is not counted as a passed test that checked nothing).
 #[test]
+#[ignore = "the child process of serialized_state_continues_in_another_process"]
 fn child_continues_from_serialized_state() {
-    let Ok(path) = std::env::var(CHILD_ENV) else {
-        return;
-    };
+    let path =
+        std::env::var(CHILD_ENV).expect("run by serialized_state_continues_in_another_process");
     let bytes = std::fs::read(&path).unwrap();
     let f = fmu();
     let i = Inst::new(&f, "child");
