@@ -686,8 +686,10 @@ mod tests {
     /// the position observer to find is the mismatch itself.
     fn deep_hover(algorithm: Algorithm) -> Vec<crate::sim::Sample> {
         let p = Vector3::new(0.0, 0.0, -20.0);
-        let mut plant = dynamics::Params::default();
-        plant.switches = dynamics::Switches::NONE;
+        let plant = dynamics::Params {
+            switches: dynamics::Switches::NONE,
+            ..dynamics::Params::default()
+        };
         let reference = move |_: f64| Reference::hold(p, 0.0);
         let sc = crate::sim::Scenario {
             plant,
@@ -756,9 +758,11 @@ mod tests {
         // A measured rate the nominal model cannot explain: the attitude observer's estimate grows.
         // The position observer is made inert (tiny gains), so the observer-free copy differs only
         // in the attitude observer term of the torque law.
-        let mut g = Gains::default();
-        g.l1 = 1e-12;
-        g.l2 = 1e-12;
+        let g = Gains {
+            l1: 1e-12,
+            l2: 1e-12,
+            ..Gains::default()
+        };
         let nominal = Nominal::default();
         let mut c = Controller::new(Algorithm::Proposed, g, nominal.clone());
         let mut m = hover_measurement(5.0);
