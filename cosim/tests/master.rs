@@ -398,6 +398,82 @@ fn a_failing_fmu_stops_the_run_keeping_the_rows_and_naming_instance_and_time() {
     assert_eq!(String::from_utf8(buf).unwrap().lines().count(), 3);
 }
 
+/// Issue 12: the delays asserted on values. In the HAUV system Jacobi sets the plant's inputs over
+/// [t_n, t_(n+1)] from the controller's outputs at t_n (row n); Gauss–Seidel with the order
+/// [controller, plant] from the controller's outputs after its step from t_n (row n + 1). The
+/// plant's trajectory is recomputed here with a standalone plant fed the recorded commands with the
+/// delay each scheme must have, and compared bit for bit.
+#[test]
+fn jacobi_has_a_one_step_delay_and_gauss_seidel_none_on_the_values() {
+    let plant_path = packaged("HauvPlant");
+    packaged("HauvController");
+    let rec = "record = [\"controller.thrust\", \"controller.torque_x\", \"controller.torque_y\", \
+               \"controller.torque_z\", \"plant.x\", \"plant.y\", \"plant.z\"]";
+    let gs = hauv_system(&format!("algorithm = \"gauss-seidel\"\n{rec}"));
+    let jac = hauv_system(&format!("algorithm = \"jacobi\"\n{rec}"));
+    let fmus = open_fmus(&gs).unwrap();
+    let rows = |s: &System| -> Vec<Vec<f64>> {
+        let mut p = plan(s, &fmus).unwrap();
+        let mut buf = Vec::new();
+        let o = p.run(Some(&mut buf), &RunOptions::default()).unwrap();
+        assert!(o.error.is_none());
+        String::from_utf8(buf)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').skip(1).map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let fmu = cosim::Fmu::open(&plant_path).unwrap();
+    let vr = |name: &str| {
+        fmu.md
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .value_reference
+    };
+    let commands = ["thrust", "torque_x", "torque_y", "torque_z"].map(vr);
+    let position = ["x", "y", "z"].map(vr);
+    // The plant alone, fed `inputs[n]` over [t_n, t_(n+1)]; its positions at every t_n.
+    let standalone = |inputs: &[&[f64]]| -> Vec<[f64; 3]> {
+        let mut p = cosim::Instance::new(fmu.clone(), "plant_alone", false).unwrap();
+        p.setup_experiment(0.0, Some(1.0)).unwrap();
+        p.enter_initialization_mode().unwrap();
+        p.exit_initialization_mode().unwrap();
+        let mut v = [0.0; 3];
+        p.get_real(&position, &mut v).unwrap();
+        let mut out = vec![v];
+        for (n, u) in inputs.iter().enumerate() {
+            p.set_real(&commands, &u[..4]).unwrap();
+            let t = (n as i64 * 2_000_000) as f64 / 1e9;
+            let h = ((n as i64 + 1) * 2_000_000) as f64 / 1e9 - t;
+            p.do_step(t, h).unwrap();
+            p.get_real(&position, &mut v).unwrap();
+            out.push(v);
+        }
+        out
+    };
+    let positions =
+        |r: &[Vec<f64>]| -> Vec<[f64; 3]> { r.iter().map(|x| [x[4], x[5], x[6]]).collect() };
+    let (j, g) = (rows(&jac), rows(&gs));
+    assert_eq!(j.len(), 501);
+    let j_in: Vec<&[f64]> = j[..500].iter().map(|r| &r[..]).collect();
+    assert_eq!(
+        positions(&j),
+        standalone(&j_in),
+        "Jacobi: the command of row n over [t_n, t_n+1]"
+    );
+    let g_in: Vec<&[f64]> = g[1..].iter().map(|r| &r[..]).collect();
+    assert_eq!(
+        positions(&g),
+        standalone(&g_in),
+        "Gauss-Seidel: the command of row n + 1"
+    );
+    assert_ne!(positions(&j), positions(&g));
+}
+
 #[test]
 fn jacobi_delays_every_connection_and_gauss_seidel_only_backward_ones() {
     packaged("HauvPlant");

@@ -188,19 +188,22 @@ impl<M: Model> Instance<M> {
                 .or_else(|e| err(format!("initialization failed: {e}")))?;
             // No state whose outputs are not finite is accepted (issue 18): the host gets the reason
             // now, not a NaN with fmi2OK or a failure at the first step.
-            self.check_finite("initialization")?;
+            self.check_finite(|| "initialization".into())?;
             self.cur.dirty = false;
         }
         Ok(())
     }
 
-    /// Refuse a state in which any Real is not finite, naming the first such variable.
-    fn check_finite(&self, when: &str) -> Result<(), Fail> {
+    /// Refuse a state in which any Real is not finite, naming the first such variable and, through
+    /// `when` (only called then, so the hot path formats nothing), what produced it.
+    fn check_finite(&self, when: impl FnOnce() -> String) -> Result<(), Fail> {
         // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
         match self.cur.values.reals.iter().position(|x| !x.is_finite()) {
             Some(i) => err(format!(
-                "{when} gives \"{}\" = {}: the parameters and inputs lead to a non-finite value",
-                self.defs[i].name, self.cur.values.reals[i]
+                "{} gives \"{}\" = {}: the parameters and inputs lead to a non-finite value",
+                when(),
+                self.defs[i].name,
+                self.cur.values.reals[i]
             )),
             None => Ok(()),
         }
@@ -1274,7 +1277,7 @@ pub unsafe fn do_step<M: Model>(
                 }
                 Err(StepError::Error(reason)) => return err(reason),
             }
-            inst.check_finite(&format!("the step from {t} to {end}"))?;
+            inst.check_finite(|| format!("the step from {t} to {end}"))?;
             let cur = &mut inst.cur;
             cur.time = end;
             cur.last_successful_time = end;

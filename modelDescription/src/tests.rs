@@ -250,3 +250,317 @@ proptest! {
         prop_assert_eq!(md, back);
     }
 }
+
+/// A mutation of the sample and the problem it must produce.
+type Case = (&'static str, fn(&mut ModelDescription), &'static str);
+
+fn var(md: &mut ModelDescription, i: usize) -> &mut ScalarVariable {
+    &mut md.model_variables.variables[i]
+}
+
+fn real_of(v: &mut ScalarVariable) -> &mut RealVariable {
+    match &mut v.kind {
+        VariableKind::Real(r) => r,
+        _ => panic!("not a Real"),
+    }
+}
+
+fn int_of(v: &mut ScalarVariable) -> &mut IntegerVariable {
+    match &mut v.kind {
+        VariableKind::Integer(r) => r,
+        _ => panic!("not an Integer"),
+    }
+}
+
+/// Issue 12: every validation rule has an input that breaks it, so disabling any rule fails a test.
+/// Indices of the sample: 0 input u (Real), 1 output y (Real), 2 parameter k (Real), 3 parameter
+/// on (Boolean), 4 parameter n (Integer in [1, 3]).
+const CASES: &[Case] = &[
+    (
+        "version",
+        |m| m.fmi_version = "3.0".into(),
+        "fmiVersion is \"3.0\"",
+    ),
+    ("model name", |m| m.model_name.clear(), "modelName is empty"),
+    ("guid", |m| m.guid = " ".into(), "guid is empty"),
+    (
+        "date",
+        |m| m.generation_date_and_time = Some("yesterday".into()),
+        "is not an xs:dateTime",
+    ),
+    (
+        "naming",
+        |m| m.variable_naming_convention = Some("nested".into()),
+        "neither flat nor structured",
+    ),
+    (
+        "no kind",
+        |m| m.co_simulation = None,
+        "neither CoSimulation nor ModelExchange",
+    ),
+    (
+        "identifier",
+        |m| m.co_simulation.as_mut().unwrap().model_identifier = "9 lives".into(),
+        "is not a valid C identifier",
+    ),
+    (
+        "serialize without get/set",
+        |m| m.co_simulation.as_mut().unwrap().can_get_and_set_fmu_state = false,
+        "canSerializeFMUstate requires canGetAndSetFMUstate",
+    ),
+    (
+        "stop before start",
+        |m| m.default_experiment.as_mut().unwrap().stop_time = Some(-1.0),
+        "stopTime -1 is before startTime 0",
+    ),
+    (
+        "step size",
+        |m| m.default_experiment.as_mut().unwrap().step_size = Some(0.0),
+        "stepSize must be positive",
+    ),
+    (
+        "unit twice",
+        |m| {
+            let u = m.unit_definitions.as_ref().unwrap().units[0].clone();
+            m.unit_definitions.as_mut().unwrap().units.push(u);
+        },
+        "unit \"m\" is defined twice",
+    ),
+    (
+        "simple type unit",
+        |m| {
+            m.type_definitions = Some(TypeDefinitions {
+                simple_types: vec![SimpleType {
+                    name: "Len".into(),
+                    description: None,
+                    kind: SimpleTypeKind::Real(RealType {
+                        unit: Some("ft".into()),
+                        ..Default::default()
+                    }),
+                }],
+            })
+        },
+        "SimpleType \"Len\": unit \"ft\" is not defined",
+    ),
+    (
+        "empty enumeration",
+        |m| {
+            m.type_definitions = Some(TypeDefinitions {
+                simple_types: vec![SimpleType {
+                    name: "Mode".into(),
+                    description: None,
+                    kind: SimpleTypeKind::Enumeration(EnumerationType::default()),
+                }],
+            })
+        },
+        "an enumeration needs at least one Item",
+    ),
+    (
+        "type twice",
+        |m| {
+            let t = SimpleType {
+                name: "Flag".into(),
+                description: None,
+                kind: SimpleTypeKind::Boolean(EmptyElement {}),
+            };
+            m.type_definitions = Some(TypeDefinitions {
+                simple_types: vec![t.clone(), t],
+            })
+        },
+        "type \"Flag\" is defined twice",
+    ),
+    (
+        "no variables",
+        |m| m.model_variables.variables.clear(),
+        "no variables",
+    ),
+    (
+        "duplicate name",
+        |m| var(m, 2).name = "u".into(),
+        "the name is used more than once",
+    ),
+    (
+        "two independents",
+        |m| {
+            for i in [2, 4] {
+                let v = var(m, i);
+                v.causality = Causality::Independent;
+                v.variability = Variability::Continuous;
+            }
+        },
+        "2 independent variables, at most one is allowed",
+    ),
+    ("empty name", |m| var(m, 2).name.clear(), "empty name"),
+    (
+        "continuous non-Real",
+        |m| var(m, 4).variability = Variability::Continuous,
+        "variability \"continuous\" is only allowed for Real",
+    ),
+    (
+        "illegal combination",
+        |m| var(m, 0).variability = Variability::Constant,
+        "is not a legal combination",
+    ),
+    (
+        "illegal initial",
+        |m| var(m, 0).initial = Some(Initial::Calculated),
+        "initial Calculated is not allowed",
+    ),
+    (
+        "start required",
+        |m| real_of(var(m, 0)).start = None,
+        "a start value is required",
+    ),
+    (
+        "start forbidden",
+        |m| real_of(var(m, 1)).start = Some(1.0),
+        "a start value is not allowed",
+    ),
+    (
+        "independent not Real",
+        |m| {
+            let v = var(m, 4);
+            v.causality = Causality::Independent;
+            int_of(v).start = None;
+        },
+        "the independent variable must be Real",
+    ),
+    (
+        "unit undefined",
+        |m| real_of(var(m, 2)).unit = Some("ft".into()),
+        "unit \"ft\" is not defined",
+    ),
+    (
+        "display unit undefined",
+        |m| real_of(var(m, 2)).display_unit = Some("km".into()),
+        "displayUnit \"km\" is not defined for unit \"m\"",
+    ),
+    (
+        "display unit without unit",
+        |m| {
+            let r = real_of(var(m, 2));
+            r.unit = None;
+            r.display_unit = Some("mm".into());
+        },
+        "displayUnit given without unit",
+    ),
+    (
+        "real min above max",
+        |m| {
+            let r = real_of(var(m, 2));
+            r.min = Some(2.0);
+            r.max = Some(1.0);
+        },
+        "min 2 is greater than max 1",
+    ),
+    (
+        "real start not finite",
+        |m| real_of(var(m, 2)).start = Some(f64::NAN),
+        "start NaN is not finite",
+    ),
+    (
+        "real start outside",
+        |m| real_of(var(m, 2)).max = Some(1e-9),
+        "is outside [None, Some(1e-9)]",
+    ),
+    (
+        "derivative index",
+        |m| real_of(var(m, 1)).derivative = Some(99),
+        "derivative index 99 is outside 1..=5",
+    ),
+    (
+        "integer min above max",
+        |m| {
+            let i = int_of(var(m, 4));
+            i.min = Some(5);
+            i.start = None;
+        },
+        "min 5 is greater than max 3",
+    ),
+    (
+        "integer start outside",
+        |m| int_of(var(m, 4)).start = Some(7),
+        "start 7 is outside [Some(1), Some(3)]",
+    ),
+    (
+        "declared type undefined",
+        |m| real_of(var(m, 2)).declared_type = Some("Nope".into()),
+        "declaredType \"Nope\" is not defined",
+    ),
+    (
+        "declared type of another base",
+        |m| {
+            m.type_definitions = Some(TypeDefinitions {
+                simple_types: vec![SimpleType {
+                    name: "Flag".into(),
+                    description: None,
+                    kind: SimpleTypeKind::Boolean(EmptyElement {}),
+                }],
+            });
+            real_of(var(m, 2)).declared_type = Some("Flag".into());
+        },
+        "declaredType \"Flag\" is a Boolean type, the variable is Real",
+    ),
+    (
+        "outputs missing",
+        |m| m.model_structure.outputs = None,
+        "ModelStructure/Outputs: lists []",
+    ),
+    (
+        "output listed twice",
+        |m| {
+            let l = m.model_structure.outputs.as_mut().unwrap();
+            let u = l.unknowns[0].clone();
+            l.unknowns.push(u);
+        },
+        "ModelStructure/Outputs: lists [2, 2]",
+    ),
+    (
+        "initial unknowns wrong",
+        |m| m.model_structure.initial_unknowns = None,
+        "ModelStructure/InitialUnknowns: lists []",
+    ),
+    (
+        "empty list",
+        |m| m.model_structure.derivatives = Some(UnknownList { unknowns: vec![] }),
+        "ModelStructure/Derivatives: present but empty",
+    ),
+    (
+        "index outside",
+        |m| {
+            m.model_structure.derivatives = Some(UnknownList {
+                unknowns: vec![Unknown {
+                    index: 9,
+                    ..Default::default()
+                }],
+            })
+        },
+        "ModelStructure/Derivatives: index 9 is outside 1..=5",
+    ),
+    (
+        "dependency outside",
+        |m| m.model_structure.outputs.as_mut().unwrap().unknowns[0].dependencies = Some(vec![0]),
+        "dependency 0 of index 2 is outside 1..=5",
+    ),
+];
+
+#[test]
+fn every_validation_rule_has_an_input_that_breaks_it() {
+    assert!(sample().validate().is_empty());
+    for (what, mutate, expected) in CASES {
+        let mut md = sample();
+        mutate(&mut md);
+        let text: Vec<String> = md.validate().iter().map(|p| p.to_string()).collect();
+        assert!(
+            text.iter().any(|t| t.contains(expected)),
+            "{what}: expected a problem containing {expected:?}, got {text:?}"
+        );
+    }
+    // Every rule (each `push` in validate.rs) is covered by a case above.
+    let rules = include_str!("validate.rs").matches("push(").count() - 1; // the helper's own
+    assert!(
+        CASES.len() >= rules,
+        "{} cases for {rules} rules",
+        CASES.len()
+    );
+}
