@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-version=25.3.1
+version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -q "$version"; then
   echo "mutants: installing cargo-mutants $version"
   cargo install --quiet --locked cargo-mutants --version "$version"
@@ -15,17 +15,19 @@ fi
 # The C-ABI and packaged-FMU tests need the packaged FMUs.
 cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller >/dev/null
 export RUST_BACKTRACE=0
-common=(--no-shuffle --timeout-multiplier 3 --output mutants.out)
+mkdir -p mutants.out
+common=(--no-shuffle --timeout-multiplier 3)
 if [ "${1:-}" = "--slice" ]; then
-  # The state table is checked by the C-ABI tests of the test FMU against the standard's table.
-  cargo mutants "${common[@]}" -p fmi2 --file fmi2/src/state.rs --test-package fmi2 \
-    --test-package fmi2-test-fmu
+  # The state table (which function may be called in which state) is checked by the C-ABI tests
+  # of the test FMU against the standard's table: every mutant of it must be caught.
+  cargo mutants "${common[@]}" -p fmi2 --file fmi2/src/state.rs --re 'allowed|states_of|mask' \
+    --test-package fmi2,fmi2-test-fmu --output mutants.out/slice
   exit 0
 fi
 for pkg in dynamics control fmi2 model-description cosim; do
   extra=()
   case $pkg in
-    fmi2) extra=(--test-package fmi2 --test-package fmi2-test-fmu) ;;
+    fmi2) extra=(--test-package fmi2,fmi2-test-fmu) ;;
     cosim) extra=(--file cosim/src/execution.rs) ;;
   esac
   echo "== cargo mutants -p $pkg"

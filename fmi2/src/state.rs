@@ -200,7 +200,17 @@ pub const fn states_of(f: Func) -> u16 {
         Func::SetDebugLogging => ANY_BUT_FATAL,
         // The standard does not list fatal; we accept a free there too, so that a host can always
         // release the memory of an instance.
-        Func::FreeInstance => ANY_BUT_FATAL | S::Fatal.bit(),
+        Func::FreeInstance => mask(&[
+            S::Instantiated,
+            S::InitializationMode,
+            S::StepComplete,
+            S::StepInProgress,
+            S::StepFailed,
+            S::StepCanceled,
+            S::Terminated,
+            S::Error,
+            S::Fatal,
+        ]),
         Func::SetupExperiment | Func::EnterInitializationMode => mask(&[S::Instantiated]),
         Func::ExitInitializationMode => mask(&[S::InitializationMode]),
         Func::Terminate => mask(&[S::StepComplete, S::StepFailed]),
