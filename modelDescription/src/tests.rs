@@ -464,6 +464,11 @@ const CASES: &[Case] = &[
         "is outside [None, Some(1e-9)]",
     ),
     (
+        "real start below",
+        |m| real_of(var(m, 2)).min = Some(1.0),
+        "is outside [Some(1.0), None]",
+    ),
+    (
         "derivative index",
         |m| real_of(var(m, 1)).derivative = Some(99),
         "derivative index 99 is outside 1..=5",
@@ -521,6 +526,15 @@ const CASES: &[Case] = &[
         "ModelStructure/InitialUnknowns: lists []",
     ),
     (
+        "initial unknown listed twice",
+        |m| {
+            let l = m.model_structure.initial_unknowns.as_mut().unwrap();
+            let u = l.unknowns[0].clone();
+            l.unknowns.insert(0, u);
+        },
+        "ModelStructure/InitialUnknowns: lists [2, 2]",
+    ),
+    (
         "empty list",
         |m| m.model_structure.derivatives = Some(UnknownList { unknowns: vec![] }),
         "ModelStructure/Derivatives: present but empty",
@@ -563,4 +577,155 @@ fn every_validation_rule_has_an_input_that_breaks_it() {
         "{} cases for {rules} rules",
         CASES.len()
     );
+}
+
+/// The other side of every bound: inputs on the edge of a rule are valid (kills the `>` → `>=`
+/// and `<` → `<=` mutants of the rules above).
+/// A valid edge case: its name and the change of the sample.
+type Edge = (&'static str, fn(&mut ModelDescription));
+
+const VALID_EDGES: &[Edge] = &[
+    ("min equal to max, start on both", |m| {
+        let r = real_of(var(m, 2));
+        r.min = Some(1.5e-7);
+        r.max = Some(1.5e-7);
+    }),
+    ("start on the minimum", |m| {
+        real_of(var(m, 2)).min = Some(1.5e-7)
+    }),
+    ("start on the maximum", |m| {
+        real_of(var(m, 2)).max = Some(1.5e-7)
+    }),
+    ("integer min equal to max", |m| {
+        let i = int_of(var(m, 4));
+        i.min = Some(2);
+        i.max = Some(2);
+    }),
+    ("integer start on the minimum", |m| {
+        int_of(var(m, 4)).start = Some(1)
+    }),
+    ("integer start on the maximum", |m| {
+        int_of(var(m, 4)).start = Some(3)
+    }),
+    ("stop equal to start", |m| {
+        m.default_experiment.as_mut().unwrap().stop_time = Some(0.0)
+    }),
+    ("derivative is the last variable", |m| {
+        real_of(var(m, 1)).derivative = Some(5)
+    }),
+    ("a derivative list naming the last variable", |m| {
+        m.model_structure.derivatives = Some(UnknownList {
+            unknowns: vec![Unknown {
+                index: 5,
+                ..Default::default()
+            }],
+        })
+    }),
+    ("dependency on the last variable", |m| {
+        m.model_structure.outputs.as_mut().unwrap().unknowns[0].dependencies = Some(vec![5])
+    }),
+    ("declared type of the same base", |m| {
+        m.type_definitions = Some(TypeDefinitions {
+            simple_types: vec![SimpleType {
+                name: "Len".into(),
+                description: None,
+                kind: SimpleTypeKind::Real(RealType {
+                    unit: Some("m".into()),
+                    ..Default::default()
+                }),
+            }],
+        });
+        real_of(var(m, 2)).declared_type = Some("Len".into());
+    }),
+    ("a constant output with initial exact", |m| {
+        let v = var(m, 2);
+        v.causality = Causality::Output;
+        v.variability = Variability::Constant;
+        v.initial = Some(Initial::Exact);
+        m.model_structure =
+            ModelDescription::derive_model_structure(&m.model_variables.variables, |_| {
+                Some(vec![])
+            });
+    }),
+    ("a calculated parameter", |m| {
+        let v = var(m, 2);
+        v.causality = Causality::CalculatedParameter;
+        real_of(v).start = None;
+        m.model_structure =
+            ModelDescription::derive_model_structure(&m.model_variables.variables, |_| {
+                Some(vec![])
+            });
+    }),
+    ("an identifier with underscores and digits", |m| {
+        m.co_simulation.as_mut().unwrap().model_identifier = "_my_FMU_2".into()
+    }),
+];
+
+#[test]
+fn inputs_on_the_edge_of_every_rule_are_valid() {
+    for (what, mutate) in VALID_EDGES {
+        let mut md = sample();
+        mutate(&mut md);
+        let problems = md.validate();
+        assert!(problems.is_empty(), "{what}: {problems:?}");
+    }
+}
+
+#[test]
+fn every_part_of_an_xs_date_time_is_checked() {
+    let good = "2026-12-13T10:00:00";
+    assert!(validate::is_xs_date_time(good));
+    // Break one character at a time: a digit made a letter, a separator made a digit.
+    for i in 0..good.len() {
+        let mut b = good.as_bytes().to_vec();
+        b[i] = if b[i].is_ascii_digit() { b'x' } else { b'0' };
+        let s = String::from_utf8(b).unwrap();
+        assert!(!validate::is_xs_date_time(&s), "{s} accepted");
+    }
+    for ok in ["+01:30", "-11:00", "Z", ".5Z", ".125+02:00"] {
+        assert!(validate::is_xs_date_time(&format!("{good}{ok}")), "{ok}");
+    }
+    for bad in [
+        "+0130", "*01:30", "+01-30", "+x1:30", "+0x:30", "+01:x0", "+01:3x", ".", ".Z", "+01:300",
+    ] {
+        assert!(
+            !validate::is_xs_date_time(&format!("{good}{bad}")),
+            "{bad} accepted"
+        );
+    }
+}
+
+#[test]
+fn c_identifiers() {
+    for ok in ["a", "_", "A1_b", "_9"] {
+        let mut md = sample();
+        md.co_simulation.as_mut().unwrap().model_identifier = ok.into();
+        assert!(md.validate().is_empty(), "{ok}");
+    }
+    for bad in ["", "1a", "a-b", "a b", "ä"] {
+        let mut md = sample();
+        md.co_simulation.as_mut().unwrap().model_identifier = bad.into();
+        assert!(!md.validate().is_empty(), "{bad:?} accepted");
+    }
+}
+
+#[test]
+fn lookups_by_name_and_unit() {
+    let md = sample();
+    let (i, v) = md.variable("k").expect("k");
+    assert_eq!((i, v.name.as_str()), (3, "k"));
+    assert_eq!(md.variable("u").map(|x| x.0), Some(1));
+    assert!(md.variable("nope").is_none());
+    assert_eq!(v.unit(), Some("m"));
+    assert_eq!(
+        md.variable("n").expect("n").1.unit(),
+        None,
+        "an Integer has no unit"
+    );
+}
+
+#[test]
+fn a_zero_exponent_is_left_out_of_the_xml() {
+    let xml = sample().to_xml().unwrap();
+    assert!(xml.contains("<BaseUnit m=\"1\"/>"), "{xml}");
 }
