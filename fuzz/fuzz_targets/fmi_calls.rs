@@ -63,7 +63,9 @@ impl Bytes<'_> {
 }
 
 fn check(s: sys::fmi2Status) {
-    assert!(s <= sys::fmi2Status_fmi2Fatal, "status {s} is not an fmi2Status");
+    // The HAUV FMUs have no fault injection: fmi2Fatal can only come from a panic caught inside
+    // the FMU (whose own panic hook keeps it quiet), and that is a bug to report.
+    assert!(s < sys::fmi2Status_fmi2Fatal, "status {s}: fmi2Fatal (a panic inside the FMU) or not an fmi2Status");
 }
 
 /// Oracle (issue 18): a getter that reports fmi2OK or fmi2Warning returns finite Reals only.
@@ -74,19 +76,26 @@ fn check_get(s: sys::fmi2Status, vals: &[f64]) {
     }
 }
 
-/// Oracle: every Real of the instance is finite or refused, one value reference at a time.
+/// Oracle: every Real of the instance (`reals`, its value references) is finite or refused.
 ///
 /// # Safety
 /// `c` must be a live instance.
-unsafe fn check_all_reals(c: sys::fmi2Component) {
-    for vr in 0..400u32 {
-        let mut x = 0.0;
-        // SAFETY: one value reference and one output, both valid.
-        check_get(unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, &[x]);
-    }
+unsafe fn check_all_reals(c: sys::fmi2Component, reals: &[u32]) {
+    let mut x = vec![0.0; reals.len()];
+    // SAFETY: arrays of the same length.
+    check_get(unsafe { fmi2GetReal(c, reals.as_ptr(), reals.len(), x.as_mut_ptr()) }, &x);
 }
 
-pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
+/// The value references of the Real variables of a model's table.
+pub fn real_vrs<V: fmi2::Variables>() -> Vec<u32> {
+    V::ALL
+        .iter()
+        .filter(|v| matches!(v.def().start, fmi2::Start::Real(_)))
+        .map(|v| v.vr())
+        .collect()
+}
+
+pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32]) {
     let mut b = Bytes(data);
     let cb = sys::fmi2CallbackFunctions {
         logger: Some(sys::logger::callback_logger_handler),
@@ -185,7 +194,7 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
                             states.push(s2);
                             // Oracle: a restored state is either refused or has finite values.
                             if st == sys::fmi2Status_fmi2OK && fmi2SetFMUstate(c, s2) == sys::fmi2Status_fmi2OK {
-                                check_all_reals(c);
+                                check_all_reals(c, reals);
                             }
                         }
                     }
@@ -221,7 +230,7 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr) {
                     let mut x = 0.0;
                     assert_eq!(fmi2GetReal(bogus, &0u32, 1, &mut x), sys::fmi2Status_fmi2Error);
                 }
-                20 => check_all_reals(c),
+                20 => check_all_reals(c, reals),
                 _ => {
                     // A burst of steps, as a master would do.
                     for _ in 0..usize::from(b.u8() % 16) {
