@@ -45,31 +45,49 @@ pub fn time_tolerance(t: f64, h: f64) -> f64 {
         .max(4.0 * ulp)
 }
 
-/// The live instances of this library: address and model type (issue 18). A handle is checked
-/// against this set before anything behind it is read, so a freed, foreign or made-up
-/// `fmi2Component` gets fmi2Error instead of a crash. The vector is emptied to no capacity when the
-/// last instance goes, so a host that unloads the library leaves no heap memory behind.
-static LIVE: Mutex<Vec<(usize, TypeId)>> = Mutex::new(Vec::new());
+/// The live instances of this library (issue 18): the handle given to the host, the instance's
+/// address and its model type. The handle is a token that is never reused (not the address, which
+/// the allocator may hand to the next instance), so a freed, foreign or made-up `fmi2Component`
+/// is looked up, not dereferenced, and gets fmi2Error instead of a crash or another instance. The
+/// vector is emptied to no capacity when the last instance goes, so a host that unloads the library
+/// leaves no heap memory behind.
+static LIVE: Mutex<Vec<(usize, usize, TypeId)>> = Mutex::new(Vec::new());
 
-fn live_set() -> std::sync::MutexGuard<'static, Vec<(usize, TypeId)>> {
+/// The next handle: far from any address a host could make up from a small integer, never 0.
+static NEXT_HANDLE: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(1);
+
+fn live_set() -> std::sync::MutexGuard<'static, Vec<(usize, usize, TypeId)>> {
     LIVE.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-fn register<M: Model>(p: usize) {
-    live_set().push((p, TypeId::of::<M>()));
+/// Register an instance; returns its handle.
+fn register<M: Model>(p: usize) -> usize {
+    let n = NEXT_HANDLE.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let handle = (0x4649_usize << (usize::BITS - 16)) | (n << 4);
+    live_set().push((handle, p, TypeId::of::<M>()));
+    handle
 }
 
-fn is_live<M: Model>(p: usize) -> bool {
-    live_set().contains(&(p, TypeId::of::<M>()))
+/// The instance behind a handle, if it is a live instance of `M`.
+fn lookup<M: Model>(handle: usize) -> Option<*mut Instance<M>> {
+    live_set()
+        .iter()
+        .find(|e| e.0 == handle && e.2 == TypeId::of::<M>())
+        .map(|e| e.1 as *mut Instance<M>)
 }
 
-fn unregister<M: Model>(p: usize) {
+/// Remove a handle from the registry; returns the instance it stood for.
+fn unregister<M: Model>(handle: usize) -> Option<*mut Instance<M>> {
     let mut set = live_set();
-    set.retain(|e| *e != (p, TypeId::of::<M>()));
+    let at = set
+        .iter()
+        .position(|e| e.0 == handle && e.2 == TypeId::of::<M>())?;
+    let (_, p, _) = set.swap_remove(at);
     if set.is_empty() {
         set.shrink_to_fit();
     }
+    Some(p as *mut Instance<M>)
 }
 
 /// Where the last panic inside this library happened (set by its panic hook, read once).
@@ -79,7 +97,12 @@ static PANIC_LOCATION: Mutex<Option<String>> = Mutex::new(None);
 /// it happened and prints nothing, so a host's console stays clean (the message and place reach
 /// the host through its logger as an fmi2Fatal line). Each cdylib has its own standard library, so
 /// this hook governs this library's panics only.
+/// Not under `cfg(fuzzing)`: a fuzzer links the FMU into its own binary and needs its own hook, which
+/// turns a panic (a finding) into an abort with the message.
 fn install_panic_hook() {
+    if cfg!(fuzzing) {
+        return;
+    }
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         std::panic::set_hook(Box::new(|info| {
@@ -303,12 +326,12 @@ unsafe fn with_instance<M: Model>(
 ) -> sys::fmi2Status {
     // A handle that is not a live instance of this library has no logger to report to: the FMI
     // logger is part of the instance. It gets fmi2Error and nothing behind it is read.
-    if c.is_null() || !is_live::<M>(c as usize) {
+    let Some(ptr) = lookup::<M>(c as usize) else {
         return sys::fmi2Status_fmi2Error;
-    }
-    let ptr = c.cast::<Instance<M>>();
-    // SAFETY: `c` is in the live set, so it is an instance of `M` created by `instantiate` and not
-    // yet freed. The magic is a second line of defence against memory corruption.
+    };
+    // SAFETY: the handle is in the live set, so `ptr` is an instance of `M` created by
+    // `instantiate` and not yet freed (an instance is called from one thread at a time, FMI 2.0
+    // 2.1.1, so no free runs concurrently). The magic is a second line of defence.
     if unsafe { (*ptr).magic } != INSTANCE_MAGIC {
         return sys::fmi2Status_fmi2Error;
     }
@@ -531,10 +554,16 @@ pub unsafe fn instantiate<M: Model>(
         }
         let inst = Box::new(Instance::<M>::fresh(log, ours, resource_dir));
         let p = Box::into_raw(inst);
-        register::<M>(p as usize);
-        p.cast::<std::ffi::c_void>()
+        register::<M>(p as usize) as sys::fmi2Component
     }));
-    r.unwrap_or(std::ptr::null_mut())
+    r.unwrap_or_else(|_| {
+        // A panic here has no instance to log to; drop its recorded place (no heap left behind).
+        PANIC_LOCATION
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take();
+        std::ptr::null_mut()
+    })
 }
 
 /// fmi2FreeInstance: frees the instance and any FMU states the host did not free.
@@ -557,12 +586,12 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
             Ok(Status::Ok)
         })
     };
-    if status == sys::fmi2Status_fmi2OK {
-        let ptr = c.cast::<Instance<M>>();
-        // SAFETY: with_instance accepted `c` as a live instance; the host must not use it after this
-        // call, so taking back the box here is the one and only free.
+    if status == sys::fmi2Status_fmi2OK
+        && let Some(ptr) = unregister::<M>(c as usize)
+    {
+        // SAFETY: the handle was live and is now out of the registry, so no later call reaches
+        // `ptr`; taking back the box here is the one and only free.
         let mut b = unsafe { Box::from_raw(ptr) };
-        unregister::<M>(c as usize);
         b.magic = FREED_MAGIC;
         drop(b);
     }
@@ -1048,12 +1077,7 @@ fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Fail> {
     let mut digest = [0u8; 32];
     digest.copy_from_slice(take(32, "checksum")?);
     let payload = take(plen, "payload")?;
-    if at != bytes.len() {
-        return err(format!(
-            "serialized state has {} trailing bytes",
-            bytes.len() - at
-        ));
-    }
+    // Bytes after the payload are ignored: a host may pass the (larger) buffer it serialized into.
     if payload_digest(payload) != digest {
         return err(
             "serialized state is corrupted: its SHA-256 checksum does not match the payload",
@@ -1082,9 +1106,47 @@ fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Fail> {
         ("time", snap.time),
         ("start time", snap.start_time),
         ("last successful time", snap.last_successful_time),
+        ("stop time", snap.stop_time.unwrap_or(0.0)),
+        ("tolerance", snap.tolerance.unwrap_or(0.0)),
     ];
     if let Some((what, x)) = times.iter().find(|(_, x)| !x.is_finite()) {
         return err(format!("serialized state holds a non-finite {what} ({x})"));
+    }
+    // The clock runs from fmi2ExitInitializationMode on; before that only the stop is checked.
+    let stepping = matches!(
+        snap.state,
+        State::StepComplete | State::StepFailed | State::Terminated
+    );
+    let ordered =
+        snap.start_time <= snap.last_successful_time && snap.last_successful_time <= snap.time;
+    if (stepping && !ordered) || snap.stop_time.is_some_and(|s| s < snap.start_time) {
+        return err(format!(
+            "serialized state holds times out of order (start {}, last successful {}, now {}, stop {:?})",
+            snap.start_time, snap.last_successful_time, snap.time, snap.stop_time
+        ));
+    }
+    if matches!(
+        snap.state,
+        State::Fatal | State::StepInProgress | State::StepCanceled
+    ) {
+        return err(format!(
+            "serialized state is in state {:?}, which no saved state can be in",
+            snap.state
+        ));
+    }
+    for (k, var) in M::Var::ALL.iter().enumerate() {
+        let d = var.def();
+        let x = match d.start {
+            Start::Real(_) => v.reals[k],
+            Start::Integer(_) => f64::from(v.integers[k]),
+            _ => continue,
+        };
+        if d.min.is_some_and(|m| x < m) || d.max.is_some_and(|m| x > m) {
+            return err(format!(
+                "serialized state holds \"{}\" = {x}, outside [{:?}, {:?}]",
+                d.name, d.min, d.max
+            ));
+        }
     }
     snap.model.check_state().or_else(|e| {
         err(format!(
@@ -1254,6 +1316,9 @@ pub unsafe fn do_step<M: Model>(
                 ));
             }
             let end = t + h;
+            if !end.is_finite() {
+                return err(format!("a step of {h} from {t} ends at {end}"));
+            }
             if let Some(stop) = inst.cur.stop_time
                 && end > stop + time_tolerance(stop, h)
             {
@@ -1268,12 +1333,23 @@ pub unsafe fn do_step<M: Model>(
                 Err(StepError::Discard {
                     reason,
                     last_successful_time,
-                }) => {
+                }) if last_successful_time.is_finite()
+                    && (t..=end).contains(&last_successful_time) =>
+                {
                     cur.state = State::StepFailed;
                     cur.terminated_by_model = true;
                     cur.last_successful_time = last_successful_time;
                     cur.time = last_successful_time;
                     return Err(Fail(Status::Discard, reason));
+                }
+                Err(StepError::Discard {
+                    reason,
+                    last_successful_time,
+                }) => {
+                    return err(format!(
+                        "{reason}; the model's last successful time {last_successful_time} is not \
+                         within the step from {t} to {end}"
+                    ));
                 }
                 Err(StepError::Error(reason)) => return err(reason),
             }

@@ -14,7 +14,9 @@
 //! - any `fmi2Error` moves the instance to the error state (only getters, FMU-state functions, reset
 //!   and free are then allowed), as the standard says; `fmi2Fatal` to the fatal state;
 //! - non-finite Reals and values outside a variable's [min, max] are refused before anything is set;
-//! - instances share nothing mutable, so any number may run in any number of threads.
+//! - instances share nothing mutable but the registry of live handles (a short lock per call), so
+//!   any number may run in any number of threads; a handle is a token, never reused, looked up in
+//!   the registry before anything behind it is read.
 
 pub mod api;
 pub mod description;

@@ -86,6 +86,25 @@ unsafe fn check_all_reals(c: sys::fmi2Component, reals: &[u32]) {
     check_get(unsafe { fmi2GetReal(c, reals.as_ptr(), reals.len(), x.as_mut_ptr()) }, &x);
 }
 
+/// Recompute the SHA-256 in a serialized state's header (tag 8, version 4, GUID length 4, GUID,
+/// payload length 8, checksum 32, payload) over the payload as its length field gives it.
+fn fix_checksum(buf: &mut [c_char]) {
+    use sha2::Digest;
+    let bytes: Vec<u8> = buf.iter().map(|&c| c as u8).collect();
+    let Some(glen) = bytes.get(12..16).map(|g| u32::from_le_bytes([g[0], g[1], g[2], g[3]]) as usize) else {
+        return;
+    };
+    let digest_at = 16usize.saturating_add(glen).saturating_add(8);
+    let Some(p) = bytes.get(digest_at - 8..digest_at) else { return };
+    let plen = u64::from_le_bytes([p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]]) as usize;
+    let start = digest_at + 32;
+    let Some(payload) = bytes.get(start..start.saturating_add(plen)) else { return };
+    let d: [u8; 32] = sha2::Sha256::digest(payload).into();
+    for (k, x) in d.iter().enumerate() {
+        buf[digest_at + k] = *x as c_char;
+    }
+}
+
 /// The value references of the Real variables of a model's table.
 pub fn real_vrs<V: fmi2::Variables>() -> Vec<u32> {
     V::ALL
@@ -186,6 +205,11 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32]) {
                         if n > 0 && b.u8() % 2 == 0 {
                             let i = usize::from(b.u8()) % n;
                             buf[i] ^= b.u8() as c_char;
+                            // Half of the time recompute the checksum, as a forger would, so the
+                            // checks behind it (values, times, the model's own state) are reached.
+                            if b.u8() % 2 == 0 {
+                                fix_checksum(&mut buf);
+                            }
                         }
                         let mut s2: sys::fmi2FMUstate = null_mut();
                         let st = fmi2DeSerializeFMUstate(c, buf.as_ptr(), n, &mut s2);

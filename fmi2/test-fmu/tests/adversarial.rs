@@ -258,3 +258,83 @@ fn instance_names_and_log_text_are_reported_faithfully() {
     let log = messages("hash");
     assert!(log.iter().any(|m| m.contains("\"{##12##}\"")), "{log:?}");
 }
+
+#[test]
+fn a_stale_handle_never_reaches_the_next_instance() {
+    // The allocator may give the next instance the memory of a freed one; handles are tokens that
+    // are never reused, so the stale handle is still refused and the new instance is untouched.
+    let f = fmu();
+    let cb = Box::new(callbacks());
+    let g = CString::new(guid()).unwrap();
+    // SAFETY: valid strings and callbacks; `old` is used after its free on purpose.
+    unsafe {
+        let inst = f.fmi2Instantiate.unwrap();
+        let old = inst(c"old".as_ptr(), 1, g.as_ptr(), null(), &*cb, 0, 0);
+        (f.fmi2FreeInstance.unwrap())(old);
+        let new = inst(c"new".as_ptr(), 1, g.as_ptr(), null(), &*cb, 0, 0);
+        assert!(!new.is_null());
+        assert_ne!(old, new, "a handle was reused");
+        assert_eq!(
+            (f.fmi2SetupExperiment.unwrap())(old, 0, 0.0, 0.0, 0, 0.0),
+            ERROR
+        );
+        assert_eq!(
+            (f.fmi2SetupExperiment.unwrap())(new, 0, 0.0, 0.0, 0, 0.0),
+            OK
+        );
+        (f.fmi2FreeInstance.unwrap())(new);
+    }
+}
+
+/// postcard's encoding of an i32: zigzag, then a LEB128 varint.
+fn varint_i32(x: i32) -> Vec<u8> {
+    let mut z = ((x << 1) ^ (x >> 31)) as u32;
+    let mut out = vec![];
+    loop {
+        let b = (z & 0x7f) as u8;
+        z >>= 7;
+        if z == 0 {
+            out.push(b);
+            return out;
+        }
+        out.push(b | 0x80);
+    }
+}
+
+#[test]
+fn a_restored_state_must_be_one_the_fmu_could_be_in() {
+    const SUBSTEPS: u32 = 10;
+    let f = fmu();
+    let i = Inst::new(&f, "restore_checks");
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.set_ints(&[SUBSTEPS], &[12345]), OK);
+    assert_eq!(i.enter(), OK);
+    assert_eq!(i.exit(), OK);
+    // No step yet: the output `steps` (the sub-steps taken) would hold 12345 too.
+    let good = serialized(&i);
+    let (payload_at, digest_at) = layout(&good);
+    // With trailing bytes (a host passing its larger buffer back) the state still restores.
+    let mut long = good.clone();
+    long.extend_from_slice(&[0u8; 64]);
+    assert_eq!(deserialize(&i, &long), OK);
+    // substeps = 10^6, above its declared maximum of 100000 (each step would loop that often), with
+    // the lengths and the checksum recomputed as a forger would: refused.
+    let needle = varint_i32(12345);
+    let at = good[payload_at..]
+        .windows(needle.len())
+        .position(|w| w == needle)
+        .expect("substeps in the payload")
+        + payload_at;
+    let mut bad = good.clone();
+    bad.splice(at..at + needle.len(), varint_i32(1_000_000));
+    let plen = (bad.len() - payload_at) as u64;
+    bad[digest_at - 8..digest_at].copy_from_slice(&plen.to_le_bytes());
+    let digest: [u8; 32] = sha2::Sha256::digest(&bad[payload_at..]).into();
+    bad[digest_at..digest_at + 32].copy_from_slice(&digest);
+    assert_eq!(deserialize(&i, &bad), ERROR);
+    assert!(
+        i.last_log().contains("\"substeps\" = 1000000, outside"),
+        "{:?}",
+        i.log()
+    );
+}

@@ -840,9 +840,7 @@ fn fmu_state_rollback_and_serialization_are_bit_identical() {
     b[20] ^= 1;
     corrupt.push(("GUID", b));
     corrupt.push(("ends inside", bytes[..bytes.len() - 3].to_vec()));
-    let mut b = bytes.clone();
-    b.push(0);
-    corrupt.push(("trailing", b));
+    // Trailing bytes are accepted (a host may pass back its larger buffer): see adversarial.rs.
     for (expect, b) in corrupt {
         let j = Inst::new(&f, &format!("corrupt_{expect}"));
         j.init();
