@@ -29,6 +29,19 @@ pub enum State {
 }
 
 impl State {
+    /// Every state, in the order of the standard's table (instantiated … fatal).
+    pub const ALL: [State; 9] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::StepInProgress,
+        State::StepFailed,
+        State::StepCanceled,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
     const fn bit(self) -> u16 {
         1 << (self as u8)
     }
@@ -200,17 +213,7 @@ pub const fn states_of(f: Func) -> u16 {
         Func::SetDebugLogging => ANY_BUT_FATAL,
         // The standard does not list fatal; we accept a free there too, so that a host can always
         // release the memory of an instance.
-        Func::FreeInstance => mask(&[
-            S::Instantiated,
-            S::InitializationMode,
-            S::StepComplete,
-            S::StepInProgress,
-            S::StepFailed,
-            S::StepCanceled,
-            S::Terminated,
-            S::Error,
-            S::Fatal,
-        ]),
+        Func::FreeInstance => mask(&State::ALL),
         Func::SetupExperiment | Func::EnterInitializationMode => mask(&[S::Instantiated]),
         Func::ExitInitializationMode => mask(&[S::InitializationMode]),
         Func::Terminate => mask(&[S::StepComplete, S::StepFailed]),
@@ -251,17 +254,7 @@ pub const fn allowed(f: Func, s: State) -> bool {
 mod tests {
     use super::*;
 
-    const ALL_STATES: [State; 9] = [
-        S::Instantiated,
-        S::InitializationMode,
-        S::StepComplete,
-        S::StepInProgress,
-        S::StepFailed,
-        S::StepCanceled,
-        S::Terminated,
-        S::Error,
-        S::Fatal,
-    ];
+    const ALL_STATES: [State; 9] = State::ALL;
 
     #[test]
     fn fatal_allows_only_free() {

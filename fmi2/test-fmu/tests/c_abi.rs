@@ -455,18 +455,23 @@ fn column(r: Reach) -> usize {
 
 #[test]
 fn the_state_table_is_the_standards_in_every_cell() {
+    // The column order of STANDARD is the order of `State::ALL` (checked: the standard's order).
+    let states = fmi2::state::State::ALL;
     use fmi2::state::State as S;
-    let states = [
-        S::Instantiated,
-        S::InitializationMode,
-        S::StepComplete,
-        S::StepInProgress,
-        S::StepFailed,
-        S::StepCanceled,
-        S::Terminated,
-        S::Error,
-        S::Fatal,
-    ];
+    assert_eq!(
+        states,
+        [
+            S::Instantiated,
+            S::InitializationMode,
+            S::StepComplete,
+            S::StepInProgress,
+            S::StepFailed,
+            S::StepCanceled,
+            S::Terminated,
+            S::Error,
+            S::Fatal
+        ]
+    );
     assert_eq!(STANDARD.len(), Func::ALL.len());
     for func in Func::ALL {
         for (k, s) in states.iter().enumerate() {
