@@ -288,7 +288,8 @@ impl Default for Nominal {
 
 /// Check the gains; the error names the first bad one.
 pub fn validate(g: &Gains) -> Result<(), String> {
-    let positive: [(&str, f64); 15] = [
+    let (sh, af) = (&g.shaper, &g.attitude_filter);
+    let positive = [
         ("uz_min", g.uz_min),
         ("gamma", g.gamma),
         ("e0", g.e0),
@@ -300,10 +301,22 @@ pub fn validate(g: &Gains) -> Result<(), String> {
         ("l2q", g.l2q),
         ("tau_f", g.tau_f),
         ("thrust_max", g.thrust_max),
-        ("tilt_max", g.tilt_max),
         ("a_e", g.a_e),
         ("a_edot", g.a_edot),
         ("b_e", g.b_e),
+        ("kp_water_factor", g.water_attitude_gain[0]),
+        ("kd_water_factor", g.water_attitude_gain[1]),
+        ("ref_bandwidth", sh.bandwidth),
+        ("ref_speed_max_water", sh.speed_max[0]),
+        ("ref_speed_max_air", sh.speed_max[1]),
+        ("ref_accel_max_water", sh.accel_max[0]),
+        ("ref_accel_max_air", sh.accel_max[1]),
+        ("att_k_q", af.k_q),
+        ("att_k_w", af.k_w),
+        ("att_rate_max_water", af.rate_max[0]),
+        ("att_rate_max_air", af.rate_max[1]),
+        ("att_accel_max_water", af.accel_max[0]),
+        ("att_accel_max_air", af.accel_max[1]),
     ];
     for (n, x) in positive {
         if !(x.is_finite() && x > 0.0) {
@@ -321,53 +334,12 @@ pub fn validate(g: &Gains) -> Result<(), String> {
             return Err(format!("{n} = {x} must lie in (0, 1.5) rad"));
         }
     }
-    for (n, x) in [
-        ("kp_water_factor", g.water_attitude_gain[0]),
-        ("kd_water_factor", g.water_attitude_gain[1]),
-    ] {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(format!("{n} = {x} must be positive"));
-        }
-    }
-    let sh = &g.shaper;
-    for (n, x) in [
-        ("ref_bandwidth", sh.bandwidth),
-        ("ref_speed_max_water", sh.speed_max[0]),
-        ("ref_speed_max_air", sh.speed_max[1]),
-        ("ref_accel_max_water", sh.accel_max[0]),
-        ("ref_accel_max_air", sh.accel_max[1]),
-    ] {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(format!("{n} = {x} must be positive"));
-        }
-    }
-    if !(sh.capture.is_finite() && sh.capture >= 0.0) {
-        return Err(format!("ref_capture = {} must be non-negative", sh.capture));
-    }
-    for (n, x) in [("uz_min", g.uz_min)] {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(format!("{n} = {x} must be positive"));
-        }
-    }
-    let af = &g.attitude_filter;
-    for (n, x) in [
-        ("att_k_q", af.k_q),
-        ("att_k_w", af.k_w),
-        ("att_rate_max_water", af.rate_max[0]),
-        ("att_rate_max_air", af.rate_max[1]),
-        ("att_accel_max_water", af.accel_max[0]),
-        ("att_accel_max_air", af.accel_max[1]),
-    ] {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(format!("{n} = {x} must be positive"));
-        }
-    }
-    let non_negative: [(&str, f64); 5] = [
+    let non_negative = [
         ("sigma", g.sigma),
         ("rho0", g.rho0),
         ("eta_max", g.eta_max),
         ("b_w", g.b_w),
-        ("eta_max", g.eta_max),
+        ("ref_capture", sh.capture),
     ];
     for (n, x) in non_negative {
         if !(x.is_finite() && x >= 0.0) {

@@ -309,8 +309,8 @@ pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
     Ok(prm)
 }
 
-/// Most RK4 sub-steps one communication step may take: about 0.6 s of computing (0.56 µs a
-/// sub-step measured), so one fmi2DoStep stays under a second; a step that would need more is
+/// Most RK4 sub-steps one communication step may take: about 0.6 s of computing (issue 18
+/// measured 5.6 s for 10 M sub-steps), so one fmi2DoStep stays under a second; a step that would need more is
 /// refused rather than stalling the host (issue 18).
 pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
