@@ -100,15 +100,8 @@ fn find_package(meta: &serde_json::Value, name: &str) -> Result<FmuPackage> {
 /// The FMI 2.0 platform folder for the host.
 fn platform() -> Result<(&'static str, &'static str)> {
     use std::env::consts::{ARCH, OS};
-    Ok(match (OS, ARCH) {
-        ("linux", "x86_64") => ("linux64", "so"),
-        ("linux", "x86") => ("linux32", "so"),
-        ("macos", "x86_64") => ("darwin64", "dylib"),
-        ("macos", "aarch64") => ("aarch64-darwin", "dylib"),
-        ("windows", "x86_64") => ("win64", "dll"),
-        ("windows", "x86") => ("win32", "dll"),
-        _ => bail!("FMI 2.0 defines no binary folder for {OS}/{ARCH}"),
-    })
+    fmi2_abi::host_platform()
+        .ok_or_else(|| anyhow!("FMI 2.0 defines no binary folder for {OS}/{ARCH}"))
 }
 
 /// `xs:dateTime` of SOURCE_DATE_EPOCH (reproducible builds) or of now.

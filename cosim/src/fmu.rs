@@ -8,87 +8,9 @@ use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-macro_rules! api {
-    ($($f:ident : $ty:ident),* $(,)?) => {
-        /// Every FMI 2.0 CS function of a loaded binary. All are resolved at open time, so an FMU
-        /// that lacks one is refused with its name, even if this master never calls it.
-        #[allow(non_snake_case, dead_code)]
-        struct Api { $($f: <sys::$ty as FnOf>::F,)* }
-
-        impl Api {
-            fn resolve(lib: &libloading::Library, path: &Path) -> Result<Api, Error> {
-                Ok(Api { $($f: {
-                    // SAFETY: the symbol, when present, has the header's type (an FMU's contract).
-                    let sym = unsafe { lib.get::<sys::$ty>(concat!(stringify!($f), "\0").as_bytes()) };
-                    match sym.ok().and_then(|s| *s) {
-                        Some(f) => f,
-                        None => return Err(Error::MissingSymbol {
-                            path: path.to_path_buf(),
-                            symbol: stringify!($f).into(),
-                        }),
-                    }
-                },)* })
-            }
-        }
-    };
-}
-
-/// The function type inside bindgen's `Option<fn>` aliases.
-trait FnOf {
-    type F: Copy;
-}
-impl<F: Copy> FnOf for Option<F> {
-    type F = F;
-}
-
-api! {
-    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
-    fmi2GetVersion: fmi2GetVersionTYPE,
-    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
-    fmi2Instantiate: fmi2InstantiateTYPE,
-    fmi2FreeInstance: fmi2FreeInstanceTYPE,
-    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
-    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
-    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
-    fmi2Terminate: fmi2TerminateTYPE,
-    fmi2Reset: fmi2ResetTYPE,
-    fmi2GetReal: fmi2GetRealTYPE,
-    fmi2GetInteger: fmi2GetIntegerTYPE,
-    fmi2GetBoolean: fmi2GetBooleanTYPE,
-    fmi2GetString: fmi2GetStringTYPE,
-    fmi2SetReal: fmi2SetRealTYPE,
-    fmi2SetInteger: fmi2SetIntegerTYPE,
-    fmi2SetBoolean: fmi2SetBooleanTYPE,
-    fmi2SetString: fmi2SetStringTYPE,
-    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
-    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
-    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
-    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
-    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
-    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
-    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
-    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
-    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
-    fmi2DoStep: fmi2DoStepTYPE,
-    fmi2CancelStep: fmi2CancelStepTYPE,
-    fmi2GetStatus: fmi2GetStatusTYPE,
-    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
-    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
-    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
-    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
-}
-
-/// The platform folder of FMI 2.0 binaries for this host, and the library extension.
-pub fn platform() -> (&'static str, &'static str) {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86") => ("linux32", "so"),
-        ("macos", "aarch64") => ("aarch64-darwin", "dylib"),
-        ("macos", _) => ("darwin64", "dylib"),
-        ("windows", "x86") => ("win32", "dll"),
-        ("windows", _) => ("win64", "dll"),
-        _ => ("linux64", "so"),
-    }
-}
+/// Every FMI 2.0 CS function of a loaded binary, resolved at open time from the one list in
+/// `fmi2-abi`, so an FMU that lacks one is refused with its name, even if this master never calls it.
+type Api = fmi2_abi::Functions;
 
 /// An opened FMU: its extracted folder, its description and its loaded binary.
 pub struct Fmu {
@@ -139,7 +61,14 @@ impl Fmu {
                 path: path.to_path_buf(),
                 reason: "the FMU has no CoSimulation interface".into(),
             })?;
-        let (plat, ext) = platform();
+        let (plat, ext) = fmi2_abi::host_platform().ok_or_else(|| Error::Library {
+            path: path.to_path_buf(),
+            reason: format!(
+                "FMI 2.0 defines no binary folder for this host ({}/{})",
+                std::env::consts::OS,
+                std::env::consts::ARCH
+            ),
+        })?;
         let bin = dir
             .path()
             .join("binaries")
@@ -157,7 +86,10 @@ impl Fmu {
             path: path.to_path_buf(),
             reason: format!("cannot load binaries/{plat}/{id}.{ext}: {e}"),
         })?;
-        let api = Api::resolve(&lib, path)?;
+        let api = Api::load(&lib).map_err(|missing| Error::MissingSymbol {
+            path: path.to_path_buf(),
+            symbol: missing.0.into(),
+        })?;
         // SAFETY: fmi2GetVersion takes no arguments and returns a static string.
         let version = unsafe { CStr::from_ptr((api.fmi2GetVersion)()) }
             .to_string_lossy()

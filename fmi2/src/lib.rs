@@ -20,6 +20,7 @@
 
 pub mod api;
 pub mod description;
+mod export;
 mod logger;
 pub mod state;
 mod uri;
@@ -27,6 +28,8 @@ mod vars;
 
 pub use description::{ModelInfo, documentation_html, guid, model_description};
 pub use fmi_sys::fmi2 as sys;
+#[doc(hidden)]
+pub use fmi2_abi as abi;
 pub use logger::{Category, LOG_CATEGORIES, Logger, Status};
 pub use uri::resource_path;
 pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table};

@@ -6,32 +6,8 @@ use fmi_sys::fmi2 as sys;
 use std::ffi::c_char;
 use std::ptr::{null, null_mut};
 
-unsafe extern "C" {
-    fn fmi2Instantiate(n: sys::fmi2String, t: sys::fmi2Type, g: sys::fmi2String, r: sys::fmi2String, f: *const sys::fmi2CallbackFunctions, v: sys::fmi2Boolean, l: sys::fmi2Boolean) -> sys::fmi2Component;
-    fn fmi2FreeInstance(c: sys::fmi2Component);
-    fn fmi2SetupExperiment(c: sys::fmi2Component, td: sys::fmi2Boolean, tol: f64, t0: f64, sd: sys::fmi2Boolean, t1: f64) -> sys::fmi2Status;
-    fn fmi2EnterInitializationMode(c: sys::fmi2Component) -> sys::fmi2Status;
-    fn fmi2ExitInitializationMode(c: sys::fmi2Component) -> sys::fmi2Status;
-    fn fmi2Terminate(c: sys::fmi2Component) -> sys::fmi2Status;
-    fn fmi2Reset(c: sys::fmi2Component) -> sys::fmi2Status;
-    fn fmi2DoStep(c: sys::fmi2Component, t: f64, h: f64, ns: sys::fmi2Boolean) -> sys::fmi2Status;
-    fn fmi2SetReal(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const f64) -> sys::fmi2Status;
-    fn fmi2GetReal(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut f64) -> sys::fmi2Status;
-    fn fmi2SetInteger(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const i32) -> sys::fmi2Status;
-    fn fmi2GetInteger(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut i32) -> sys::fmi2Status;
-    fn fmi2SetBoolean(c: sys::fmi2Component, vr: *const u32, n: usize, v: *const i32) -> sys::fmi2Status;
-    fn fmi2GetBoolean(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut i32) -> sys::fmi2Status;
-    fn fmi2GetString(c: sys::fmi2Component, vr: *const u32, n: usize, v: *mut sys::fmi2String) -> sys::fmi2Status;
-    fn fmi2GetFMUstate(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status;
-    fn fmi2SetFMUstate(c: sys::fmi2Component, s: sys::fmi2FMUstate) -> sys::fmi2Status;
-    fn fmi2FreeFMUstate(c: sys::fmi2Component, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status;
-    fn fmi2SerializedFMUstateSize(c: sys::fmi2Component, s: sys::fmi2FMUstate, n: *mut usize) -> sys::fmi2Status;
-    fn fmi2SerializeFMUstate(c: sys::fmi2Component, s: sys::fmi2FMUstate, b: *mut c_char, n: usize) -> sys::fmi2Status;
-    fn fmi2DeSerializeFMUstate(c: sys::fmi2Component, b: *const c_char, n: usize, s: *mut sys::fmi2FMUstate) -> sys::fmi2Status;
-    fn fmi2GetRealStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, v: *mut f64) -> sys::fmi2Status;
-    fn fmi2GetBooleanStatus(c: sys::fmi2Component, k: sys::fmi2StatusKind, v: *mut i32) -> sys::fmi2Status;
-    fn fmi2SetDebugLogging(c: sys::fmi2Component, on: sys::fmi2Boolean, n: usize, cats: *const sys::fmi2String) -> sys::fmi2Status;
-}
+// Every FMI function, declared from the one list in fmi2-abi.
+fmi2_abi::declare_functions!();
 
 struct Bytes<'a>(&'a [u8]);
 

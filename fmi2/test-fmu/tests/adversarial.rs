@@ -30,10 +30,10 @@ fn foreign_and_freed_handles_are_refused_not_dereferenced() {
     // SAFETY: the handles are not instances; the registry of live instances makes every call on them
     // a defined fmi2Error (before the fix these crashed with SIGSEGV).
     unsafe {
-        assert_eq!((f.fmi2DoStep.unwrap())(bogus, 0.0, 0.1, 1), ERROR);
-        assert_eq!((f.fmi2GetReal.unwrap())(bogus, &X, 1, &mut x), ERROR);
-        assert_eq!((f.fmi2Terminate.unwrap())(bogus), ERROR);
-        (f.fmi2FreeInstance.unwrap())(bogus);
+        assert_eq!((f.fmi2DoStep)(bogus, 0.0, 0.1, 1), ERROR);
+        assert_eq!((f.fmi2GetReal)(bogus, &X, 1, &mut x), ERROR);
+        assert_eq!((f.fmi2Terminate)(bogus), ERROR);
+        (f.fmi2FreeInstance)(bogus);
     }
     // A freed instance: its handle is refused by every later call, a second free is harmless, and a
     // live instance beside it is untouched.
@@ -42,19 +42,17 @@ fn foreign_and_freed_handles_are_refused_not_dereferenced() {
     let cb = Box::new(callbacks());
     let g = CString::new(guid()).unwrap();
     // SAFETY: valid strings and callbacks.
-    let c = unsafe {
-        (f.fmi2Instantiate.unwrap())(c"freed".as_ptr(), 1, g.as_ptr(), null(), &*cb, 0, 0)
-    };
+    let c = unsafe { (f.fmi2Instantiate)(c"freed".as_ptr(), 1, g.as_ptr(), null(), &*cb, 0, 0) };
     assert!(!c.is_null());
     // SAFETY: `c` is live for the first calls; after fmi2FreeInstance it is a stale handle, which is
     // what is being tested.
     unsafe {
-        assert_eq!((f.fmi2SetupExperiment.unwrap())(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        (f.fmi2FreeInstance.unwrap())(c);
-        assert_eq!((f.fmi2DoStep.unwrap())(c, 0.0, 0.1, 1), ERROR);
-        assert_eq!((f.fmi2GetReal.unwrap())(c, &X, 1, &mut x), ERROR);
-        assert_eq!((f.fmi2EnterInitializationMode.unwrap())(c), ERROR);
-        (f.fmi2FreeInstance.unwrap())(c);
+        assert_eq!((f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        (f.fmi2FreeInstance)(c);
+        assert_eq!((f.fmi2DoStep)(c, 0.0, 0.1, 1), ERROR);
+        assert_eq!((f.fmi2GetReal)(c, &X, 1, &mut x), ERROR);
+        assert_eq!((f.fmi2EnterInitializationMode)(c), ERROR);
+        (f.fmi2FreeInstance)(c);
     }
     assert_eq!(live.step(0.0, 0.1), OK);
 }
@@ -69,7 +67,7 @@ fn non_finite_outputs_are_never_returned_with_ok() {
     assert_eq!(i.set_reals(&[X0], &[1e154]), ERROR);
     assert!(i.last_log().contains("above its maximum"), "{:?}", i.log());
     // SAFETY: live instance (fmi2Reset leaves the error state).
-    assert_eq!(unsafe { (f.fmi2Reset.unwrap())(i.c) }, OK);
+    assert_eq!(unsafe { (f.fmi2Reset)(i.c) }, OK);
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.set_reals(&[K, X0], &[1e300, 1e6]), OK);
     assert_eq!(i.enter(), OK);
@@ -100,17 +98,14 @@ fn serialized(i: &Inst) -> Vec<u8> {
     let mut size = 0;
     // SAFETY: valid out pointers and a buffer of the reported size.
     unsafe {
-        assert_eq!((f.fmi2GetFMUstate.unwrap())(i.c, &mut st), OK);
-        assert_eq!(
-            (f.fmi2SerializedFMUstateSize.unwrap())(i.c, st, &mut size),
-            OK
-        );
+        assert_eq!((f.fmi2GetFMUstate)(i.c, &mut st), OK);
+        assert_eq!((f.fmi2SerializedFMUstateSize)(i.c, st, &mut size), OK);
         let mut buf = vec![0u8; size];
         assert_eq!(
-            (f.fmi2SerializeFMUstate.unwrap())(i.c, st, buf.as_mut_ptr().cast(), size),
+            (f.fmi2SerializeFMUstate)(i.c, st, buf.as_mut_ptr().cast(), size),
             OK
         );
-        assert_eq!((f.fmi2FreeFMUstate.unwrap())(i.c, &mut st), OK);
+        assert_eq!((f.fmi2FreeFMUstate)(i.c, &mut st), OK);
         buf
     }
 }
@@ -119,14 +114,9 @@ fn deserialize(i: &Inst, bytes: &[u8]) -> sys::fmi2Status {
     let mut st: sys::fmi2FMUstate = null_mut();
     // SAFETY: a buffer of the given length and a valid out pointer; the state, if any, is freed.
     unsafe {
-        let s = (i.fmu.fmi2DeSerializeFMUstate.unwrap())(
-            i.c,
-            bytes.as_ptr().cast(),
-            bytes.len(),
-            &mut st,
-        );
+        let s = (i.fmu.fmi2DeSerializeFMUstate)(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st);
         if !st.is_null() {
-            assert_eq!((i.fmu.fmi2FreeFMUstate.unwrap())(i.c, &mut st), OK);
+            assert_eq!((i.fmu.fmi2FreeFMUstate)(i.c, &mut st), OK);
         }
         s
     }
@@ -187,14 +177,14 @@ fn a_larger_serialization_buffer_is_accepted() {
     let mut buf = vec![0xAAu8; exact.len() + 100];
     // SAFETY: a buffer at least as large as the size passed.
     unsafe {
-        assert_eq!((f.fmi2GetFMUstate.unwrap())(i.c, &mut st), OK);
+        assert_eq!((f.fmi2GetFMUstate)(i.c, &mut st), OK);
         assert_eq!(
-            (f.fmi2SerializeFMUstate.unwrap())(i.c, st, buf.as_mut_ptr().cast(), buf.len()),
+            (f.fmi2SerializeFMUstate)(i.c, st, buf.as_mut_ptr().cast(), buf.len()),
             OK
         );
         // One byte short is still refused, and leaves the instance usable.
         assert_eq!(
-            (f.fmi2SerializeFMUstate.unwrap())(i.c, st, buf.as_mut_ptr().cast(), exact.len() - 1),
+            (f.fmi2SerializeFMUstate)(i.c, st, buf.as_mut_ptr().cast(), exact.len() - 1),
             ERROR
         );
     }
@@ -239,9 +229,7 @@ fn instance_names_and_log_text_are_reported_faithfully() {
     // A name that is not UTF-8 is refused for what it is.
     let name = [0xffu8, 0xfe, b'x', 0];
     // SAFETY: a NUL-terminated byte string, valid callbacks.
-    let c = unsafe {
-        (f.fmi2Instantiate.unwrap())(name.as_ptr().cast(), 1, g.as_ptr(), null(), &cb, 0, 0)
-    };
+    let c = unsafe { (f.fmi2Instantiate)(name.as_ptr().cast(), 1, g.as_ptr(), null(), &cb, 0, 0) };
     assert!(c.is_null());
     let log = messages("");
     assert!(
@@ -251,9 +239,8 @@ fn instance_names_and_log_text_are_reported_faithfully() {
     );
     // A '#' in user text is written as "##" (in FMI 2.0 logging '#' starts a value reference).
     // SAFETY: valid strings and callbacks.
-    let c = unsafe {
-        (f.fmi2Instantiate.unwrap())(c"hash".as_ptr(), 1, c"{#12#}".as_ptr(), null(), &cb, 0, 0)
-    };
+    let c =
+        unsafe { (f.fmi2Instantiate)(c"hash".as_ptr(), 1, c"{#12#}".as_ptr(), null(), &cb, 0, 0) };
     assert!(c.is_null());
     let log = messages("hash");
     assert!(log.iter().any(|m| m.contains("\"{##12##}\"")), "{log:?}");
@@ -268,21 +255,15 @@ fn a_stale_handle_never_reaches_the_next_instance() {
     let g = CString::new(guid()).unwrap();
     // SAFETY: valid strings and callbacks; `old` is used after its free on purpose.
     unsafe {
-        let inst = f.fmi2Instantiate.unwrap();
+        let inst = f.fmi2Instantiate;
         let old = inst(c"old".as_ptr(), 1, g.as_ptr(), null(), &*cb, 0, 0);
-        (f.fmi2FreeInstance.unwrap())(old);
+        (f.fmi2FreeInstance)(old);
         let new = inst(c"new".as_ptr(), 1, g.as_ptr(), null(), &*cb, 0, 0);
         assert!(!new.is_null());
         assert_ne!(old, new, "a handle was reused");
-        assert_eq!(
-            (f.fmi2SetupExperiment.unwrap())(old, 0, 0.0, 0.0, 0, 0.0),
-            ERROR
-        );
-        assert_eq!(
-            (f.fmi2SetupExperiment.unwrap())(new, 0, 0.0, 0.0, 0, 0.0),
-            OK
-        );
-        (f.fmi2FreeInstance.unwrap())(new);
+        assert_eq!((f.fmi2SetupExperiment)(old, 0, 0.0, 0.0, 0, 0.0), ERROR);
+        assert_eq!((f.fmi2SetupExperiment)(new, 0, 0.0, 0.0, 0, 0.0), OK);
+        (f.fmi2FreeInstance)(new);
     }
 }
 

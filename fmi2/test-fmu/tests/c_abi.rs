@@ -31,8 +31,8 @@ fn platform_and_version() {
     let f = fmu();
     // SAFETY: functions without arguments.
     unsafe {
-        assert_eq!(cstr((f.fmi2GetTypesPlatform.unwrap())()), "default");
-        assert_eq!(cstr((f.fmi2GetVersion.unwrap())()), "2.0");
+        assert_eq!(cstr((f.fmi2GetTypesPlatform)()), "default");
+        assert_eq!(cstr((f.fmi2GetVersion)()), "2.0");
     }
 }
 
@@ -55,7 +55,7 @@ fn undamped_oscillation_matches_cosine() {
 #[test]
 fn instantiate_refuses_bad_arguments() {
     let f = fmu();
-    let inst = f.fmi2Instantiate.unwrap();
+    let inst = f.fmi2Instantiate;
     let cb = callbacks();
     let good = CString::new(guid()).unwrap();
     let cases: [(
@@ -123,7 +123,7 @@ fn instantiate_refuses_bad_arguments() {
             .any(|m| m.contains("not a file: URI"))
     );
     // SAFETY: live instance freed once.
-    unsafe { (f.fmi2FreeInstance.unwrap())(c) };
+    unsafe { (f.fmi2FreeInstance)(c) };
 }
 
 #[test]
@@ -138,38 +138,38 @@ fn null_component_is_refused_by_every_function() {
     let mut size = 0usize;
     // SAFETY: a null component is what is being tested; no other pointer is dereferenced first.
     unsafe {
-        (f.fmi2FreeInstance.unwrap())(c);
+        (f.fmi2FreeInstance)(c);
         let results = [
-            (f.fmi2SetDebugLogging.unwrap())(c, 1, 0, null()),
-            (f.fmi2SetupExperiment.unwrap())(c, 0, 0.0, 0.0, 0, 0.0),
-            (f.fmi2EnterInitializationMode.unwrap())(c),
-            (f.fmi2ExitInitializationMode.unwrap())(c),
-            (f.fmi2Terminate.unwrap())(c),
-            (f.fmi2Reset.unwrap())(c),
-            (f.fmi2GetReal.unwrap())(c, null(), 0, null_mut()),
-            (f.fmi2GetInteger.unwrap())(c, null(), 0, null_mut()),
-            (f.fmi2GetBoolean.unwrap())(c, null(), 0, null_mut()),
-            (f.fmi2GetString.unwrap())(c, null(), 0, null_mut()),
-            (f.fmi2SetReal.unwrap())(c, null(), 0, null()),
-            (f.fmi2SetInteger.unwrap())(c, null(), 0, null()),
-            (f.fmi2SetBoolean.unwrap())(c, null(), 0, null()),
-            (f.fmi2SetString.unwrap())(c, null(), 0, null()),
-            (f.fmi2GetFMUstate.unwrap())(c, &mut st),
-            (f.fmi2SetFMUstate.unwrap())(c, st),
-            (f.fmi2FreeFMUstate.unwrap())(c, &mut st),
-            (f.fmi2SerializedFMUstateSize.unwrap())(c, st, &mut size),
-            (f.fmi2SerializeFMUstate.unwrap())(c, st, null_mut(), 0),
-            (f.fmi2DeSerializeFMUstate.unwrap())(c, null(), 0, &mut st),
-            (f.fmi2GetDirectionalDerivative.unwrap())(c, null(), 0, null(), 0, null(), null_mut()),
-            (f.fmi2SetRealInputDerivatives.unwrap())(c, null(), 0, null(), null()),
-            (f.fmi2GetRealOutputDerivatives.unwrap())(c, null(), 0, null(), null_mut()),
-            (f.fmi2DoStep.unwrap())(c, 0.0, 0.1, 1),
-            (f.fmi2CancelStep.unwrap())(c),
-            (f.fmi2GetStatus.unwrap())(c, 0, &mut s),
-            (f.fmi2GetRealStatus.unwrap())(c, 2, &mut r),
-            (f.fmi2GetIntegerStatus.unwrap())(c, 0, &mut i),
-            (f.fmi2GetBooleanStatus.unwrap())(c, 3, &mut i),
-            (f.fmi2GetStringStatus.unwrap())(c, 1, &mut p),
+            (f.fmi2SetDebugLogging)(c, 1, 0, null()),
+            (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0),
+            (f.fmi2EnterInitializationMode)(c),
+            (f.fmi2ExitInitializationMode)(c),
+            (f.fmi2Terminate)(c),
+            (f.fmi2Reset)(c),
+            (f.fmi2GetReal)(c, null(), 0, null_mut()),
+            (f.fmi2GetInteger)(c, null(), 0, null_mut()),
+            (f.fmi2GetBoolean)(c, null(), 0, null_mut()),
+            (f.fmi2GetString)(c, null(), 0, null_mut()),
+            (f.fmi2SetReal)(c, null(), 0, null()),
+            (f.fmi2SetInteger)(c, null(), 0, null()),
+            (f.fmi2SetBoolean)(c, null(), 0, null()),
+            (f.fmi2SetString)(c, null(), 0, null()),
+            (f.fmi2GetFMUstate)(c, &mut st),
+            (f.fmi2SetFMUstate)(c, st),
+            (f.fmi2FreeFMUstate)(c, &mut st),
+            (f.fmi2SerializedFMUstateSize)(c, st, &mut size),
+            (f.fmi2SerializeFMUstate)(c, st, null_mut(), 0),
+            (f.fmi2DeSerializeFMUstate)(c, null(), 0, &mut st),
+            (f.fmi2GetDirectionalDerivative)(c, null(), 0, null(), 0, null(), null_mut()),
+            (f.fmi2SetRealInputDerivatives)(c, null(), 0, null(), null()),
+            (f.fmi2GetRealOutputDerivatives)(c, null(), 0, null(), null_mut()),
+            (f.fmi2DoStep)(c, 0.0, 0.1, 1),
+            (f.fmi2CancelStep)(c),
+            (f.fmi2GetStatus)(c, 0, &mut s),
+            (f.fmi2GetRealStatus)(c, 2, &mut r),
+            (f.fmi2GetIntegerStatus)(c, 0, &mut i),
+            (f.fmi2GetBooleanStatus)(c, 3, &mut i),
+            (f.fmi2GetStringStatus)(c, 1, &mut p),
         ];
         for (k, r) in results.iter().enumerate() {
             assert_eq!(*r, ERROR, "function #{k}");
@@ -206,7 +206,7 @@ fn reach<'a>(f: &'a Fmu, r: Reach, name: &str) -> Inst<'a> {
         Reach::Terminated => {
             i.init();
             // SAFETY: live instance.
-            assert_eq!(unsafe { (f.fmi2Terminate.unwrap())(i.c) }, OK);
+            assert_eq!(unsafe { (f.fmi2Terminate)(i.c) }, OK);
         }
         Reach::Error => {
             i.init();
@@ -252,25 +252,25 @@ fn call(f: &Fmu, i: &Inst, func: Func) -> sys::fmi2Status {
     // SAFETY: every pointer is valid for the lengths given.
     unsafe {
         match func {
-            Func::SetDebugLogging => (f.fmi2SetDebugLogging.unwrap())(c, 1, 0, null()),
+            Func::SetDebugLogging => (f.fmi2SetDebugLogging)(c, 1, 0, null()),
             Func::FreeInstance => OK, // exercised by Drop
-            Func::SetupExperiment => (f.fmi2SetupExperiment.unwrap())(c, 0, 0.0, 0.0, 0, 0.0),
-            Func::EnterInitializationMode => (f.fmi2EnterInitializationMode.unwrap())(c),
-            Func::ExitInitializationMode => (f.fmi2ExitInitializationMode.unwrap())(c),
-            Func::Terminate => (f.fmi2Terminate.unwrap())(c),
-            Func::Reset => (f.fmi2Reset.unwrap())(c),
-            Func::GetReal => (f.fmi2GetReal.unwrap())(c, vr.as_ptr(), 1, r.as_mut_ptr()),
-            Func::GetInteger => (f.fmi2GetInteger.unwrap())(c, ivr.as_ptr(), 1, n.as_mut_ptr()),
-            Func::GetBoolean => (f.fmi2GetBoolean.unwrap())(c, bvr.as_ptr(), 1, n.as_mut_ptr()),
-            Func::GetString => (f.fmi2GetString.unwrap())(c, svr.as_ptr(), 1, s.as_mut_ptr()),
-            Func::SetReal => (f.fmi2SetReal.unwrap())(c, vr.as_ptr(), 1, [1.0].as_ptr()),
-            Func::SetInteger => (f.fmi2SetInteger.unwrap())(c, [FAULT].as_ptr(), 1, [0].as_ptr()),
-            Func::SetBoolean => (f.fmi2SetBoolean.unwrap())(c, bvr.as_ptr(), 1, [1].as_ptr()),
-            Func::SetString => (f.fmi2SetString.unwrap())(c, svr.as_ptr(), 1, label.as_ptr()),
+            Func::SetupExperiment => (f.fmi2SetupExperiment)(c, 0, 0.0, 0.0, 0, 0.0),
+            Func::EnterInitializationMode => (f.fmi2EnterInitializationMode)(c),
+            Func::ExitInitializationMode => (f.fmi2ExitInitializationMode)(c),
+            Func::Terminate => (f.fmi2Terminate)(c),
+            Func::Reset => (f.fmi2Reset)(c),
+            Func::GetReal => (f.fmi2GetReal)(c, vr.as_ptr(), 1, r.as_mut_ptr()),
+            Func::GetInteger => (f.fmi2GetInteger)(c, ivr.as_ptr(), 1, n.as_mut_ptr()),
+            Func::GetBoolean => (f.fmi2GetBoolean)(c, bvr.as_ptr(), 1, n.as_mut_ptr()),
+            Func::GetString => (f.fmi2GetString)(c, svr.as_ptr(), 1, s.as_mut_ptr()),
+            Func::SetReal => (f.fmi2SetReal)(c, vr.as_ptr(), 1, [1.0].as_ptr()),
+            Func::SetInteger => (f.fmi2SetInteger)(c, [FAULT].as_ptr(), 1, [0].as_ptr()),
+            Func::SetBoolean => (f.fmi2SetBoolean)(c, bvr.as_ptr(), 1, [1].as_ptr()),
+            Func::SetString => (f.fmi2SetString)(c, svr.as_ptr(), 1, label.as_ptr()),
             Func::GetFMUstate => {
-                let r = (f.fmi2GetFMUstate.unwrap())(c, &mut st);
+                let r = (f.fmi2GetFMUstate)(c, &mut st);
                 if r == OK {
-                    (f.fmi2FreeFMUstate.unwrap())(c, &mut st);
+                    (f.fmi2FreeFMUstate)(c, &mut st);
                 }
                 r
             }
@@ -279,25 +279,25 @@ fn call(f: &Fmu, i: &Inst, func: Func) -> sys::fmi2Status {
             | Func::SerializedFMUstateSize
             | Func::SerializeFMUstate => {
                 // A state of the same instance when it can be had; else a null one.
-                let _ = (f.fmi2GetFMUstate.unwrap())(c, &mut st);
+                let _ = (f.fmi2GetFMUstate)(c, &mut st);
 
                 match func {
-                    Func::SetFMUstate => (f.fmi2SetFMUstate.unwrap())(c, st),
-                    Func::FreeFMUstate => (f.fmi2FreeFMUstate.unwrap())(c, &mut st),
+                    Func::SetFMUstate => (f.fmi2SetFMUstate)(c, st),
+                    Func::FreeFMUstate => (f.fmi2FreeFMUstate)(c, &mut st),
                     Func::SerializedFMUstateSize => {
-                        (f.fmi2SerializedFMUstateSize.unwrap())(c, st, &mut size)
+                        (f.fmi2SerializedFMUstateSize)(c, st, &mut size)
                     }
                     _ => {
-                        (f.fmi2SerializedFMUstateSize.unwrap())(c, st, &mut size);
+                        (f.fmi2SerializedFMUstateSize)(c, st, &mut size);
                         buf.resize(size, 0);
-                        (f.fmi2SerializeFMUstate.unwrap())(c, st, buf.as_mut_ptr(), size)
+                        (f.fmi2SerializeFMUstate)(c, st, buf.as_mut_ptr(), size)
                     }
                 }
             }
             Func::DeSerializeFMUstate => {
-                (f.fmi2DeSerializeFMUstate.unwrap())(c, buf.as_ptr(), buf.len(), &mut st)
+                (f.fmi2DeSerializeFMUstate)(c, buf.as_ptr(), buf.len(), &mut st)
             }
-            Func::GetDirectionalDerivative => (f.fmi2GetDirectionalDerivative.unwrap())(
+            Func::GetDirectionalDerivative => (f.fmi2GetDirectionalDerivative)(
                 c,
                 vr.as_ptr(),
                 1,
@@ -306,45 +306,31 @@ fn call(f: &Fmu, i: &Inst, func: Func) -> sys::fmi2Status {
                 r.as_ptr(),
                 r.as_mut_ptr(),
             ),
-            Func::SetRealInputDerivatives => (f.fmi2SetRealInputDerivatives.unwrap())(
-                c,
-                vr.as_ptr(),
-                1,
-                [1].as_ptr(),
-                r.as_ptr(),
-            ),
-            Func::GetRealOutputDerivatives => (f.fmi2GetRealOutputDerivatives.unwrap())(
-                c,
-                [X].as_ptr(),
-                1,
-                [1].as_ptr(),
-                r.as_mut_ptr(),
-            ),
-            Func::DoStep => (f.fmi2DoStep.unwrap())(c, 0.0, 0.01, 1),
-            Func::CancelStep => (f.fmi2CancelStep.unwrap())(c),
+            Func::SetRealInputDerivatives => {
+                (f.fmi2SetRealInputDerivatives)(c, vr.as_ptr(), 1, [1].as_ptr(), r.as_ptr())
+            }
+            Func::GetRealOutputDerivatives => {
+                (f.fmi2GetRealOutputDerivatives)(c, [X].as_ptr(), 1, [1].as_ptr(), r.as_mut_ptr())
+            }
+            Func::DoStep => (f.fmi2DoStep)(c, 0.0, 0.01, 1),
+            Func::CancelStep => (f.fmi2CancelStep)(c),
             Func::GetStatus => {
-                (f.fmi2GetStatus.unwrap())(c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut status)
+                (f.fmi2GetStatus)(c, sys::fmi2StatusKind_fmi2DoStepStatus, &mut status)
             }
-            Func::GetRealStatus => (f.fmi2GetRealStatus.unwrap())(
+            Func::GetRealStatus => (f.fmi2GetRealStatus)(
                 c,
                 sys::fmi2StatusKind_fmi2LastSuccessfulTime,
                 r.as_mut_ptr(),
             ),
-            Func::GetIntegerStatus => (f.fmi2GetIntegerStatus.unwrap())(
-                c,
-                sys::fmi2StatusKind_fmi2DoStepStatus,
-                n.as_mut_ptr(),
-            ),
-            Func::GetBooleanStatus => (f.fmi2GetBooleanStatus.unwrap())(
-                c,
-                sys::fmi2StatusKind_fmi2Terminated,
-                n.as_mut_ptr(),
-            ),
-            Func::GetStringStatus => (f.fmi2GetStringStatus.unwrap())(
-                c,
-                sys::fmi2StatusKind_fmi2PendingStatus,
-                s.as_mut_ptr(),
-            ),
+            Func::GetIntegerStatus => {
+                (f.fmi2GetIntegerStatus)(c, sys::fmi2StatusKind_fmi2DoStepStatus, n.as_mut_ptr())
+            }
+            Func::GetBooleanStatus => {
+                (f.fmi2GetBooleanStatus)(c, sys::fmi2StatusKind_fmi2Terminated, n.as_mut_ptr())
+            }
+            Func::GetStringStatus => {
+                (f.fmi2GetStringStatus)(c, sys::fmi2StatusKind_fmi2PendingStatus, s.as_mut_ptr())
+            }
         }
     }
 }
@@ -537,29 +523,23 @@ fn bad_arguments_are_refused_and_change_nothing() {
     let cases: Vec<Case> = vec![
         (
             "null_vr",
-            Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetReal.unwrap())(i.c, null(), 1, [1.0].as_ptr())
-            }),
+            Box::new(|i: &Inst| unsafe { (i.fmu.fmi2SetReal)(i.c, null(), 1, [1.0].as_ptr()) }),
             "null array pointer",
         ),
         (
             "null_value",
-            Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetReal.unwrap())(i.c, [FORCE].as_ptr(), 1, null())
-            }),
+            Box::new(|i: &Inst| unsafe { (i.fmu.fmi2SetReal)(i.c, [FORCE].as_ptr(), 1, null()) }),
             "null array pointer",
         ),
         (
             "null_out",
-            Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2GetReal.unwrap())(i.c, [X].as_ptr(), 1, null_mut())
-            }),
+            Box::new(|i: &Inst| unsafe { (i.fmu.fmi2GetReal)(i.c, [X].as_ptr(), 1, null_mut()) }),
             "null output pointer",
         ),
         (
             "huge_n",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetReal.unwrap())(i.c, [FORCE].as_ptr(), usize::MAX, [1.0].as_ptr())
+                (i.fmu.fmi2SetReal)(i.c, [FORCE].as_ptr(), usize::MAX, [1.0].as_ptr())
             }),
             "exceeds the limit",
         ),
@@ -606,20 +586,20 @@ fn bad_arguments_are_refused_and_change_nothing() {
         (
             "null_string",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetString.unwrap())(i.c, [LABEL].as_ptr(), 1, [null()].as_ptr())
+                (i.fmu.fmi2SetString)(i.c, [LABEL].as_ptr(), 1, [null()].as_ptr())
             }),
             "value[0] is a null pointer",
         ),
         (
             "unknown_category",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetDebugLogging.unwrap())(i.c, 1, 1, [c"logNothing".as_ptr()].as_ptr())
+                (i.fmu.fmi2SetDebugLogging)(i.c, 1, 1, [c"logNothing".as_ptr()].as_ptr())
             }),
             "unknown log category",
         ),
         (
             "null_category",
-            Box::new(|i: &Inst| unsafe { (i.fmu.fmi2SetDebugLogging.unwrap())(i.c, 1, 2, null()) }),
+            Box::new(|i: &Inst| unsafe { (i.fmu.fmi2SetDebugLogging)(i.c, 1, 2, null()) }),
             "null array pointer",
         ),
         (
@@ -640,36 +620,28 @@ fn bad_arguments_are_refused_and_change_nothing() {
         (
             "directional",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2GetDirectionalDerivative.unwrap())(
-                    i.c,
-                    null(),
-                    0,
-                    null(),
-                    0,
-                    null(),
-                    null_mut(),
-                )
+                (i.fmu.fmi2GetDirectionalDerivative)(i.c, null(), 0, null(), 0, null(), null_mut())
             }),
             "providesDirectionalDerivative",
         ),
         (
             "input_derivatives",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetRealInputDerivatives.unwrap())(i.c, null(), 0, null(), null())
+                (i.fmu.fmi2SetRealInputDerivatives)(i.c, null(), 0, null(), null())
             }),
             "canInterpolateInputs",
         ),
         (
             "output_derivatives",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2GetRealOutputDerivatives.unwrap())(i.c, null(), 0, null(), null_mut())
+                (i.fmu.fmi2GetRealOutputDerivatives)(i.c, null(), 0, null(), null_mut())
             }),
             "maxOutputDerivativeOrder",
         ),
         (
             "foreign_state",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2SetFMUstate.unwrap())(i.c, 0x1000 as sys::fmi2FMUstate)
+                (i.fmu.fmi2SetFMUstate)(i.c, 0x1000 as sys::fmi2FMUstate)
             }),
             "not created by this instance",
         ),
@@ -721,11 +693,11 @@ fn fault_outcomes_have_the_right_status() {
     // SAFETY: valid out pointers.
     unsafe {
         assert_eq!(
-            (f.fmi2GetRealStatus.unwrap())(i.c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, &mut t),
+            (f.fmi2GetRealStatus)(i.c, sys::fmi2StatusKind_fmi2LastSuccessfulTime, &mut t),
             OK
         );
         assert_eq!(
-            (f.fmi2GetBooleanStatus.unwrap())(i.c, sys::fmi2StatusKind_fmi2Terminated, &mut term),
+            (f.fmi2GetBooleanStatus)(i.c, sys::fmi2StatusKind_fmi2Terminated, &mut term),
             OK
         );
     }
@@ -741,7 +713,7 @@ fn fault_outcomes_have_the_right_status() {
     assert!(i.last_log().contains("fault injection: error"));
     // Reset brings the instance back from the error state with start values.
     // SAFETY: live instance.
-    assert_eq!(unsafe { (f.fmi2Reset.unwrap())(i.c) }, OK);
+    assert_eq!(unsafe { (f.fmi2Reset)(i.c) }, OK);
     i.init();
     assert_eq!(i.step(0.0, 0.1), OK);
 }
@@ -778,13 +750,10 @@ fn snapshot_bytes(i: &Inst, st: sys::fmi2FMUstate) -> Vec<u8> {
     let mut size = 0;
     // SAFETY: valid state and buffer of the reported size.
     unsafe {
-        assert_eq!(
-            (f.fmi2SerializedFMUstateSize.unwrap())(i.c, st, &mut size),
-            OK
-        );
+        assert_eq!((f.fmi2SerializedFMUstateSize)(i.c, st, &mut size), OK);
         let mut buf = vec![0u8; size];
         assert_eq!(
-            (f.fmi2SerializeFMUstate.unwrap())(i.c, st, buf.as_mut_ptr().cast(), size),
+            (f.fmi2SerializeFMUstate)(i.c, st, buf.as_mut_ptr().cast(), size),
             OK
         );
         buf
@@ -814,10 +783,10 @@ fn fmu_state_rollback_and_serialization_are_bit_identical() {
     run_to(&i, 0.0, 0.5, 0.01);
     let mut st: sys::fmi2FMUstate = null_mut();
     // SAFETY: valid out pointer.
-    assert_eq!(unsafe { (f.fmi2GetFMUstate.unwrap())(i.c, &mut st) }, OK);
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut st) }, OK);
     let reference = run_to(&i, 0.5, 1.0, 0.01);
     // SAFETY: state of this instance.
-    assert_eq!(unsafe { (f.fmi2SetFMUstate.unwrap())(i.c, st) }, OK);
+    assert_eq!(unsafe { (f.fmi2SetFMUstate)(i.c, st) }, OK);
     assert_eq!(run_to(&i, 0.5, 1.0, 0.01), reference);
 
     // Serialize, deserialize into a new state, restore, continue.
@@ -826,10 +795,10 @@ fn fmu_state_rollback_and_serialization_are_bit_identical() {
     // SAFETY: valid bytes and out pointer.
     unsafe {
         assert_eq!(
-            (f.fmi2DeSerializeFMUstate.unwrap())(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st2),
+            (f.fmi2DeSerializeFMUstate)(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st2),
             OK
         );
-        assert_eq!((f.fmi2SetFMUstate.unwrap())(i.c, st2), OK);
+        assert_eq!((f.fmi2SetFMUstate)(i.c, st2), OK);
     }
     assert_eq!(run_to(&i, 0.5, 1.0, 0.01), reference);
 
@@ -851,16 +820,14 @@ fn fmu_state_rollback_and_serialization_are_bit_identical() {
         j.init();
         let mut s3: sys::fmi2FMUstate = null_mut();
         // SAFETY: valid buffer.
-        let r = unsafe {
-            (f.fmi2DeSerializeFMUstate.unwrap())(j.c, b.as_ptr().cast(), b.len(), &mut s3)
-        };
+        let r = unsafe { (f.fmi2DeSerializeFMUstate)(j.c, b.as_ptr().cast(), b.len(), &mut s3) };
         assert_eq!(r, ERROR, "{expect}");
         assert!(s3.is_null());
         assert!(j.last_log().contains(expect), "{expect}: {:?}", j.log());
     }
     // SAFETY: states of this instance, freed once.
     unsafe {
-        assert_eq!((f.fmi2FreeFMUstate.unwrap())(i.c, &mut st), OK);
+        assert_eq!((f.fmi2FreeFMUstate)(i.c, &mut st), OK);
         assert!(st.is_null());
         // st2 is left for FreeInstance to free.
     }
@@ -877,7 +844,7 @@ fn serialized_state_continues_in_another_process() {
     run_to(&i, 0.0, 0.4, 0.01);
     let mut st: sys::fmi2FMUstate = null_mut();
     // SAFETY: valid out pointer.
-    assert_eq!(unsafe { (f.fmi2GetFMUstate.unwrap())(i.c, &mut st) }, OK);
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut st) }, OK);
     let bytes = snapshot_bytes(&i, st);
     let reference = run_to(&i, 0.4, 0.8, 0.01);
 
@@ -924,10 +891,10 @@ fn child_continues_from_serialized_state() {
     // SAFETY: valid buffer and out pointer; restoring into a freshly instantiated instance.
     unsafe {
         assert_eq!(
-            (f.fmi2DeSerializeFMUstate.unwrap())(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st),
+            (f.fmi2DeSerializeFMUstate)(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st),
             OK
         );
-        assert_eq!((f.fmi2SetFMUstate.unwrap())(i.c, st), OK);
+        assert_eq!((f.fmi2SetFMUstate)(i.c, st), OK);
     }
     let bits = run_to(&i, 0.4, 0.8, 0.01);
     let text: Vec<String> = bits.iter().map(u64::to_string).collect();
@@ -987,10 +954,7 @@ fn logging_honours_loggingon_and_categories() {
         i.log()
     );
     // SAFETY: valid arguments.
-    assert_eq!(
-        unsafe { (f.fmi2SetDebugLogging.unwrap())(i.c, 0, 0, null()) },
-        OK
-    );
+    assert_eq!(unsafe { (f.fmi2SetDebugLogging)(i.c, 0, 0, null()) }, OK);
     let n = i.log().len();
     i.step(0.1, 0.1);
     assert_eq!(i.log().len(), n, "no call messages once logging is off");
@@ -1002,9 +966,9 @@ fn logging_honours_loggingon_and_categories() {
     j.init();
     // SAFETY: valid arguments.
     unsafe {
-        assert_eq!((f.fmi2SetDebugLogging.unwrap())(j.c, 0, 0, null()), OK);
+        assert_eq!((f.fmi2SetDebugLogging)(j.c, 0, 0, null()), OK);
         assert_eq!(
-            (f.fmi2SetDebugLogging.unwrap())(j.c, 1, 1, [c"logCalls".as_ptr()].as_ptr()),
+            (f.fmi2SetDebugLogging)(j.c, 1, 1, [c"logCalls".as_ptr()].as_ptr()),
             OK
         );
     }
@@ -1021,7 +985,7 @@ fn strings_are_copied_and_reset_restores_start_values() {
     // SAFETY: valid arrays; the FMU copies the string, so dropping ours is fine.
     unsafe {
         assert_eq!(
-            (f.fmi2SetString.unwrap())(i.c, [LABEL].as_ptr(), 1, [text.as_ptr()].as_ptr()),
+            (f.fmi2SetString)(i.c, [LABEL].as_ptr(), 1, [text.as_ptr()].as_ptr()),
             OK
         );
     }
@@ -1032,7 +996,7 @@ fn strings_are_copied_and_reset_restores_start_values() {
     // SAFETY: valid arrays.
     unsafe {
         assert_eq!(
-            (f.fmi2GetString.unwrap())(i.c, [LABEL].as_ptr(), 1, out.as_mut_ptr()),
+            (f.fmi2GetString)(i.c, [LABEL].as_ptr(), 1, out.as_mut_ptr()),
             OK
         );
     }
@@ -1043,7 +1007,7 @@ fn strings_are_copied_and_reset_restores_start_values() {
     assert_eq!(i.exit(), OK);
     i.step(0.0, 0.5);
     // SAFETY: live instance.
-    assert_eq!(unsafe { (f.fmi2Reset.unwrap())(i.c) }, OK);
+    assert_eq!(unsafe { (f.fmi2Reset)(i.c) }, OK);
     i.init();
     assert_eq!(i.get_reals(&[X]).1, vec![1.0]);
 }

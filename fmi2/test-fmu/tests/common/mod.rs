@@ -58,66 +58,28 @@ pub fn library_path() -> PathBuf {
 
 pub const GUID_PLACEHOLDER: &str = "";
 
-macro_rules! fns {
-    ($($field:ident : $ty:ident),* $(,)?) => {
-        /// All FMI 2.0 CS functions of one loaded library.
-        pub struct Fmu {
-            pub lib: Library,
-            $(pub $field: sys::$ty,)*
-        }
-        impl Fmu {
-            pub fn load(path: &Path) -> Fmu {
-                install_logger();
-                // SAFETY: loading our own test library, whose initialisers are Rust's.
-                let lib = unsafe { Library::new(path) }.expect("load FMU library");
-                $(
-                    // SAFETY: the symbol has the header's type (the export macro checks this).
-                    let $field: sys::$ty = unsafe {
-                        *lib.get::<sys::$ty>(concat!(stringify!($field), "\0").as_bytes())
-                            .expect(stringify!($field))
-                    };
-                )*
-                Fmu { lib, $($field,)* }
-            }
-        }
-    };
+/// All FMI 2.0 CS functions of one loaded library (the loader of `fmi2-abi`, built from the one
+/// list of functions); `f.fmi2DoStep` etc. reach them through `Deref`.
+pub struct Fmu {
+    pub lib: Library,
+    functions: fmi2_abi::Functions,
 }
 
-fns! {
-    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
-    fmi2GetVersion: fmi2GetVersionTYPE,
-    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
-    fmi2Instantiate: fmi2InstantiateTYPE,
-    fmi2FreeInstance: fmi2FreeInstanceTYPE,
-    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
-    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
-    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
-    fmi2Terminate: fmi2TerminateTYPE,
-    fmi2Reset: fmi2ResetTYPE,
-    fmi2GetReal: fmi2GetRealTYPE,
-    fmi2GetInteger: fmi2GetIntegerTYPE,
-    fmi2GetBoolean: fmi2GetBooleanTYPE,
-    fmi2GetString: fmi2GetStringTYPE,
-    fmi2SetReal: fmi2SetRealTYPE,
-    fmi2SetInteger: fmi2SetIntegerTYPE,
-    fmi2SetBoolean: fmi2SetBooleanTYPE,
-    fmi2SetString: fmi2SetStringTYPE,
-    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
-    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
-    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
-    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
-    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
-    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
-    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
-    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
-    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
-    fmi2DoStep: fmi2DoStepTYPE,
-    fmi2CancelStep: fmi2CancelStepTYPE,
-    fmi2GetStatus: fmi2GetStatusTYPE,
-    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
-    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
-    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
-    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
+impl Fmu {
+    pub fn load(path: &Path) -> Fmu {
+        install_logger();
+        // SAFETY: loading our own test library, whose initialisers are Rust's.
+        let lib = unsafe { Library::new(path) }.expect("load FMU library");
+        let functions = fmi2_abi::Functions::load(&lib).expect("every FMI function exported");
+        Fmu { lib, functions }
+    }
+}
+
+impl std::ops::Deref for Fmu {
+    type Target = fmi2_abi::Functions;
+    fn deref(&self) -> &fmi2_abi::Functions {
+        &self.functions
+    }
 }
 
 pub const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
@@ -156,7 +118,7 @@ impl<'a> Inst<'a> {
         let g = CString::new(guid()).unwrap();
         // SAFETY: valid strings and callbacks that outlive the instance.
         let c = unsafe {
-            (fmu.fmi2Instantiate.unwrap())(
+            (fmu.fmi2Instantiate)(
                 n.as_ptr(),
                 sys::fmi2Type_fmi2CoSimulation,
                 g.as_ptr(),
@@ -177,7 +139,7 @@ impl<'a> Inst<'a> {
     pub fn setup(&self, start: f64, stop: Option<f64>) -> sys::fmi2Status {
         // SAFETY: live instance.
         unsafe {
-            (self.fmu.fmi2SetupExperiment.unwrap())(
+            (self.fmu.fmi2SetupExperiment)(
                 self.c,
                 0,
                 0.0,
@@ -189,11 +151,11 @@ impl<'a> Inst<'a> {
     }
     pub fn enter(&self) -> sys::fmi2Status {
         // SAFETY: live instance.
-        unsafe { (self.fmu.fmi2EnterInitializationMode.unwrap())(self.c) }
+        unsafe { (self.fmu.fmi2EnterInitializationMode)(self.c) }
     }
     pub fn exit(&self) -> sys::fmi2Status {
         // SAFETY: live instance.
-        unsafe { (self.fmu.fmi2ExitInitializationMode.unwrap())(self.c) }
+        unsafe { (self.fmu.fmi2ExitInitializationMode)(self.c) }
     }
     pub fn init(&self) {
         assert_eq!(self.setup(0.0, None), OK);
@@ -202,23 +164,22 @@ impl<'a> Inst<'a> {
     }
     pub fn step(&self, t: f64, h: f64) -> sys::fmi2Status {
         // SAFETY: live instance.
-        unsafe { (self.fmu.fmi2DoStep.unwrap())(self.c, t, h, 1) }
+        unsafe { (self.fmu.fmi2DoStep)(self.c, t, h, 1) }
     }
     pub fn get_reals(&self, vrs: &[u32]) -> (sys::fmi2Status, Vec<f64>) {
         let mut out = vec![0.0; vrs.len()];
         // SAFETY: arrays of matching length.
-        let s = unsafe {
-            (self.fmu.fmi2GetReal.unwrap())(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-        };
+        let s =
+            unsafe { (self.fmu.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
     pub fn set_reals(&self, vrs: &[u32], v: &[f64]) -> sys::fmi2Status {
         // SAFETY: arrays of matching length.
-        unsafe { (self.fmu.fmi2SetReal.unwrap())(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+        unsafe { (self.fmu.fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
     pub fn set_ints(&self, vrs: &[u32], v: &[i32]) -> sys::fmi2Status {
         // SAFETY: arrays of matching length.
-        unsafe { (self.fmu.fmi2SetInteger.unwrap())(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+        unsafe { (self.fmu.fmi2SetInteger)(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
     pub fn log(&self) -> Vec<String> {
         messages(&self.name)
@@ -231,7 +192,7 @@ impl<'a> Inst<'a> {
 impl Drop for Inst<'_> {
     fn drop(&mut self) {
         // SAFETY: live instance, freed once.
-        unsafe { (self.fmu.fmi2FreeInstance.unwrap())(self.c) }
+        unsafe { (self.fmu.fmi2FreeInstance)(self.c) }
     }
 }
 

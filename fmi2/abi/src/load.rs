@@ -1,0 +1,67 @@
+//! Every FMI 2.0 CS function of a loaded binary, resolved from the list.
+
+use crate::sys;
+
+/// The function type inside bindgen's `Option<fn>` aliases.
+pub trait FnOf {
+    /// The bare function-pointer type.
+    type F: Copy;
+}
+impl<F: Copy> FnOf for Option<F> {
+    type F = F;
+}
+
+/// A function the binary does not export.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MissingFunction(pub &'static str);
+
+impl std::fmt::Display for MissingFunction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "the binary does not export {}", self.0)
+    }
+}
+
+impl std::error::Error for MissingFunction {}
+
+macro_rules! functions {
+    (global { $($g:ident $gc:ident $gt:ident $gr:ident ($($ga:tt)*) -> $gret:ty;)* }
+     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:tt)*) -> $iret:ty;)* }) => {
+        /// Every FMI 2.0 CS function of a loaded binary, as bare function pointers with the header's
+        /// types. All are resolved by [`Functions::load`], so a binary that lacks one is refused with
+        /// its name, even if the host never calls it. The pointers are valid while the library is
+        /// loaded: keep the `Library` alive at least as long as this value.
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct Functions {
+            $(#[doc = concat!("`", stringify!($gc), "`")] pub $gc: <sys::$gt as FnOf>::F,)*
+            $(#[doc = concat!("`", stringify!($ic), "`")] pub $ic: <sys::$it as FnOf>::F,)*
+        }
+
+        impl Functions {
+            /// Resolve every function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<Functions, MissingFunction> {
+                Ok(Functions {
+                    $($gc: resolve::<sys::$gt>(lib, stringify!($gc))?,)*
+                    $($ic: resolve::<sys::$it>(lib, stringify!($ic))?,)*
+                })
+            }
+        }
+    };
+}
+
+crate::with_functions!(functions);
+
+fn resolve<T>(lib: &libloading::Library, name: &'static str) -> Result<T::F, MissingFunction>
+where
+    T: FnOf + Copy + Into<Option<T::F>>,
+{
+    let mut symbol = Vec::with_capacity(name.len() + 1);
+    symbol.extend_from_slice(name.as_bytes());
+    symbol.push(0);
+    // SAFETY: the symbol, when present, has the header's type: that is the contract of an FMI 2.0
+    // binary, which exports each function under its standard name with the standard's signature.
+    let sym = unsafe { lib.get::<T>(&symbol) };
+    sym.ok()
+        .and_then(|s| (*s).into())
+        .ok_or(MissingFunction(name))
+}

@@ -1,0 +1,199 @@
+//! The pointer-checking boundary: every call from the host passes through [`with_instance`] (handle
+//! lookup, state-table check, `catch_unwind`, logging of the outcome) and reads host memory only
+//! through [`slice`], [`slice_mut`] and [`host_str`].
+
+use super::registry::lookup;
+use super::{Fail, INSTANCE_MAGIC, Instance, MAX_VALUE_REFERENCES, err};
+use crate::logger::{Category, Status};
+use crate::state::{Func, State, allowed};
+use crate::{Model, sys};
+use std::ffi::{CStr, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Mutex;
+
+pub(super) static PANIC_LOCATION: Mutex<Option<String>> = Mutex::new(None);
+
+/// Route panics inside the FMU to the FMI logger only: the library's own panic hook records where
+/// it happened and prints nothing, so a host's console stays clean (the message and place reach
+/// the host through its logger as an fmi2Fatal line). Each cdylib has its own standard library, so
+/// this hook governs this library's panics only.
+/// Not under `cfg(fuzzing)`: a fuzzer links the FMU into its own binary and needs its own hook, which
+/// turns a panic (a finding) into an abort with the message.
+pub(super) fn install_panic_hook() {
+    if cfg!(fuzzing) {
+        return;
+    }
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            if let Some(l) = info.location() {
+                let mut slot = PANIC_LOCATION
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                *slot = Some(format!("{}:{}", l.file(), l.line()));
+            }
+        }));
+    });
+}
+
+pub(super) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".to_owned()
+    }
+}
+
+/// Run `body` for the instance behind `c`: registry lookup, magic check, state-table check,
+/// catch_unwind, logging of the outcome and the state change an error implies.
+///
+/// Safe to call with any handle: one that is not a live instance of `M` in the registry is refused
+/// before anything behind it is read.
+pub(super) fn with_instance<M: Model>(
+    c: sys::fmi2Component,
+    f: Func,
+    body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fail>,
+) -> sys::fmi2Status {
+    // A handle that is not a live instance of this library has no logger to report to: the FMI
+    // logger is part of the instance. It gets fmi2Error and nothing behind it is read.
+    let Some(ptr) = lookup::<M>(c as usize) else {
+        return sys::fmi2Status_fmi2Error;
+    };
+    // SAFETY: the handle is in the live set, so `ptr` is an instance of `M` created by
+    // `instantiate` and not yet freed (an instance is called from one thread at a time, FMI 2.0
+    // 2.1.1, so no free runs concurrently). The magic is a second line of defence.
+    if unsafe { (*ptr).magic } != INSTANCE_MAGIC {
+        return sys::fmi2Status_fmi2Error;
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as above; the host calls one instance from one thread at a time (FMI 2.0 2.1.1),
+        // so this is the only reference for the duration of the call.
+        let inst = unsafe { &mut *ptr };
+        if !allowed(f, inst.cur.state) {
+            return Err(Fail(
+                Status::Error,
+                format!("illegal call in state {:?}", inst.cur.state),
+            ));
+        }
+        body(inst)
+    }));
+    // SAFETY: as above; the closure's borrow has ended.
+    let inst = unsafe { &mut *ptr };
+    let status = match outcome {
+        Ok(Ok(s)) => s,
+        Ok(Err(Fail(s, msg))) => {
+            let cat = match s {
+                Status::Discard => Category::Discard,
+                Status::Warning => Category::Warning,
+                Status::Fatal => Category::Fatal,
+                _ => Category::Error,
+            };
+            inst.log.log(s, cat, &format!("{}: {msg}", f.c_name()));
+            s
+        }
+        Err(p) => {
+            let msg = panic_message(&*p);
+            let place = PANIC_LOCATION
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .take()
+                .map(|l| format!(" at {l}"))
+                .unwrap_or_default();
+            inst.log.log(
+                Status::Fatal,
+                Category::Fatal,
+                &format!("{}: internal error (panic{place}): {msg}", f.c_name()),
+            );
+            Status::Fatal
+        }
+    };
+    match status {
+        Status::Error if inst.cur.state != State::Fatal && f != Func::FreeInstance => {
+            inst.cur.state = State::Error
+        }
+        Status::Fatal => inst.cur.state = State::Fatal,
+        _ => {}
+    }
+    status.to_c()
+}
+
+/// A slice from a host pointer and count; `None` when the pointer is null but the count is not zero.
+///
+/// # Safety
+/// When non-null, `p` must point to at least `n` readable elements.
+pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], Fail> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return err(format!("null array pointer with length {n}"));
+    }
+    if n > MAX_VALUE_REFERENCES {
+        return err(format!(
+            "length {n} exceeds the limit of {MAX_VALUE_REFERENCES} values per call"
+        ));
+    }
+    // SAFETY: non-null, and the caller guarantees `n` readable elements.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// A mutable slice from a host pointer and count.
+///
+/// # Safety
+/// When non-null, `p` must point to at least `n` writable elements.
+pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], Fail> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return err(format!("null output pointer with length {n}"));
+    }
+    if n > MAX_VALUE_REFERENCES {
+        return err(format!(
+            "length {n} exceeds the limit of {MAX_VALUE_REFERENCES} values per call"
+        ));
+    }
+    // SAFETY: non-null, and the caller guarantees `n` writable elements.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A borrowed string from a host pointer.
+///
+/// # Safety
+/// When non-null, `p` must point to a NUL-terminated string.
+pub(super) unsafe fn host_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, Fail> {
+    if p.is_null() {
+        return err(format!("{what} is a null pointer"));
+    }
+    // SAFETY: non-null and NUL-terminated per the caller.
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .or_else(|_| err(format!("{what} is not valid UTF-8")))
+}
+
+/// Read a value the host passes by pointer (an in-out `fmi2FMUstate*`, for example).
+///
+/// # Safety
+/// When non-null, `p` must point to a readable, initialised `T`.
+pub(super) unsafe fn host_read<T: Copy>(p: *const T, what: &str) -> Result<T, Fail> {
+    if p.is_null() {
+        return err(format!("{what} is a null pointer"));
+    }
+    // SAFETY: non-null, and the caller guarantees a readable, initialised `T`.
+    Ok(unsafe { p.read() })
+}
+
+/// Write a result through a pointer the host passes (`size_t*`, `fmi2Real*`, `fmi2FMUstate*`).
+///
+/// # Safety
+/// When non-null, `p` must point to a writable `T`.
+pub(super) unsafe fn host_write<T>(p: *mut T, what: &str, value: T) -> Result<(), Fail> {
+    if p.is_null() {
+        return err(format!("{what} is a null pointer"));
+    }
+    // SAFETY: non-null, and the caller guarantees a writable `T`.
+    unsafe { p.write(value) };
+    Ok(())
+}

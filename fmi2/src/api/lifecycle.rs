@@ -1,0 +1,290 @@
+//! The life cycle: the functions without an instance, instantiation and freeing, debug logging,
+//! experiment setup, initialization mode, terminate and reset.
+
+use super::boundary::{PANIC_LOCATION, host_str, install_panic_hook, slice, with_instance};
+use super::registry::{register, unregister};
+use super::{FREED_MAGIC, Fail, Instance, SnapshotBox, err};
+use crate::logger::{Category, Logger, Status};
+use crate::state::{Func, State};
+use crate::{Model, sys};
+use std::any::TypeId;
+use std::ffi::c_char;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Mutex, PoisonError};
+
+// ---------------------------------------------------------------------------------------------
+// Functions without an instance
+
+/// fmi2GetTypesPlatform.
+pub fn get_types_platform<M: Model>() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// fmi2GetVersion.
+pub fn get_version<M: Model>() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// fmi2Instantiate. Returns null (after logging the reason, when a logger was given) if the type is
+/// not Co-Simulation, the GUID does not match, the name is empty or the callbacks are missing.
+///
+/// # Safety
+/// Pointer arguments must be null or valid for their C types.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: Model>(
+    instance_name: sys::fmi2String,
+    fmu_type: sys::fmi2Type,
+    fmu_guid: sys::fmi2String,
+    resource_location: sys::fmi2String,
+    functions: *const sys::fmi2CallbackFunctions,
+    _visible: sys::fmi2Boolean,
+    logging_on: sys::fmi2Boolean,
+) -> sys::fmi2Component {
+    install_panic_hook();
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null; the host passes a valid fmi2CallbackFunctions (we copy it).
+        let cb = unsafe { *functions };
+        if cb.logger.is_none() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: null or NUL-terminated per the C API.
+        let named = unsafe { host_str(instance_name, "instanceName") }.map(str::to_owned);
+        let name = named.as_deref().unwrap_or("").to_owned();
+        let log = Logger::new(cb.logger, cb.componentEnvironment, &name, logging_on != 0);
+        let fail = |msg: String| {
+            log.log(
+                Status::Error,
+                Category::Error,
+                &format!("fmi2Instantiate: {msg}"),
+            );
+            std::ptr::null_mut()
+        };
+        match &named {
+            Err(Fail(_, m)) => return fail(m.clone()),
+            Ok(n) if n.is_empty() => return fail("instanceName is empty".into()),
+            Ok(_) => {}
+        }
+        if fmu_type != sys::fmi2Type_fmi2CoSimulation {
+            return fail(format!(
+                "fmuType {fmu_type} requested; this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
+            ));
+        }
+        let ours = match cached_guid::<M>() {
+            Some(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+            None => {
+                let why = crate::description::guid::<M>()
+                    .err()
+                    .unwrap_or_else(|| "it is not 38 characters long".into());
+                return fail(format!("cannot compute the model's GUID: {why}"));
+            }
+        };
+        // SAFETY: null or NUL-terminated per the C API.
+        let given = match unsafe { host_str(fmu_guid, "fmuGUID") } {
+            Ok(g) => g,
+            Err(Fail(_, m)) => return fail(m),
+        };
+        if given != ours {
+            return fail(format!(
+                "fmuGUID \"{given}\" does not match this binary's GUID \"{ours}\"; the modelDescription.xml belongs to another build"
+            ));
+        }
+        let resource_dir = if resource_location.is_null() {
+            None
+        } else {
+            // SAFETY: non-null, NUL-terminated per the C API.
+            match unsafe { host_str(resource_location, "fmuResourceLocation") }
+                .map_err(|Fail(_, m)| m)
+                .and_then(crate::uri::resource_path)
+            {
+                Ok(p) => Some(p),
+                Err(m) => {
+                    // This FMU reads no resources, so an unusable location is not fatal.
+                    log.warning(&format!(
+                        "fmi2Instantiate: {m}; continuing without resources"
+                    ));
+                    None
+                }
+            }
+        };
+        if log.is_enabled(Category::Calls) {
+            log.info(&format!(
+                "fmi2Instantiate: instance \"{name}\" of {} created",
+                M::info().model_identifier
+            ));
+        }
+        let inst = Box::new(Instance::<M>::fresh(log, ours, resource_dir));
+        let p = Box::into_raw(inst);
+        register::<M>(p as usize) as sys::fmi2Component
+    }));
+    r.unwrap_or_else(|_| {
+        // A panic here has no instance to log to; drop its recorded place (no heap left behind).
+        PANIC_LOCATION
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take();
+        std::ptr::null_mut()
+    })
+}
+
+/// The GUID of `M`, computed once per model type (it hashes the generated model description).
+///
+/// The cache holds each GUID's 38 bytes inline in a fixed array: a static must own no heap memory,
+/// because a host that dlcloses the library never runs its destructor (valgrind showed the leak).
+/// A library exports one model; the few slots serve test binaries that link several. When they are
+/// full the GUID is computed on every call, which is slower but the same.
+fn cached_guid<M: Model>() -> Option<[u8; 38]> {
+    type Slots = [Option<(TypeId, [u8; 38])>; 4];
+    static CACHE: Mutex<Slots> = Mutex::new([None; 4]);
+    let id = TypeId::of::<M>();
+    let mut slots = CACHE.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some((_, g)) = slots.iter().flatten().find(|(t, _)| *t == id) {
+        return Some(*g);
+    }
+    let g: [u8; 38] = crate::description::guid::<M>()
+        .ok()
+        .and_then(|g| g.as_bytes().try_into().ok())?;
+    if let Some(free) = slots.iter_mut().find(|s| s.is_none()) {
+        *free = Some((id, g));
+    }
+    Some(g)
+}
+
+/// fmi2FreeInstance: frees the instance and any FMU states the host did not free.
+///
+/// Any handle may be passed: one that is not a live instance is refused.
+pub fn free_instance<M: Model>(c: sys::fmi2Component) {
+    let status = with_instance::<M>(c, Func::FreeInstance, |inst| {
+        for p in inst.live_snapshots.drain() {
+            // SAFETY: every pointer in the set came from Box::into_raw in get_fmu_state or
+            // deserialize_fmu_state and is removed from the set when freed, so each is live and
+            // freed exactly once.
+            let mut b = unsafe { Box::from_raw(p as *mut SnapshotBox<M>) };
+            b.magic = FREED_MAGIC;
+        }
+        if inst.log.is_enabled(Category::Calls) {
+            inst.log.info("fmi2FreeInstance");
+        }
+        Ok(Status::Ok)
+    });
+    if status == sys::fmi2Status_fmi2OK
+        && let Some(ptr) = unregister::<M>(c as usize)
+    {
+        // SAFETY: the handle was live and is now out of the registry, so no later call reaches
+        // `ptr`; taking back the box here is the one and only free.
+        let mut b = unsafe { Box::from_raw(ptr) };
+        b.magic = FREED_MAGIC;
+        drop(b);
+    }
+}
+
+/// fmi2SetDebugLogging.
+///
+/// # Safety
+/// `categories` must hold `n` string pointers.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: sys::fmi2Component,
+    logging_on: sys::fmi2Boolean,
+    n: usize,
+    categories: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::SetDebugLogging, |inst| {
+        // SAFETY: `categories` is null or holds `n` string pointers (this function's contract).
+        let cats = unsafe { slice(categories, n) }?;
+        let mut names = Vec::with_capacity(n);
+        for (i, &p) in cats.iter().enumerate() {
+            // SAFETY: each category is null or NUL-terminated (this function's contract).
+            names.push(unsafe { host_str(p, &format!("categories[{i}]")) }?);
+        }
+        inst.log
+            .set_debug_logging(logging_on != 0, &names)
+            .or_else(err)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2SetupExperiment.
+///
+/// Any handle may be passed: one that is not a live instance is refused.
+pub fn setup_experiment<M: Model>(
+    c: sys::fmi2Component,
+    tolerance_defined: sys::fmi2Boolean,
+    tolerance: f64,
+    start_time: f64,
+    stop_time_defined: sys::fmi2Boolean,
+    stop_time: f64,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::SetupExperiment, |inst| {
+        if !start_time.is_finite() {
+            return err(format!("startTime {start_time} is not finite"));
+        }
+        if tolerance_defined != 0 && !(tolerance.is_finite() && tolerance > 0.0) {
+            return err(format!("tolerance {tolerance} is not a positive number"));
+        }
+        if stop_time_defined != 0 && !(stop_time.is_finite() && stop_time >= start_time) {
+            return err(format!(
+                "stopTime {stop_time} is not a finite time at or after startTime {start_time}"
+            ));
+        }
+        inst.cur.start_time = start_time;
+        inst.cur.time = start_time;
+        inst.cur.last_successful_time = start_time;
+        inst.cur.stop_time = (stop_time_defined != 0).then_some(stop_time);
+        inst.cur.tolerance = (tolerance_defined != 0).then_some(tolerance);
+        inst.cur.dirty = true;
+        if inst.log.is_enabled(Category::Calls) {
+            inst.log.info(&format!(
+                "fmi2SetupExperiment: start {start_time}, stop {:?}, tolerance {:?}",
+                inst.cur.stop_time, inst.cur.tolerance
+            ));
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2EnterInitializationMode.
+///
+/// Any handle may be passed: one that is not a live instance is refused.
+pub fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::EnterInitializationMode, |inst| {
+        inst.cur.state = State::InitializationMode;
+        inst.cur.dirty = true;
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2ExitInitializationMode: validates the parameters and computes the initial state.
+///
+/// Any handle may be passed: one that is not a live instance is refused.
+pub fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::ExitInitializationMode, |inst| {
+        inst.cur.dirty = true;
+        inst.refresh_initial()?;
+        inst.cur.time = inst.cur.start_time;
+        inst.cur.last_successful_time = inst.cur.start_time;
+        inst.cur.state = State::StepComplete;
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2Terminate.
+///
+/// Any handle may be passed: one that is not a live instance is refused.
+pub fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::Terminate, |inst| {
+        inst.cur.state = State::Terminated;
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2Reset: back to the instantiated state with start values; logging settings are kept.
+///
+/// Any handle may be passed: one that is not a live instance is refused.
+pub fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::Reset, |inst| {
+        inst.cur = Instance::<M>::initial_snapshot();
+        Ok(Status::Ok)
+    })
+}

@@ -1,0 +1,236 @@
+//! The FMI 2.0 Co-Simulation functions, generic over a [`Model`].
+//!
+//! [`export_fmu!`](crate::export_fmu) wraps each of these in an `extern "C"` function with the
+//! standard's name. Every function here takes raw pointers from the host, checks them, and runs its
+//! body inside `catch_unwind`. The module is split by role:
+//! - this file: the instance and snapshot types and the checks an instance makes on its values;
+//! - [`registry`]: live handles (never-reused tokens);
+//! - [`boundary`]: the entry of every call (lookup, state table, `catch_unwind`, logging) and the
+//!   only readers of host memory;
+//! - [`lifecycle`], [`values`], [`fmu_state`] (with its byte layout in [`serial`]) and [`step`]: the
+//!   functions of the standard, grouped as in its section 2.1 and 4.2.
+
+mod boundary;
+mod fmu_state;
+mod lifecycle;
+mod registry;
+mod serial;
+mod step;
+mod values;
+
+pub use fmu_state::*;
+pub use lifecycle::*;
+pub use step::*;
+pub use values::*;
+
+use crate::logger::{Logger, Status};
+use crate::state::State;
+use crate::vars::{SetPhase, Start, Values, Variables};
+use crate::{Model, sys};
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::ffi::CString;
+use std::path::PathBuf;
+
+pub(super) const INSTANCE_MAGIC: u64 = 0x4649_324d_494e_5354; // "FI2MINST"
+pub(super) const SNAPSHOT_MAGIC: u64 = 0x4649_324d_5354_4154; // "FI2MSTAT"
+pub(super) const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
+
+/// Header of a serialized FMU state.
+pub(super) const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
+/// Version of the serialized layout; bump when [`Snapshot`] changes. Version 2 added the SHA-256 of
+/// the payload to the header (issue 18).
+pub const SERIAL_VERSION: u32 = 2;
+
+/// Largest number of value references accepted in one get/set call. The C API cannot tell us how long
+/// the host's arrays are; a count beyond this is taken as a corrupted argument, not read.
+pub const MAX_VALUE_REFERENCES: usize = 1 << 20;
+
+/// How far `currentCommunicationPoint` may be from the FMU's own time, relative to max(1, |t|); see
+/// [`time_tolerance`].
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The tolerance on a communication point near `t` for a step `h`: 1e-9 relative to max(1, |t|),
+/// but never more than a thousandth of the step (at t = 1e9 the relative bound alone would accept a
+/// point 450 steps of 2 ms away), and never less than four units in the last place of `t`, which a
+/// host that adds up its steps in floating point can always be off by.
+pub fn time_tolerance(t: f64, h: f64) -> f64 {
+    let ulp = f64::from_bits(t.abs().to_bits() + 1) - t.abs();
+    (TIME_TOLERANCE * t.abs().max(1.0))
+        .min(1e-3 * h)
+        .max(4.0 * ulp)
+}
+
+pub(super) struct Fail(Status, String);
+
+pub(super) fn err<T>(msg: impl Into<String>) -> Result<T, Fail> {
+    Err(Fail(Status::Error, msg.into()))
+}
+
+/// Everything that a saved FMU state holds: what is needed to continue bit-identically.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub(super) struct Snapshot<M: Model> {
+    state: State,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    tolerance: Option<f64>,
+    last_successful_time: f64,
+    terminated_by_model: bool,
+    dirty: bool,
+    values: Values<M::Var>,
+    model: M,
+}
+
+/// An FMU state handed to the host as `fmi2FMUstate`.
+pub(super) struct SnapshotBox<M: Model> {
+    magic: u64,
+    snap: Snapshot<M>,
+}
+
+/// One FMU instance; `fmi2Component` points to it.
+pub struct Instance<M: Model> {
+    magic: u64,
+    /// The table's declarations, evaluated once per instance (the hot paths look them up by vr).
+    defs: Vec<crate::VarDef>,
+    log: Logger,
+    guid: String,
+    resource_dir: Option<PathBuf>,
+    cur: Snapshot<M>,
+    live_snapshots: HashSet<usize>,
+    pending_status: CString,
+}
+
+impl<M: Model> Instance<M> {
+    fn fresh(log: Logger, guid: String, resource_dir: Option<PathBuf>) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
+            log,
+            guid,
+            resource_dir,
+            cur: Self::initial_snapshot(),
+            live_snapshots: HashSet::new(),
+            pending_status: CString::default(),
+        }
+    }
+
+    fn initial_snapshot() -> Snapshot<M> {
+        Snapshot {
+            state: State::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            last_successful_time: 0.0,
+            terminated_by_model: false,
+            dirty: true,
+            values: Values::from_start(),
+            model: M::new(),
+        }
+    }
+
+    /// The directory of the FMU's resources, when the host gave a usable location.
+    pub fn resource_dir(&self) -> Option<&std::path::Path> {
+        self.resource_dir.as_deref()
+    }
+
+    fn phase(&self) -> Option<SetPhase> {
+        match self.cur.state {
+            State::Instantiated => Some(SetPhase::Instantiated),
+            State::InitializationMode => Some(SetPhase::Initialization),
+            State::StepComplete => Some(SetPhase::Stepping),
+            _ => None,
+        }
+    }
+
+    /// Recompute the initial values when something changed during initialization mode.
+    fn refresh_initial(&mut self) -> Result<(), Fail> {
+        if self.cur.state == State::InitializationMode && self.cur.dirty {
+            let start = self.cur.start_time;
+            self.cur
+                .model
+                .initialize(&mut self.cur.values, start, &self.log)
+                .or_else(|e| err(format!("initialization failed: {e}")))?;
+            // No state whose outputs are not finite is accepted (issue 18): the host gets the reason
+            // now, not a NaN with fmi2OK or a failure at the first step.
+            self.check_finite(|| "initialization".into())?;
+            self.cur.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Refuse a state in which any Real is not finite, naming the first such variable and, through
+    /// `when` (only called then, so the hot path formats nothing), what produced it.
+    fn check_finite(&self, when: impl FnOnce() -> String) -> Result<(), Fail> {
+        // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
+        match self.cur.values.reals.iter().position(|x| !x.is_finite()) {
+            Some(i) => err(format!(
+                "{} gives \"{}\" = {}: the parameters and inputs lead to a non-finite value",
+                when(),
+                self.defs[i].name,
+                self.cur.values.reals[i]
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// Check value references for a get/set of the given base type; return them as indices.
+    fn check_vrs(
+        &self,
+        vrs: &[sys::fmi2ValueReference],
+        ty: fn(&Start) -> bool,
+        ty_name: &str,
+    ) -> Result<(), Fail> {
+        for &vr in vrs {
+            let Some(d) = self.defs.get(vr as usize) else {
+                return err(format!(
+                    "unknown value reference {vr} (this FMU has 0..{})",
+                    self.defs.len()
+                ));
+            };
+            if !ty(&d.start) {
+                return err(format!(
+                    "value reference {vr} (\"{}\") is not of type {ty_name}",
+                    d.name
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_settable(&self, vrs: &[sys::fmi2ValueReference]) -> Result<(), Fail> {
+        let Some(phase) = self.phase() else {
+            return err(format!(
+                "variables cannot be set in state {:?}",
+                self.cur.state
+            ));
+        };
+        for &vr in vrs {
+            let d = &self.defs[vr as usize];
+            if !d.settable_in(phase) {
+                return err(format!(
+                    "\"{}\" (causality {:?}, variability {:?}) cannot be set in state {:?}",
+                    d.name, d.causality, d.variability, self.cur.state
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_range(&self, vr: u32, x: f64) -> Result<(), Fail> {
+        let d = &self.defs[vr as usize];
+        if let Some(m) = d.min.filter(|m| x < *m) {
+            return err(format!("\"{}\" = {x} is below its minimum {m}", d.name));
+        }
+        if let Some(m) = d.max.filter(|m| x > *m) {
+            return err(format!("\"{}\" = {x} is above its maximum {m}", d.name));
+        }
+        Ok(())
+    }
+
+    fn after_set(&mut self) {
+        self.cur.dirty = true;
+    }
+}

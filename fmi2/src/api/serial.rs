@@ -1,0 +1,145 @@
+//! The byte layout of a serialized FMU state, and the checks a restored state must pass.
+
+use super::{Fail, SERIAL_TAG, SERIAL_VERSION, Snapshot, err};
+use crate::Model;
+use crate::logger::Status;
+use crate::state::State;
+use crate::vars::{Start, Variables};
+
+pub(super) fn payload_digest(payload: &[u8]) -> [u8; 32] {
+    use sha2::Digest;
+    sha2::Sha256::digest(payload).into()
+}
+
+/// The serialized bytes of a snapshot: tag, layout version, GUID, payload length, SHA-256 of the
+/// payload, payload.
+pub(super) fn encode<M: Model>(guid: &str, snap: &Snapshot<M>) -> Result<Vec<u8>, Fail> {
+    let payload =
+        postcard::to_allocvec(snap).or_else(|e| err(format!("cannot serialize state: {e}")))?;
+    let mut out = Vec::with_capacity(payload.len() + 96);
+    out.extend_from_slice(SERIAL_TAG);
+    out.extend_from_slice(&SERIAL_VERSION.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&payload_digest(&payload));
+    out.extend_from_slice(&payload);
+    Ok(out)
+}
+
+pub(super) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, Fail> {
+    let mut at = 0usize;
+    let mut take = |n: usize, what: &str| -> Result<&[u8], Fail> {
+        let s = bytes.get(at..at.saturating_add(n)).ok_or_else(|| {
+            Fail(
+                Status::Error,
+                format!("serialized state ends inside the {what}"),
+            )
+        })?;
+        at += n;
+        Ok(s)
+    };
+    if take(8, "tag")? != SERIAL_TAG {
+        return err("serialized state does not start with the FMI2RSST tag");
+    }
+    let mut u32b = [0u8; 4];
+    u32b.copy_from_slice(take(4, "version")?);
+    let version = u32::from_le_bytes(u32b);
+    if version != SERIAL_VERSION {
+        return err(format!(
+            "serialized state has layout version {version}, this FMU reads version {SERIAL_VERSION}"
+        ));
+    }
+    u32b.copy_from_slice(take(4, "GUID length")?);
+    let glen = u32::from_le_bytes(u32b) as usize;
+    let g = take(glen, "GUID")?;
+    if g != guid.as_bytes() {
+        return err(format!(
+            "serialized state belongs to GUID \"{}\", this FMU is \"{guid}\"",
+            String::from_utf8_lossy(g)
+        ));
+    }
+    let mut u64b = [0u8; 8];
+    u64b.copy_from_slice(take(8, "payload length")?);
+    let plen = usize::try_from(u64::from_le_bytes(u64b)).unwrap_or(usize::MAX);
+    let mut digest = [0u8; 32];
+    digest.copy_from_slice(take(32, "checksum")?);
+    let payload = take(plen, "payload")?;
+    // Bytes after the payload are ignored: a host may pass the (larger) buffer it serialized into.
+    if payload_digest(payload) != digest {
+        return err(
+            "serialized state is corrupted: its SHA-256 checksum does not match the payload",
+        );
+    }
+    let snap: Snapshot<M> = postcard::from_bytes(payload)
+        .or_else(|e| err(format!("serialized state payload is malformed: {e}")))?;
+    let n = M::Var::ALL.len();
+    let v = &snap.values;
+    if v.reals.len() != n || v.integers.len() != n || v.booleans.len() != n || v.strings.len() != n
+    {
+        return err(format!(
+            "serialized state holds {} variables, this FMU has {n}",
+            v.reals.len()
+        ));
+    }
+    // A well-formed state must also be one the FMU could have been in: finite values and times,
+    // and whatever the model checks of its own state (a quaternion's norm, say).
+    if let Some(i) = v.reals.iter().position(|x| !x.is_finite()) {
+        return err(format!(
+            "serialized state holds a non-finite value for \"{}\"",
+            M::Var::ALL[i].def().name
+        ));
+    }
+    let times = [
+        ("time", snap.time),
+        ("start time", snap.start_time),
+        ("last successful time", snap.last_successful_time),
+        ("stop time", snap.stop_time.unwrap_or(0.0)),
+        ("tolerance", snap.tolerance.unwrap_or(0.0)),
+    ];
+    if let Some((what, x)) = times.iter().find(|(_, x)| !x.is_finite()) {
+        return err(format!("serialized state holds a non-finite {what} ({x})"));
+    }
+    // The clock runs from fmi2ExitInitializationMode on; before that only the stop is checked.
+    let stepping = matches!(
+        snap.state,
+        State::StepComplete | State::StepFailed | State::Terminated
+    );
+    let ordered =
+        snap.start_time <= snap.last_successful_time && snap.last_successful_time <= snap.time;
+    if (stepping && !ordered) || snap.stop_time.is_some_and(|s| s < snap.start_time) {
+        return err(format!(
+            "serialized state holds times out of order (start {}, last successful {}, now {}, stop {:?})",
+            snap.start_time, snap.last_successful_time, snap.time, snap.stop_time
+        ));
+    }
+    if matches!(
+        snap.state,
+        State::Fatal | State::StepInProgress | State::StepCanceled
+    ) {
+        return err(format!(
+            "serialized state is in state {:?}, which no saved state can be in",
+            snap.state
+        ));
+    }
+    for (k, var) in M::Var::ALL.iter().enumerate() {
+        let d = var.def();
+        let x = match d.start {
+            Start::Real(_) => v.reals[k],
+            Start::Integer(_) => f64::from(v.integers[k]),
+            _ => continue,
+        };
+        if d.min.is_some_and(|m| x < m) || d.max.is_some_and(|m| x > m) {
+            return err(format!(
+                "serialized state holds \"{}\" = {x}, outside [{:?}, {:?}]",
+                d.name, d.min, d.max
+            ));
+        }
+    }
+    snap.model.check_state().or_else(|e| {
+        err(format!(
+            "serialized state is not a valid state of this model: {e}"
+        ))
+    })?;
+    Ok(snap)
+}

@@ -1,0 +1,211 @@
+//! fmi2Get*/fmi2Set* for the four base types: value references, types, causality and variability,
+//! ranges and finiteness checked before anything is read or written.
+
+use super::boundary::{host_str, slice, slice_mut, with_instance};
+use super::{Fail, Instance, err};
+use crate::logger::Status;
+use crate::state::Func;
+use crate::vars::{Start, to_cstring};
+use crate::{Model, sys};
+
+pub(super) fn is_real(s: &Start) -> bool {
+    matches!(s, Start::Real(_))
+}
+pub(super) fn is_integer(s: &Start) -> bool {
+    matches!(s, Start::Integer(_))
+}
+pub(super) fn is_boolean(s: &Start) -> bool {
+    matches!(s, Start::Boolean(_))
+}
+pub(super) fn is_string(s: &Start) -> bool {
+    matches!(s, Start::String(_))
+}
+
+/// No getter returns fmi2OK with a non-finite Real (issue 18), from any state (fmi2GetReal is also
+/// allowed after an error, for diagnosis).
+pub(super) fn reals_finite<M: Model>(
+    inst: &Instance<M>,
+    vrs: &[sys::fmi2ValueReference],
+) -> Result<(), Fail> {
+    match vrs
+        .iter()
+        .find(|&&r| !inst.cur.values.reals[r as usize].is_finite())
+    {
+        Some(&r) => err(format!(
+            "\"{}\" is {}: no finite value to return (state {:?})",
+            inst.defs[r as usize].name, inst.cur.values.reals[r as usize], inst.cur.state
+        )),
+        None => Ok(()),
+    }
+}
+
+pub(super) fn nothing_to_check<M: Model>(
+    _: &Instance<M>,
+    _: &[sys::fmi2ValueReference],
+) -> Result<(), Fail> {
+    Ok(())
+}
+
+macro_rules! getter {
+    ($(#[$doc:meta])* $name:ident, $func:expr, $cty:ty, $check:ident, $check_out:ident, $tyname:literal, |$inst:ident, $i:ident| $read:expr) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// `vr` and `value` must hold `nvr` elements.
+        pub unsafe fn $name<M: Model>(
+            c: sys::fmi2Component,
+            vr: *const sys::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $cty,
+        ) -> sys::fmi2Status {
+            with_instance::<M>(c, $func, |$inst| {
+                // SAFETY: `vr` and `value` are null or hold `nvr` elements (the contract above).
+                let vrs = unsafe { slice(vr, nvr) }?;
+                // SAFETY: as above; the host's output array does not overlap the value references.
+                let out = unsafe { slice_mut(value, nvr) }?;
+                $inst.check_vrs(vrs, $check, $tyname)?;
+                $inst.refresh_initial()?;
+                for (o, &r) in out.iter_mut().zip(vrs) {
+                    let $i = r as usize;
+                    *o = $read;
+                }
+                $check_out(&$inst, vrs)?;
+                Ok(Status::Ok)
+            })
+        }
+    };
+}
+
+getter!(
+    /// fmi2GetReal.
+    get_real, Func::GetReal, f64, is_real, reals_finite, "Real", |inst, i| inst.cur.values.reals[i]
+);
+getter!(
+    /// fmi2GetInteger.
+    get_integer, Func::GetInteger, sys::fmi2Integer, is_integer, nothing_to_check, "Integer", |inst, i| inst.cur.values.integers[i]
+);
+getter!(
+    /// fmi2GetBoolean.
+    get_boolean, Func::GetBoolean, sys::fmi2Boolean, is_boolean, nothing_to_check, "Boolean", |inst, i| sys::fmi2Boolean::from(inst.cur.values.booleans[i])
+);
+getter!(
+    /// fmi2GetString: the pointers stay valid until the next call that sets a string or frees the instance.
+    get_string, Func::GetString, sys::fmi2String, is_string, nothing_to_check, "String", |inst, i| inst.cur.values.strings[i].as_ptr()
+);
+
+/// fmi2SetReal: refuses non-finite values, values outside [min, max] and variables that cannot be set
+/// in the current state, before anything is changed.
+///
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+pub unsafe fn set_real<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::SetReal, |inst| {
+        // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
+        let vrs = unsafe { slice(vr, nvr) }?;
+        // SAFETY: as above.
+        let vals = unsafe { slice(value, nvr) }?;
+        inst.check_vrs(vrs, is_real, "Real")?;
+        inst.check_settable(vrs)?;
+        for (&r, &x) in vrs.iter().zip(vals) {
+            if !x.is_finite() {
+                let name = inst.defs[r as usize].name;
+                return err(format!("\"{name}\" = {x}: non-finite values are refused"));
+            }
+            inst.check_range(r, x)?;
+        }
+        for (&r, &x) in vrs.iter().zip(vals) {
+            inst.cur.values.reals[r as usize] = x;
+        }
+        inst.after_set();
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2SetInteger.
+///
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+pub unsafe fn set_integer<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const sys::fmi2Integer,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::SetInteger, |inst| {
+        // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
+        let vrs = unsafe { slice(vr, nvr) }?;
+        // SAFETY: as above.
+        let vals = unsafe { slice(value, nvr) }?;
+        inst.check_vrs(vrs, is_integer, "Integer")?;
+        inst.check_settable(vrs)?;
+        for (&r, &x) in vrs.iter().zip(vals) {
+            inst.check_range(r, f64::from(x))?;
+        }
+        for (&r, &x) in vrs.iter().zip(vals) {
+            inst.cur.values.integers[r as usize] = x;
+        }
+        inst.after_set();
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2SetBoolean (any non-zero value is true).
+///
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements.
+pub unsafe fn set_boolean<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const sys::fmi2Boolean,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::SetBoolean, |inst| {
+        // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
+        let vrs = unsafe { slice(vr, nvr) }?;
+        // SAFETY: as above.
+        let vals = unsafe { slice(value, nvr) }?;
+        inst.check_vrs(vrs, is_boolean, "Boolean")?;
+        inst.check_settable(vrs)?;
+        for (&r, &x) in vrs.iter().zip(vals) {
+            inst.cur.values.booleans[r as usize] = x != 0;
+        }
+        inst.after_set();
+        Ok(Status::Ok)
+    })
+}
+
+/// fmi2SetString (the strings are copied).
+///
+/// # Safety
+/// `vr` and `value` must hold `nvr` elements, each string
+/// NUL-terminated.
+pub unsafe fn set_string<M: Model>(
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, Func::SetString, |inst| {
+        // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
+        let vrs = unsafe { slice(vr, nvr) }?;
+        // SAFETY: as above.
+        let vals = unsafe { slice(value, nvr) }?;
+        inst.check_vrs(vrs, is_string, "String")?;
+        inst.check_settable(vrs)?;
+        let mut copies = Vec::with_capacity(nvr);
+        for (i, &p) in vals.iter().enumerate() {
+            // SAFETY: each string is null or NUL-terminated (this function's contract).
+            copies.push(to_cstring(unsafe { host_str(p, &format!("value[{i}]")) }?));
+        }
+        for (&r, s) in vrs.iter().zip(copies) {
+            inst.cur.values.strings[r as usize] = s;
+        }
+        inst.after_set();
+        Ok(Status::Ok)
+    })
+}
