@@ -9,6 +9,8 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== cargo doc (warnings denied: broken links, missing docs)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
 cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller
 cargo build --quiet --release -p cosim

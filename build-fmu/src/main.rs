@@ -29,6 +29,23 @@ struct Cli {
     /// Build with the dev profile instead of release (faster to build, slower to run).
     #[arg(long)]
     debug: bool,
+    /// The system file whose SSP is written beside the FMUs (default: the workspace's
+    /// examples/systems/case1.toml, written when every FMU it names was packaged).
+    #[arg(long)]
+    system: Option<PathBuf>,
+    /// Name of the SSP archive and of its system.
+    #[arg(long, default_value = "HauvSystem")]
+    ssp_name: String,
+}
+
+/// The system file of the default SSP, relative to the workspace root.
+const DEFAULT_SYSTEM: &str = "examples/systems/case1.toml";
+
+fn workspace_root(meta: &serde_json::Value) -> Result<PathBuf> {
+    meta["workspace_root"]
+        .as_str()
+        .map(PathBuf::from)
+        .ok_or_else(|| anyhow!("`cargo metadata` gives no workspace_root"))
 }
 
 /// What `cargo metadata` says of one FMU package.
@@ -232,100 +249,91 @@ fn package(
     Ok(path)
 }
 
-/// The plant–controller contract of `interface.md`: measured signals and commands.
-const MEASURED: [&str; 13] = [
-    "x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "wx", "wy", "wz",
-];
-const COMMANDS: [&str; 4] = ["thrust", "torque_x", "torque_y", "torque_z"];
-
-/// Write `HauvSystem.ssp`: controller and plant wired by the interface contract, case 1 defaults.
-fn write_system_ssp(out: &Path) -> Result<PathBuf> {
-    use cosim::ssp::{ComponentOut, write};
-    use cosim::{Connection, Port, Value};
-    let component =
-        |name: &str, file: &str, parameters: Vec<(String, Value)>| -> Result<ComponentOut> {
+/// Write `<name>.ssp` for a system file: its instances (the FMUs of the same file names just
+/// packaged in `out`), parameters, connections and time span. The wiring is the system file's, the
+/// one the master runs; nothing of it is written here.
+fn write_system_ssp(out: &Path, system_file: &Path, name: &str) -> Result<PathBuf> {
+    use system_description::System;
+    use system_description::ssp::{ComponentOut, write};
+    let sys = System::from_toml_file(system_file)
+        .with_context(|| format!("cannot read the system file {}", system_file.display()))?;
+    let components = sys
+        .instances
+        .iter()
+        .map(|inst| {
+            let file = inst
+                .fmu
+                .file_name()
+                .ok_or_else(|| anyhow!("instance \"{}\" names no FMU file", inst.name))?;
             let fmu = out.join(file);
             let md = read_md(&fmu)?;
-            let connectors = md
-                .model_variables
-                .variables
-                .iter()
-                .filter(|v| {
-                    matches!(
-                        v.causality,
-                        model_description::Causality::Input | model_description::Causality::Output
-                    )
-                })
-                .map(|v| {
-                    let kind = if v.causality == model_description::Causality::Input {
-                        "input"
-                    } else {
-                        "output"
-                    };
-                    let ty = match v.base_type() {
-                        model_description::BaseType::Real => "Real",
-                        model_description::BaseType::Boolean => "Boolean",
-                        model_description::BaseType::String => "String",
-                        _ => "Integer",
-                    };
-                    (v.name.clone(), kind.to_string(), ty.to_string())
-                })
-                .collect();
             Ok(ComponentOut {
-                name: name.into(),
+                name: inst.name.clone(),
                 fmu,
-                connectors,
-                parameters,
+                connectors: connectors(&md),
+                parameters: inst
+                    .parameters
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect(),
             })
-        };
-    let controller = component(
-        "controller",
-        "HauvController.fmu",
-        vec![
-            ("algorithm".into(), Value::Integer(1)),
-            ("trajectory".into(), Value::Integer(1)),
-        ],
-    )?;
-    let plant = component(
-        "plant",
-        "HauvPlant.fmu",
-        vec![
-            ("x0".into(), Value::Real(2.5)),
-            ("y0".into(), Value::Real(0.5)),
-            ("z0".into(), Value::Real(-5.5)),
-        ],
-    )?;
-    let port = |i: &str, v: &str| Port {
-        instance: i.into(),
-        variable: v.into(),
-    };
-    let mut connections: Vec<Connection> = MEASURED
-        .iter()
-        .map(|v| Connection {
-            from: port("plant", v),
-            to: port("controller", v),
         })
-        .collect();
-    connections.extend(COMMANDS.iter().map(|v| Connection {
-        from: port("controller", v),
-        to: port("plant", v),
-    }));
-    let path = out.join("HauvSystem.ssp");
+        .collect::<Result<Vec<_>>>()?;
+    let path = out.join(format!("{name}.ssp"));
     write(
         &path,
-        "HauvSystem",
-        &[controller, plant],
-        &connections,
-        0.0,
-        50.0,
+        name,
+        &components,
+        &sys.connections,
+        sys.start,
+        sys.stop,
     )
     .with_context(|| format!("cannot write {}", path.display()))?;
     println!(
-        "wrote {} (controller + plant, {} connections, case 1 defaults)",
+        "wrote {} ({}, {} connections, from {})",
         path.display(),
-        connections.len()
+        sys.instances
+            .iter()
+            .map(|i| i.name.as_str())
+            .collect::<Vec<_>>()
+            .join(" + "),
+        sys.connections.len(),
+        system_file.display()
     );
     Ok(path)
+}
+
+/// The SSP connectors of an FMU: its inputs and outputs as (name, kind, type).
+fn connectors(md: &ModelDescription) -> Vec<(String, String, String)> {
+    use model_description::{BaseType, Causality};
+    md.model_variables
+        .variables
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Input | Causality::Output))
+        .map(|v| {
+            let kind = if v.causality == Causality::Input {
+                "input"
+            } else {
+                "output"
+            };
+            let ty = match v.base_type() {
+                BaseType::Real => "Real",
+                BaseType::Boolean => "Boolean",
+                BaseType::String => "String",
+                _ => "Integer",
+            };
+            (v.name.clone(), kind.to_string(), ty.to_string())
+        })
+        .collect()
+}
+
+/// Whether every FMU a system file names has been packaged into `out`.
+fn system_fmus_present(out: &Path, system_file: &Path) -> bool {
+    system_description::System::from_toml_file(system_file).is_ok_and(|sys| {
+        sys.instances
+            .iter()
+            .all(|i| i.fmu.file_name().is_some_and(|f| out.join(f).is_file()))
+    })
 }
 
 fn read_md(fmu: &Path) -> Result<ModelDescription> {
@@ -372,13 +380,12 @@ fn run(cli: Cli) -> Result<()> {
     for p in &pkgs {
         package(p, &bin_dir, &cli.out, &date, unix)?;
     }
-    if pkgs
-        .iter()
-        .any(|p| p.name == "fmu-plant" || p.name == "fmu-controller")
-        && cli.out.join("HauvPlant.fmu").is_file()
-        && cli.out.join("HauvController.fmu").is_file()
-    {
-        write_system_ssp(&cli.out)?;
+    let system_file = match &cli.system {
+        Some(f) => f.clone(),
+        None => workspace_root(&meta)?.join(DEFAULT_SYSTEM),
+    };
+    if cli.system.is_some() || system_fmus_present(&cli.out, &system_file) {
+        write_system_ssp(&cli.out, &system_file, &cli.ssp_name)?;
     }
     Ok(())
 }

@@ -8,6 +8,7 @@
 //!
 //! Each works on the controller's nominal model ([`Nominal`]: the plant's structure with the spec's
 //! mismatch of added mass, damping and volume). [`sim`] closes the loop with the `dynamics` plant.
+#![forbid(unsafe_code)]
 
 pub mod controller;
 pub mod params;

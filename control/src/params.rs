@@ -1,5 +1,5 @@
 //! Controller gains, limits and the nominal model (spec §8 "model mismatch", §9–12; all values
-//! [RECON] stand-ins for the paper's lost Table 1).
+//! \[RECON\] stand-ins for the paper's lost Table 1).
 
 use crate::controller::{quat_conj, quat_mul};
 use crate::trajectory::ShaperGains;
@@ -14,7 +14,7 @@ pub enum Algorithm {
     Proposed,
     /// 2: the same with the disturbance observers removed from the laws (they still run, for plots).
     NoObserver,
-    /// 3: the PID–PD baseline [16].
+    /// 3: the PID–PD baseline \[16\].
     Baseline,
 }
 
@@ -81,9 +81,9 @@ pub struct Gains {
     pub torque_max: [f64; 3],
     /// Limit on the total tilt of the desired thrust direction, rad (§10, revised).
     pub tilt_max: f64,
-    /// Limit on the total tilt fully underwater, rad (blended with `tilt_max` by λ) [RECON].
+    /// Limit on the total tilt fully underwater, rad (blended with `tilt_max` by λ) \[RECON\].
     pub tilt_max_water: f64,
-    /// Factors on Kp0 and Kd fully underwater (blended with 1 by λ) [RECON].
+    /// Factors on Kp0 and Kd fully underwater (blended with 1 by λ) \[RECON\].
     pub water_attitude_gain: [f64; 2],
     /// Floor U_z,min on the vertical component of the virtual force, N (§10, revised).
     pub uz_min: f64,

@@ -58,7 +58,7 @@ impl Default for ShaperGains {
     }
 }
 
-/// Shapes an external reference into one the vehicle can follow [RECON].
+/// Shapes an external reference into one the vehicle can follow \[RECON\].
 ///
 /// The shaped reference (p_f, v_f, a_f) starts on the given reference when the vehicle is within
 /// the capture distance of it, else where the vehicle is, at its velocity; it follows the given

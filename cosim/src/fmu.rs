@@ -350,9 +350,16 @@ impl Instance {
     }
     /// fmi2GetReal.
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
-        debug_assert_eq!(vr.len(), out.len());
+        if vr.len() != out.len() {
+            return Err(crate::slave::length_mismatch(
+                &self.name,
+                "fmi2GetReal",
+                vr.len(),
+                out.len(),
+            ));
+        }
         self.counts.get += 1;
-        // SAFETY: arrays of equal length.
+        // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s = unsafe {
             (self.fmu.api.fmi2GetReal)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
         };
@@ -360,15 +367,31 @@ impl Instance {
     }
     /// fmi2SetReal.
     pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<(), Error> {
+        if vr.len() != v.len() {
+            return Err(crate::slave::length_mismatch(
+                &self.name,
+                "fmi2SetReal",
+                vr.len(),
+                v.len(),
+            ));
+        }
         self.counts.set += 1;
-        // SAFETY: arrays of equal length.
+        // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s = unsafe { (self.fmu.api.fmi2SetReal)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetReal", s)
     }
     /// fmi2GetInteger.
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        if vr.len() != out.len() {
+            return Err(crate::slave::length_mismatch(
+                &self.name,
+                "fmi2GetInteger",
+                vr.len(),
+                out.len(),
+            ));
+        }
         self.counts.get += 1;
-        // SAFETY: arrays of equal length.
+        // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s = unsafe {
             (self.fmu.api.fmi2GetInteger)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
         };
@@ -376,16 +399,32 @@ impl Instance {
     }
     /// fmi2SetInteger.
     pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<(), Error> {
+        if vr.len() != v.len() {
+            return Err(crate::slave::length_mismatch(
+                &self.name,
+                "fmi2SetInteger",
+                vr.len(),
+                v.len(),
+            ));
+        }
         self.counts.set += 1;
-        // SAFETY: arrays of equal length.
+        // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s =
             unsafe { (self.fmu.api.fmi2SetInteger)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetInteger", s)
     }
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        if vr.len() != out.len() {
+            return Err(crate::slave::length_mismatch(
+                &self.name,
+                "fmi2GetBoolean",
+                vr.len(),
+                out.len(),
+            ));
+        }
         self.counts.get += 1;
-        // SAFETY: arrays of equal length.
+        // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s = unsafe {
             (self.fmu.api.fmi2GetBoolean)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
         };
@@ -393,8 +432,16 @@ impl Instance {
     }
     /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vr: &[u32], v: &[i32]) -> Result<(), Error> {
+        if vr.len() != v.len() {
+            return Err(crate::slave::length_mismatch(
+                &self.name,
+                "fmi2SetBoolean",
+                vr.len(),
+                v.len(),
+            ));
+        }
         self.counts.set += 1;
-        // SAFETY: arrays of equal length.
+        // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s =
             unsafe { (self.fmu.api.fmi2SetBoolean)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetBoolean", s)

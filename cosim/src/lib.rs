@@ -9,15 +9,22 @@
 //!   Jacobi or Gauss–Seidel coupling and record CSV;
 //! - [`sweep`]: run N variants of a system in parallel.
 
-pub mod archive;
+pub mod coupling;
 pub mod execution;
 pub mod fmu;
-pub mod ssp;
+pub mod observer;
+pub mod plan;
+pub mod slave;
 pub mod sweep;
-pub mod system;
+pub mod time;
 
-pub use execution::{Outcome, Plan, RunOptions, open_fmus, plan};
+pub use system_description::{archive, ssp, system};
+
+pub use execution::{Outcome, Plan, RunOptions};
 pub use fmu::{Fmu, Instance};
+pub use observer::{CsvWriter, LastValues, Observer};
+pub use plan::{open_fmus, plan};
+pub use slave::Slave;
 pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
 
 use std::path::PathBuf;
@@ -91,6 +98,16 @@ pub enum Error {
     /// Input/output.
     #[error("{0}")]
     Io(String),
+}
+
+impl From<system_description::Error> for Error {
+    fn from(e: system_description::Error) -> Error {
+        match e {
+            system_description::Error::Archive { path, reason } => Error::Archive { path, reason },
+            system_description::Error::System(m) => Error::System(m),
+            system_description::Error::Io(m) => Error::Io(m),
+        }
+    }
 }
 
 impl Error {

@@ -5,7 +5,9 @@
 //! 4 a bad or unloadable FMU/SSP archive; 5 an input/output error.
 
 use clap::{Parser, Subcommand};
-use cosim::{Algorithm, Error, RunOptions, System, open_fmus, plan};
+use cosim::{
+    Algorithm, CsvWriter, Error, LastValues, Observer, RunOptions, System, open_fmus, plan,
+};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -109,6 +111,59 @@ fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
     Ok((sys, keep))
 }
 
+/// A progress bar on stderr, shown when the run takes more than a second (and stderr is a
+/// terminal), redrawn at most five times a second.
+struct Progress {
+    enabled: bool,
+    started: Instant,
+    last: Instant,
+    shown: bool,
+}
+
+impl Progress {
+    fn new(enabled: bool) -> Progress {
+        Progress {
+            enabled,
+            started: Instant::now(),
+            last: Instant::now(),
+            shown: false,
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn wants_rows(&self) -> bool {
+        false
+    }
+    fn row(&mut self, _: f64, _: &[f64]) -> Result<(), Error> {
+        Ok(())
+    }
+    fn progress(&mut self, done: u64, total: u64, time: f64) {
+        if !self.enabled
+            || self.started.elapsed() < Duration::from_secs(1)
+            || self.last.elapsed() < Duration::from_millis(200)
+        {
+            return;
+        }
+        self.last = Instant::now();
+        self.shown = true;
+        let frac = done as f64 / total.max(1) as f64;
+        let bar = ((frac * 30.0) as usize).min(30);
+        eprint!(
+            "\r[{}{}] {:5.1}% t = {time:.3} s",
+            "=".repeat(bar),
+            " ".repeat(30 - bar),
+            100.0 * frac
+        );
+    }
+    fn finish(&mut self) -> Result<(), Error> {
+        if self.shown {
+            eprintln!();
+        }
+        Ok(())
+    }
+}
+
 fn summary_line(name: &str, counts: &cosim::fmu::Counts) -> String {
     format!(
         "  {name}: {} doStep, {} get, {} set",
@@ -154,25 +209,30 @@ fn run(cli: Cli) -> Result<(), Error> {
                 eprintln!("warning: {w}");
             }
             let out = output.or(sys.output.clone());
-            let mut file = match &out {
+            let mut csv = match &out {
                 Some(path) => {
                     if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
                         std::fs::create_dir_all(d)
                             .map_err(|e| Error::Io(format!("{}: {e}", d.display())))?;
                     }
-                    Some(std::io::BufWriter::new(
+                    Some(CsvWriter::new(std::io::BufWriter::new(
                         std::fs::File::create(path)
                             .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?,
-                    ))
+                    )))
                 }
                 None => None,
             };
             let opts = RunOptions {
                 deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
-                progress: std::io::stderr().is_terminal(),
                 echo_log: verbose,
             };
-            let o = p.run(file.as_mut().map(|f| f as &mut dyn std::io::Write), &opts)?;
+            let mut last = LastValues::default();
+            let mut bar = Progress::new(std::io::stderr().is_terminal());
+            let mut observers: Vec<&mut dyn Observer> = vec![&mut last, &mut bar];
+            if let Some(w) = csv.as_mut() {
+                observers.push(w);
+            }
+            let o = p.run_with(&mut observers, &opts)?;
             let sim = o.time - sys.start;
             println!(
                 "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {} rows{}",

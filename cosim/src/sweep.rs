@@ -1,7 +1,8 @@
 //! Parameter and seed sweeps: N variants of one system, run in parallel (rayon), one CSV each.
 
 use crate::Error;
-use crate::execution::{RunOptions, open_fmus, plan};
+use crate::execution::RunOptions;
+use crate::plan::{open_fmus, plan};
 use crate::system::{System, Value};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};

@@ -9,6 +9,7 @@
 //!
 //! Conventions ([`kinematics`]): {E} z up, origin on the calm surface; {B} at the CG, z_b towards the
 //! rotors; quaternion scalar first, body → inertial; ZYX Euler angles. SI units throughout.
+#![forbid(unsafe_code)]
 
 pub mod environment;
 pub mod kinematics;

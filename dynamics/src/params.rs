@@ -1,6 +1,6 @@
 //! Parameters of the vehicle and its environment, with units and provenance.
 //!
-//! `[FOUND]`: the quantity (not the number) appears in the paper's text; `[RECON]`: the value, and
+//! `\[FOUND\]`: the quantity (not the number) appears in the paper's text; `\[RECON\]`: the value, and
 //! often the form, is the spec's reconstruction (`paper-model.md`), because the paper's tables were
 //! lost. Every default is the spec's (§7.5 and §8).
 
@@ -17,7 +17,7 @@ pub enum SwitchingForm {
     Linear,
 }
 
-/// Rigid body, hydrodynamics and actuation of the vehicle (spec §5, §6, §8; all values [RECON]).
+/// Rigid body, hydrodynamics and actuation of the vehicle (spec §5, §6, §8; all values \[RECON\]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Vehicle {
     /// Dry mass m, kg [FOUND symbol; RECON 2.6].
@@ -90,7 +90,7 @@ pub struct WaveComponent {
     pub phase: f64,
 }
 
-/// Wind, current, waves and the lumped uncertainty (spec §7; all values [RECON] stand-ins for
+/// Wind, current, waves and the lumped uncertainty (spec §7; all values \[RECON\] stand-ins for
 /// the paper's lost Table A1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Environment {
@@ -102,19 +102,19 @@ pub struct Environment {
     pub gravity: f64,
     /// Mean wind V̄_w in {E}, m/s [FOUND mean + pulsating; RECON [4, 3, 0]].
     pub wind_mean: [f64; 3],
-    /// Gust amplitudes a_j, m/s [RECON].
+    /// Gust amplitudes a_j, m/s \[RECON\].
     pub gust_amplitude: [f64; 3],
-    /// Gust frequencies Ω_j, rad/s [RECON].
+    /// Gust frequencies Ω_j, rad/s \[RECON\].
     pub gust_omega: [f64; 3],
-    /// Gust phases along x, rad [RECON].
+    /// Gust phases along x, rad \[RECON\].
     pub gust_phase_x: [f64; 3],
-    /// Gust phases along y, rad [RECON].
+    /// Gust phases along y, rad \[RECON\].
     pub gust_phase_y: [f64; 3],
     /// Wind damping coefficients K_w (body x, y, z), N·s²/m² [FOUND name; RECON ½ρ_a C_d A].
     pub k_wind: [f64; 3],
     /// Uniform ocean current V_c in {E}, m/s [FOUND; RECON [0.3, 0.2, 0]].
     pub current: [f64; 3],
-    /// Current load coefficients K_c (body x, y, z), N·s²/m² [RECON].
+    /// Current load coefficients K_c (body x, y, z), N·s²/m² \[RECON\].
     pub k_current: [f64; 3],
     /// Wave components travelling along +x [FOUND sum of N components; RECON one: 0.15 m, 1.5 rad/s].
     pub waves_x: Vec<WaveComponent>,
@@ -130,9 +130,9 @@ pub struct Environment {
     pub c_dz: f64,
     /// Uncertainty sine amplitudes a_i (3 forces N, 3 torques N·m) [FOUND random function; RECON].
     pub uncertainty_amplitude: [f64; 6],
-    /// Uncertainty sine frequencies Ω_i, rad/s [RECON].
+    /// Uncertainty sine frequencies Ω_i, rad/s \[RECON\].
     pub uncertainty_omega: [f64; 6],
-    /// Uncertainty noise amplitudes b_i (N, N·m) [RECON].
+    /// Uncertainty noise amplitudes b_i (N, N·m) \[RECON\].
     pub uncertainty_noise: [f64; 6],
     /// Rate at which the noise n_i(t) is drawn, Hz (linear interpolation between draws) [RECON 10].
     pub noise_rate: f64,

@@ -244,7 +244,7 @@ pub fn rk4_step(prm: &Params, s: &State, u: &Input, t: f64, h: f64) -> State {
     rk4_step_with(prm, s, u, [t, tm, t1], h, &tl)
 }
 
-/// RK4 over [t[0], t[2]] (midpoint t[1]; passed in so a caller can keep times on its own grid) with
+/// RK4 over [t\[0\], t\[2\]] (midpoint t\[1\]; passed in so a caller can keep times on its own grid) with
 /// the time-only loads at the three times given.
 fn rk4_step_with(
     prm: &Params,

@@ -6,6 +6,7 @@
 //! XML schema cannot express: the legal causality/variability/initial combinations, start-value rules,
 //! unit references and the `ModelStructure` sets. Element and attribute names follow
 //! `fmi2ModelDescription.xsd` exactly; field order is the schema's element order.
+#![forbid(unsafe_code)]
 
 mod validate;
 

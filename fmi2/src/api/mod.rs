@@ -4,10 +4,10 @@
 //! standard's name. Every function here takes raw pointers from the host, checks them, and runs its
 //! body inside `catch_unwind`. The module is split by role:
 //! - this file: the instance and snapshot types and the checks an instance makes on its values;
-//! - [`registry`]: live handles (never-reused tokens);
-//! - [`boundary`]: the entry of every call (lookup, state table, `catch_unwind`, logging) and the
+//! - `registry`: live handles (never-reused tokens);
+//! - `boundary`: the entry of every call (lookup, state table, `catch_unwind`, logging) and the
 //!   only readers of host memory;
-//! - [`lifecycle`], [`values`], [`fmu_state`] (with its byte layout in [`serial`]) and [`step`]: the
+//! - `lifecycle`, `values`, `fmu_state` (with its byte layout in `serial`) and `step`: the
 //!   functions of the standard, grouped as in its section 2.1 and 4.2.
 
 mod boundary;
@@ -38,7 +38,7 @@ pub(super) const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 
 /// Header of a serialized FMU state.
 pub(super) const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
-/// Version of the serialized layout; bump when [`Snapshot`] changes. Version 2 added the SHA-256 of
+/// Version of the serialized layout; bump when `Snapshot` changes. Version 2 added the SHA-256 of
 /// the payload to the header (issue 18).
 pub const SERIAL_VERSION: u32 = 2;
 

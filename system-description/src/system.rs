@@ -124,7 +124,7 @@ pub struct System {
     pub step: f64,
     /// Coupling scheme.
     pub algorithm: Algorithm,
-    /// Gauss–Seidel order (instance names); default: see [`crate::execution::gauss_seidel_order`].
+    /// Gauss–Seidel order (instance names); default: the master's topological order of the connections.
     pub order: Option<Vec<String>>,
     /// Variables to record (all outputs of all instances when empty).
     pub record: Vec<Port>,

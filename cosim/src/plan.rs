@@ -1,0 +1,440 @@
+//! Checking a system against its FMUs and building the [`Plan`] that runs it.
+
+use crate::Error;
+use crate::coupling::Transfer;
+use crate::execution::{Plan, Recorder};
+use crate::fmu::Fmu;
+use crate::system::{Port, System, Value};
+use crate::time::Grid;
+use model_description::{BaseType, Causality, Initial, ScalarVariable, Variability, VariableKind};
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Open every FMU a system uses, once each.
+pub fn open_fmus(sys: &System) -> Result<HashMap<PathBuf, Arc<Fmu>>, Error> {
+    let mut out = HashMap::new();
+    for i in &sys.instances {
+        if !out.contains_key(&i.fmu) {
+            if !i.fmu.is_file() {
+                return Err(Error::System(format!(
+                    "instance \"{}\": the FMU {} does not exist",
+                    i.name,
+                    i.fmu.display()
+                )));
+            }
+            out.insert(i.fmu.clone(), Fmu::open(&i.fmu)?);
+        }
+    }
+    Ok(out)
+}
+
+fn var<'a>(fmu: &'a Fmu, port: &Port) -> Result<&'a ScalarVariable, Error> {
+    fmu.md
+        .model_variables
+        .variables
+        .iter()
+        .find(|v| v.name == port.variable)
+        .ok_or_else(|| {
+            Error::System(format!(
+                "{port}: {} ({}) has no variable \"{}\"",
+                port.instance,
+                fmu.path.display(),
+                port.variable
+            ))
+        })
+}
+
+fn api_type(b: BaseType) -> BaseType {
+    if b == BaseType::Enumeration {
+        BaseType::Integer
+    } else {
+        b
+    }
+}
+
+/// A variable of an instance: (instance index, value reference).
+type VarRef = (usize, u32);
+/// Connections grouped by (source, destination, type): source and destination value references.
+type Groups = BTreeMap<(usize, usize, u8), (Vec<u32>, Vec<u32>, BaseType)>;
+
+/// A parameter or start value to set before initialization: value reference, type, value, name.
+pub(crate) type Assignment = (u32, BaseType, Value, String);
+
+/// Gauss–Seidel order: `order` if the system gives one; otherwise a topological order of the
+/// connection graph (an instance after those it reads from), ties and cycles broken by declaration
+/// order. For the HAUV loop plant ⇄ controller this is the order of the file.
+pub fn gauss_seidel_order(sys: &System) -> Vec<usize> {
+    let idx = sys.instance_index();
+    if let Some(o) = &sys.order {
+        return o
+            .iter()
+            .filter_map(|n| idx.get(n.as_str()).copied())
+            .collect();
+    }
+    let n = sys.instances.len();
+    let mut preds = vec![std::collections::BTreeSet::new(); n];
+    for c in &sys.connections {
+        let (a, b) = (idx[c.from.instance.as_str()], idx[c.to.instance.as_str()]);
+        if a != b {
+            preds[b].insert(a);
+        }
+    }
+    let mut done = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    while order.len() < n {
+        let next = (0..n)
+            .find(|&i| !done[i] && preds[i].iter().all(|&p| done[p]))
+            .or_else(|| (0..n).find(|&i| !done[i]));
+        let Some(i) = next else { break };
+        done[i] = true;
+        order.push(i);
+    }
+    order
+}
+
+fn value_fits(v: &ScalarVariable, val: &Value) -> bool {
+    matches!(
+        (&v.kind, val),
+        (VariableKind::Real(_), Value::Real(_) | Value::Integer(_))
+            | (
+                VariableKind::Integer(_) | VariableKind::Enumeration(_),
+                Value::Integer(_)
+            )
+            | (VariableKind::Boolean(_), Value::Boolean(_))
+            | (VariableKind::String(_), Value::String(_))
+    )
+}
+
+/// Check a system against its FMUs: every variable exists, connections go from an output to an
+/// input of the same type and unit, each input is connected at most once, every input is connected
+/// or has a start value, parameters fit their variables; possible algebraic loops through direct
+/// feedthrough are reported as warnings.
+pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Error> {
+    sys.check_shape()?;
+    let fmu_of = fmus_of(sys, fmus)?;
+    let parameters = sys
+        .instances
+        .iter()
+        .zip(&fmu_of)
+        .map(|(inst, fmu)| {
+            inst.parameters
+                .iter()
+                .map(|(name, val)| assignment(fmu, &inst.name, name, val))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (groups, edges, connected) = connections(sys, &fmu_of)?;
+    check_inputs_connected(sys, &fmu_of, &connected)?;
+    let warnings = feedthrough_cycle(&fmu_of, &edges)
+        .map(|cycle| {
+            format!(
+                "possible algebraic loop through direct feedthrough: {}",
+                cycle
+                    .iter()
+                    .map(|(i, name)| format!("{}.{name}", sys.instances[*i].name))
+                    .collect::<Vec<_>>()
+                    .join(" -> ")
+            )
+        })
+        .into_iter()
+        .collect();
+    let transfers = groups
+        .into_iter()
+        .map(|((src, dst, _), (s, d, ty))| Transfer::new(src, dst, ty, s, d))
+        .collect();
+    let (record, columns) = recorded(sys, &fmu_of)?;
+    Ok(Plan {
+        names: sys.instances.iter().map(|i| i.name.clone()).collect(),
+        recorder: Recorder::new(&record),
+        fmus: fmu_of,
+        parameters,
+        transfers,
+        order: gauss_seidel_order(sys),
+        columns,
+        warnings,
+        algorithm: sys.algorithm,
+        start: sys.start,
+        stop: sys.stop,
+        grid: Grid::new(sys.start, sys.step, sys.stop)?,
+    })
+}
+
+/// The opened FMU of every instance, in the order of the instances.
+fn fmus_of(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Vec<Arc<Fmu>>, Error> {
+    sys.instances
+        .iter()
+        .map(|i| {
+            fmus.get(&i.fmu).cloned().ok_or_else(|| {
+                Error::System(format!(
+                    "instance \"{}\": FMU {} was not opened",
+                    i.name,
+                    i.fmu.display()
+                ))
+            })
+        })
+        .collect()
+}
+
+/// A parameter or start value checked against its variable.
+fn assignment(fmu: &Fmu, instance: &str, name: &str, val: &Value) -> Result<Assignment, Error> {
+    let port = Port {
+        instance: instance.to_owned(),
+        variable: name.to_owned(),
+    };
+    let v = var(fmu, &port)?;
+    let settable = matches!(v.causality, Causality::Parameter | Causality::Input)
+        || matches!(
+            v.effective_initial(),
+            Some(Initial::Exact | Initial::Approx)
+        );
+    if !settable || v.variability == Variability::Constant {
+        return Err(Error::System(format!(
+            "{port}: cannot be given a value (causality {:?}, variability {:?})",
+            v.causality, v.variability
+        )));
+    }
+    if !value_fits(v, val) {
+        return Err(Error::System(format!(
+            "{port} = {val}: the variable is {:?}, the value is not",
+            v.base_type()
+        )));
+    }
+    Ok((
+        v.value_reference,
+        api_type(v.base_type()),
+        val.clone(),
+        name.to_owned(),
+    ))
+}
+
+/// The connections checked (output to input, same type and unit, one source per input) and grouped
+/// into transfers; also the variable-level edges and the connected inputs.
+#[allow(clippy::type_complexity)]
+fn connections(
+    sys: &System,
+    fmu_of: &[Arc<Fmu>],
+) -> Result<(Groups, Vec<(VarRef, VarRef)>, HashMap<VarRef, String>), Error> {
+    let idx = sys.instance_index();
+    let mut connected: HashMap<VarRef, String> = HashMap::new();
+    let mut groups: Groups = BTreeMap::new();
+    let mut edges: Vec<(VarRef, VarRef)> = Vec::new();
+    for c in &sys.connections {
+        let (a, b) = (idx[c.from.instance.as_str()], idx[c.to.instance.as_str()]);
+        let (vf, vt) = (var(&fmu_of[a], &c.from)?, var(&fmu_of[b], &c.to)?);
+        let ty = check_connection(c, vf, vt)?;
+        if let Some(prev) = connected.insert((b, vt.value_reference), c.from.to_string()) {
+            return Err(Error::System(format!(
+                "connection {} -> {}: {} is already connected to {prev}",
+                c.from, c.to, c.to
+            )));
+        }
+        let g = groups
+            .entry((a, b, ty as u8))
+            .or_insert_with(|| (Vec::new(), Vec::new(), ty));
+        g.0.push(vf.value_reference);
+        g.1.push(vt.value_reference);
+        edges.push(((a, vf.value_reference), (b, vt.value_reference)));
+    }
+    Ok((groups, edges, connected))
+}
+
+/// One connection: from an output to an input, of the same type and unit. Returns the type.
+fn check_connection(
+    c: &crate::system::Connection,
+    vf: &ScalarVariable,
+    vt: &ScalarVariable,
+) -> Result<BaseType, Error> {
+    let what = format!("connection {} -> {}", c.from, c.to);
+    if !matches!(
+        vf.causality,
+        Causality::Output | Causality::CalculatedParameter
+    ) {
+        return Err(Error::System(format!(
+            "{what}: {} is not an output (causality {:?})",
+            c.from, vf.causality
+        )));
+    }
+    if vt.causality != Causality::Input {
+        return Err(Error::System(format!(
+            "{what}: {} is not an input (causality {:?})",
+            c.to, vt.causality
+        )));
+    }
+    let (tf, tt) = (api_type(vf.base_type()), api_type(vt.base_type()));
+    if tf != tt {
+        return Err(Error::System(format!(
+            "{what}: type mismatch, {tf:?} -> {tt:?}"
+        )));
+    }
+    if let (Some(uf), Some(ut)) = (vf.unit(), vt.unit())
+        && uf != ut
+    {
+        return Err(Error::System(format!(
+            "{what}: unit mismatch, \"{uf}\" -> \"{ut}\""
+        )));
+    }
+    Ok(tf)
+}
+
+/// Every input is connected, has a start value or is given one.
+fn check_inputs_connected(
+    sys: &System,
+    fmu_of: &[Arc<Fmu>],
+    connected: &HashMap<VarRef, String>,
+) -> Result<(), Error> {
+    for (k, inst) in sys.instances.iter().enumerate() {
+        for v in &fmu_of[k].md.model_variables.variables {
+            if v.causality == Causality::Input
+                && !v.has_start()
+                && !connected.contains_key(&(k, v.value_reference))
+                && !inst.parameters.contains_key(&v.name)
+            {
+                return Err(Error::System(format!(
+                    "{}.{}: the input is not connected and has no start value",
+                    inst.name, v.name
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The recorded variables (the system's `record` list, or every output) and their column names.
+#[allow(clippy::type_complexity)]
+fn recorded(
+    sys: &System,
+    fmu_of: &[Arc<Fmu>],
+) -> Result<(Vec<(usize, u32, BaseType)>, Vec<String>), Error> {
+    let idx = sys.instance_index();
+    let ports: Vec<Port> = if sys.record.is_empty() {
+        sys.instances
+            .iter()
+            .zip(fmu_of)
+            .flat_map(|(inst, fmu)| {
+                fmu.md
+                    .model_variables
+                    .variables
+                    .iter()
+                    .filter(|v| v.causality == Causality::Output)
+                    .map(|v| Port {
+                        instance: inst.name.clone(),
+                        variable: v.name.clone(),
+                    })
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    } else {
+        sys.record.clone()
+    };
+    let mut record = Vec::new();
+    let mut columns = Vec::new();
+    for p in ports {
+        let k = idx[p.instance.as_str()];
+        let v = var(&fmu_of[k], &p)?;
+        let ty = api_type(v.base_type());
+        if ty == BaseType::String {
+            return Err(Error::System(format!(
+                "{p}: String variables cannot be recorded to CSV"
+            )));
+        }
+        record.push((k, v.value_reference, ty));
+        columns.push(p.to_string());
+    }
+    Ok((record, columns))
+}
+
+/// A cycle in the graph of connections plus direct-feedthrough dependencies inside instances
+/// (an output without a `dependencies` attribute is taken to depend on every input).
+fn feedthrough_cycle(
+    fmus: &[Arc<Fmu>],
+    edges: &[(VarRef, VarRef)],
+) -> Option<Vec<(usize, String)>> {
+    // Nodes: (instance, variable index).
+    let mut adj: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
+    let pos = |k: usize, vr: u32| {
+        fmus[k]
+            .md
+            .model_variables
+            .variables
+            .iter()
+            .position(|v| v.value_reference == vr && v.causality != Causality::Local)
+    };
+    for ((a, va), (b, vb)) in edges {
+        if let (Some(x), Some(y)) = (pos(*a, *va), pos(*b, *vb)) {
+            adj.entry((*a, x)).or_default().push((*b, y));
+        }
+    }
+    for (k, f) in fmus.iter().enumerate() {
+        let vars = &f.md.model_variables.variables;
+        let inputs: Vec<usize> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Input)
+            .map(|(i, _)| i)
+            .collect();
+        for u in
+            f.md.model_structure
+                .outputs
+                .iter()
+                .flat_map(|l| &l.unknowns)
+        {
+            let out = u.index as usize - 1;
+            let deps: Vec<usize> = match &u.dependencies {
+                None => inputs.clone(),
+                Some(d) => d
+                    .iter()
+                    .map(|i| *i as usize - 1)
+                    .filter(|i| inputs.contains(i))
+                    .collect(),
+            };
+            for i in deps {
+                adj.entry((k, i)).or_default().push((k, out));
+            }
+        }
+    }
+    // Depth-first search for a back edge.
+    let mut state: HashMap<(usize, usize), u8> = HashMap::new();
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    fn dfs(
+        n: (usize, usize),
+        adj: &HashMap<(usize, usize), Vec<(usize, usize)>>,
+        state: &mut HashMap<(usize, usize), u8>,
+        stack: &mut Vec<(usize, usize)>,
+    ) -> Option<Vec<(usize, usize)>> {
+        state.insert(n, 1);
+        stack.push(n);
+        for &m in adj.get(&n).map(Vec::as_slice).unwrap_or(&[]) {
+            match state.get(&m).copied().unwrap_or(0) {
+                1 => {
+                    let start = stack.iter().position(|x| *x == m).unwrap_or(0);
+                    let mut c = stack[start..].to_vec();
+                    c.push(m);
+                    return Some(c);
+                }
+                0 => {
+                    if let Some(c) = dfs(m, adj, state, stack) {
+                        return Some(c);
+                    }
+                }
+                _ => {}
+            }
+        }
+        stack.pop();
+        state.insert(n, 2);
+        None
+    }
+    let nodes: Vec<(usize, usize)> = adj.keys().copied().collect();
+    for n in nodes {
+        if state.get(&n).copied().unwrap_or(0) == 0
+            && let Some(c) = dfs(n, &adj, &mut state, &mut stack)
+        {
+            return Some(
+                c.into_iter()
+                    .map(|(k, i)| (k, fmus[k].md.model_variables.variables[i].name.clone()))
+                    .collect(),
+            );
+        }
+    }
+    None
+}

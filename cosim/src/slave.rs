@@ -1,0 +1,107 @@
+//! [`Slave`]: the calls a coupling algorithm makes on one simulation unit, and their contract.
+//!
+//! The algorithms ([`crate::coupling`]) and the run loop ([`crate::execution`]) see instances only
+//! through this trait, so they can be tested against mock slaves, and a unit that is not an FMU
+//! (a model in Rust, a remote process) can take part. [`crate::fmu::Instance`] is the FMI 2.0
+//! implementation.
+//!
+//! The contract the algorithms rely on (FMI 2.0 section 4.2.4, the Co-Simulation state machine):
+//! 1. `setup_experiment`, then parameter and start values through the setters, then
+//!    `enter_initialization_mode`; inputs may be set and outputs read until
+//!    `exit_initialization_mode`;
+//! 2. then, per communication step: inputs set, `do_step(t, h)` from the slave's current time `t`
+//!    to `t + h`, outputs read; the outputs read after `do_step` are those at `t + h`;
+//! 3. getters never change what a later getter or step returns (reading is free of side effects);
+//! 4. `terminate` once at the end; the slave is released when dropped;
+//! 5. any `Err` is final for the run: the algorithm stops, keeps what it recorded and reports the
+//!    error with the slave's name, the function and the time.
+//!
+//! Value slices: `vr.len()` must equal the length of the values slice; an implementation returns
+//! an error (never reads or writes out of bounds) when it does not.
+
+use crate::Error;
+
+/// One simulation unit as a coupling algorithm sees it. See the module documentation for the
+/// contract.
+pub trait Slave {
+    /// The instance name (for messages).
+    fn name(&self) -> &str;
+    /// Start and (optional) stop time of the experiment.
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error>;
+    /// Enter initialization mode.
+    fn enter_initialization_mode(&mut self) -> Result<(), Error>;
+    /// Leave initialization mode; the slave is at the start time, ready to step.
+    fn exit_initialization_mode(&mut self) -> Result<(), Error>;
+    /// Advance from `t` to `t + h`.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error>;
+    /// End the simulation.
+    fn terminate(&mut self) -> Result<(), Error>;
+    /// Read Reals.
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error>;
+    /// Write Reals.
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error>;
+    /// Read Integers (and Enumerations).
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error>;
+    /// Write Integers (and Enumerations).
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error>;
+    /// Read Booleans (0 or 1).
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error>;
+    /// Write Booleans (0 or 1).
+    fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error>;
+    /// Read one String.
+    fn get_string(&mut self, vr: u32) -> Result<String, Error>;
+    /// Write one String.
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), Error>;
+}
+
+/// The error a [`Slave`] returns for value slices of different lengths.
+pub fn length_mismatch(instance: &str, function: &str, vrs: usize, values: usize) -> Error {
+    Error::System(format!(
+        "instance \"{instance}\": {function} with {vrs} value references and {values} values"
+    ))
+}
+
+impl Slave for crate::fmu::Instance {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error> {
+        crate::fmu::Instance::setup_experiment(self, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), Error> {
+        crate::fmu::Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), Error> {
+        crate::fmu::Instance::exit_initialization_mode(self)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        crate::fmu::Instance::do_step(self, t, h)
+    }
+    fn terminate(&mut self) -> Result<(), Error> {
+        crate::fmu::Instance::terminate(self)
+    }
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
+        crate::fmu::Instance::get_real(self, vr, out)
+    }
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
+        crate::fmu::Instance::set_real(self, vr, values)
+    }
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        crate::fmu::Instance::get_integer(self, vr, out)
+    }
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
+        crate::fmu::Instance::set_integer(self, vr, values)
+    }
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        crate::fmu::Instance::get_boolean(self, vr, out)
+    }
+    fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
+        crate::fmu::Instance::set_boolean(self, vr, values)
+    }
+    fn get_string(&mut self, vr: u32) -> Result<String, Error> {
+        crate::fmu::Instance::get_string(self, vr)
+    }
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), Error> {
+        crate::fmu::Instance::set_string(self, vr, value)
+    }
+}
