@@ -1,7 +1,7 @@
 """Whole-run benchmark of issue 5: case 1 (50 s, 2 ms steps, plant + controller) computed
 (a) by the Rust crates directly (no FMI), (b) through the Rust master with the packaged FMUs,
 (c) through a plain fmpy loop; and a sweep of 64 runs on 1 and on 2 threads. Each figure is the
-best of several repetitions. Prints a markdown table and writes it into README.md."""
+best of several repetitions (the Rust figures of 7 interleaved rounds). Prints a markdown table and writes it into README.md."""
 import os
 import pathlib
 import re
@@ -22,15 +22,20 @@ def best(f, n):
     return min(f() for _ in range(n))
 
 
+CLOSED_LOOP = ROOT / "target" / "release" / "examples" / "closed_loop"
+
+
 def direct():
-    out = subprocess.run(["cargo", "run", "--quiet", "--release", "-p", "control", "--example", "closed_loop",
-                          "--", "1", "1", "--summary"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    # The example's binary itself (built once in main): a `cargo run` per round would leave cargo's
+    # own work on the cores while the next figure is measured.
+    out = subprocess.run([str(CLOSED_LOOP), "1", "1", "--summary"], cwd=ROOT, capture_output=True, text=True,
+                         check=True).stdout
     return float(re.search(r"in ([0-9.]+) s", out).group(1))
 
 
-def master(record=True):
+def master(record=True, all_outputs=False):
     """The stepping time of the master; without `record`, the same system with no CSV at all (the
-    FMI-free loop formats nothing either)."""
+    FMI-free loop formats nothing either); with `all_outputs`, every output of both FMUs recorded."""
     with tempfile.TemporaryDirectory() as d:
         text = SYSTEM.read_text().replace('"../../out/', f'"{ROOT / "out"}/')
         if not record:
@@ -38,6 +43,7 @@ def master(record=True):
         system = pathlib.Path(d) / "system.toml"
         system.write_text(text)
         args = [str(COSIM), "run", str(system)] + (["--output", os.devnull] if record else [])
+        args += ["--all-outputs"] if all_outputs else []
         out = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, check=True).stdout
     return float(re.search(r"in ([0-9.]+) s wall", out).group(1))
 
@@ -57,13 +63,25 @@ def sweep(jobs):
 
 
 def main():
-    d, m, mr, f = best(direct, 5), best(lambda: master(False), 5), best(master, 5), best(fmpy_loop, 2)
+    subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "control", "--example", "closed_loop"], cwd=ROOT,
+                   check=True)
+    # Interleaved rounds, best of each: this virtual machine's speed drifts by tens of percent over
+    # seconds, and a ratio of two figures measured at different moments would show the drift.
+    runs = {"d": direct, "m": lambda: master(False), "mr": master, "ma": lambda: master(True, True)}
+    times = {k: [] for k in runs}
+    for _ in range(7):
+        for k, f in runs.items():
+            times[k].append(f())
+    d, m, mr, ma = (min(times[k]) for k in ("d", "m", "mr", "ma"))
+    f = best(fmpy_loop, 2)
     s1, s2 = best(lambda: sweep(1), 2), best(lambda: sweep(2), 2)
     rows = [
         ("case 1, 50 s: Rust crates directly, no FMI", f"{d * 1e3:.1f} ms", "1.00x"),
         ("case 1, 50 s: Rust master with the FMUs, no recording (stepping, without opening the FMUs)",
          f"{m * 1e3:.1f} ms", f"{m / d:.2f}x direct"),
         ("case 1, 50 s: the same, recording 22 variables to CSV", f"{mr * 1e3:.1f} ms", f"{mr / d:.2f}x direct"),
+        ("case 1, 50 s: the same, recording every output (80 columns, `--all-outputs`) to CSV",
+         f"{ma * 1e3:.1f} ms", f"{ma / m:.2f}x no recording"),
         ("case 1, 50 s: plain fmpy loop with the FMUs", f"{f * 1e3:.0f} ms", f"{f / m:.0f}x the master"),
         ("sweep, 64 runs of case 1 to 10 s, 1 thread", f"{s1:.2f} s", ""),
         ("sweep, 64 runs of case 1 to 10 s, 2 threads", f"{s2:.2f} s", f"{s1 / s2:.2f}x speed-up"),

@@ -22,7 +22,7 @@ pub use system_description::{archive, ssp, system};
 
 pub use execution::{Outcome, Plan, RunOptions};
 pub use fmu::{Fmu, Instance};
-pub use observer::{CsvWriter, LastValues, Observer};
+pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};
 pub use plan::{open_fmus, plan};
 pub use slave::Slave;
 pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};

@@ -6,7 +6,7 @@
 
 use clap::{Parser, Subcommand};
 use cosim::{
-    Algorithm, CsvWriter, Error, LastValues, Observer, RunOptions, System, open_fmus, plan,
+    Algorithm, BackgroundCsv, Error, LastValues, Observer, RunOptions, System, open_fmus, plan,
 };
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -215,7 +215,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                         std::fs::create_dir_all(d)
                             .map_err(|e| Error::Io(format!("{}: {e}", d.display())))?;
                     }
-                    Some(CsvWriter::new(std::io::BufWriter::new(
+                    Some(BackgroundCsv::new(std::io::BufWriter::new(
                         std::fs::File::create(path)
                             .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?,
                     )))

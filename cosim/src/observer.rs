@@ -1,5 +1,5 @@
 //! [`Observer`]: what the run loop tells the outside world (rows, progress, the end), and the
-//! observers this crate provides: [`CsvWriter`] and [`LastValues`]. A progress bar is the CLI's own
+//! observers this crate provides: [`CsvWriter`], [`BackgroundCsv`] and [`LastValues`]. A progress bar is the CLI's own
 //! observer; the library prints nothing.
 
 use crate::Error;
@@ -79,6 +79,164 @@ impl<W: Write> Observer for CsvWriter<W> {
     }
 }
 
+/// CSV like [`CsvWriter`]'s, formatted and written off the stepping thread: rows are handed over
+/// in batches to formatter threads (as many as the machine has cores, at most 2), whose text a
+/// writer thread writes in the order of the batches. Recording then costs the stepping thread
+/// little more than a copy of each row (formatting every number is most of the cost of a full
+/// recording). For files the CLI writes; the bytes are the same as [`CsvWriter`]'s.
+pub struct BackgroundCsv {
+    batch: Vec<f64>,
+    width: usize,
+    next: usize,
+    to_formatters: Vec<std::sync::mpsc::SyncSender<Vec<f64>>>,
+    header: Option<std::sync::mpsc::SyncSender<Vec<u8>>>,
+    threads: Vec<std::thread::JoinHandle<Result<(), Error>>>,
+    out: Option<Box<dyn Write + Send>>,
+}
+
+/// Rows per batch handed to a formatter.
+const BATCH_ROWS: usize = 512;
+
+impl BackgroundCsv {
+    /// A writer into `out`; the threads start with [`Observer::start`].
+    pub fn new<W: Write + Send + 'static>(out: W) -> BackgroundCsv {
+        BackgroundCsv {
+            batch: Vec::new(),
+            width: 0,
+            next: 0,
+            to_formatters: Vec::new(),
+            header: None,
+            threads: Vec::new(),
+            out: Some(Box::new(out)),
+        }
+    }
+
+    fn spawn(&mut self, width: usize) {
+        use std::sync::mpsc::sync_channel;
+        let n = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+            .clamp(1, 2);
+        let mut from_formatters = Vec::new();
+        for _ in 0..n {
+            // At most a few batches in flight: a slow disk slows the run instead of filling memory.
+            let (tx, rx) = sync_channel::<Vec<f64>>(2);
+            let (txt, rxt) = sync_channel::<Vec<u8>>(2);
+            self.to_formatters.push(tx);
+            from_formatters.push(rxt);
+            self.threads.push(std::thread::spawn(move || {
+                let mut fmt = ryu::Buffer::new();
+                for rows in rx {
+                    let mut text = Vec::with_capacity(rows.len() * 20);
+                    for r in rows.chunks_exact(width + 1) {
+                        text.extend_from_slice(fmt.format(r[0]).as_bytes());
+                        for x in &r[1..] {
+                            text.push(b',');
+                            text.extend_from_slice(fmt.format(*x).as_bytes());
+                        }
+                        text.push(b'\n');
+                    }
+                    if txt.send(text).is_err() {
+                        break;
+                    }
+                }
+                Ok(())
+            }));
+        }
+        let (htx, hrx) = sync_channel::<Vec<u8>>(1);
+        self.header = Some(htx);
+        let mut out = self.out.take().unwrap_or_else(|| Box::new(std::io::sink()));
+        self.threads.push(std::thread::spawn(move || {
+            for h in hrx.iter().take(1) {
+                out.write_all(&h).map_err(io)?;
+            }
+            // Batch k came from formatter k mod n: reading them round-robin keeps the order.
+            'batches: loop {
+                for rx in &from_formatters {
+                    match rx.recv() {
+                        Ok(text) => out.write_all(&text).map_err(io)?,
+                        Err(_) => break 'batches,
+                    }
+                }
+            }
+            out.flush().map_err(io)
+        }));
+    }
+
+    /// Hand a batch to the next formatter; if the threads have stopped, their error.
+    fn send(&mut self, rows: Vec<f64>) -> Result<(), Error> {
+        let k = self.next % self.to_formatters.len().max(1);
+        self.next += 1;
+        match self.to_formatters.get(k).map(|tx| tx.send(rows)) {
+            Some(Ok(())) => Ok(()),
+            _ => self
+                .join()
+                .and(Err(Error::Io("the CSV writer threads stopped".into()))),
+        }
+    }
+
+    fn join(&mut self) -> Result<(), Error> {
+        self.to_formatters.clear();
+        self.header = None;
+        let mut result = Ok(());
+        for t in self.threads.drain(..) {
+            let r = t
+                .join()
+                .unwrap_or_else(|_| Err(Error::Io("a CSV writer thread panicked".into())));
+            if result.is_ok() {
+                result = r;
+            }
+        }
+        result
+    }
+}
+
+impl Observer for BackgroundCsv {
+    fn start(&mut self, columns: &[String]) -> Result<(), Error> {
+        self.width = columns.len();
+        self.batch = Vec::with_capacity(BATCH_ROWS * (self.width + 1));
+        self.spawn(self.width);
+        let mut header = String::from("\"time\"");
+        for c in columns {
+            header.push_str(&format!(",\"{}\"", c.replace('"', "\"\"")));
+        }
+        header.push('\n');
+        let sent = self.header.take().map(|h| h.send(header.into_bytes()));
+        match sent {
+            Some(Ok(())) => Ok(()),
+            _ => self
+                .join()
+                .and(Err(Error::Io("the CSV writer thread stopped".into()))),
+        }
+    }
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
+        self.batch.push(time);
+        self.batch.extend_from_slice(values);
+        if self.batch.len() >= BATCH_ROWS * (self.width + 1) {
+            let full = std::mem::replace(
+                &mut self.batch,
+                Vec::with_capacity(BATCH_ROWS * (self.width + 1)),
+            );
+            self.send(full)?;
+        }
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), Error> {
+        if !self.batch.is_empty() {
+            let rest = std::mem::take(&mut self.batch);
+            self.send(rest)?;
+        }
+        self.join()
+    }
+}
+
+impl Drop for BackgroundCsv {
+    fn drop(&mut self) {
+        // A run that ended without finish (an error before the first row): end the thread.
+        let _ = self.join();
+    }
+}
+
 /// Keeps the last row only (it asks for no rows: the run reads the values once, at the end).
 #[derive(Debug, Default, Clone)]
 pub struct LastValues {
@@ -122,5 +280,72 @@ mod tests {
         assert_eq!(row[1].to_bits(), (1.0f64 / 3.0).to_bits());
         assert_eq!(row[2].to_bits(), (-0.0f64).to_bits());
         assert_eq!(lines.next(), None);
+    }
+
+    /// A writer whose bytes the test can read after the thread handed it back.
+    #[derive(Clone, Default)]
+    struct Shared(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
+    impl Write for Shared {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_background_writer_writes_the_same_bytes_in_order() {
+        let columns: Vec<String> = vec!["a".into(), "b".into(), "c".into()];
+        let rows: Vec<(f64, Vec<f64>)> = (0..2000)
+            .map(|k| {
+                (
+                    k as f64 * 1e-3,
+                    vec![k as f64 / 7.0, -(k as f64), 1e-300 * k as f64],
+                )
+            })
+            .collect();
+        let mut sync = CsvWriter::new(Vec::new());
+        let shared = Shared::default();
+        let mut bg = BackgroundCsv::new(shared.clone());
+        for o in [&mut sync as &mut dyn Observer, &mut bg] {
+            o.start(&columns).unwrap();
+            for (t, r) in &rows {
+                o.row(*t, r).unwrap();
+            }
+            o.finish().unwrap();
+        }
+        let a = sync.into_inner();
+        let b = shared.0.lock().unwrap().clone();
+        assert_eq!(a.len(), b.len());
+        assert!(
+            a == b,
+            "same bytes, rows in order (2000 rows span several batches)"
+        );
+    }
+
+    struct Failing;
+    impl Write for Failing {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::other("disk full"))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_write_error_of_the_background_writer_reaches_the_run() {
+        let mut bg = BackgroundCsv::new(Failing);
+        let mut result = bg.start(&["x".into()]);
+        for k in 0..10 * BATCH_ROWS {
+            if result.is_err() {
+                break;
+            }
+            result = bg.row(k as f64, &[1.0]);
+        }
+        let e = result.and_then(|()| bg.finish()).unwrap_err();
+        assert!(e.to_string().contains("disk full"), "{e}");
     }
 }

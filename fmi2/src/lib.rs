@@ -87,6 +87,19 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
         log: &Logger,
     ) -> Result<(), StepError>;
 
+    /// Whether `var` is a deferred output: one that [`Model::do_step`] leaves as it is and
+    /// [`Model::complete_outputs`] computes, when a getter first asks for a deferred variable after
+    /// a step (at most once per step). For outputs that cost real work (loads, accelerations, Euler
+    /// angles) and that a master stepping without recording never reads. Default: none.
+    fn is_deferred(_var: Self::Var) -> bool {
+        false
+    }
+
+    /// Write the deferred outputs for the current state at `time` (the end of the last step). It
+    /// must compute them from the model's state alone, as `do_step` would have, so that reading them
+    /// never changes a later value; [`Model::initialize`] writes them itself.
+    fn complete_outputs(&mut self, _values: &mut Values<Self::Var>, _time: f64) {}
+
     /// Check a state restored by fmi2DeSerializeFMUstate beyond its form: that the model's own state
     /// could have been reached (finite numbers, a unit quaternion, ...). The export layer has
     /// already checked the checksum, the variable count and that every Real value is finite.

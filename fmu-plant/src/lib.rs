@@ -337,19 +337,10 @@ impl HauvPlant {
         .saturated(&self.params)
     }
 
-    fn publish(&self, v: &mut Values<Var>, t: f64) {
+    /// The state outputs, written after every step (the controller reads them every step).
+    fn publish_state(&self, v: &mut Values<Var>) {
         let s = &self.state;
-        let (d, loads) = dynamics::derivative(&self.params, s, &self.last_input, t);
-        let rot = dynamics::kinematics::rquat(&s.q);
-        let vel = rot * s.v;
-        let e = dynamics::kinematics::q2euler(&s.q);
-        let acc = rot * (d.v + s.w.cross(&s.v));
-        let f_env = rot * loads.env_force_body;
-        let set3 = |v: &mut Values<Var>, vars: [Var; 3], x: Vector3<f64>| {
-            for (k, var) in vars.into_iter().enumerate() {
-                v.set_real(var, x[k]);
-            }
-        };
+        let vel = dynamics::kinematics::rquat(&s.q) * s.v;
         set3(v, [V::X, V::Y, V::Z], s.p);
         set3(v, [V::VX, V::VY, V::VZ], vel);
         set3(v, [V::BodyU, V::BodyV, V::BodyW], s.v);
@@ -357,13 +348,31 @@ impl HauvPlant {
             v.set_real(var, s.q[k]);
         }
         set3(v, [V::WX, V::WY, V::WZ], s.w);
-        set3(v, [V::Roll, V::Pitch, V::Yaw], e);
+    }
+
+    /// The derived outputs ([`DEFERRED`]): Euler angles, submersion, wave elevation, loads and
+    /// accelerations, from the state, the held input and `t`. They need a full evaluation of the
+    /// right-hand side, so the export layer asks for them only when a getter reads one.
+    fn publish_derived(&self, v: &mut Values<Var>, t: f64) {
+        let s = &self.state;
+        let (d, loads) = dynamics::derivative(&self.params, s, &self.last_input, t);
+        let rot = dynamics::kinematics::rquat(&s.q);
+        let acc = rot * (d.v + s.w.cross(&s.v));
+        set3(
+            v,
+            [V::Roll, V::Pitch, V::Yaw],
+            dynamics::kinematics::q2euler(&s.q),
+        );
         v.set_real(V::Submersion, loads.lambda);
         v.set_real(
             V::WaveElevation,
             dynamics::environment::elevation(&self.params.env, s.p.x, s.p.y, t),
         );
-        set3(v, [V::FEnvX, V::FEnvY, V::FEnvZ], f_env);
+        set3(
+            v,
+            [V::FEnvX, V::FEnvY, V::FEnvZ],
+            rot * loads.env_force_body,
+        );
         set3(
             v,
             [V::TauEnvX, V::TauEnvY, V::TauEnvZ],
@@ -371,6 +380,33 @@ impl HauvPlant {
         );
         set3(v, [V::AX, V::AY, V::AZ], acc);
         set3(v, [V::DWX, V::DWY, V::DWZ], d.w);
+    }
+}
+
+/// The outputs computed only when read ([`HauvPlant::publish_derived`]).
+const DEFERRED: [Var; 17] = [
+    V::Roll,
+    V::Pitch,
+    V::Yaw,
+    V::Submersion,
+    V::WaveElevation,
+    V::FEnvX,
+    V::FEnvY,
+    V::FEnvZ,
+    V::TauEnvX,
+    V::TauEnvY,
+    V::TauEnvZ,
+    V::AX,
+    V::AY,
+    V::AZ,
+    V::DWX,
+    V::DWY,
+    V::DWZ,
+];
+
+fn set3(v: &mut Values<Var>, vars: [Var; 3], x: Vector3<f64>) {
+    for (k, var) in vars.into_iter().enumerate() {
+        v.set_real(var, x[k]);
     }
 }
 
@@ -410,7 +446,8 @@ impl Model for HauvPlant {
         let e0 = Vector3::new(r(v, V::Roll0), r(v, V::Pitch0), r(v, V::Yaw0));
         self.state = State::at_rest(p0, e0);
         self.last_input = self.input(v);
-        self.publish(v, t0);
+        self.publish_state(v);
+        self.publish_derived(v, t0);
         Ok(())
     }
 
@@ -443,8 +480,16 @@ impl Model for HauvPlant {
         }
         self.state = next;
         self.last_input = u;
-        self.publish(v, t + h);
+        self.publish_state(v);
         Ok(())
+    }
+
+    fn is_deferred(var: Var) -> bool {
+        DEFERRED.contains(&var)
+    }
+
+    fn complete_outputs(&mut self, v: &mut Values<Var>, t: f64) {
+        self.publish_derived(v, t);
     }
 
     fn check_state(&self) -> Result<(), String> {

@@ -39,8 +39,8 @@ pub(super) const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 /// Header of a serialized FMU state.
 pub(super) const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
 /// Version of the serialized layout; bump when `Snapshot` changes. Version 2 added the SHA-256 of
-/// the payload to the header (issue 18).
-pub const SERIAL_VERSION: u32 = 2;
+/// the payload to the header (issue 18); version 3 the flag of pending deferred outputs (issue 13).
+pub const SERIAL_VERSION: u32 = 3;
 
 /// Largest number of value references accepted in one get/set call. The C API cannot tell us how long
 /// the host's arrays are; a count beyond this is taken as a corrupted argument, not read.
@@ -79,6 +79,8 @@ pub(super) struct Snapshot<M: Model> {
     last_successful_time: f64,
     terminated_by_model: bool,
     dirty: bool,
+    /// The deferred outputs are those of an earlier time: complete them before a getter reads one.
+    outputs_pending: bool,
     values: Values<M::Var>,
     model: M,
 }
@@ -94,6 +96,10 @@ pub struct Instance<M: Model> {
     magic: u64,
     /// The table's declarations, evaluated once per instance (the hot paths look them up by vr).
     defs: Vec<crate::VarDef>,
+    /// Per value reference: whether the model computes it only when asked ([`Model::is_deferred`]).
+    deferred: Vec<bool>,
+    /// Whether the model has any deferred variable.
+    any_deferred: bool,
     log: Logger,
     guid: String,
     resource_dir: Option<PathBuf>,
@@ -107,6 +113,8 @@ impl<M: Model> Instance<M> {
         Instance {
             magic: INSTANCE_MAGIC,
             defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
+            deferred: M::Var::ALL.iter().map(|v| M::is_deferred(*v)).collect(),
+            any_deferred: M::Var::ALL.iter().any(|v| M::is_deferred(*v)),
             log,
             guid,
             resource_dir,
@@ -126,6 +134,7 @@ impl<M: Model> Instance<M> {
             last_successful_time: 0.0,
             terminated_by_model: false,
             dirty: true,
+            outputs_pending: false,
             values: Values::from_start(),
             model: M::new(),
         }
@@ -165,6 +174,18 @@ impl<M: Model> Instance<M> {
     /// `when` (only called then, so the hot path formats nothing), what produced it.
     fn check_finite(&self, when: impl FnOnce() -> String) -> Result<(), Fail> {
         // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
+        // The pass is an OR over the exponent bits (all ones: inf or NaN), which the compiler
+        // vectorizes; the position is only searched when something is not finite.
+        const EXP: u64 = 0x7ff0_0000_0000_0000;
+        let any = self
+            .cur
+            .values
+            .reals
+            .iter()
+            .fold(false, |acc, x| acc | (x.to_bits() & EXP == EXP));
+        if !any {
+            return Ok(());
+        }
         match self.cur.values.reals.iter().position(|x| !x.is_finite()) {
             Some(i) => err(format!(
                 "{} gives \"{}\" = {}: the parameters and inputs lead to a non-finite value",
@@ -228,6 +249,16 @@ impl<M: Model> Instance<M> {
             return err(format!("\"{}\" = {x} is above its maximum {m}", d.name));
         }
         Ok(())
+    }
+
+    /// Before a getter reads `vrs`: complete the deferred outputs if one of them is asked for and
+    /// they are not yet computed for the current time.
+    fn complete_deferred(&mut self, vrs: &[sys::fmi2ValueReference]) {
+        if self.cur.outputs_pending && vrs.iter().any(|&r| self.deferred[r as usize]) {
+            let t = self.cur.time;
+            self.cur.model.complete_outputs(&mut self.cur.values, t);
+            self.cur.outputs_pending = false;
+        }
     }
 
     fn after_set(&mut self) {

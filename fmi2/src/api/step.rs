@@ -102,6 +102,7 @@ pub fn do_step<M: Model>(
                 cur.terminated_by_model = true;
                 cur.last_successful_time = last_successful_time;
                 cur.time = last_successful_time;
+                cur.outputs_pending = inst.any_deferred;
                 return Err(Fail(Status::Discard, reason));
             }
             Err(StepError::Discard {
@@ -119,6 +120,7 @@ pub fn do_step<M: Model>(
         let cur = &mut inst.cur;
         cur.time = end;
         cur.last_successful_time = end;
+        cur.outputs_pending = inst.any_deferred;
         Ok(Status::Ok)
     })
 }

@@ -65,6 +65,7 @@ macro_rules! getter {
                 let out = unsafe { slice_mut(value, nvr) }?;
                 $inst.check_vrs(vrs, $check, $tyname)?;
                 $inst.refresh_initial()?;
+                $inst.complete_deferred(vrs);
                 for (o, &r) in out.iter_mut().zip(vrs) {
                     let $i = r as usize;
                     *o = $read;
