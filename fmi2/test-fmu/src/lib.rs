@@ -49,10 +49,15 @@ impl Oscillator {
     fn publish(&self, vals: &mut Values<Var>) {
         vals.set_real(Var::X, self.x);
         vals.set_real(Var::V, self.v);
+        vals.set_integer(Var::Steps, self.steps);
+    }
+
+    /// The energy, a deferred output: the layer asks for it only when a getter reads it (it
+    /// exercises the layer's deferred-output path).
+    fn publish_energy(&self, vals: &mut Values<Var>) {
         let e = 0.5 * vals.real(Var::Mass) * self.v * self.v
             + 0.5 * vals.real(Var::Stiffness) * self.x * self.x;
         vals.set_real(Var::Energy, e);
-        vals.set_integer(Var::Steps, self.steps);
     }
 }
 
@@ -72,6 +77,14 @@ impl Model for Oscillator {
 
     fn new() -> Self {
         Self::default()
+    }
+
+    fn is_deferred(var: Var) -> bool {
+        var == Var::Energy
+    }
+
+    fn complete_outputs(&mut self, vals: &mut Values<Var>, _time: f64) {
+        self.publish_energy(vals);
     }
 
     fn check_state(&self) -> Result<(), String> {
@@ -95,6 +108,7 @@ impl Model for Oscillator {
         self.v = vals.real(Var::V0);
         self.steps = 0;
         self.publish(vals);
+        self.publish_energy(vals);
         Ok(())
     }
 

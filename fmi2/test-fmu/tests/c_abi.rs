@@ -14,6 +14,7 @@ use std::ptr::{null, null_mut};
 const FORCE: u32 = 0;
 const X: u32 = 1;
 const V: u32 = 2;
+const ENERGY: u32 = 3;
 const STEPS: u32 = 4;
 const MASS: u32 = 5;
 const C: u32 = 7;
@@ -831,6 +832,69 @@ fn fmu_state_rollback_and_serialization_are_bit_identical() {
         assert!(st.is_null());
         // st2 is left for FreeInstance to free.
     }
+}
+
+/// The energy of the Oscillator (mass 1 kg, k = 4 N/m by default) from its position and velocity,
+/// written out here independently of the FMU.
+fn energy_of(x: f64, v: f64) -> f64 {
+    0.5 * 1.0 * v * v + 0.5 * 4.0 * x * x
+}
+
+#[test]
+fn a_deferred_output_is_computed_for_the_current_state_when_read() {
+    // The Oscillator's energy is deferred (Model::is_deferred): a step leaves it as it was, and the
+    // first read after the step computes it for the state at the end of the step.
+    let f = fmu();
+    let i = Inst::new(&f, "deferred");
+    i.init();
+    let (s, e0) = i.get_reals(&[ENERGY]);
+    assert_eq!(s, OK);
+    assert_eq!(
+        e0[0],
+        energy_of(1.0, 0.0),
+        "initialization computes every output"
+    );
+    for n in 0..3 {
+        assert_eq!(i.step(n as f64 * 0.1, 0.1), OK);
+        // A read of non-deferred outputs only does not need the energy; a read that includes it
+        // gets the value of this state, also when read twice.
+        let (_, xv) = i.get_reals(&[X, V]);
+        let (s, e) = i.get_reals(&[X, ENERGY, V]);
+        assert_eq!(s, OK);
+        assert_eq!(e[0], xv[0]);
+        assert_eq!(
+            e[1].to_bits(),
+            energy_of(xv[0], xv[1]).to_bits(),
+            "step {n}"
+        );
+        assert_eq!(i.get_reals(&[ENERGY]).1[0].to_bits(), e[1].to_bits());
+    }
+    // A state saved while the energy is pending restores to the same pending energy.
+    assert_eq!(i.step(0.3, 0.1), OK);
+    let mut st: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid out pointer.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut st) }, OK);
+    let (_, xv) = i.get_reals(&[X, V]);
+    let expected = energy_of(xv[0], xv[1]);
+    assert_eq!(i.step(0.4, 0.1), OK);
+    assert_eq!(i.get_reals(&[ENERGY]).0, OK);
+    // SAFETY: a state of this instance.
+    assert_eq!(unsafe { (f.fmi2SetFMUstate)(i.c, st) }, OK);
+    assert_eq!(i.get_reals(&[ENERGY]).1[0].to_bits(), expected.to_bits());
+    // Through serialization too.
+    let bytes = snapshot_bytes(&i, st);
+    let j = Inst::new(&f, "deferred_copy");
+    j.init();
+    let mut st2: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid bytes and out pointer; states of their instances.
+    unsafe {
+        assert_eq!(
+            (f.fmi2DeSerializeFMUstate)(j.c, bytes.as_ptr().cast(), bytes.len(), &mut st2),
+            OK
+        );
+        assert_eq!((f.fmi2SetFMUstate)(j.c, st2), OK);
+    }
+    assert_eq!(j.get_reals(&[ENERGY]).1[0].to_bits(), expected.to_bits());
 }
 
 const CHILD_ENV: &str = "FMI2_TEST_CHILD_STATE";
