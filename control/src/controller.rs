@@ -209,7 +209,7 @@ impl Controller {
 
     /// Whether every number of the controller's state is finite and its gains valid (a restored
     /// FMU state is checked with this).
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), StateError> {
         crate::params::validate(&self.gains)?;
         let vectors = [
             self.v_hat_p,
@@ -232,7 +232,7 @@ impl Controller {
         if finite {
             Ok(())
         } else {
-            Err("the controller's state holds a non-finite number".into())
+            Err(StateError::NonFinite)
         }
     }
 
@@ -791,4 +791,15 @@ mod tests {
             "only {checked} samples with a sizeable estimate"
         );
     }
+}
+
+/// Why a controller state (a restored FMU state) is not one the controller could have reached.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StateError {
+    /// A gain is outside its domain.
+    #[error(transparent)]
+    Gains(#[from] dynamics::InvalidParameter),
+    /// A number of the state is not finite.
+    #[error("the controller's state holds a non-finite number")]
+    NonFinite,
 }

@@ -3,6 +3,7 @@
 
 use crate::controller::{quat_conj, quat_mul};
 use crate::trajectory::ShaperGains;
+use dynamics::InvalidParameter;
 use dynamics::{Environment, Vehicle};
 use nalgebra::{Vector3, Vector4};
 use serde::{Deserialize, Serialize};
@@ -287,7 +288,7 @@ impl Default for Nominal {
 }
 
 /// Check the gains; the error names the first bad one.
-pub fn validate(g: &Gains) -> Result<(), String> {
+pub fn validate(g: &Gains) -> Result<(), InvalidParameter> {
     let (sh, af) = (&g.shaper, &g.attitude_filter);
     let positive = [
         ("uz_min", g.uz_min),
@@ -320,18 +321,22 @@ pub fn validate(g: &Gains) -> Result<(), String> {
     ];
     for (n, x) in positive {
         if !(x.is_finite() && x > 0.0) {
-            return Err(format!("{n} = {x} must be positive"));
+            return Err(InvalidParameter::new(n, x, "must be positive"));
         }
     }
     if g.gamma >= 1.0 {
-        return Err(format!("gamma = {} must lie in (0, 1)", g.gamma));
+        return Err(InvalidParameter::new(
+            "gamma",
+            g.gamma,
+            "must lie in (0, 1)",
+        ));
     }
     for (n, x) in [
         ("tilt_max", g.tilt_max),
         ("tilt_max_water", g.tilt_max_water),
     ] {
         if !(x.is_finite() && x > 0.0 && x < 1.5) {
-            return Err(format!("{n} = {x} must lie in (0, 1.5) rad"));
+            return Err(InvalidParameter::new(n, x, "must lie in (0, 1.5) rad"));
         }
     }
     let non_negative = [
@@ -343,7 +348,7 @@ pub fn validate(g: &Gains) -> Result<(), String> {
     ];
     for (n, x) in non_negative {
         if !(x.is_finite() && x >= 0.0) {
-            return Err(format!("{n} = {x} must be non-negative"));
+            return Err(InvalidParameter::new(n, x, "must be non-negative"));
         }
     }
     let arrays: [(&str, &[f64; 3]); 9] = [
@@ -359,7 +364,11 @@ pub fn validate(g: &Gains) -> Result<(), String> {
     ];
     for (n, xs) in arrays {
         if let Some(x) = xs.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
-            return Err(format!("{n} has the entry {x}; gains must be non-negative"));
+            return Err(InvalidParameter::new(
+                format!("an entry of {n}"),
+                *x,
+                "must be non-negative (gains are)",
+            ));
         }
     }
     Ok(())

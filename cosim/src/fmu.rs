@@ -38,7 +38,10 @@ impl Fmu {
         let mut dir = tempfile::Builder::new()
             .prefix("cosim-fmu-")
             .tempdir()
-            .map_err(|e| Error::Io(format!("cannot create a temporary folder: {e}")))?;
+            .map_err(|source| Error::File {
+                context: "cannot create a temporary folder".into(),
+                source,
+            })?;
         // COSIM_KEEP_EXTRACTED=1 keeps the unpacked FMU (to debug or profile its binary).
         if std::env::var_os("COSIM_KEEP_EXTRACTED").is_some() {
             dir.disable_cleanup(true);

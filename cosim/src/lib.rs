@@ -98,16 +98,18 @@ pub enum Error {
     /// Input/output.
     #[error("{0}")]
     Io(String),
-}
-
-impl From<system_description::Error> for Error {
-    fn from(e: system_description::Error) -> Error {
-        match e {
-            system_description::Error::Archive { path, reason } => Error::Archive { path, reason },
-            system_description::Error::System(m) => Error::System(m),
-            system_description::Error::Io(m) => Error::Io(m),
-        }
-    }
+    /// Writing a file failed.
+    #[error("{context}: {source}")]
+    File {
+        /// The file or folder.
+        context: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A system description or archive (the error of the `system-description` crate, kept as the
+    /// source).
+    #[error(transparent)]
+    Description(#[from] system_description::Error),
 }
 
 impl Error {
@@ -139,7 +141,15 @@ impl Error {
             | Error::Library { .. }
             | Error::MissingSymbol { .. } => 4,
             Error::System(_) => 2,
-            Error::Io(_) => 5,
+            Error::Io(_) | Error::File { .. } => 5,
+            Error::Description(e) => match e {
+                system_description::Error::Archive { .. } => 4,
+                system_description::Error::Read { .. }
+                | system_description::Error::Toml { .. }
+                | system_description::Error::Xml { .. }
+                | system_description::Error::System(_) => 2,
+                system_description::Error::Io { .. } | system_description::Error::Zip { .. } => 5,
+            },
         }
     }
 }

@@ -212,12 +212,16 @@ fn run(cli: Cli) -> Result<(), Error> {
             let mut csv = match &out {
                 Some(path) => {
                     if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                        std::fs::create_dir_all(d)
-                            .map_err(|e| Error::Io(format!("{}: {e}", d.display())))?;
+                        std::fs::create_dir_all(d).map_err(|source| Error::File {
+                            context: d.display().to_string(),
+                            source,
+                        })?;
                     }
                     Some(BackgroundCsv::new(std::io::BufWriter::new(
-                        std::fs::File::create(path)
-                            .map_err(|e| Error::Io(format!("{}: {e}", path.display())))?,
+                        std::fs::File::create(path).map_err(|source| Error::File {
+                            context: path.display().to_string(),
+                            source,
+                        })?,
                     )))
                 }
                 None => None,

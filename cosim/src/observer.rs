@@ -51,8 +51,11 @@ impl<W: Write> CsvWriter<W> {
     }
 }
 
-fn io(e: std::io::Error) -> Error {
-    Error::Io(e.to_string())
+fn io(source: std::io::Error) -> Error {
+    Error::File {
+        context: "writing the CSV".into(),
+        source,
+    }
 }
 
 impl<W: Write> Observer for CsvWriter<W> {

@@ -64,8 +64,10 @@ pub fn run(
     out_dir: &Path,
     jobs: usize,
 ) -> Result<Vec<RunResult>, Error> {
-    std::fs::create_dir_all(out_dir)
-        .map_err(|e| Error::Io(format!("{}: {e}", out_dir.display())))?;
+    std::fs::create_dir_all(out_dir).map_err(|source| Error::File {
+        context: out_dir.display().to_string(),
+        source,
+    })?;
     let fmus = open_fmus(base)?;
     for f in fmus.values() {
         if f.md
@@ -102,8 +104,10 @@ pub fn run(
                 let t0 = Instant::now();
                 let mut p = plan(s, &fmus)?;
                 let csv = out_dir.join(format!("run_{k}.csv"));
-                let f = std::fs::File::create(&csv)
-                    .map_err(|e| Error::Io(format!("{}: {e}", csv.display())))?;
+                let f = std::fs::File::create(&csv).map_err(|source| Error::File {
+                    context: csv.display().to_string(),
+                    source,
+                })?;
                 let mut w = std::io::BufWriter::new(f);
                 let o = p.run(Some(&mut w), &RunOptions::default())?;
                 Ok(RunResult {
@@ -140,7 +144,10 @@ pub fn run(
         }
         text.push('\n');
     }
-    std::fs::write(&summary, text).map_err(|e| Error::Io(format!("{}: {e}", summary.display())))?;
+    std::fs::write(&summary, text).map_err(|source| Error::File {
+        context: summary.display().to_string(),
+        source,
+    })?;
     Ok(results)
 }
 

@@ -17,7 +17,9 @@ pub mod params;
 pub mod plant;
 pub mod rigid_body;
 
-pub use params::{Environment, Params, Switches, SwitchingForm, Vehicle, WaveComponent};
+pub use params::{
+    Environment, InvalidParameter, Params, Switches, SwitchingForm, Vehicle, WaveComponent,
+};
 pub use plant::{
     Derivative, Input, Loads, State, TimeLoads, advance, derivative, derivative_with, energy,
     rk4_step, time_loads,

@@ -224,7 +224,7 @@ pub struct Params {
 
 impl Params {
     /// Check that every value is physically meaningful; the error names the first that is not.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         let v = &self.vehicle;
         let e = &self.env;
         let positive = [
@@ -242,7 +242,11 @@ impl Params {
         ];
         for (name, x) in positive {
             if !(x.is_finite() && x > 0.0) {
-                return Err(format!("{name} = {x} must be a positive finite number"));
+                return Err(InvalidParameter::new(
+                    name,
+                    x,
+                    "must be a positive finite number",
+                ));
             }
         }
         let non_negative = [
@@ -257,7 +261,11 @@ impl Params {
         ];
         for (name, x) in non_negative {
             if !(x.is_finite() && x >= 0.0) {
-                return Err(format!("{name} = {x} must be a non-negative finite number"));
+                return Err(InvalidParameter::new(
+                    name,
+                    x,
+                    "must be a non-negative finite number",
+                ));
             }
         }
         let arrays: [(&str, &[f64]); 5] = [
@@ -269,28 +277,60 @@ impl Params {
         ];
         for (name, xs) in arrays {
             if let Some(x) = xs.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
-                return Err(format!(
-                    "{name} entry {x} must be a non-negative finite number"
+                return Err(InvalidParameter::new(
+                    format!("an entry of {name}"),
+                    *x,
+                    "must be a non-negative finite number",
                 ));
             }
         }
         for w in e.waves_x.iter().chain(&e.waves_y) {
             if !(w.amplitude.is_finite() && w.amplitude >= 0.0) {
-                return Err(format!(
-                    "wave amplitude {} must be non-negative",
-                    w.amplitude
+                return Err(InvalidParameter::new(
+                    "wave amplitude",
+                    w.amplitude,
+                    "must be non-negative",
                 ));
             }
             if w.amplitude > 0.0 && !(w.omega.is_finite() && w.omega > 0.0) {
-                return Err(format!("wave frequency {} must be positive", w.omega));
+                return Err(InvalidParameter::new(
+                    "wave frequency",
+                    w.omega,
+                    "must be positive",
+                ));
             }
         }
         if !v.z_b0.is_finite() || v.z_b0.abs() > v.height {
-            return Err(format!(
-                "z_B0 = {} must lie within the hull (|z_B0| <= H = {})",
-                v.z_b0, v.height
+            return Err(InvalidParameter::new(
+                "z_B0",
+                v.z_b0,
+                format!("must lie within the hull (|z_B0| <= H = {})", v.height),
             ));
         }
         Ok(())
+    }
+}
+
+/// A parameter outside its domain: which one, its value and the rule it breaks. Displayed as
+/// "name = value rule", for example "mass = -1 must be a positive finite number".
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{name} = {value} {rule}")]
+pub struct InvalidParameter {
+    /// The parameter (its name in the spec and the FMU's variable table).
+    pub name: String,
+    /// The value given.
+    pub value: f64,
+    /// What the value must satisfy.
+    pub rule: String,
+}
+
+impl InvalidParameter {
+    /// `name` = `value` breaks `rule`.
+    pub fn new(name: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
+        InvalidParameter {
+            name: name.into(),
+            value,
+            rule: rule.into(),
+        }
     }
 }

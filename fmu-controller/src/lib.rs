@@ -263,7 +263,7 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
             accel_max: [r(v, V::AttAccelMaxWater), r(v, V::AttAccelMaxAir)],
         },
     };
-    control::validate(&gains)?;
+    control::validate(&gains).map_err(|e| e.to_string())?;
     let truth = Vehicle {
         mass: r(v, V::Mass),
         height: r(v, V::Height),
@@ -442,7 +442,7 @@ impl Model for HauvController {
 
     fn check_state(&self) -> Result<(), String> {
         match &self.controller {
-            Some(c) => c.check(),
+            Some(c) => c.check().map_err(|e| e.to_string()),
             None => Ok(()),
         }
     }

@@ -305,7 +305,7 @@ pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
             uncertainty: b(v, V::EnableUncertainty),
         },
     };
-    prm.validate()?;
+    prm.validate().map_err(|e| e.to_string())?;
     Ok(prm)
 }
 
@@ -510,7 +510,7 @@ impl Model for HauvPlant {
         if !(u.thrust.is_finite() && u.torque.iter().all(|x| x.is_finite())) {
             return Err("the held input holds a non-finite number".into());
         }
-        self.params.validate()
+        self.params.validate().map_err(|e| e.to_string())
     }
 
     fn documentation() -> &'static str {

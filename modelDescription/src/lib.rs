@@ -19,10 +19,10 @@ use serde::{Deserialize, Serialize};
 pub enum Error {
     /// The text is not a well-formed FMI 2.0 model description.
     #[error("cannot read modelDescription.xml: {0}")]
-    Read(String),
+    Read(#[from] quick_xml::DeError),
     /// The description could not be serialized.
     #[error("cannot write modelDescription.xml: {0}")]
-    Write(String),
+    Write(#[from] quick_xml::SeError),
     /// The description was read but is not FMI 2.0.
     #[error("fmiVersion is \"{0}\", expected \"2.0\"")]
     Version(String),
@@ -832,8 +832,7 @@ mod index_list {
 impl ModelDescription {
     /// Read a model description from XML text (schema-level structure only; see [`Self::validate`]).
     pub fn from_xml(text: &str) -> Result<Self, Error> {
-        let md: ModelDescription =
-            quick_xml::de::from_str(text).map_err(|e| Error::Read(e.to_string()))?;
+        let md: ModelDescription = quick_xml::de::from_str(text)?;
         if md.fmi_version != "2.0" {
             return Err(Error::Version(md.fmi_version));
         }
@@ -843,11 +842,9 @@ impl ModelDescription {
     /// Write the description as an indented UTF-8 XML document with declaration.
     pub fn to_xml(&self) -> Result<String, Error> {
         let mut body = String::new();
-        let mut ser = quick_xml::se::Serializer::with_root(&mut body, Some("fmiModelDescription"))
-            .map_err(|e| Error::Write(e.to_string()))?;
+        let mut ser = quick_xml::se::Serializer::with_root(&mut body, Some("fmiModelDescription"))?;
         ser.indent(' ', 2);
-        self.serialize(ser)
-            .map_err(|e| Error::Write(e.to_string()))?;
+        self.serialize(ser)?;
         Ok(format!(
             "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
         ))

@@ -18,10 +18,11 @@ pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
 
 use std::path::PathBuf;
 
-/// What can be wrong with a system description or an archive.
+/// What can be wrong with a system description or an archive. The variants that wrap another
+/// error keep it as their [`source`](std::error::Error::source).
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A bad archive.
+    /// A bad archive (a name, size or count outside the limits, or an entry that is not readable).
     #[error("{path}: {reason}")]
     Archive {
         /// The archive.
@@ -29,10 +30,53 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A system file or parameter set that cannot be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A TOML system file that does not parse.
+    #[error("{}{source}", file_prefix(.file))]
+    Toml {
+        /// The file, when the text came from one.
+        file: Option<PathBuf>,
+        /// The parser's error.
+        source: toml::de::Error,
+    },
+    /// An SSD or SSV file that is not well-formed XML.
+    #[error("{path}: {source}")]
+    Xml {
+        /// The file.
+        path: PathBuf,
+        /// The parser's error.
+        source: quick_xml::Error,
+    },
     /// A bad system description (TOML, SSD, SSV) or assignment.
     #[error("{0}")]
     System(String),
-    /// Input/output.
-    #[error("{0}")]
-    Io(String),
+    /// Writing an archive or a temporary folder failed.
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being written.
+        context: String,
+        /// Why it failed.
+        source: std::io::Error,
+    },
+    /// The ZIP writer failed.
+    #[error("{context}: {source}")]
+    Zip {
+        /// What was being written.
+        context: String,
+        /// Why it failed.
+        source: zip::result::ZipError,
+    },
+}
+
+fn file_prefix(file: &Option<PathBuf>) -> String {
+    file.as_ref()
+        .map(|f| format!("{}: ", f.display()))
+        .unwrap_or_default()
 }

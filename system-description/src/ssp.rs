@@ -33,15 +33,18 @@ fn local(e: &BytesStart) -> String {
 
 /// Parameter values of an `.ssv` file.
 fn read_ssv(path: &Path) -> Result<BTreeMap<String, Value>, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::System(format!("cannot read {}: {e}", path.display())))?;
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut r = quick_xml::Reader::from_str(&text);
     let mut out = BTreeMap::new();
     let mut current: Option<String> = None;
     loop {
-        let ev = r
-            .read_event()
-            .map_err(|e| Error::System(format!("{}: {e}", path.display())))?;
+        let ev = r.read_event().map_err(|source| Error::Xml {
+            path: path.to_path_buf(),
+            source,
+        })?;
         match ev {
             Event::Start(e) | Event::Empty(e) => {
                 let a = attrs(&e).map_err(|m| Error::System(format!("{}: {m}", path.display())))?;
@@ -93,7 +96,10 @@ pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
     let dir = tempfile::Builder::new()
         .prefix("cosim-ssp-")
         .tempdir()
-        .map_err(|e| Error::Io(format!("cannot create a temporary folder: {e}")))?;
+        .map_err(|source| Error::Io {
+            context: "cannot create a temporary folder".into(),
+            source,
+        })?;
     extract(path, dir.path(), Limits::default())?;
     let ssd = dir.path().join("SystemStructure.ssd");
     let text = std::fs::read_to_string(&ssd).map_err(|_| Error::Archive {
@@ -223,7 +229,14 @@ pub fn write(
     start: f64,
     stop: f64,
 ) -> Result<(), Error> {
-    let io = |e: std::io::Error| Error::Io(format!("{}: {e}", path.display()));
+    let io = |source: std::io::Error| Error::Io {
+        context: path.display().to_string(),
+        source,
+    };
+    let zip_err = |source: zip::result::ZipError| Error::Zip {
+        context: path.display().to_string(),
+        source,
+    };
     let mut ssd = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" version=\"1.0\" name=\"{n}\">\n  <ssd:System name=\"{n}\">\n    <ssd:Elements>\n",
         n = esc(name)
@@ -268,8 +281,10 @@ pub fn write(
             files.push((ssv_name, ssv.into_bytes()));
         }
         ssd.push_str("      </ssd:Component>\n");
-        let bytes =
-            std::fs::read(&c.fmu).map_err(|e| Error::Io(format!("{}: {e}", c.fmu.display())))?;
+        let bytes = std::fs::read(&c.fmu).map_err(|source| Error::Io {
+            context: c.fmu.display().to_string(),
+            source,
+        })?;
         files.push((format!("resources/{file}"), bytes));
     }
     ssd.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
@@ -293,11 +308,10 @@ pub fn write(
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
     for (n, data) in &files {
-        z.start_file(n.as_str(), opts)
-            .map_err(|e| Error::Io(e.to_string()))?;
+        z.start_file(n.as_str(), opts).map_err(zip_err)?;
         z.write_all(data).map_err(io)?;
     }
-    z.finish().map_err(|e| Error::Io(e.to_string()))?;
+    z.finish().map_err(zip_err)?;
     std::fs::rename(&tmp, path).map_err(io)?;
     Ok(())
 }

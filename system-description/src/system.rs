@@ -180,18 +180,24 @@ fn default_algorithm() -> Algorithm {
 impl System {
     /// Read a TOML system file; FMU paths are relative to the file's folder.
     pub fn from_toml_file(path: &Path) -> Result<System, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::System(format!("cannot read {}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let base = path.parent().unwrap_or(Path::new("."));
         Self::from_toml(&text, base).map_err(|e| match e {
             Error::System(m) => Error::System(format!("{}: {m}", path.display())),
+            Error::Toml { file: None, source } => Error::Toml {
+                file: Some(path.to_path_buf()),
+                source,
+            },
             other => other,
         })
     }
 
     /// Parse TOML text; FMU paths are relative to `base`.
     pub fn from_toml(text: &str, base: &Path) -> Result<System, Error> {
-        let f: File = toml::from_str(text).map_err(|e| Error::System(e.to_string()))?;
+        let f: File = toml::from_str(text).map_err(|source| Error::Toml { file: None, source })?;
         let mut connections = Vec::new();
         for c in f.connections {
             match c.variables {
