@@ -7,6 +7,7 @@ and the order of the Rust closed loop in `control::sim`.
 """
 import pathlib
 import time
+import tomllib
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -14,14 +15,31 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
-# Plant outputs that are controller inputs (same names: the interface contract).
-MEASURED = ["x", "y", "z", "vx", "vy", "vz", "q0", "q1", "q2", "q3", "wx", "wy", "wz"]
-COMMANDS = ["thrust", "torque_x", "torque_y", "torque_z"]
-CASES = {
-    # trajectory code, plant start position, duration
-    1: (1, {"x0": 2.5, "y0": 0.5, "z0": -5.5}, 50.0),
-    2: (2, {"x0": 0.2, "y0": 0.2, "z0": -5.2}, 30.0),
-}
+SYSTEMS = ROOT / "examples" / "systems"
+
+
+def _system(case):
+    with open(SYSTEMS / f"case{case}.toml", "rb") as f:
+        return tomllib.load(f)
+
+
+def _wires(system, src, dst):
+    return [v for c in system["connection"] if c["from"] == src and c["to"] == dst for v in c["variables"]]
+
+
+def _case(case):
+    """(trajectory code, plant start position, duration) of case 1 or 2, from its system file."""
+    s = _system(case)
+    params = {i["name"]: i.get("parameters", {}) for i in s["instance"]}
+    start = {k: float(params["plant"][k]) for k in ("x0", "y0", "z0")}
+    return params["controller"]["trajectory"], start, float(s["stop"]) - float(s["start"])
+
+
+# The interface contract and the two cases, read from the system files the master runs (one source;
+# control/tests/system_files.rs checks those against the Rust crates).
+MEASURED = _wires(_system(1), "plant", "controller")  # plant outputs that are controller inputs
+COMMANDS = _wires(_system(1), "controller", "plant")  # controller outputs that are plant inputs
+CASES = {n: _case(n) for n in (1, 2)}
 
 
 class Unit:

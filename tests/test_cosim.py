@@ -10,7 +10,7 @@ import pytest
 from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "examples"))
-from hauv_fmpy import COMMANDS, MEASURED, run  # noqa: E402
+from hauv_fmpy import CASES, COMMANDS, MEASURED, run  # noqa: E402
 
 COSIM = ROOT / "target" / "release" / "cosim"
 
@@ -104,7 +104,7 @@ def test_master_jacobi_agrees_with_libcosim(plant_fmu, controller_fmu, tmp_path,
           "--output", out)
     m = read_csv(out)
     names = {"plant": ["x", "y", "z", "q0", "q1", "q2", "q3"], "controller": ["thrust", "torque_x", "torque_y"]}
-    p0 = {1: {"x0": 2.5, "y0": 0.5, "z0": -5.5}, 2: {"x0": 0.2, "y0": 0.2, "z0": -5.2}}[case]
+    p0 = CASES[case][1]
     lc = libcosim_jacobi(plant_fmu, controller_fmu, stop, step, p0, {"algorithm": 1, "trajectory": case}, names)
     worst = 0.0
     for k, row in enumerate(lc):

@@ -10,7 +10,7 @@ from fmpy.fmi2 import FMU2Slave
 from conftest import ROOT, log_callbacks, refused
 
 sys.path.insert(0, str(ROOT / "examples"))
-from hauv_fmpy import COMMANDS, MEASURED, Unit, run  # noqa: E402
+from hauv_fmpy import CASES, COMMANDS, MEASURED, Unit, run  # noqa: E402
 
 
 class Slave:
@@ -91,7 +91,7 @@ def test_rollback_in_the_water_crossing_is_bit_identical(plant_fmu, controller_f
     for u in (plant, ctrl):
         u.fmu.instantiate()
         u.fmu.setupExperiment(startTime=0.0)
-    plant.set_start({"x0": 2.5, "y0": 0.5, "z0": -5.5})
+    plant.set_start(CASES[1][1])
     for u in (plant, ctrl):
         u.fmu.enterInitializationMode()
     mp, mc, cc, cp = plant.refs(MEASURED), ctrl.refs(MEASURED), ctrl.refs(COMMANDS), plant.refs(COMMANDS)

@@ -11,6 +11,7 @@
 #![forbid(unsafe_code)]
 
 pub mod controller;
+pub mod interface;
 pub mod params;
 pub mod scenarios;
 pub mod sim;

@@ -199,7 +199,7 @@ pub const SCENARIOS: &[Spec] = &[
     },
     Spec {
         name: "spiral_external",
-        p0: [2.5, 0.5, -5.5],
+        p0: dynamics::CASE_1.start,
         reference: Path::Spiral,
         stop: 50.0,
         settle: 5.0,

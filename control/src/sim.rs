@@ -10,19 +10,20 @@ use nalgebra::Vector3;
 /// The two cases of the paper (spec §13).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Case {
-    /// Spiral climb, 50 s, from (2.5, 0.5, −5.5).
+    /// Spiral climb, 50 s, from (2.5, 0.5, −5.5) ([`dynamics::CASE_1`]).
     Spiral,
-    /// Vertical climb, 30 s, from (0.2, 0.2, −5.2).
+    /// Vertical climb, 30 s, from (0.2, 0.2, −5.2) ([`dynamics::CASE_2`]).
     Vertical,
 }
 
 impl Case {
     /// Trajectory, initial position and duration.
     pub fn setup(self) -> (Trajectory, Vector3<f64>, f64) {
-        match self {
-            Case::Spiral => (Trajectory::Spiral, Vector3::new(2.5, 0.5, -5.5), 50.0),
-            Case::Vertical => (Trajectory::Vertical, Vector3::new(0.2, 0.2, -5.2), 30.0),
-        }
+        let (trajectory, flight) = match self {
+            Case::Spiral => (Trajectory::Spiral, dynamics::CASE_1),
+            Case::Vertical => (Trajectory::Vertical, dynamics::CASE_2),
+        };
+        (trajectory, Vector3::from(flight.start), flight.duration)
     }
 }
 
@@ -39,7 +40,7 @@ pub struct Sample {
 
 /// The spec's initial attitude (5°, 5°, 10°).
 pub fn initial_euler() -> Vector3<f64> {
-    Vector3::new(5f64.to_radians(), 5f64.to_radians(), 10f64.to_radians())
+    Vector3::from(dynamics::INITIAL_EULER)
 }
 
 /// A closed-loop scenario: plant, start, controller, reference and duration.

@@ -53,8 +53,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("50 s at 1 ms (50000 RK4 sub-steps in 2 ms steps)", |b| {
         b.iter(|| {
             let mut x = State::at_rest(
-                Vector3::new(2.5, 0.5, -5.5),
-                Vector3::new(0.0873, 0.0873, 0.1745),
+                Vector3::from(dynamics::CASE_1.start),
+                Vector3::from(dynamics::INITIAL_EULER),
             );
             // 2 ms communication steps of two 1 ms RK4 sub-steps, as the FMU runs them; a thrust
             // schedule that lifts the vehicle through the surface.

@@ -30,10 +30,9 @@ fn main() {
     .saturated(&prm);
     let (stop, h) = (args[4], args[5]);
     let max_step = args.get(6).copied().unwrap_or(1e-3);
-    let deg = std::f64::consts::PI / 180.0;
     let mut s = State::at_rest(
-        Vector3::new(2.5, 0.5, -5.5),
-        Vector3::new(5.0 * deg, 5.0 * deg, 10.0 * deg),
+        Vector3::from(dynamics::CASE_1.start),
+        Vector3::from(dynamics::INITIAL_EULER),
     );
     let n = (stop / h).round() as usize;
     println!("time,x,y,z,q0,q1,q2,q3");

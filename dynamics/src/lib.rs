@@ -18,7 +18,8 @@ pub mod plant;
 pub mod rigid_body;
 
 pub use params::{
-    Environment, InvalidParameter, Params, Switches, SwitchingForm, Vehicle, WaveComponent,
+    CASE_1, CASE_2, Environment, Flight, INITIAL_EULER, InvalidParameter, Params, Switches,
+    SwitchingForm, Vehicle, WaveComponent,
 };
 pub use plant::{
     Derivative, Input, Loads, State, TimeLoads, advance, derivative, derivative_with, energy,

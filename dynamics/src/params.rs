@@ -334,3 +334,33 @@ impl InvalidParameter {
         }
     }
 }
+
+/// One of the paper's two flights (spec §13): where the vehicle starts and how long it flies. The
+/// one source of these numbers in Rust; the system files `examples/systems/case1.toml` and
+/// `case2.toml` (which the master, fmpy scripts and Python tests read) are checked against them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Flight {
+    /// Start position (x, y, z), m; z < 0 is underwater.
+    pub start: [f64; 3],
+    /// Duration, s.
+    pub duration: f64,
+}
+
+/// Case 1: the spiral climb.
+pub const CASE_1: Flight = Flight {
+    start: [2.5, 0.5, -5.5],
+    duration: 50.0,
+};
+
+/// Case 2: the vertical climb.
+pub const CASE_2: Flight = Flight {
+    start: [0.2, 0.2, -5.2],
+    duration: 30.0,
+};
+
+/// The initial attitude of both flights (roll, pitch, yaw), rad: 5°, 5°, 10° \[RECON\].
+pub const INITIAL_EULER: [f64; 3] = [
+    5.0 * std::f64::consts::PI / 180.0,
+    5.0 * std::f64::consts::PI / 180.0,
+    10.0 * std::f64::consts::PI / 180.0,
+];

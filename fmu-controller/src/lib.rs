@@ -481,50 +481,38 @@ mod tests {
             .iter()
             .map(|v| fmi2::Variables::def(*v).name)
             .collect();
-        for n in [
-            "x",
-            "y",
-            "z",
-            "vx",
-            "vy",
-            "vz",
-            "q0",
-            "q1",
-            "q2",
-            "q3",
-            "wx",
-            "wy",
-            "wz",
-            "x_ref",
-            "y_ref",
-            "z_ref",
-            "yaw_ref",
-            "vx_ref",
-            "vy_ref",
-            "vz_ref",
-            "ax_ref",
-            "ay_ref",
-            "az_ref",
-            "thrust",
-            "torque_x",
-            "torque_y",
-            "torque_z",
-            "x_des",
-            "y_des",
-            "z_des",
-            "roll_des",
-            "pitch_des",
-            "yaw_des",
-            "q0_des",
-            "q1_des",
-            "q2_des",
-            "q3_des",
-            "e_x",
-            "e_y",
-            "e_z",
-            "algorithm",
-            "trajectory",
-        ] {
+        for n in control::interface::MEASURED
+            .iter()
+            .chain(&control::interface::COMMANDS)
+            .copied()
+            .chain([
+                "x_ref",
+                "y_ref",
+                "z_ref",
+                "yaw_ref",
+                "vx_ref",
+                "vy_ref",
+                "vz_ref",
+                "ax_ref",
+                "ay_ref",
+                "az_ref",
+                "x_des",
+                "y_des",
+                "z_des",
+                "roll_des",
+                "pitch_des",
+                "yaw_des",
+                "q0_des",
+                "q1_des",
+                "q2_des",
+                "q3_des",
+                "e_x",
+                "e_y",
+                "e_z",
+                "algorithm",
+                "trajectory",
+            ])
+        {
             assert!(names.contains(&n), "{n} is missing");
         }
     }
