@@ -19,7 +19,7 @@ pub mod rigid_body;
 
 pub use params::{
     CASE_1, CASE_2, Environment, Flight, INITIAL_EULER, InvalidParameter, Params, Switches,
-    SwitchingForm, Vehicle, WaveComponent,
+    SwitchingForm, VEHICLE, VEHICLE_PARAMS, Vehicle, VehicleParam, WaveComponent,
 };
 pub use plant::{
     Derivative, Input, Loads, State, TimeLoads, advance, derivative, derivative_with, energy,

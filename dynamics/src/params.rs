@@ -51,24 +51,108 @@ pub struct Vehicle {
     pub torque_max_z: f64,
 }
 
+/// The spec's vehicle \[RECON\]: the one table of its numbers. The plant FMU's start values and the
+/// controller's nominal model both come from here (through [`VEHICLE_PARAMS`] for their variables).
+pub const VEHICLE: Vehicle = Vehicle {
+    mass: 2.6,
+    height: 0.60,
+    radius: 0.04,
+    volume: 2.4e-3,
+    inertia: [0.080, 0.080, 0.004],
+    added_mass: [2.4, 2.4, 0.25, 0.045, 0.045, 0.0005],
+    damping_water: [16.0, 16.0, 2.0, 0.07, 0.07, 0.005],
+    damping_air: [0.05, 0.05, 0.05, 0.002, 0.002, 0.001],
+    z_b0: 0.02,
+    kappa: 4.0,
+    switching: SwitchingForm::Tanh,
+    thrust_max: 54.0,
+    torque_max_xy: 3.0,
+    torque_max_z: 0.3,
+};
+
 impl Default for Vehicle {
     fn default() -> Self {
-        Vehicle {
-            mass: 2.6,
-            height: 0.60,
-            radius: 0.04,
-            volume: 2.4e-3,
-            inertia: [0.080, 0.080, 0.004],
-            added_mass: [2.4, 2.4, 0.25, 0.045, 0.045, 0.0005],
-            damping_water: [16.0, 16.0, 2.0, 0.07, 0.07, 0.005],
-            damping_air: [0.05, 0.05, 0.05, 0.002, 0.002, 0.001],
-            z_b0: 0.02,
-            kappa: 4.0,
-            switching: SwitchingForm::Tanh,
-            thrust_max: 54.0,
-            torque_max_xy: 3.0,
-            torque_max_z: 0.3,
+        VEHICLE
+    }
+}
+
+/// One number of [`Vehicle`] as an FMU variable: its name (the same in every FMU that has it),
+/// unit, and where it sits in the struct.
+#[derive(Clone, Copy)]
+pub struct VehicleParam {
+    /// Variable name.
+    pub name: &'static str,
+    /// Unit.
+    pub unit: &'static str,
+    /// Read it from a vehicle.
+    pub get: fn(&Vehicle) -> f64,
+    /// Write it into a vehicle.
+    pub set: fn(&mut Vehicle, f64),
+}
+
+impl std::fmt::Debug for VehicleParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "VehicleParam({})", self.name)
+    }
+}
+
+macro_rules! vehicle_params {
+    ($($name:literal $unit:literal => $field:ident $([$k:literal])?;)*) => {
+        /// Every scalar of [`Vehicle`] but the switching form, as FMU variables (the one list of
+        /// their names; the FMU crates' tests check their tables against it).
+        pub const VEHICLE_PARAMS: &[VehicleParam] = &[$(VehicleParam {
+            name: $name,
+            unit: $unit,
+            get: |v| v.$field$([$k])?,
+            set: |v, x| v.$field$([$k])? = x,
+        },)*];
+    };
+}
+
+vehicle_params! {
+    "mass" "kg" => mass;
+    "height" "m" => height;
+    "radius" "m" => radius;
+    "volume" "m3" => volume;
+    "Ix" "kg.m2" => inertia[0];
+    "Iy" "kg.m2" => inertia[1];
+    "Iz" "kg.m2" => inertia[2];
+    "X_udot" "kg" => added_mass[0];
+    "Y_vdot" "kg" => added_mass[1];
+    "Z_wdot" "kg" => added_mass[2];
+    "K_pdot" "kg.m2" => added_mass[3];
+    "M_qdot" "kg.m2" => added_mass[4];
+    "N_rdot" "kg.m2" => added_mass[5];
+    "d_w_u" "N.s2/m2" => damping_water[0];
+    "d_w_v" "N.s2/m2" => damping_water[1];
+    "d_w_w" "N.s2/m2" => damping_water[2];
+    "d_w_p" "N.m.s2" => damping_water[3];
+    "d_w_q" "N.m.s2" => damping_water[4];
+    "d_w_r" "N.m.s2" => damping_water[5];
+    "d_a_u" "N.s2/m2" => damping_air[0];
+    "d_a_v" "N.s2/m2" => damping_air[1];
+    "d_a_w" "N.s2/m2" => damping_air[2];
+    "d_a_p" "N.m.s2" => damping_air[3];
+    "d_a_q" "N.m.s2" => damping_air[4];
+    "d_a_r" "N.m.s2" => damping_air[5];
+    "z_b0" "m" => z_b0;
+    "kappa" "1" => kappa;
+    "thrust_max" "N" => thrust_max;
+    "torque_max_xy" "N.m" => torque_max_xy;
+    "torque_max_z" "N.m" => torque_max_z;
+}
+
+impl Vehicle {
+    /// The vehicle whose numbers `lookup` gives by variable name ([`VEHICLE_PARAMS`]); a name it
+    /// does not know (`None`) keeps the value of `base`.
+    pub fn from_lookup(base: &Vehicle, lookup: impl Fn(&str) -> Option<f64>) -> Vehicle {
+        let mut v = base.clone();
+        for p in VEHICLE_PARAMS {
+            if let Some(x) = lookup(p.name) {
+                (p.set)(&mut v, x);
+            }
         }
+        v
     }
 }
 

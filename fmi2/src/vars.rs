@@ -291,6 +291,14 @@ impl<V: Variables> Values<V> {
         debug_assert!(matches!(v.def().start, Start::Real(_)), "{v:?} is not Real");
         self.reals[v.vr() as usize]
     }
+    /// The Real variable of that name, if the table has one (for tables shared by name across
+    /// FMUs; a linear search, meant for initialization).
+    pub fn real_named(&self, name: &str) -> Option<f64> {
+        V::ALL
+            .iter()
+            .find(|v| v.def().name == name && matches!(v.def().start, Start::Real(_)))
+            .map(|v| self.reals[v.vr() as usize])
+    }
     /// Set a Real value.
     #[inline]
     pub fn set_real(&mut self, v: V, x: f64) {

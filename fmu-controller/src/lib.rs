@@ -119,10 +119,10 @@ fmi2::variable_table! {
         L1q = VarDef::real("L1q", 15.0).parameter().unit("1/s").min(1e-09).doc("attitude disturbance-observer gain L1q [RECON]"),
         L2q = VarDef::real("L2q", 80.0).parameter().unit("1/s2").min(1e-09).doc("attitude disturbance-observer gain L2q [RECON]"),
         TauF = VarDef::real("tau_f", 0.05).parameter().unit("s").min(1e-09).doc("time constant of the desired-rate filters of spec 10, used when attitude_filter is false [RECON]"),
-        ThrustMax = VarDef::real("thrust_max", 54.0).parameter().unit("N").min(1e-09).doc("thrust limit T_max [RECON]"),
+        ThrustMax = VarDef::real("thrust_max", dynamics::VEHICLE.thrust_max).parameter().unit("N").min(1e-09).doc("thrust limit T_max [RECON]"),
         TorqueMaxX = VarDef::real("torque_max_x", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body x [RECON]"),
         TorqueMaxY = VarDef::real("torque_max_y", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body y [RECON]"),
-        TorqueMaxZ = VarDef::real("torque_max_z", 0.3).parameter().unit("N.m").min(0.0).doc("torque limit, body z [RECON]"),
+        TorqueMaxZ = VarDef::real("torque_max_z", dynamics::VEHICLE.torque_max_z).parameter().unit("N.m").min(0.0).doc("torque limit, body z [RECON]"),
         TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.4).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction [RECON 60 deg, spec 10 revised]"),
         PidKpX = VarDef::real("pid_kp_x", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, x [RECON]"),
         PidKpY = VarDef::real("pid_kp_y", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, y [RECON]"),
@@ -133,33 +133,33 @@ fmi2::variable_table! {
         PidKiX = VarDef::real("pid_ki_x", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, x [RECON]"),
         PidKiY = VarDef::real("pid_ki_y", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, y [RECON]"),
         PidKiZ = VarDef::real("pid_ki_z", 0.2).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, z [RECON]"),
-        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(0.01).max(10000.0).doc("vehicle mass of the nominal model"),
-        Height = VarDef::real("height", 0.6).parameter().unit("m").min(0.01).max(100.0).doc("body height H of the nominal model"),
-        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(0.001).max(10.0).doc("hull radius of the nominal model"),
-        Volume = VarDef::real("volume", 0.0024).parameter().unit("m3").min(0.0).doc("chamber volume of the nominal model (before the mismatch factor)"),
-        IX = VarDef::real("Ix", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x of the nominal model"),
-        IY = VarDef::real("Iy", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y of the nominal model"),
-        IZ = VarDef::real("Iz", 0.004).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z of the nominal model"),
-        AmXudot = VarDef::real("X_udot", 2.4).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot of the nominal model (before the mismatch factor)"),
-        AmYvdot = VarDef::real("Y_vdot", 2.4).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot of the nominal model (before the mismatch factor)"),
-        AmZwdot = VarDef::real("Z_wdot", 0.25).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot of the nominal model (before the mismatch factor)"),
-        AmKpdot = VarDef::real("K_pdot", 0.045).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot of the nominal model (before the mismatch factor)"),
-        AmMqdot = VarDef::real("M_qdot", 0.045).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot of the nominal model (before the mismatch factor)"),
-        AmNrdot = VarDef::real("N_rdot", 0.0005).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot of the nominal model (before the mismatch factor)"),
-        DwU = VarDef::real("d_w_u", 16.0).parameter().unit("N.s2/m2").min(0.0).doc("water damping on u of the nominal model (before the mismatch factor)"),
-        DwV = VarDef::real("d_w_v", 16.0).parameter().unit("N.s2/m2").min(0.0).doc("water damping on v of the nominal model (before the mismatch factor)"),
-        DwW = VarDef::real("d_w_w", 2.0).parameter().unit("N.s2/m2").min(0.0).doc("water damping on w of the nominal model (before the mismatch factor)"),
-        DwP = VarDef::real("d_w_p", 0.07).parameter().unit("N.m.s2").min(0.0).doc("water damping on p of the nominal model (before the mismatch factor)"),
-        DwQ = VarDef::real("d_w_q", 0.07).parameter().unit("N.m.s2").min(0.0).doc("water damping on q of the nominal model (before the mismatch factor)"),
-        DwR = VarDef::real("d_w_r", 0.005).parameter().unit("N.m.s2").min(0.0).doc("water damping on r of the nominal model (before the mismatch factor)"),
-        DaU = VarDef::real("d_a_u", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("air damping on u of the nominal model (before the mismatch factor)"),
-        DaV = VarDef::real("d_a_v", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("air damping on v of the nominal model (before the mismatch factor)"),
-        DaW = VarDef::real("d_a_w", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("air damping on w of the nominal model (before the mismatch factor)"),
-        DaP = VarDef::real("d_a_p", 0.002).parameter().unit("N.m.s2").min(0.0).doc("air damping on p of the nominal model (before the mismatch factor)"),
-        DaQ = VarDef::real("d_a_q", 0.002).parameter().unit("N.m.s2").min(0.0).doc("air damping on q of the nominal model (before the mismatch factor)"),
-        DaR = VarDef::real("d_a_r", 0.001).parameter().unit("N.m.s2").min(0.0).doc("air damping on r of the nominal model (before the mismatch factor)"),
-        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height of the nominal model"),
-        Kappa = VarDef::real("kappa", 4.0).parameter().unit("1").min(1e-06).doc("switching sharpness of the nominal model"),
+        Mass = VarDef::real("mass", dynamics::VEHICLE.mass).parameter().unit("kg").min(0.01).max(10000.0).doc("vehicle mass of the nominal model"),
+        Height = VarDef::real("height", dynamics::VEHICLE.height).parameter().unit("m").min(0.01).max(100.0).doc("body height H of the nominal model"),
+        Radius = VarDef::real("radius", dynamics::VEHICLE.radius).parameter().unit("m").min(0.001).max(10.0).doc("hull radius of the nominal model"),
+        Volume = VarDef::real("volume", dynamics::VEHICLE.volume).parameter().unit("m3").min(0.0).doc("chamber volume of the nominal model (before the mismatch factor)"),
+        IX = VarDef::real("Ix", dynamics::VEHICLE.inertia[0]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x of the nominal model"),
+        IY = VarDef::real("Iy", dynamics::VEHICLE.inertia[1]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y of the nominal model"),
+        IZ = VarDef::real("Iz", dynamics::VEHICLE.inertia[2]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z of the nominal model"),
+        AmXudot = VarDef::real("X_udot", dynamics::VEHICLE.added_mass[0]).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot of the nominal model (before the mismatch factor)"),
+        AmYvdot = VarDef::real("Y_vdot", dynamics::VEHICLE.added_mass[1]).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot of the nominal model (before the mismatch factor)"),
+        AmZwdot = VarDef::real("Z_wdot", dynamics::VEHICLE.added_mass[2]).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot of the nominal model (before the mismatch factor)"),
+        AmKpdot = VarDef::real("K_pdot", dynamics::VEHICLE.added_mass[3]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot of the nominal model (before the mismatch factor)"),
+        AmMqdot = VarDef::real("M_qdot", dynamics::VEHICLE.added_mass[4]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot of the nominal model (before the mismatch factor)"),
+        AmNrdot = VarDef::real("N_rdot", dynamics::VEHICLE.added_mass[5]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot of the nominal model (before the mismatch factor)"),
+        DwU = VarDef::real("d_w_u", dynamics::VEHICLE.damping_water[0]).parameter().unit("N.s2/m2").min(0.0).doc("water damping on u of the nominal model (before the mismatch factor)"),
+        DwV = VarDef::real("d_w_v", dynamics::VEHICLE.damping_water[1]).parameter().unit("N.s2/m2").min(0.0).doc("water damping on v of the nominal model (before the mismatch factor)"),
+        DwW = VarDef::real("d_w_w", dynamics::VEHICLE.damping_water[2]).parameter().unit("N.s2/m2").min(0.0).doc("water damping on w of the nominal model (before the mismatch factor)"),
+        DwP = VarDef::real("d_w_p", dynamics::VEHICLE.damping_water[3]).parameter().unit("N.m.s2").min(0.0).doc("water damping on p of the nominal model (before the mismatch factor)"),
+        DwQ = VarDef::real("d_w_q", dynamics::VEHICLE.damping_water[4]).parameter().unit("N.m.s2").min(0.0).doc("water damping on q of the nominal model (before the mismatch factor)"),
+        DwR = VarDef::real("d_w_r", dynamics::VEHICLE.damping_water[5]).parameter().unit("N.m.s2").min(0.0).doc("water damping on r of the nominal model (before the mismatch factor)"),
+        DaU = VarDef::real("d_a_u", dynamics::VEHICLE.damping_air[0]).parameter().unit("N.s2/m2").min(0.0).doc("air damping on u of the nominal model (before the mismatch factor)"),
+        DaV = VarDef::real("d_a_v", dynamics::VEHICLE.damping_air[1]).parameter().unit("N.s2/m2").min(0.0).doc("air damping on v of the nominal model (before the mismatch factor)"),
+        DaW = VarDef::real("d_a_w", dynamics::VEHICLE.damping_air[2]).parameter().unit("N.s2/m2").min(0.0).doc("air damping on w of the nominal model (before the mismatch factor)"),
+        DaP = VarDef::real("d_a_p", dynamics::VEHICLE.damping_air[3]).parameter().unit("N.m.s2").min(0.0).doc("air damping on p of the nominal model (before the mismatch factor)"),
+        DaQ = VarDef::real("d_a_q", dynamics::VEHICLE.damping_air[4]).parameter().unit("N.m.s2").min(0.0).doc("air damping on q of the nominal model (before the mismatch factor)"),
+        DaR = VarDef::real("d_a_r", dynamics::VEHICLE.damping_air[5]).parameter().unit("N.m.s2").min(0.0).doc("air damping on r of the nominal model (before the mismatch factor)"),
+        ZB0 = VarDef::real("z_b0", dynamics::VEHICLE.z_b0).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height of the nominal model"),
+        Kappa = VarDef::real("kappa", dynamics::VEHICLE.kappa).parameter().unit("1").min(1e-06).doc("switching sharpness of the nominal model"),
         RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density of the nominal model"),
         Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1.0).max(30.0).doc("gravity of the nominal model"),
         MismatchAddedMass = VarDef::real("mismatch_added_mass", 1.2).parameter().unit("1").min(0.0).max(100.0).doc("factor on the added masses when model_mismatch is true [RECON]"),
@@ -264,40 +264,12 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
         },
     };
     control::validate(&gains).map_err(|e| e.to_string())?;
-    let truth = Vehicle {
-        mass: r(v, V::Mass),
-        height: r(v, V::Height),
-        radius: r(v, V::Radius),
-        volume: r(v, V::Volume),
-        inertia: r3(v, [V::IX, V::IY, V::IZ]),
-        added_mass: [
-            r(v, V::AmXudot),
-            r(v, V::AmYvdot),
-            r(v, V::AmZwdot),
-            r(v, V::AmKpdot),
-            r(v, V::AmMqdot),
-            r(v, V::AmNrdot),
-        ],
-        damping_water: [
-            r(v, V::DwU),
-            r(v, V::DwV),
-            r(v, V::DwW),
-            r(v, V::DwP),
-            r(v, V::DwQ),
-            r(v, V::DwR),
-        ],
-        damping_air: [
-            r(v, V::DaU),
-            r(v, V::DaV),
-            r(v, V::DaW),
-            r(v, V::DaP),
-            r(v, V::DaQ),
-            r(v, V::DaR),
-        ],
-        z_b0: r(v, V::ZB0),
-        kappa: r(v, V::Kappa),
-        ..Vehicle::default()
-    };
+    // The nominal vehicle from the spec's table with this FMU's vehicle variables (the names of
+    // dynamics::VEHICLE_PARAMS). Its `thrust_max` is the controller's own limit (a gain), not a
+    // property of the nominal model, which keeps the table's.
+    let truth = Vehicle::from_lookup(&dynamics::VEHICLE, |name| {
+        (name != "thrust_max").then(|| v.real_named(name)).flatten()
+    });
     let env = Environment {
         rho_water: r(v, V::RhoWater),
         gravity: r(v, V::Gravity),
@@ -473,6 +445,32 @@ mod tests {
         assert_eq!(ctl.nominal, Nominal::default());
         let md = fmi2::model_description::<HauvController>(None).unwrap();
         assert!(md.validate().is_empty(), "{:?}", md.validate());
+    }
+
+    #[test]
+    fn the_vehicle_variables_are_the_table_of_dynamics() {
+        let mut found = 0;
+        for p in dynamics::VEHICLE_PARAMS {
+            let Some(var) = <Var as fmi2::Variables>::ALL
+                .iter()
+                .find(|v| fmi2::Variables::def(**v).name == p.name)
+            else {
+                assert!(p.name.starts_with("torque_max"), "{} is missing", p.name);
+                continue;
+            };
+            found += 1;
+            let d = fmi2::Variables::def(*var);
+            if p.name != "thrust_max" {
+                assert_eq!(d.unit, Some(p.unit), "unit of {}", p.name);
+            }
+            assert_eq!(
+                d.start,
+                fmi2::Start::Real((p.get)(&dynamics::VEHICLE)),
+                "start of {}",
+                p.name
+            );
+        }
+        assert!(found >= 27, "{found} vehicle variables");
     }
 
     #[test]

@@ -63,38 +63,38 @@ fmi2::variable_table! {
         EnableWaves = VarDef::boolean("enable_waves", true).parameter().doc("apply Airy waves (Morison loads) on the wetted part"),
         EnableUncertainty = VarDef::boolean("enable_uncertainty", true).parameter().doc("apply the lumped uncertainty Delta(t)"),
         Seed = VarDef::integer("seed", 42).parameter().min(0.0).doc("seed of the lumped-uncertainty random function"),
-        Mass = VarDef::real("mass", 2.6).parameter().unit("kg").min(0.01).max(10000.0).doc("dry mass m [RECON]"),
+        Mass = VarDef::real("mass", dynamics::VEHICLE.mass).parameter().unit("kg").min(0.01).max(10000.0).doc("dry mass m [RECON]"),
         MaxStep = VarDef::real("max_step", 0.001).parameter().unit("s").min(1e-09).max(1.0).doc("largest internal RK4 step; a communication step may take at most 1,000,000 sub-steps (about 0.6 s of computing), a longer one is refused"),
-        Height = VarDef::real("height", 0.6).parameter().unit("m").min(0.01).max(100.0).doc("body height H (switching length) [RECON]"),
-        Radius = VarDef::real("radius", 0.04).parameter().unit("m").min(0.001).max(10.0).doc("hull radius R [RECON]"),
-        Volume = VarDef::real("volume", 0.0024).parameter().unit("m3").min(0.0).doc("watertight-chamber volume V [RECON]"),
-        IX = VarDef::real("Ix", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x [RECON]"),
-        IY = VarDef::real("Iy", 0.08).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y [RECON]"),
-        IZ = VarDef::real("Iz", 0.004).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z [RECON]"),
-        AmXudot = VarDef::real("X_udot", 2.4).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot (positive) [RECON]"),
-        AmYvdot = VarDef::real("Y_vdot", 2.4).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot (positive) [RECON]"),
-        AmZwdot = VarDef::real("Z_wdot", 0.25).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot (positive) [RECON]"),
-        AmKpdot = VarDef::real("K_pdot", 0.045).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot (positive) [RECON]"),
-        AmMqdot = VarDef::real("M_qdot", 0.045).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot (positive) [RECON]"),
-        AmNrdot = VarDef::real("N_rdot", 0.0005).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot (positive) [RECON]"),
-        DwU = VarDef::real("d_w_u", 16.0).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on u [RECON]"),
-        DwV = VarDef::real("d_w_v", 16.0).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on v [RECON]"),
-        DwW = VarDef::real("d_w_w", 2.0).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on w [RECON]"),
-        DwP = VarDef::real("d_w_p", 0.07).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on p [RECON]"),
-        DwQ = VarDef::real("d_w_q", 0.07).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on q [RECON]"),
-        DwR = VarDef::real("d_w_r", 0.005).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on r [RECON]"),
-        DaU = VarDef::real("d_a_u", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on u [RECON]"),
-        DaV = VarDef::real("d_a_v", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on v [RECON]"),
-        DaW = VarDef::real("d_a_w", 0.05).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on w [RECON]"),
-        DaP = VarDef::real("d_a_p", 0.002).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on p [RECON]"),
-        DaQ = VarDef::real("d_a_q", 0.002).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on q [RECON]"),
-        DaR = VarDef::real("d_a_r", 0.001).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on r [RECON]"),
-        ZB0 = VarDef::real("z_b0", 0.02).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height above the CG when fully submerged [RECON]"),
-        Kappa = VarDef::real("kappa", 4.0).parameter().unit("1").min(1e-06).doc("sharpness of the tanh switching function [RECON]"),
+        Height = VarDef::real("height", dynamics::VEHICLE.height).parameter().unit("m").min(0.01).max(100.0).doc("body height H (switching length) [RECON]"),
+        Radius = VarDef::real("radius", dynamics::VEHICLE.radius).parameter().unit("m").min(0.001).max(10.0).doc("hull radius R [RECON]"),
+        Volume = VarDef::real("volume", dynamics::VEHICLE.volume).parameter().unit("m3").min(0.0).doc("watertight-chamber volume V [RECON]"),
+        IX = VarDef::real("Ix", dynamics::VEHICLE.inertia[0]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x [RECON]"),
+        IY = VarDef::real("Iy", dynamics::VEHICLE.inertia[1]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y [RECON]"),
+        IZ = VarDef::real("Iz", dynamics::VEHICLE.inertia[2]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z [RECON]"),
+        AmXudot = VarDef::real("X_udot", dynamics::VEHICLE.added_mass[0]).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot (positive) [RECON]"),
+        AmYvdot = VarDef::real("Y_vdot", dynamics::VEHICLE.added_mass[1]).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot (positive) [RECON]"),
+        AmZwdot = VarDef::real("Z_wdot", dynamics::VEHICLE.added_mass[2]).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot (positive) [RECON]"),
+        AmKpdot = VarDef::real("K_pdot", dynamics::VEHICLE.added_mass[3]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot (positive) [RECON]"),
+        AmMqdot = VarDef::real("M_qdot", dynamics::VEHICLE.added_mass[4]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot (positive) [RECON]"),
+        AmNrdot = VarDef::real("N_rdot", dynamics::VEHICLE.added_mass[5]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot (positive) [RECON]"),
+        DwU = VarDef::real("d_w_u", dynamics::VEHICLE.damping_water[0]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on u [RECON]"),
+        DwV = VarDef::real("d_w_v", dynamics::VEHICLE.damping_water[1]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on v [RECON]"),
+        DwW = VarDef::real("d_w_w", dynamics::VEHICLE.damping_water[2]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on w [RECON]"),
+        DwP = VarDef::real("d_w_p", dynamics::VEHICLE.damping_water[3]).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on p [RECON]"),
+        DwQ = VarDef::real("d_w_q", dynamics::VEHICLE.damping_water[4]).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on q [RECON]"),
+        DwR = VarDef::real("d_w_r", dynamics::VEHICLE.damping_water[5]).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on r [RECON]"),
+        DaU = VarDef::real("d_a_u", dynamics::VEHICLE.damping_air[0]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on u [RECON]"),
+        DaV = VarDef::real("d_a_v", dynamics::VEHICLE.damping_air[1]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on v [RECON]"),
+        DaW = VarDef::real("d_a_w", dynamics::VEHICLE.damping_air[2]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on w [RECON]"),
+        DaP = VarDef::real("d_a_p", dynamics::VEHICLE.damping_air[3]).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on p [RECON]"),
+        DaQ = VarDef::real("d_a_q", dynamics::VEHICLE.damping_air[4]).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on q [RECON]"),
+        DaR = VarDef::real("d_a_r", dynamics::VEHICLE.damping_air[5]).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on r [RECON]"),
+        ZB0 = VarDef::real("z_b0", dynamics::VEHICLE.z_b0).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height above the CG when fully submerged [RECON]"),
+        Kappa = VarDef::real("kappa", dynamics::VEHICLE.kappa).parameter().unit("1").min(1e-06).doc("sharpness of the tanh switching function [RECON]"),
         SwitchingForm = VarDef::integer("switching_form", 1).parameter().min(1.0).max(3.0).doc("switching function: 1 tanh (paper), 2 step, 3 linear"),
-        ThrustMax = VarDef::real("thrust_max", 54.0).parameter().unit("N").min(0.0).doc("largest rotor thrust [RECON]"),
-        TorqueMaxXy = VarDef::real("torque_max_xy", 3.0).parameter().unit("N.m").min(0.0).doc("largest |torque_x|, |torque_y| [RECON]"),
-        TorqueMaxZ = VarDef::real("torque_max_z", 0.3).parameter().unit("N.m").min(0.0).doc("largest |torque_z| [RECON]"),
+        ThrustMax = VarDef::real("thrust_max", dynamics::VEHICLE.thrust_max).parameter().unit("N").min(0.0).doc("largest rotor thrust [RECON]"),
+        TorqueMaxXy = VarDef::real("torque_max_xy", dynamics::VEHICLE.torque_max_xy).parameter().unit("N.m").min(0.0).doc("largest |torque_x|, |torque_y| [RECON]"),
+        TorqueMaxZ = VarDef::real("torque_max_z", dynamics::VEHICLE.torque_max_z).parameter().unit("N.m").min(0.0).doc("largest |torque_z| [RECON]"),
         RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density"),
         RhoAir = VarDef::real("rho_air", 1.225).parameter().unit("kg/m3").min(1e-09).doc("air density"),
         Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1.0).max(30.0).doc("gravitational acceleration"),
@@ -199,41 +199,8 @@ pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
     }
     let prm = Params {
         vehicle: Vehicle {
-            mass: r(v, V::Mass),
-            height: r(v, V::Height),
-            radius: r(v, V::Radius),
-            volume: r(v, V::Volume),
-            inertia: [r(v, V::IX), r(v, V::IY), r(v, V::IZ)],
-            added_mass: [
-                r(v, V::AmXudot),
-                r(v, V::AmYvdot),
-                r(v, V::AmZwdot),
-                r(v, V::AmKpdot),
-                r(v, V::AmMqdot),
-                r(v, V::AmNrdot),
-            ],
-            damping_water: [
-                r(v, V::DwU),
-                r(v, V::DwV),
-                r(v, V::DwW),
-                r(v, V::DwP),
-                r(v, V::DwQ),
-                r(v, V::DwR),
-            ],
-            damping_air: [
-                r(v, V::DaU),
-                r(v, V::DaV),
-                r(v, V::DaW),
-                r(v, V::DaP),
-                r(v, V::DaQ),
-                r(v, V::DaR),
-            ],
-            z_b0: r(v, V::ZB0),
-            kappa: r(v, V::Kappa),
             switching,
-            thrust_max: r(v, V::ThrustMax),
-            torque_max_xy: r(v, V::TorqueMaxXy),
-            torque_max_z: r(v, V::TorqueMaxZ),
+            ..Vehicle::from_lookup(&dynamics::VEHICLE, |name| v.real_named(name))
         },
         env: Environment {
             rho_water: r(v, V::RhoWater),
@@ -536,6 +503,32 @@ mod tests {
         assert_eq!(p, Params::default());
         let md = fmi2::model_description::<HauvPlant>(None).unwrap();
         assert!(md.validate().is_empty(), "{:?}", md.validate());
+    }
+
+    #[test]
+    fn the_vehicle_variables_are_the_table_of_dynamics() {
+        let mut found = 0;
+        for p in dynamics::VEHICLE_PARAMS {
+            let Some(var) = <Var as fmi2::Variables>::ALL
+                .iter()
+                .find(|v| fmi2::Variables::def(**v).name == p.name)
+            else {
+                panic!("{} is missing", p.name);
+                continue;
+            };
+            found += 1;
+            let d = fmi2::Variables::def(*var);
+            if p.name != "thrust_max" {
+                assert_eq!(d.unit, Some(p.unit), "unit of {}", p.name);
+            }
+            assert_eq!(
+                d.start,
+                fmi2::Start::Real((p.get)(&dynamics::VEHICLE)),
+                "start of {}",
+                p.name
+            );
+        }
+        assert!(found >= 27, "{found} vehicle variables");
     }
 
     #[test]
