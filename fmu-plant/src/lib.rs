@@ -514,7 +514,6 @@ mod tests {
                 .find(|v| fmi2::Variables::def(**v).name == p.name)
             else {
                 panic!("{} is missing", p.name);
-                continue;
             };
             found += 1;
             let d = fmi2::Variables::def(*var);
