@@ -200,3 +200,74 @@ pub fn cstr(p: *const std::ffi::c_char) -> String {
     // SAFETY: the FMU returns static NUL-terminated strings.
     unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
 }
+
+// Value references of the Oscillator (its table order).
+pub const FORCE: u32 = 0;
+pub const X: u32 = 1;
+pub const V: u32 = 2;
+pub const ENERGY: u32 = 3;
+pub const STEPS: u32 = 4;
+pub const MASS: u32 = 5;
+pub const C: u32 = 7;
+pub const X0: u32 = 8;
+pub const SUBSTEPS: u32 = 10;
+pub const LABEL: u32 = 12;
+pub const FAULT: u32 = 13;
+
+/// The states a test can reach, and how.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reach {
+    Instantiated,
+    Init,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+pub fn reach<'a>(f: &'a Fmu, r: Reach, name: &str) -> Inst<'a> {
+    let i = Inst::new(f, name);
+    match r {
+        Reach::Instantiated => {}
+        Reach::Init => {
+            assert_eq!(i.setup(0.0, None), OK);
+            assert_eq!(i.enter(), OK);
+        }
+        Reach::StepComplete => i.init(),
+        Reach::StepFailed => {
+            i.init();
+            assert_eq!(i.set_ints(&[FAULT], &[2]), OK);
+            assert_eq!(i.step(0.0, 0.1), DISCARD);
+        }
+        Reach::Terminated => {
+            i.init();
+            // SAFETY: live instance.
+            assert_eq!(unsafe { (f.fmi2Terminate)(i.c) }, OK);
+        }
+        Reach::Error => {
+            i.init();
+            assert_eq!(i.step(0.0, -1.0), ERROR);
+        }
+        Reach::Fatal => {
+            i.init();
+            assert_eq!(i.set_ints(&[FAULT], &[1]), OK);
+            assert_eq!(i.step(0.0, 0.1), FATAL);
+        }
+    }
+    i
+}
+
+pub fn state_of(r: Reach) -> fmi2::state::State {
+    use fmi2::state::State as S;
+    match r {
+        Reach::Instantiated => S::Instantiated,
+        Reach::Init => S::InitializationMode,
+        Reach::StepComplete => S::StepComplete,
+        Reach::StepFailed => S::StepFailed,
+        Reach::Terminated => S::Terminated,
+        Reach::Error => S::Error,
+        Reach::Fatal => S::Fatal,
+    }
+}
+
