@@ -290,6 +290,82 @@ impl Controller {
             ..*m
         };
         let g = &self.gains;
+        let k = self.model_terms(m);
+        let baseline = self.algorithm == Algorithm::Baseline;
+        let use_do = self.algorithm == Algorithm::Proposed;
+
+        // ---- Outer loop (§9, or the baseline PID of §12) -----------------------------------
+        let e = m.p - rf.p;
+        let ed = m.v - rf.v;
+        let outer = if baseline {
+            self.outer_pid(rf, &e, &ed, k.lambda)
+        } else {
+            self.outer_sliding_mode(rf, &e, &ed, &k, use_do)
+        };
+
+        // ---- Decomposition and desired attitude (§10) ----------------------------------------
+        let body_z = Vector3::new(k.r[(0, 2)], k.r[(1, 2)], k.r[(2, 2)]);
+        let dec = decompose(
+            &outer.u_virtual,
+            rf.yaw,
+            &body_z,
+            g.thrust_max,
+            k.lambda * g.tilt_max_water + (1.0 - k.lambda) * g.tilt_max,
+            g.uz_min,
+        );
+        let des = self.desired_attitude(&dec, rf.yaw, k.lambda, t, dt, baseline);
+
+        // ---- Inner loop (§11) -------------------------------------------------------------
+        let mut q_e = quat_mul(&quat_conj(&des.q), &m.q);
+        if q_e[0] < 0.0 {
+            q_e = -q_e;
+        }
+        let inner = self.inner_loop(m, &q_e, &des, &k, baseline, use_do);
+
+        // ---- Saturation (§6) ----------------------------------------------------------------
+        // The thrust is clamped to [0, T_max] by the decomposition.
+        let thrust = dec.thrust;
+        let tc = inner.torque_cmd;
+        let torque = Vector3::new(
+            tc.x.clamp(-g.torque_max[0], g.torque_max[0]),
+            tc.y.clamp(-g.torque_max[1], g.torque_max[1]),
+            tc.z.clamp(-g.torque_max[2], g.torque_max[2]),
+        );
+        let saturated = thrust != dec.force.dot(&body_z) || torque != tc;
+
+        // Nominal predictions with what is actually applied.
+        let u_app = k.r * Vector3::new(0.0, 0.0, thrust);
+        let a_nominal = k.m_eta.try_inverse().unwrap_or_else(Matrix3::zeros) * (u_app - k.n_eta);
+        let dw_nominal = (torque - k.n_w).component_div(&k.j);
+
+        let cmd = Command {
+            thrust,
+            torque,
+            p_des: rf.p,
+            euler_des: q2euler(&des.q),
+            q_des: des.q,
+            e,
+            q_err: q_e,
+            d_hat_p: self.d_hat_p,
+            d_hat_w: self.d_hat_w,
+            rho_hat: self.rho_hat,
+            eta_p: outer.eta,
+            eta_q: inner.eta,
+            s: outer.s,
+            a_nominal,
+            dw_nominal,
+            saturated,
+            force_limited: dec.limited,
+            u_virtual: outer.u_virtual,
+        };
+        if dt > 0.0 {
+            self.advance(m, &cmd, &des, t, dt);
+        }
+        cmd
+    }
+
+    /// The nominal model's terms at the measured state (spec §5, §9).
+    fn model_terms(&self, m: &Measurement) -> ModelTerms {
         let r = rquat(&m.q);
         let v_body = r.transpose() * m.v;
         let lambda = switching(&self.nominal.vehicle, m.p.z);
@@ -300,60 +376,88 @@ impl Controller {
         let j = Vector3::new(mdiag[3], mdiag[4], mdiag[5]);
         let m_eta = r * m11 * r.transpose();
         let n_eta = r * (n_v - m11 * m.w.cross(&v_body));
+        ModelTerms {
+            r,
+            lambda,
+            n_w,
+            j,
+            m_eta,
+            n_eta,
+        }
+    }
 
-        // ---- Outer loop (§9, or the baseline PID of §12) -----------------------------------
-        let e = m.p - rf.p;
-        let ed = m.v - rf.v;
-        let mut eta_p = Vector3::zeros();
+    /// The baseline's outer loop (§12): PID on the position error with the nominal mass and a
+    /// hover feed-forward.
+    fn outer_pid(&self, rf: &Reference, e: &Vector3<f64>, ed: &Vector3<f64>, lambda: f64) -> Outer {
+        let g = &self.gains;
+        let veh = &self.nominal.vehicle;
+        let mean_added = (veh.added_mass[0] + veh.added_mass[1] + veh.added_mass[2]) / 3.0;
+        let m_bar = veh.mass + lambda * mean_added;
+        let a = rf.a
+            - Vector3::from(g.pid_kp).component_mul(e)
+            - Vector3::from(g.pid_kd).component_mul(ed)
+            - Vector3::from(g.pid_ki).component_mul(&self.int_e);
+        let gz = self.nominal.env.gravity;
+        let hover = veh.mass * gz - lambda * self.nominal.env.rho_water * veh.volume * gz;
+        Outer {
+            u_virtual: m_bar * a + Vector3::new(0.0, 0.0, hover),
+            eta: Vector3::zeros(),
+            s: Vector3::zeros(),
+        }
+    }
+
+    /// The proposed outer loop (§9): adaptive terminal sliding mode with learning-rate gains, and
+    /// (with `use_do`) the disturbance observer's estimate removed.
+    fn outer_sliding_mode(
+        &self,
+        rf: &Reference,
+        e: &Vector3<f64>,
+        ed: &Vector3<f64>,
+        k: &ModelTerms,
+        use_do: bool,
+    ) -> Outer {
+        let g = &self.gains;
+        let mut eta = Vector3::zeros();
         let mut s = Vector3::zeros();
-        let use_do = self.algorithm == Algorithm::Proposed;
-        let u_virtual = if self.algorithm == Algorithm::Baseline {
-            let veh = &self.nominal.vehicle;
-            let mean_added = (veh.added_mass[0] + veh.added_mass[1] + veh.added_mass[2]) / 3.0;
-            let m_bar = veh.mass + lambda * mean_added;
-            let a = rf.a
-                - Vector3::from(g.pid_kp).component_mul(&e)
-                - Vector3::from(g.pid_kd).component_mul(&ed)
-                - Vector3::from(g.pid_ki).component_mul(&self.int_e);
-            let gz = self.nominal.env.gravity;
-            let hover = veh.mass * gz - lambda * self.nominal.env.rho_water * veh.volume * gz;
-            m_bar * a + Vector3::new(0.0, 0.0, hover)
-        } else {
-            let mut a_cmd = rf.a;
-            for i in 0..3 {
-                eta_p[i] = learning_rate(g.eta_max, g.a_e, e[i], g.a_edot, ed[i]);
-                let beta = g.beta0[i] * (1.0 + eta_p[i]);
-                let (sg, dsg) = sig_gamma(e[i], g.gamma, g.e0);
-                s[i] = ed[i] + g.lambda[i] * e[i] + beta * sg;
-                a_cmd[i] += -g.lambda[i] * ed[i]
-                    - beta * dsg * ed[i]
-                    - g.k[i] * s[i]
-                    - self.rho_hat[i] * (s[i] / g.eps_b).tanh();
-            }
-            if use_do {
-                a_cmd -= self.d_hat_p;
-            }
-            m_eta * a_cmd + n_eta
-        };
+        let mut a_cmd = rf.a;
+        for i in 0..3 {
+            eta[i] = learning_rate(g.eta_max, g.a_e, e[i], g.a_edot, ed[i]);
+            let beta = g.beta0[i] * (1.0 + eta[i]);
+            let (sg, dsg) = sig_gamma(e[i], g.gamma, g.e0);
+            s[i] = ed[i] + g.lambda[i] * e[i] + beta * sg;
+            a_cmd[i] += -g.lambda[i] * ed[i]
+                - beta * dsg * ed[i]
+                - g.k[i] * s[i]
+                - self.rho_hat[i] * (s[i] / g.eps_b).tanh();
+        }
+        if use_do {
+            a_cmd -= self.d_hat_p;
+        }
+        Outer {
+            u_virtual: k.m_eta * a_cmd + k.n_eta,
+            eta,
+            s,
+        }
+    }
 
-        // ---- Decomposition and desired attitude (§10) ----------------------------------------
-        let body_z = Vector3::new(r[(0, 2)], r[(1, 2)], r[(2, 2)]);
-        let dec = decompose(
-            &u_virtual,
-            rf.yaw,
-            &body_z,
-            g.thrust_max,
-            lambda * g.tilt_max_water + (1.0 - lambda) * g.tilt_max,
-            g.uz_min,
-        );
-
-        let mut q_d = euler2q(dec.roll, dec.pitch, rf.yaw);
+    /// The desired attitude and its rate and angular acceleration (§10): through the command
+    /// filter, or (the baseline, or the filter off) by the spec's filtered differences.
+    fn desired_attitude(
+        &self,
+        dec: &Decomposition,
+        yaw: f64,
+        lambda: f64,
+        t: f64,
+        dt: f64,
+        baseline: bool,
+    ) -> Desired {
+        let g = &self.gains;
+        let mut q_d = euler2q(dec.roll, dec.pitch, yaw);
         let mut w_d = self.w_d;
         let mut dw_d = self.dw_d;
         let mut att_next = None;
         // The baseline keeps the spec's desired rates and its constant attitude gains (§12); it
         // shares only the decomposition and the saturations.
-        let baseline = self.algorithm == Algorithm::Baseline;
         if g.attitude_filter.enabled && !baseline {
             // Command filter [RECON, deviation from §10]: the inner loop tracks a filtered attitude
             // whose rate and angular acceleration are bounded, and exactly its own derivatives.
@@ -378,105 +482,124 @@ impl Controller {
                 dw_d = self.dw_d + a * (dw_raw - self.dw_d);
             }
         }
-
-        // ---- Inner loop (§11) -------------------------------------------------------------
-        let mut q_e = quat_mul(&quat_conj(&q_d), &m.q);
-        if q_e[0] < 0.0 {
-            q_e = -q_e;
+        Desired {
+            q: q_d,
+            w: w_d,
+            dw: dw_d,
+            att_next,
         }
+    }
+
+    /// The attitude loop (§11): the baseline's PD with gyroscopic compensation, or the proposed
+    /// feed-forward PD with the learning-rate P gain, gains scheduled by the submersion and (with
+    /// `use_do`) the attitude observer's estimate removed.
+    fn inner_loop(
+        &self,
+        m: &Measurement,
+        q_e: &Vector4<f64>,
+        des: &Desired,
+        k: &ModelTerms,
+        baseline: bool,
+        use_do: bool,
+    ) -> Inner {
+        let g = &self.gains;
         let q_ev = Vector3::new(q_e[1], q_e[2], q_e[3]);
-        let r_e = rquat(&q_e);
-        let w_d_body = r_e.transpose() * w_d;
+        let r_e = rquat(q_e);
+        let w_d_body = r_e.transpose() * des.w;
         let w_e = m.w - w_d_body;
-        let mut eta_q = Vector3::zeros();
+        let mut eta = Vector3::zeros();
         // Attitude gains scheduled by the submersion [RECON]: underwater the inertia is 1.7 times
         // that in air (added inertia) and the desired tilt moves with every horizontal load.
         let (kp_sched, kd_sched) = if baseline {
             (1.0, 1.0)
         } else {
             (
-                1.0 + lambda * (g.water_attitude_gain[0] - 1.0),
-                1.0 + lambda * (g.water_attitude_gain[1] - 1.0),
+                1.0 + k.lambda * (g.water_attitude_gain[0] - 1.0),
+                1.0 + k.lambda * (g.water_attitude_gain[1] - 1.0),
             )
         };
         let kd = Vector3::from(g.kd) * kd_sched;
         let torque_cmd = if baseline {
             -Vector3::from(g.kp0).component_mul(&q_ev) - kd.component_mul(&w_e)
-                + m.w.cross(&j.component_mul(&m.w))
+                + m.w.cross(&k.j.component_mul(&m.w))
         } else {
             let mut kp = Vector3::zeros();
             for i in 0..3 {
-                eta_q[i] = learning_rate(g.eta_max, g.b_e, q_ev[i], g.b_w, w_e[i]);
-                kp[i] = g.kp0[i] * kp_sched * (1.0 + eta_q[i]);
+                eta[i] = learning_rate(g.eta_max, g.b_e, q_ev[i], g.b_w, w_e[i]);
+                kp[i] = g.kp0[i] * kp_sched * (1.0 + eta[i]);
             }
-            let ff = j.component_mul(&(r_e.transpose() * dw_d - w_e.cross(&w_d_body)));
-            let mut tau = n_w - kp.component_mul(&q_ev) - kd.component_mul(&w_e) + ff;
+            let ff =
+                k.j.component_mul(&(r_e.transpose() * des.dw - w_e.cross(&w_d_body)));
+            let mut tau = k.n_w - kp.component_mul(&q_ev) - kd.component_mul(&w_e) + ff;
             if use_do {
-                tau -= j.component_mul(&self.d_hat_w);
+                tau -= k.j.component_mul(&self.d_hat_w);
             }
             tau
         };
+        Inner { torque_cmd, eta }
+    }
 
-        // ---- Saturation (§6) ----------------------------------------------------------------
-        // The thrust is clamped to [0, T_max] by the decomposition.
-        let thrust = dec.thrust;
-        let torque = Vector3::new(
-            torque_cmd.x.clamp(-g.torque_max[0], g.torque_max[0]),
-            torque_cmd.y.clamp(-g.torque_max[1], g.torque_max[1]),
-            torque_cmd.z.clamp(-g.torque_max[2], g.torque_max[2]),
-        );
-        let saturated = thrust != dec.force.dot(&body_z) || torque != torque_cmd;
-
-        // Nominal predictions with what is actually applied.
-        let u_app = r * Vector3::new(0.0, 0.0, thrust);
-        let a_nominal = m_eta.try_inverse().unwrap_or_else(Matrix3::zeros) * (u_app - n_eta);
-        let dw_nominal = (torque - n_w).component_div(&j);
-
-        let cmd = Command {
-            thrust,
-            torque,
-            p_des: rf.p,
-            euler_des: q2euler(&q_d),
-            q_des: q_d,
-            e,
-            q_err: q_e,
-            d_hat_p: self.d_hat_p,
-            d_hat_w: self.d_hat_w,
-            rho_hat: self.rho_hat,
-            eta_p,
-            eta_q,
-            s,
-            a_nominal,
-            dw_nominal,
-            saturated,
-            force_limited: dec.limited,
-            u_virtual,
-        };
-
-        // ---- Advance the state by dt with the pre-step values (§16 step 8) -----------------------
-        if dt > 0.0 {
-            let ep = m.v - self.v_hat_p;
-            self.v_hat_p += dt * (a_nominal + self.d_hat_p + g.l1 * ep);
-            self.d_hat_p += dt * g.l2 * ep;
-            let ew = m.w - self.w_hat;
-            self.w_hat += dt * (dw_nominal + self.d_hat_w + g.l1q * ew);
-            self.d_hat_w += dt * g.l2q * ew;
-            // Anti-windup (§10): ρ̂ does not integrate while the force is limited or T clamped.
-            if self.algorithm != Algorithm::Baseline && !dec.limited {
-                for i in 0..3 {
-                    self.rho_hat[i] += dt * g.gamma_rho * (s[i].abs() - g.sigma * self.rho_hat[i]);
-                }
-            }
-            self.int_e += dt * e;
-            self.q_d_prev = Some((q_d, t));
-            self.w_d = w_d;
-            self.dw_d = dw_d;
-            if att_next.is_some() {
-                self.att = att_next;
+    /// Advance the observers, the adaptive gain, the integral and the desired-attitude memory by
+    /// `dt` with the pre-step values (§16 step 8).
+    fn advance(&mut self, m: &Measurement, cmd: &Command, des: &Desired, t: f64, dt: f64) {
+        let g = &self.gains;
+        let ep = m.v - self.v_hat_p;
+        self.v_hat_p += dt * (cmd.a_nominal + self.d_hat_p + g.l1 * ep);
+        self.d_hat_p += dt * g.l2 * ep;
+        let ew = m.w - self.w_hat;
+        self.w_hat += dt * (cmd.dw_nominal + self.d_hat_w + g.l1q * ew);
+        self.d_hat_w += dt * g.l2q * ew;
+        // Anti-windup (§10): ρ̂ does not integrate while the force is limited or T clamped.
+        if self.algorithm != Algorithm::Baseline && !cmd.force_limited {
+            for i in 0..3 {
+                self.rho_hat[i] += dt * g.gamma_rho * (cmd.s[i].abs() - g.sigma * self.rho_hat[i]);
             }
         }
-        cmd
+        self.int_e += dt * cmd.e;
+        self.q_d_prev = Some((des.q, t));
+        self.w_d = des.w;
+        self.dw_d = des.dw;
+        if des.att_next.is_some() {
+            self.att = des.att_next;
+        }
     }
+}
+
+/// The nominal model's terms at one measured state.
+struct ModelTerms {
+    /// Body-to-inertial rotation.
+    r: Matrix3<f64>,
+    /// Submersion λ.
+    lambda: f64,
+    /// Nominal rotational terms (body).
+    n_w: Vector3<f64>,
+    /// Nominal inertia diagonal (with added inertia).
+    j: Vector3<f64>,
+    /// Nominal translational mass matrix, inertial.
+    m_eta: Matrix3<f64>,
+    /// Nominal translational terms, inertial.
+    n_eta: Vector3<f64>,
+}
+
+/// What an outer loop gives: the virtual force and its learning rates and sliding variables.
+struct Outer {
+    u_virtual: Vector3<f64>,
+    eta: Vector3<f64>,
+    s: Vector3<f64>,
+}
+
+/// The desired attitude, its rate and angular acceleration, and the command filter's next state.
+struct Desired {
+    q: Vector4<f64>,
+    w: Vector3<f64>,
+    dw: Vector3<f64>,
+    att_next: Option<(Vector4<f64>, Vector3<f64>)>,
+}
+
+/// What the attitude loop gives: the torque before saturation and its learning rates.
+struct Inner {
+    torque_cmd: Vector3<f64>,
+    eta: Vector3<f64>,
 }
 
 #[cfg(test)]

@@ -9,7 +9,6 @@ use fmi2::sys;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
-
 fn fmu() -> Fmu {
     Fmu::load(&library_path())
 }

@@ -290,4 +290,3 @@ fn every_function_in_every_state_follows_the_table() {
     }
     assert_eq!(checked, 7 * 30);
 }
-

@@ -270,4 +270,3 @@ pub fn state_of(r: Reach) -> fmi2::state::State {
         Reach::Fatal => S::Fatal,
     }
 }
-
