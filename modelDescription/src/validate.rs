@@ -257,25 +257,36 @@ fn check_variable(
 
 pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
     let mut out = Vec::new();
+    check_root(md, &mut out);
+    let units = unit_table(md, &mut out);
+    let types = type_table(md, &units, &mut out);
+    check_variables(md, &units, &types, &mut out);
+    check_structure_sets(md, &mut out);
+    check_index_lists(md, &mut out);
+    out
+}
+
+/// The attributes of the root element, the interfaces and the default experiment.
+fn check_root(md: &ModelDescription, out: &mut Vec<Problem>) {
     let root = "fmiModelDescription";
     if md.fmi_version != "2.0" {
         push(
-            &mut out,
+            out,
             root,
             format!("fmiVersion is \"{}\", expected \"2.0\"", md.fmi_version),
         );
     }
     if md.model_name.is_empty() {
-        push(&mut out, root, "modelName is empty");
+        push(out, root, "modelName is empty");
     }
     if md.guid.trim().is_empty() {
-        push(&mut out, root, "guid is empty");
+        push(out, root, "guid is empty");
     }
     if let Some(t) = &md.generation_date_and_time
         && !is_xs_date_time(t)
     {
         push(
-            &mut out,
+            out,
             root,
             format!("generationDateAndTime \"{t}\" is not an xs:dateTime"),
         );
@@ -285,22 +296,18 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         && c != "structured"
     {
         push(
-            &mut out,
+            out,
             root,
             format!("variableNamingConvention \"{c}\" is neither flat nor structured"),
         );
     }
     if md.co_simulation.is_none() && md.model_exchange.is_none() {
-        push(
-            &mut out,
-            root,
-            "neither CoSimulation nor ModelExchange is given",
-        );
+        push(out, root, "neither CoSimulation nor ModelExchange is given");
     }
     if let Some(cs) = &md.co_simulation {
         if !is_c_identifier(&cs.model_identifier) {
             push(
-                &mut out,
+                out,
                 "CoSimulation",
                 format!(
                     "modelIdentifier \"{}\" is not a valid C identifier",
@@ -310,7 +317,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         }
         if cs.can_serialize_fmu_state && !cs.can_get_and_set_fmu_state {
             push(
-                &mut out,
+                out,
                 "CoSimulation",
                 "canSerializeFMUstate requires canGetAndSetFMUstate",
             );
@@ -321,29 +328,44 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
             && b < a
         {
             push(
-                &mut out,
+                out,
                 "DefaultExperiment",
                 format!("stopTime {b} is before startTime {a}"),
             );
         }
         if e.step_size.is_some_and(|h| h <= 0.0) {
-            push(&mut out, "DefaultExperiment", "stepSize must be positive");
+            push(out, "DefaultExperiment", "stepSize must be positive");
         }
     }
+}
 
+/// The units by name, with their display units; a unit defined twice is a problem.
+fn unit_table<'a>(
+    md: &'a ModelDescription,
+    out: &mut Vec<Problem>,
+) -> HashMap<&'a str, Vec<&'a str>> {
     let mut units: HashMap<&str, Vec<&str>> = HashMap::new();
     if let Some(ud) = &md.unit_definitions {
         for u in &ud.units {
             let display = u.display_units.iter().map(|d| d.name.as_str()).collect();
             if units.insert(u.name.as_str(), display).is_some() {
                 push(
-                    &mut out,
+                    out,
                     "UnitDefinitions",
                     format!("unit \"{}\" is defined twice", u.name),
                 );
             }
         }
     }
+    units
+}
+
+/// The simple types by name, with their base type; their units must be defined.
+fn type_table<'a>(
+    md: &'a ModelDescription,
+    units: &HashMap<&str, Vec<&str>>,
+    out: &mut Vec<Problem>,
+) -> HashMap<&'a str, BaseType> {
     let mut types: HashMap<&str, BaseType> = HashMap::new();
     if let Some(td) = &md.type_definitions {
         for t in &td.simple_types {
@@ -353,7 +375,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
                         && !units.contains_key(u.as_str())
                     {
                         push(
-                            &mut out,
+                            out,
                             format!("SimpleType \"{}\"", t.name),
                             format!("unit \"{u}\" is not defined in UnitDefinitions"),
                         );
@@ -366,7 +388,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
                 crate::SimpleTypeKind::Enumeration(e) => {
                     if e.items.is_empty() {
                         push(
-                            &mut out,
+                            out,
                             format!("SimpleType \"{}\"", t.name),
                             "an enumeration needs at least one Item",
                         );
@@ -376,7 +398,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
             };
             if types.insert(t.name.as_str(), base).is_some() {
                 push(
-                    &mut out,
+                    out,
                     "TypeDefinitions",
                     format!("type \"{}\" is defined twice", t.name),
                 );
@@ -384,16 +406,26 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         }
     }
 
+    types
+}
+
+/// Every variable on its own ([`check_variable`]), unique names, at most one independent one.
+fn check_variables(
+    md: &ModelDescription,
+    units: &HashMap<&str, Vec<&str>>,
+    types: &HashMap<&str, BaseType>,
+    out: &mut Vec<Problem>,
+) {
     let vars = &md.model_variables.variables;
     if vars.is_empty() {
-        push(&mut out, "ModelVariables", "no variables");
+        push(out, "ModelVariables", "no variables");
     }
     let mut names = HashSet::new();
     let mut independent = 0;
     for v in vars {
         if !names.insert(v.name.as_str()) {
             push(
-                &mut out,
+                out,
                 format!("variable \"{}\"", v.name),
                 "the name is used more than once",
             );
@@ -401,18 +433,20 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         if v.causality == Causality::Independent {
             independent += 1;
         }
-        check_variable(md, &units, &types, v, &mut out);
+        check_variable(md, units, types, v, out);
     }
     if independent > 1 {
         push(
-            &mut out,
+            out,
             "ModelVariables",
             format!("{independent} independent variables, at most one is allowed"),
         );
     }
+}
 
-    // ModelStructure: Outputs must be exactly the outputs, InitialUnknowns exactly the required set.
-    let n = vars.len() as u32;
+/// ModelStructure: Outputs must be exactly the outputs, InitialUnknowns exactly the required set.
+fn check_structure_sets(md: &ModelDescription, out: &mut Vec<Problem>) {
+    let vars = &md.model_variables.variables;
     let ms = &md.model_structure;
     let expected_outputs: BTreeSet<u32> = vars
         .iter()
@@ -430,7 +464,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         || outputs.len() != expected_outputs.len()
     {
         push(
-            &mut out,
+            out,
             "ModelStructure/Outputs",
             format!("lists {outputs:?}, expected every output exactly once: {expected_outputs:?}"),
         );
@@ -470,11 +504,17 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
     let is_sorted = initial.windows(2).all(|w| w[0] < w[1]);
     if initial.iter().copied().collect::<BTreeSet<_>>() != expected_initial || !is_sorted {
         push(
-            &mut out,
+            out,
             "ModelStructure/InitialUnknowns",
             format!("lists {initial:?}, expected in ascending order: {expected_initial:?}"),
         );
     }
+}
+
+/// Every index and dependency of the ModelStructure lists names a variable; no list is empty.
+fn check_index_lists(md: &ModelDescription, out: &mut Vec<Problem>) {
+    let n = md.model_variables.variables.len() as u32;
+    let ms = &md.model_structure;
     for (what, list) in [
         ("Outputs", &ms.outputs),
         ("Derivatives", &ms.derivatives),
@@ -483,7 +523,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
         if let Some(l) = list {
             if l.unknowns.is_empty() {
                 push(
-                    &mut out,
+                    out,
                     format!("ModelStructure/{what}"),
                     "present but empty (the schema needs at least one Unknown)",
                 );
@@ -491,7 +531,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
             for u in &l.unknowns {
                 if u.index == 0 || u.index > n {
                     push(
-                        &mut out,
+                        out,
                         format!("ModelStructure/{what}"),
                         format!("index {} is outside 1..={n}", u.index),
                     );
@@ -499,7 +539,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
                 for d in u.dependencies.iter().flatten() {
                     if *d == 0 || *d > n {
                         push(
-                            &mut out,
+                            out,
                             format!("ModelStructure/{what}"),
                             format!("dependency {d} of index {} is outside 1..={n}", u.index),
                         );
@@ -508,5 +548,4 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
             }
         }
     }
-    out
 }
