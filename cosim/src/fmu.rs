@@ -48,10 +48,11 @@ impl Fmu {
         }
         extract(path, dir.path(), Limits::default())?;
         let xml_path = dir.path().join("modelDescription.xml");
-        let xml = std::fs::read_to_string(&xml_path).map_err(|_| Error::Archive {
-            path: path.to_path_buf(),
-            reason: "contains no modelDescription.xml".into(),
-        })?;
+        let xml =
+            std::fs::read_to_string(&xml_path).map_err(|_| system_description::Error::Archive {
+                path: path.to_path_buf(),
+                reason: "contains no modelDescription.xml".into(),
+            })?;
         let md = ModelDescription::from_xml(&xml).map_err(|e| Error::ModelDescription {
             path: path.to_path_buf(),
             reason: e.to_string(),

@@ -32,14 +32,6 @@ use std::path::PathBuf;
 /// Everything that can go wrong, with the file, instance, variable or time it concerns.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A bad archive.
-    #[error("{path}: {reason}")]
-    Archive {
-        /// The archive.
-        path: PathBuf,
-        /// What is wrong.
-        reason: String,
-    },
     /// A bad modelDescription.xml.
     #[error("{path}: modelDescription.xml: {reason}")]
     ModelDescription {
@@ -136,8 +128,7 @@ impl Error {
         match self {
             Error::Fmi { .. } | Error::Instantiate { .. } => 1,
             Error::Deadline { .. } => 3,
-            Error::Archive { .. }
-            | Error::ModelDescription { .. }
+            Error::ModelDescription { .. }
             | Error::Library { .. }
             | Error::MissingSymbol { .. } => 4,
             Error::System(_) => 2,

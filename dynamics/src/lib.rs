@@ -20,6 +20,7 @@ pub mod rigid_body;
 pub use params::{
     CASE_1, CASE_2, Environment, Flight, INITIAL_EULER, InvalidParameter, Params, Switches,
     SwitchingForm, VEHICLE, VEHICLE_PARAMS, Vehicle, VehicleParam, WaveComponent,
+    vehicle_table_problems,
 };
 pub use plant::{
     Derivative, Input, Loads, State, TimeLoads, advance, derivative, derivative_with, energy,

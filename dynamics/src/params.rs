@@ -142,6 +142,33 @@ vehicle_params! {
     "torque_max_z" "N.m" => torque_max_z;
 }
 
+/// What is wrong with an FMU's vehicle variables against [`VEHICLE_PARAMS`]: `declared(name)` gives
+/// the unit and start value of the FMU's Real variable of that name, if it has one; `optional(name)`
+/// says which may be missing. Each must have the table's unit and its value as start. For the FMU
+/// crates' tests.
+pub fn vehicle_table_problems(
+    declared: impl Fn(&str) -> Option<(Option<&'static str>, f64)>,
+    optional: impl Fn(&str) -> bool,
+) -> Vec<String> {
+    let mut problems = Vec::new();
+    for p in VEHICLE_PARAMS {
+        match declared(p.name) {
+            None if optional(p.name) => {}
+            None => problems.push(format!("{} is missing", p.name)),
+            Some((unit, start)) => {
+                if unit != Some(p.unit) {
+                    problems.push(format!("{} has the unit {unit:?}, not {}", p.name, p.unit));
+                }
+                let want = (p.get)(&VEHICLE);
+                if start != want {
+                    problems.push(format!("{} starts at {start}, not {want}", p.name));
+                }
+            }
+        }
+    }
+    problems
+}
+
 impl Vehicle {
     /// The vehicle whose numbers `lookup` gives by variable name ([`VEHICLE_PARAMS`]); a name it
     /// does not know (`None`) keeps the value of `base`.

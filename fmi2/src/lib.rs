@@ -32,7 +32,7 @@ pub use fmi_sys::fmi2 as sys;
 pub use fmi2_abi as abi;
 pub use logger::{Category, LOG_CATEGORIES, Logger, Status};
 pub use uri::resource_path;
-pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table};
+pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table, declared_real};
 
 pub use model_description::{Causality, Initial, Variability};
 

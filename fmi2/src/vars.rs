@@ -348,6 +348,19 @@ pub(crate) fn to_cstring(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{fffd}")).unwrap_or_default()
 }
 
+/// The unit and start value of the table's Real variable `name`, if it has one (to check a table
+/// against a shared list of names, such as `dynamics::VEHICLE_PARAMS`).
+pub fn declared_real<V: Variables>(name: &str) -> Option<(Option<&'static str>, f64)> {
+    V::ALL
+        .iter()
+        .map(|v| v.def())
+        .find(|d| d.name == name)
+        .and_then(|d| match d.start {
+            Start::Real(x) => Some((d.unit, x)),
+            _ => None,
+        })
+}
+
 /// Check a table for the mistakes the type system cannot catch: duplicate names, start outside
 /// [min, max], a unit on a non-Real, feedthrough on a non-output.
 pub fn check_table<V: Variables>() -> Vec<String> {

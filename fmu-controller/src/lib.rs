@@ -449,28 +449,10 @@ mod tests {
 
     #[test]
     fn the_vehicle_variables_are_the_table_of_dynamics() {
-        let mut found = 0;
-        for p in dynamics::VEHICLE_PARAMS {
-            let Some(var) = <Var as fmi2::Variables>::ALL
-                .iter()
-                .find(|v| fmi2::Variables::def(**v).name == p.name)
-            else {
-                assert!(p.name.starts_with("torque_max"), "{} is missing", p.name);
-                continue;
-            };
-            found += 1;
-            let d = fmi2::Variables::def(*var);
-            if p.name != "thrust_max" {
-                assert_eq!(d.unit, Some(p.unit), "unit of {}", p.name);
-            }
-            assert_eq!(
-                d.start,
-                fmi2::Start::Real((p.get)(&dynamics::VEHICLE)),
-                "start of {}",
-                p.name
-            );
-        }
-        assert!(found >= 27, "{found} vehicle variables");
+        let problems = dynamics::vehicle_table_problems(fmi2::declared_real::<Var>, |name| {
+            name.starts_with("torque_max")
+        });
+        assert!(problems.is_empty(), "{problems:?}");
     }
 
     #[test]

@@ -6,6 +6,20 @@ use fmi_sys::fmi2 as sys;
 use std::ffi::c_char;
 use std::ptr::{null, null_mut};
 
+/// The fuzz target of one FMU: `fuzz_fmu!(crate::Model, crate::Var)`.
+macro_rules! fuzz_fmu {
+    ($model:ty, $var:ty) => {
+        static GUID: std::sync::OnceLock<std::ffi::CString> = std::sync::OnceLock::new();
+        static REALS: std::sync::OnceLock<Vec<u32>> = std::sync::OnceLock::new();
+
+        libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+            let g = GUID.get_or_init(|| std::ffi::CString::new(fmi2::guid::<$model>().unwrap()).unwrap());
+            let reals = REALS.get_or_init(real_vrs::<$var>);
+            drive(data, g, reals);
+        });
+    };
+}
+
 // Every FMI function, declared from the one list in fmi2-abi.
 fmi2_abi::declare_functions!();
 

@@ -23,15 +23,28 @@ pub unsafe fn get_fmu_state<M: Model>(
         if !existing.is_null() {
             return replace_snapshot(inst, existing, snap);
         }
-        let p = Box::into_raw(Box::new(SnapshotBox {
-            magic: SNAPSHOT_MAGIC,
-            snap,
-        }));
-        inst.live_snapshots.insert(p as usize);
         // SAFETY: `state` is non-null (read above) and writable (this function's contract).
-        unsafe { host_write(state, "FMUstate", p.cast()) }?;
-        Ok(Status::Ok)
+        unsafe { store_new_snapshot(inst, state, snap) }
     })
+}
+
+/// Box a new FMU state of this instance, record it as live and hand it to the host in `*state`.
+///
+/// # Safety
+/// `state` must be non-null and point to a writable `fmi2FMUstate`.
+unsafe fn store_new_snapshot<M: Model>(
+    inst: &mut Instance<M>,
+    state: *mut sys::fmi2FMUstate,
+    snap: super::Snapshot<M>,
+) -> Result<Status, Fail> {
+    let p = Box::into_raw(Box::new(SnapshotBox {
+        magic: SNAPSHOT_MAGIC,
+        snap,
+    }));
+    inst.live_snapshots.insert(p as usize);
+    // SAFETY: the caller guarantees a writable `state`.
+    unsafe { host_write(state, "FMUstate", p.cast()) }?;
+    Ok(Status::Ok)
 }
 
 /// Overwrite an FMU state of this instance in place (fmi2GetFMUstate and fmi2DeSerializeFMUstate
@@ -176,13 +189,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         if !existing.is_null() && inst.live_snapshots.contains(&(existing as usize)) {
             return replace_snapshot(inst, existing, snap);
         }
-        let p = Box::into_raw(Box::new(SnapshotBox {
-            magic: SNAPSHOT_MAGIC,
-            snap,
-        }));
-        inst.live_snapshots.insert(p as usize);
         // SAFETY: `state` is non-null (read above) and writable (this function's contract).
-        unsafe { host_write(state, "FMUstate", p.cast()) }?;
-        Ok(Status::Ok)
+        unsafe { store_new_snapshot(inst, state, snap) }
     })
 }
