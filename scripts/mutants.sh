@@ -28,7 +28,7 @@ for pkg in dynamics control fmi2 model-description cosim; do
   extra=()
   case $pkg in
     fmi2) extra=(--test-package fmi2,fmi2-test-fmu) ;;
-    cosim) extra=(--file cosim/src/execution.rs) ;;
+    cosim) extra=(--file cosim/src/execution.rs --file cosim/src/coupling.rs --file cosim/src/observer.rs) ;;
   esac
   echo "== cargo mutants -p $pkg"
   cargo mutants "${common[@]}" -p "$pkg" "${extra[@]}" --output "mutants.out/$pkg" || true

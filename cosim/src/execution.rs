@@ -8,7 +8,7 @@
 
 use crate::Error;
 use crate::coupling::{Coupling, Transfer};
-use crate::fmu::{Counts, Fmu, Instance};
+use crate::fmu::{Counts, Fmu, Instance, LogSink};
 use crate::observer::{CsvWriter, LastValues, Observer};
 use crate::plan::Assignment;
 use crate::slave::Slave;
@@ -121,8 +121,8 @@ pub struct Plan {
 pub struct RunOptions {
     /// Stop (with an error, keeping the rows) when the wall clock passes this.
     pub deadline: Option<Instant>,
-    /// Print FMU warnings and errors on stderr as they are logged.
-    pub echo_log: bool,
+    /// Where FMU warnings and errors go as they are logged (besides each instance's log book).
+    pub log_sink: Option<LogSink>,
 }
 
 /// What a run did.
@@ -241,10 +241,10 @@ pub fn drive<S: Slave>(
 }
 
 impl Plan {
-    fn instantiate(&self, echo: bool) -> Result<Vec<Instance>, Error> {
+    fn instantiate(&self, sink: Option<LogSink>) -> Result<Vec<Instance>, Error> {
         let mut insts = Vec::with_capacity(self.names.len());
         for (k, name) in self.names.iter().enumerate() {
-            let mut i = Instance::new(self.fmus[k].clone(), name, echo)?;
+            let mut i = Instance::new(self.fmus[k].clone(), name, sink.clone())?;
             i.setup_experiment(self.start, Some(self.stop))?;
             for (vr, ty, val, pname) in &self.parameters[k] {
                 set_value(&mut i, *vr, *ty, val)
@@ -263,7 +263,7 @@ impl Plan {
         opts: &RunOptions,
     ) -> Result<Outcome, Error> {
         let t_wall = Instant::now();
-        let mut insts = self.instantiate(opts.echo_log)?;
+        let mut insts = self.instantiate(opts.log_sink.clone())?;
         let mut coupling = Coupling {
             algorithm: self.algorithm,
             order: self.order.clone(),

@@ -130,13 +130,27 @@ impl Fmu {
     }
 }
 
+/// Receives the messages an FMU logs with status warning or worse as they are logged, as
+/// (instance, category, message): the CLI's `--verbose` prints them; the library prints nothing.
+#[derive(Clone)]
+pub struct LogSink(pub Arc<LogFn>);
+
+/// The function behind a [`LogSink`]: (instance, category, message).
+pub type LogFn = dyn Fn(&str, &str, &str) + Send + Sync;
+
+impl std::fmt::Debug for LogSink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("LogSink")
+    }
+}
+
 /// Messages an instance logged.
 #[derive(Debug, Default)]
 pub struct LogBook {
     /// (status, category, message).
     pub messages: Mutex<Vec<(i32, String, String)>>,
-    /// Also print messages with status warning and worse to stderr.
-    pub echo: bool,
+    /// Where messages with status warning and worse also go, as they are logged.
+    pub sink: Option<LogSink>,
 }
 
 unsafe extern "C" {
@@ -178,8 +192,10 @@ unsafe extern "C" fn cosim_log_sink(
     // SAFETY: `env` is the Arc<LogBook> pointer the instance keeps alive while it exists.
     let book = unsafe { &*(env as *const LogBook) };
     let (inst, cat, msg) = (text(instance), text(category), text(message));
-    if book.echo && status >= 1 {
-        eprintln!("[{inst}] {cat}: {msg}");
+    if status >= 1
+        && let Some(sink) = &book.sink
+    {
+        (sink.0)(&inst, &cat, &msg);
     }
     if let Ok(mut m) = book.messages.lock()
         && m.len() < 10_000
@@ -231,11 +247,12 @@ fn status_name(s: sys::fmi2Status) -> &'static str {
 }
 
 impl Instance {
-    /// Instantiate `fmu` as a Co-Simulation slave named `name`.
-    pub fn new(fmu: Arc<Fmu>, name: &str, echo: bool) -> Result<Instance, Error> {
+    /// Instantiate `fmu` as a Co-Simulation slave named `name`; `sink` (if any) receives its
+    /// warnings and errors as they are logged.
+    pub fn new(fmu: Arc<Fmu>, name: &str, sink: Option<LogSink>) -> Result<Instance, Error> {
         let log = Arc::new(LogBook {
             messages: Mutex::new(Vec::new()),
-            echo,
+            sink,
         });
         let logger: sys::fmi2CallbackLogger = Some(cosim_logger);
         let callbacks = Box::new(sys::fmi2CallbackFunctions {

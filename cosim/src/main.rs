@@ -228,7 +228,11 @@ fn run(cli: Cli) -> Result<(), Error> {
             };
             let opts = RunOptions {
                 deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
-                echo_log: verbose,
+                log_sink: verbose.then(|| {
+                    cosim::fmu::LogSink(std::sync::Arc::new(|inst: &str, cat: &str, msg: &str| {
+                        eprintln!("[{inst}] {cat}: {msg}")
+                    }))
+                }),
             };
             let mut last = LastValues::default();
             let mut bar = Progress::new(std::io::stderr().is_terminal());

@@ -50,7 +50,7 @@ fn remake(
 
 fn open_err(path: &Path) -> String {
     match Fmu::open(path) {
-        Ok(f) => match Instance::new(f, "probe", false) {
+        Ok(f) => match Instance::new(f, "probe", None) {
             Ok(_) => "opened and instantiated".into(),
             Err(e) => e.to_string(),
         },
@@ -438,7 +438,7 @@ fn jacobi_has_a_one_step_delay_and_gauss_seidel_none_on_the_values() {
     let position = ["x", "y", "z"].map(vr);
     // The plant alone, fed `inputs[n]` over [t_n, t_(n+1)]; its positions at every t_n.
     let standalone = |inputs: &[&[f64]]| -> Vec<[f64; 3]> {
-        let mut p = cosim::Instance::new(fmu.clone(), "plant_alone", false).unwrap();
+        let mut p = cosim::Instance::new(fmu.clone(), "plant_alone", None).unwrap();
         p.setup_experiment(0.0, Some(1.0)).unwrap();
         p.enter_initialization_mode().unwrap();
         p.exit_initialization_mode().unwrap();
