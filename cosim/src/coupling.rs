@@ -273,6 +273,103 @@ pub(crate) mod mock {
         }
     }
 
+    /// A slave of every type: what is set is stored by value reference, what is read comes from
+    /// the store (0, false or "" when never set); a step adds 1 to every Integer.
+    #[derive(Default)]
+    pub struct Store {
+        pub reals: std::collections::BTreeMap<u32, f64>,
+        pub ints: std::collections::BTreeMap<u32, i32>,
+        pub bools: std::collections::BTreeMap<u32, i32>,
+        pub strings: std::collections::BTreeMap<u32, String>,
+    }
+
+    fn get<T: Clone + Default>(
+        m: &std::collections::BTreeMap<u32, T>,
+        vr: &[u32],
+        out: &mut [T],
+    ) -> Result<(), Error> {
+        if vr.len() != out.len() {
+            return Err(crate::slave::length_mismatch(
+                "store",
+                "get",
+                vr.len(),
+                out.len(),
+            ));
+        }
+        for (r, o) in vr.iter().zip(out.iter_mut()) {
+            *o = m.get(r).cloned().unwrap_or_default();
+        }
+        Ok(())
+    }
+
+    fn set<T: Clone>(
+        m: &mut std::collections::BTreeMap<u32, T>,
+        vr: &[u32],
+        values: &[T],
+    ) -> Result<(), Error> {
+        if vr.len() != values.len() {
+            return Err(crate::slave::length_mismatch(
+                "store",
+                "set",
+                vr.len(),
+                values.len(),
+            ));
+        }
+        for (r, v) in vr.iter().zip(values) {
+            m.insert(*r, v.clone());
+        }
+        Ok(())
+    }
+
+    impl Slave for Store {
+        fn name(&self) -> &str {
+            "store"
+        }
+        fn setup_experiment(&mut self, _: f64, _: Option<f64>) -> Result<(), Error> {
+            Ok(())
+        }
+        fn enter_initialization_mode(&mut self) -> Result<(), Error> {
+            Ok(())
+        }
+        fn exit_initialization_mode(&mut self) -> Result<(), Error> {
+            Ok(())
+        }
+        fn do_step(&mut self, _: f64, _: f64) -> Result<(), Error> {
+            for v in self.ints.values_mut() {
+                *v += 1;
+            }
+            Ok(())
+        }
+        fn terminate(&mut self) -> Result<(), Error> {
+            Ok(())
+        }
+        fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
+            get(&self.reals, vr, out)
+        }
+        fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
+            set(&mut self.reals, vr, values)
+        }
+        fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+            get(&self.ints, vr, out)
+        }
+        fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
+            set(&mut self.ints, vr, values)
+        }
+        fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+            get(&self.bools, vr, out)
+        }
+        fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
+            set(&mut self.bools, vr, values)
+        }
+        fn get_string(&mut self, vr: u32) -> Result<String, Error> {
+            Ok(self.strings.get(&vr).cloned().unwrap_or_default())
+        }
+        fn set_string(&mut self, vr: u32, value: &str) -> Result<(), Error> {
+            self.strings.insert(vr, value.to_owned());
+            Ok(())
+        }
+    }
+
     /// y of `src` -> u of `dst`.
     pub fn wire(src: usize, dst: usize) -> Transfer {
         Transfer::new(src, dst, BaseType::Real, vec![1], vec![0])
@@ -457,6 +554,42 @@ mod tests {
         let msg = e.to_string();
         assert!(msg.contains("\"a\"") && msg.contains("at t = 1"), "{msg}");
         assert_eq!(e.exit_code(), 1);
+    }
+
+    #[test]
+    fn every_type_travels_by_its_own_functions() {
+        use super::mock::Store;
+        let mut src = Store::default();
+        src.reals.insert(1, 0.25);
+        src.ints.insert(2, 7);
+        src.bools.insert(3, 1);
+        src.strings.insert(4, "hello".into());
+        let mut slaves = vec![src, Store::default()];
+        let mut c = Coupling {
+            algorithm: Algorithm::Jacobi,
+            order: vec![0, 1],
+            transfers: vec![
+                Transfer::new(0, 1, BaseType::Real, vec![1], vec![10]),
+                Transfer::new(0, 1, BaseType::Integer, vec![2], vec![20]),
+                Transfer::new(0, 1, BaseType::Enumeration, vec![2], vec![21]),
+                Transfer::new(0, 1, BaseType::Boolean, vec![3], vec![30]),
+                Transfer::new(0, 1, BaseType::String, vec![4], vec![40]),
+            ],
+        };
+        c.initialize(&mut slaves).unwrap();
+        c.step(&mut slaves, 0.0, 0.5).unwrap();
+        let d = &slaves[1];
+        assert_eq!(d.reals.get(&10), Some(&0.25));
+        // The Integers were read at t = 0 (7), set, then the destination stepped (+1).
+        assert_eq!(d.ints.get(&20), Some(&8));
+        assert_eq!(
+            d.ints.get(&21),
+            Some(&8),
+            "an Enumeration travels as Integer"
+        );
+        assert_eq!(d.bools.get(&30), Some(&1));
+        assert_eq!(d.strings.get(&40).map(String::as_str), Some("hello"));
+        assert!(!d.ints.contains_key(&30) && !d.reals.contains_key(&20));
     }
 
     #[test]

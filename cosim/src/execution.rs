@@ -184,7 +184,7 @@ pub fn drive<S: Slave>(
             return Ok(Err(e));
         }
         sampled_at = Some(n);
-        for o in observers.iter_mut() {
+        for o in observers.iter_mut().filter(|o| o.wants_rows()) {
             o.row(grid.time(n), row)?;
         }
         rows += 1;
@@ -221,15 +221,20 @@ pub fn drive<S: Slave>(
     if outcome.is_ok() {
         outcome = slaves.iter_mut().try_for_each(|s| s.terminate());
     }
-    if sampled_at != Some(n) {
+    let mut have_last = sampled_at == Some(n);
+    if !have_last {
         // No observer wanted rows (or the last step failed before sampling): read the final
         // values once, for the caller's last row; an error here does not mask the run's error.
         let at_end = recorder.sample(slaves, &mut row);
+        have_last = at_end.is_ok();
         if outcome.is_ok() {
             outcome = at_end;
         }
     }
     for o in observers.iter_mut() {
+        if have_last && !o.wants_rows() {
+            o.row(time, &row)?;
+        }
         o.finish()?;
     }
     Ok(Driven {
@@ -402,6 +407,7 @@ mod tests {
         let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut last], None).unwrap();
         assert_eq!(d.rows, 0);
         assert_eq!(d.last_row, [2.0, 1.5]);
+        assert_eq!((last.time, last.values.as_slice()), (1.0, [2.0, 1.5].as_slice()));
         let gets = s[0]
             .calls
             .borrow()
@@ -409,6 +415,66 @@ mod tests {
             .filter(|c| c.starts_with("dst.get"))
             .count();
         assert_eq!(gets, 1, "dst is only read by the final sample");
+    }
+
+    #[test]
+    fn integers_and_booleans_are_recorded_as_numbers() {
+        use crate::coupling::mock::Store;
+        let mut s = Store::default();
+        s.ints.insert(1, 5);
+        s.bools.insert(2, 1);
+        s.reals.insert(3, 0.5);
+        let mut slaves = vec![s];
+        let mut c = Coupling {
+            algorithm: Algorithm::Jacobi,
+            order: vec![0],
+            transfers: vec![],
+        };
+        let mut r = Recorder::new(&[
+            (0, 3, BaseType::Real),
+            (0, 1, BaseType::Integer),
+            (0, 2, BaseType::Boolean),
+        ]);
+        let grid = Grid::new(0.0, 1.0, 2.0).unwrap();
+        let mut seen = Seen::default();
+        let d = drive(
+            &mut slaves,
+            &mut c,
+            &mut r,
+            grid,
+            &[],
+            &mut [&mut seen],
+            None,
+        )
+        .unwrap();
+        assert!(d.error.is_none());
+        // The store adds 1 to its Integers per step.
+        let rows: Vec<Vec<f64>> = seen.rows.into_iter().map(|r| r.1).collect();
+        assert_eq!(rows, [[0.5, 5.0, 1.0], [0.5, 6.0, 1.0], [0.5, 7.0, 1.0]]);
+    }
+
+    #[test]
+    fn parameters_are_set_with_the_function_of_their_type() {
+        use crate::coupling::mock::Store;
+        let mut s = Store::default();
+        set_value(&mut s, 1, BaseType::Real, &Value::Real(0.5)).unwrap();
+        set_value(&mut s, 2, BaseType::Real, &Value::Integer(3)).unwrap();
+        set_value(&mut s, 3, BaseType::Integer, &Value::Integer(-4)).unwrap();
+        set_value(&mut s, 4, BaseType::Boolean, &Value::Boolean(true)).unwrap();
+        set_value(&mut s, 5, BaseType::String, &Value::String("x y".into())).unwrap();
+        assert_eq!(s.reals.get(&1), Some(&0.5));
+        assert_eq!(s.reals.get(&2), Some(&3.0), "an integer literal for a Real");
+        assert_eq!(s.ints.get(&3), Some(&-4));
+        assert_eq!(s.bools.get(&4), Some(&1));
+        assert_eq!(s.strings.get(&5).map(String::as_str), Some("x y"));
+        let e = set_value(&mut s, 6, BaseType::Integer, &Value::Integer(1 << 40)).unwrap_err();
+        assert!(
+            e.to_string().contains("does not fit a 32-bit Integer"),
+            "{e}"
+        );
+        let e = set_value(&mut s, 7, BaseType::Boolean, &Value::Real(1.0)).unwrap_err();
+        assert!(e.to_string().contains("does not fit"), "{e}");
+        assert!(!s.bools.contains_key(&7));
     }
 
     #[test]

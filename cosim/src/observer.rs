@@ -17,7 +17,9 @@ pub trait Observer {
     fn wants_rows(&self) -> bool {
         true
     }
-    /// The recorded values at a communication point (row 0 after initialization).
+    /// The recorded values at a communication point (row 0 after initialization). An observer
+    /// that does not want rows gets one call, at the end, with the final values (when they could
+    /// be read).
     fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error>;
     /// After each step: `done` of `total` steps, at simulated time `time`.
     fn progress(&mut self, _done: u64, _total: u64, _time: f64) {}
@@ -64,7 +66,6 @@ impl<W: Write> Observer for CsvWriter<W> {
         for c in columns {
             header.push_str(&format!(",\"{}\"", c.replace('"', "\"\"")));
         }
-        self.line.reserve(32 * (columns.len() + 1));
         writeln!(self.out, "{header}").map_err(io)
     }
     fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
@@ -240,7 +241,8 @@ impl Drop for BackgroundCsv {
     }
 }
 
-/// Keeps the last row only (it asks for no rows: the run reads the values once, at the end).
+/// Keeps the final values only (it asks for no rows, so a run with no other observer of rows reads
+/// the recorded variables once, at the end).
 #[derive(Debug, Default, Clone)]
 pub struct LastValues {
     /// Time of the last row.
@@ -296,6 +298,29 @@ mod tests {
         fn flush(&mut self) -> std::io::Result<()> {
             Ok(())
         }
+    }
+
+    /// Counts flushes.
+    #[derive(Default)]
+    struct Flushes(usize);
+    impl Write for Flushes {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.0 += 1;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn the_csv_writer_flushes_at_the_end() {
+        let mut w = CsvWriter::new(Flushes::default());
+        w.start(&["a".into()]).unwrap();
+        w.row(0.0, &[1.0]).unwrap();
+        assert_eq!(w.out.0, 0);
+        w.finish().unwrap();
+        assert_eq!(w.into_inner().0, 1);
     }
 
     #[test]
