@@ -12,6 +12,7 @@
 
 pub mod controller;
 pub mod interface;
+pub mod laws;
 pub mod params;
 pub mod scenarios;
 pub mod sim;
