@@ -407,7 +407,10 @@ mod tests {
         let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut last], None).unwrap();
         assert_eq!(d.rows, 0);
         assert_eq!(d.last_row, [2.0, 1.5]);
-        assert_eq!((last.time, last.values.as_slice()), (1.0, [2.0, 1.5].as_slice()));
+        assert_eq!(
+            (last.time, last.values.as_slice()),
+            (1.0, [2.0, 1.5].as_slice())
+        );
         let gets = s[0]
             .calls
             .borrow()
