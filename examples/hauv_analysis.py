@@ -13,6 +13,8 @@ H = 0.60  # body height: fully wet below z = -H/2, dry above z = +H/2
 
 #: The windows of each case: (underwater thrust window, in-air thrust window, surface crossing).
 WINDOWS = {1: ((2.0, 15.0), (25.0, 45.0), (17.0, 23.0)), 2: ((2.0, 10.0), (15.0, 30.0), (10.0, 15.0))}
+# The controller FMU's `algorithm` codes and their names (control::Algorithm::{code, label} in Rust;
+# fmu-controller's test checks the Rust side, tests/test_controller_fmu.py this one against the FMU).
 ALGORITHMS = {1: "proposed", 2: "DO removed", 3: "PID-PD baseline"}
 
 

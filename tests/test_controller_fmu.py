@@ -10,7 +10,8 @@ from fmpy.validation import validate_fmu
 from conftest import ROOT, fmutool_check, log_callbacks, refused, rust_closed_loop
 
 sys.path.insert(0, str(ROOT / "examples"))
-from hauv_fmpy import MEASURED, run  # noqa: E402
+from hauv_analysis import ALGORITHMS  # noqa: E402
+from hauv_fmpy import COMMANDS, MEASURED, run  # noqa: E402
 
 
 def test_validate_fmu_reports_nothing(controller_fmu):
@@ -22,6 +23,15 @@ def test_fmutool_check_passes(controller_fmu):
     assert code == 0 and "No semantic error" in out and "ERROR" not in out, out
 
 
+def test_the_algorithm_codes_are_the_fmus(controller_fmu):
+    """The Python names of the algorithm codes (examples/hauv_analysis.py) are those the FMU
+    declares (its `algorithm` variable lists "code name" for each, from control::Algorithm)."""
+    a = {v.name: v for v in read_model_description(str(controller_fmu)).modelVariables}["algorithm"]
+    assert (int(a.min), int(a.max)) == (min(ALGORITHMS), max(ALGORITHMS))
+    for code, name in ALGORITHMS.items():
+        assert f"{code} {name}" in a.description, (code, name, a.description)
+
+
 def test_interface_contract(controller_fmu, plant_fmu):
     c = {v.name: v for v in read_model_description(str(controller_fmu)).modelVariables}
     p = {v.name: v for v in read_model_description(str(plant_fmu)).modelVariables}
@@ -29,7 +39,7 @@ def test_interface_contract(controller_fmu, plant_fmu):
     for n in MEASURED:
         assert p[n].causality == "output" and c[n].causality == "input", n
         assert p[n].unit == c[n].unit, n
-    for n in ["thrust", "torque_x", "torque_y", "torque_z"]:
+    for n in COMMANDS:
         assert c[n].causality == "output" and p[n].causality == "input" and c[n].unit == p[n].unit
     for n in ["x_ref", "y_ref", "z_ref", "yaw_ref"]:
         assert c[n].causality == "input"

@@ -110,11 +110,7 @@ fn main() {
     if names.first().map(String::as_str) == Some("--paper") {
         use control::sim::{Case, Scenario, simulate};
         for case in [Case::Spiral, Case::Vertical] {
-            for alg in [
-                Algorithm::Proposed,
-                Algorithm::NoObserver,
-                Algorithm::Baseline,
-            ] {
+            for alg in Algorithm::ALL {
                 let mut sc = Scenario::case(case, alg);
                 sc.gains = gains.clone();
                 let s = simulate(&sc, 0.002, 0.001);
@@ -212,16 +208,12 @@ fn main() {
         .iter()
         .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
     {
-        for alg in [
-            Algorithm::Proposed,
-            Algorithm::NoObserver,
-            Algorithm::Baseline,
-        ] {
+        for alg in Algorithm::ALL {
             let m = metrics(spec, &run_in(spec, alg, &gains, plant.clone()));
             println!(
                 "{:<24} {:<10} {:>9.4} {:>9.4} {:>9.4} {:>8.1} {:>8.3} {:>8.3} {:>8.3}{}",
                 spec.name,
-                format!("{alg:?}"),
+                alg.code(),
                 m.rms,
                 m.max,
                 m.end,

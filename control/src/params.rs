@@ -20,14 +20,47 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
+    /// Every algorithm, in the order of their codes (the one list of them).
+    pub const ALL: [Algorithm; 3] = [
+        Algorithm::Proposed,
+        Algorithm::NoObserver,
+        Algorithm::Baseline,
+    ];
+
+    /// The FMU's integer code (`algorithm` parameter): 1, 2 or 3.
+    pub fn code(self) -> i32 {
+        match self {
+            Algorithm::Proposed => 1,
+            Algorithm::NoObserver => 2,
+            Algorithm::Baseline => 3,
+        }
+    }
+
     /// From the FMU's integer code.
     pub fn from_code(n: i32) -> Option<Self> {
-        match n {
-            1 => Some(Algorithm::Proposed),
-            2 => Some(Algorithm::NoObserver),
-            3 => Some(Algorithm::Baseline),
-            _ => None,
+        Self::ALL.into_iter().find(|a| a.code() == n)
+    }
+
+    /// The name used in tables, figures and messages.
+    pub fn label(self) -> &'static str {
+        match self {
+            Algorithm::Proposed => "proposed",
+            Algorithm::NoObserver => "DO removed",
+            Algorithm::Baseline => "PID-PD baseline",
         }
+    }
+
+    /// "1 (proposed), 2 (DO removed) or 3 (PID-PD baseline)", for messages.
+    pub fn choices() -> String {
+        let items: Vec<String> = Self::ALL
+            .iter()
+            .map(|a| format!("{} ({})", a.code(), a.label()))
+            .collect();
+        format!(
+            "{} or {}",
+            items[..items.len() - 1].join(", "),
+            items[items.len() - 1]
+        )
     }
 }
 

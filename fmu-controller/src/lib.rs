@@ -85,7 +85,7 @@ fmi2::variable_table! {
         DwNomY = VarDef::real("dw_nom_y", 0.0).output().unit("rad/s2").doc("nominal-model angular acceleration with the applied torque, body y"),
         DwNomZ = VarDef::real("dw_nom_z", 0.0).output().unit("rad/s2").doc("nominal-model angular acceleration with the applied torque, body z"),
         Saturated = VarDef::boolean("saturated", false).output().doc("true when the thrust or a torque command was clamped"),
-        Algorithm = VarDef::integer("algorithm", 1).parameter().min(1.0).max(3.0).doc("1 DO-enhanced SMC-PD (proposed), 2 the same without disturbance observers, 3 PID-PD baseline"),
+        Algorithm = VarDef::integer("algorithm", 1).parameter().min(1.0).max(3.0).doc("control law: 1 proposed (DO-enhanced adaptive terminal SMC and feed-forward PD), 2 DO removed (the same laws without the disturbance observers), 3 PID-PD baseline"),
         TrajectoryP = VarDef::integer("trajectory", 1).parameter().min(0.0).max(2.0).doc("0 external reference inputs, 1 spiral climb (case 1), 2 vertical climb (case 2)"),
         ModelMismatch = VarDef::boolean("model_mismatch", true).parameter().doc("use the spec's model mismatch in the nominal model (added mass x1.2, damping x0.8, volume x0.98)"),
         LambdaX = VarDef::real("lambda_x", 0.8).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, x [RECON]"),
@@ -207,8 +207,9 @@ fn r3(v: &Values<Var>, xs: [Var; 3]) -> [f64; 3] {
 pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
     let algorithm = Algorithm::from_code(v.integer(V::Algorithm)).ok_or_else(|| {
         format!(
-            "algorithm = {}: use 1 (proposed), 2 (observers removed) or 3 (PID-PD baseline)",
-            v.integer(V::Algorithm)
+            "algorithm = {}: use {}",
+            v.integer(V::Algorithm),
+            Algorithm::choices()
         )
     })?;
     let trajectory = Trajectory::from_code(v.integer(V::TrajectoryP)).ok_or_else(|| {
@@ -445,6 +446,27 @@ mod tests {
         assert_eq!(ctl.nominal, Nominal::default());
         let md = fmi2::model_description::<HauvController>(None).unwrap();
         assert!(md.validate().is_empty(), "{:?}", md.validate());
+    }
+
+    #[test]
+    fn the_algorithm_variable_lists_every_algorithm() {
+        let d = fmi2::Variables::def(V::Algorithm);
+        let codes: Vec<i32> = Algorithm::ALL.iter().map(|a| a.code()).collect();
+        assert_eq!(codes, [1, 2, 3]);
+        assert_eq!((d.min, d.max), (Some(1.0), Some(3.0)));
+        for a in Algorithm::ALL {
+            assert_eq!(Algorithm::from_code(a.code()), Some(a));
+            let item = format!("{} {}", a.code(), a.label());
+            assert!(
+                d.description.contains(&item),
+                "{item} is not in the description"
+            );
+        }
+        assert_eq!(Algorithm::from_code(0), None);
+        assert_eq!(
+            Algorithm::choices(),
+            "1 (proposed), 2 (DO removed) or 3 (PID-PD baseline)"
+        );
     }
 
     #[test]
