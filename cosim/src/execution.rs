@@ -142,7 +142,7 @@ pub struct Outcome {
     pub error: Option<Error>,
 }
 
-/// What [`drive`] did: rows reported, time reached, the last row and the error that stopped it.
+/// What [`drive`] did: rows recorded, time reached, the last row and the error that stopped it.
 #[derive(Debug)]
 pub struct Driven {
     /// Rows reported to the observers.
@@ -156,8 +156,11 @@ pub struct Driven {
 }
 
 /// Run initialized-to-be slaves over `grid`: initialize, step with `coupling`, report rows to the
-/// observers, terminate. Errors of the slaves end the run and come back in [`Driven::error`] with the
-/// rows so far reported; errors of the observers (an I/O error) are returned as `Err`.
+/// observers, terminate. The first error, of a slave or of an observer (an I/O error), ends the run
+/// and comes back in [`Driven::error`]; the rows reported so far stay, and every observer is
+/// finished. The last row holds the values at [`Driven::time`] when every slave is there (after a
+/// step that failed half-way, the slaves are at different times and the last row is the last one
+/// recorded, or empty when nothing was recorded).
 pub fn drive<S: Slave>(
     slaves: &mut [S],
     coupling: &mut Coupling,
@@ -166,35 +169,35 @@ pub fn drive<S: Slave>(
     columns: &[String],
     observers: &mut [&mut dyn Observer],
     deadline: Option<Instant>,
-) -> Result<Driven, Error> {
-    for o in observers.iter_mut() {
-        o.start(columns)?;
-    }
+) -> Driven {
     let rows_wanted = observers.iter().any(|o| o.wants_rows());
     let mut row = Vec::new();
     let mut rows = 0u64;
-    let mut time = grid.time(0);
+    let mut n = 0;
     let mut sampled_at = None;
+    let mut outcome = observers.iter_mut().try_for_each(|o| o.start(columns));
+    // Whether every slave is at tick `n` (not so after a failed initialization or step).
+    let mut aligned = false;
+    if outcome.is_ok() {
+        outcome = coupling.initialize(slaves);
+        aligned = outcome.is_ok();
+    }
     let mut report = |n: u64,
                       slaves: &mut [S],
                       row: &mut Vec<f64>,
                       observers: &mut [&mut dyn Observer]|
-     -> Result<Result<(), Error>, Error> {
-        if let Err(e) = recorder.sample(slaves, row) {
-            return Ok(Err(e));
-        }
+     -> Result<(), Error> {
+        recorder.sample(slaves, row)?;
         sampled_at = Some(n);
-        for o in observers.iter_mut().filter(|o| o.wants_rows()) {
-            o.row(grid.time(n), row)?;
-        }
         rows += 1;
-        Ok(Ok(()))
+        observers
+            .iter_mut()
+            .filter(|o| o.wants_rows())
+            .try_for_each(|o| o.row(grid.time(n), row))
     };
-    let mut outcome: Result<(), Error> = coupling.initialize(slaves);
     if outcome.is_ok() && rows_wanted {
-        outcome = report(0, slaves, &mut row, observers)?;
+        outcome = report(0, slaves, &mut row, observers);
     }
-    let mut n = 0;
     while outcome.is_ok() && n < grid.steps {
         let t = grid.time(n);
         // The step is the difference of the two tick times, as libcosim passes it, so the FMU's
@@ -202,47 +205,57 @@ pub fn drive<S: Slave>(
         let h = grid.time(n + 1) - t;
         outcome = coupling.step(slaves, t, h);
         if outcome.is_err() {
+            aligned = false;
             break;
         }
         n += 1;
-        time = grid.time(n);
         if rows_wanted {
-            outcome = report(n, slaves, &mut row, observers)?;
+            outcome = report(n, slaves, &mut row, observers);
         }
         for o in observers.iter_mut() {
-            o.progress(n, grid.steps, time);
+            o.progress(n, grid.steps, grid.time(n));
         }
-        if let Some(d) = deadline
+        if outcome.is_ok()
+            && let Some(d) = deadline
             && Instant::now() > d
         {
-            outcome = Err(Error::Deadline { time });
+            outcome = Err(Error::Deadline { time: grid.time(n) });
         }
     }
-    if outcome.is_ok() {
-        outcome = slaves.iter_mut().try_for_each(|s| s.terminate());
-    }
     let mut have_last = sampled_at == Some(n);
-    if !have_last {
-        // No observer wanted rows (or the last step failed before sampling): read the final
-        // values once, for the caller's last row; an error here does not mask the run's error.
+    if aligned && !have_last {
+        // No observer wanted rows: read the final values once, for the caller's last row; an
+        // error here does not mask the run's error.
         let at_end = recorder.sample(slaves, &mut row);
         have_last = at_end.is_ok();
         if outcome.is_ok() {
             outcome = at_end;
         }
     }
-    for o in observers.iter_mut() {
-        if have_last && !o.wants_rows() {
-            o.row(time, &row)?;
-        }
-        o.finish()?;
+    if !have_last && sampled_at.is_none() {
+        row.clear();
     }
-    Ok(Driven {
+    if outcome.is_ok() {
+        outcome = slaves.iter_mut().try_for_each(|s| s.terminate());
+    }
+    let time = grid.time(n);
+    for o in observers.iter_mut() {
+        let last = if have_last && !o.wants_rows() {
+            o.row(time, &row)
+        } else {
+            Ok(())
+        };
+        let done = last.and(o.finish());
+        if outcome.is_ok() {
+            outcome = done;
+        }
+    }
+    Driven {
         rows,
         time,
         last_row: row,
         error: outcome.err(),
-    })
+    }
 }
 
 impl Plan {
@@ -282,7 +295,7 @@ impl Plan {
             &self.columns,
             observers,
             opts.deadline,
-        )?;
+        );
         Ok(Outcome {
             rows: d.rows,
             time: d.time,
@@ -372,7 +385,7 @@ mod tests {
         let (mut s, mut c, mut r) = system(None);
         let grid = Grid::new(0.0, 0.25, 1.0).unwrap();
         let mut seen = Seen::default();
-        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut seen], None).unwrap();
+        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut seen], None);
         assert!(d.error.is_none());
         assert_eq!(d.rows, 5);
         let times: Vec<f64> = seen.rows.iter().map(|r| r.0).collect();
@@ -390,7 +403,7 @@ mod tests {
         let (mut s, mut c, mut r) = system(Some(0.5));
         let grid = Grid::new(0.0, 0.25, 1.0).unwrap();
         let mut seen = Seen::default();
-        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut seen], None).unwrap();
+        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut seen], None);
         let e = d.error.expect("the step at 0.5 fails");
         assert!(e.to_string().contains("at t = 0.5"), "{e}");
         assert_eq!(seen.rows.len(), 3, "rows at 0, 0.25, 0.5");
@@ -404,7 +417,7 @@ mod tests {
         let (mut s, mut c, mut r) = system(None);
         let grid = Grid::new(0.0, 0.25, 1.0).unwrap();
         let mut last = LastValues::default();
-        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut last], None).unwrap();
+        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut last], None);
         assert_eq!(d.rows, 0);
         assert_eq!(d.last_row, [2.0, 1.5]);
         assert_eq!(
@@ -448,8 +461,7 @@ mod tests {
             &[],
             &mut [&mut seen],
             None,
-        )
-        .unwrap();
+        );
         assert!(d.error.is_none());
         // The store adds 1 to its Integers per step.
         let rows: Vec<Vec<f64>> = seen.rows.into_iter().map(|r| r.1).collect();
@@ -481,6 +493,73 @@ mod tests {
     }
 
     #[test]
+    fn a_step_that_fails_half_way_leaves_no_mixed_last_row() {
+        // Without an observer of rows, the slaves are not read after a step that failed half-way
+        // (src stepped to 0.75, dst did not): the last row is empty, not a mix of two times.
+        let (mut s, mut c, mut r) = system(Some(0.5));
+        let grid = Grid::new(0.0, 0.25, 1.0).unwrap();
+        let mut last = LastValues::default();
+        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut last], None);
+        assert!(d.error.is_some());
+        assert_eq!(d.time, 0.5);
+        assert!(d.last_row.is_empty(), "{:?}", d.last_row);
+        assert!(last.values.is_empty());
+        // With rows, the last row is the last one recorded (at 0.5).
+        let (mut s, mut c, mut r) = system(Some(0.5));
+        let mut seen = Seen::default();
+        let d = drive(&mut s, &mut c, &mut r, grid, &[], &mut [&mut seen], None);
+        assert_eq!(d.last_row, seen.rows.last().unwrap().1);
+        assert_eq!(seen.rows.last().unwrap().0, 0.5);
+    }
+
+    /// Fails on the row of `at`.
+    struct FailingObserver {
+        at: f64,
+        finished: bool,
+    }
+    impl Observer for FailingObserver {
+        fn row(&mut self, time: f64, _: &[f64]) -> Result<(), Error> {
+            if time >= self.at {
+                return Err(Error::Io("disk full".into()));
+            }
+            Ok(())
+        }
+        fn finish(&mut self) -> Result<(), Error> {
+            self.finished = true;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn an_observer_error_ends_the_run_and_every_observer_is_finished() {
+        let (mut s, mut c, mut r) = system(None);
+        let grid = Grid::new(0.0, 0.25, 1.0).unwrap();
+        let mut bad = FailingObserver {
+            at: 0.5,
+            finished: false,
+        };
+        let mut seen = Seen::default();
+        let d = drive(
+            &mut s,
+            &mut c,
+            &mut r,
+            grid,
+            &[],
+            &mut [&mut bad, &mut seen],
+            None,
+        );
+        let e = d.error.expect("the observer's error");
+        assert!(e.to_string().contains("disk full"), "{e}");
+        assert_eq!(d.time, 0.5, "no step after the failing row");
+        assert!(bad.finished && seen.finished);
+        assert_eq!(
+            seen.rows.len(),
+            2,
+            "the second observer got the rows before the failing one"
+        );
+    }
+
+    #[test]
     fn a_passed_deadline_stops_after_the_first_step_with_the_rows_kept() {
         let (mut s, mut c, mut r) = system(None);
         let grid = Grid::new(0.0, 0.25, 1.0).unwrap();
@@ -493,8 +572,7 @@ mod tests {
             &[],
             &mut [&mut seen],
             Some(Instant::now()),
-        )
-        .unwrap();
+        );
         assert_eq!(d.error.map(|e| e.exit_code()), Some(3));
         assert_eq!(seen.rows.len(), 2);
     }

@@ -55,7 +55,7 @@ impl Fmu {
             })?;
         let md = ModelDescription::from_xml(&xml).map_err(|e| Error::ModelDescription {
             path: path.to_path_buf(),
-            reason: e.to_string(),
+            reason: model_description::error_chain(&e),
         })?;
         let id = md
             .co_simulation
@@ -94,10 +94,14 @@ impl Fmu {
             path: path.to_path_buf(),
             symbol: missing.0.into(),
         })?;
-        // SAFETY: fmi2GetVersion takes no arguments and returns a static string.
-        let version = unsafe { CStr::from_ptr((api.fmi2GetVersion)()) }
-            .to_string_lossy()
-            .into_owned();
+        // SAFETY: fmi2GetVersion takes no arguments (the header's type, resolved above).
+        let p = unsafe { (api.fmi2GetVersion)() };
+        let version = if p.is_null() {
+            "a null pointer".to_owned()
+        } else {
+            // SAFETY: non-null; an FMU returns a NUL-terminated static string (FMI 2.0 2.1.4).
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        };
         if version != "2.0" {
             return Err(Error::Library {
                 path: path.to_path_buf(),

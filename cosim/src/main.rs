@@ -243,16 +243,16 @@ fn run(cli: Cli) -> Result<(), Error> {
             let o = p.run_with(&mut observers, &opts)?;
             let sim = o.time - sys.start;
             println!(
-                "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {} rows{}",
+                "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {}",
                 common.system.display(),
                 o.time,
                 o.wall.as_secs_f64(),
                 sim / o.wall.as_secs_f64().max(1e-12),
                 open_s,
-                o.rows,
-                out.as_ref()
-                    .map(|p| format!(" -> {}", p.display()))
-                    .unwrap_or_default()
+                match &out {
+                    Some(p) => format!("{} rows -> {}", o.rows, p.display()),
+                    None => "nothing recorded (no --output)".to_owned(),
+                }
             );
             for (n, c) in &o.counts {
                 println!("{}", summary_line(n, c));

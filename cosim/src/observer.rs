@@ -214,6 +214,14 @@ impl Observer for BackgroundCsv {
         }
     }
     fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
+        // The formatters cut the batch into rows of the header's width.
+        if values.len() != self.width {
+            return Err(Error::System(format!(
+                "a row of {} values for {} columns",
+                values.len(),
+                self.width
+            )));
+        }
         self.batch.push(time);
         self.batch.extend_from_slice(values);
         if self.batch.len() >= BATCH_ROWS * (self.width + 1) {
@@ -351,6 +359,16 @@ mod tests {
             a == b,
             "same bytes, rows in order (2000 rows span several batches)"
         );
+    }
+
+    #[test]
+    fn the_background_writer_refuses_a_row_of_another_width() {
+        let mut bg = BackgroundCsv::new(Shared::default());
+        bg.start(&["a".into(), "b".into()]).unwrap();
+        assert!(bg.row(0.0, &[1.0, 2.0]).is_ok());
+        let e = bg.row(0.0, &[1.0]).unwrap_err();
+        assert!(e.to_string().contains("1 values for 2 columns"), "{e}");
+        bg.finish().unwrap();
     }
 
     struct Failing;

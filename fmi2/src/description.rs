@@ -237,7 +237,9 @@ fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
 /// The GUID of a model: the SHA-256 of its unstamped description, as a braced 8-4-4-4-12 hex string.
 /// Same table and info, same GUID; any change to either, a new one.
 pub fn guid<M: Model>() -> Result<String, String> {
-    let xml = unstamped::<M>()?.to_xml().map_err(|e| e.to_string())?;
+    let xml = unstamped::<M>()?
+        .to_xml()
+        .map_err(|e| model_description::error_chain(&e))?;
     let h = Sha256::digest(xml.as_bytes());
     let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
     Ok(format!(

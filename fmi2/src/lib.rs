@@ -152,7 +152,9 @@ fn write_description<M: Model>(args: &[String]) -> Result<(), String> {
             text.join("\n  ")
         ));
     }
-    let xml = md.to_xml().map_err(|e| e.to_string())?;
+    let xml = md
+        .to_xml()
+        .map_err(|e| model_description::error_chain(&e))?;
     let html = documentation_html::<M>(M::documentation())?;
     let dir = std::path::Path::new(dir);
     let doc = dir.join("documentation");

@@ -19,14 +19,28 @@ pub use validate::Problem;
 
 use serde::{Deserialize, Serialize};
 
+/// The message of an error and of every source below it, joined by ": ".
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cur = e.source();
+    while let Some(s) = cur {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        cur = s.source();
+    }
+    text
+}
+
 /// Errors of reading or writing a model description.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The text is not a well-formed FMI 2.0 model description.
-    #[error("cannot read modelDescription.xml: {0}")]
+    /// (The parser's error is the [`source`](std::error::Error::source); a message of the whole
+    /// chain reads "cannot read modelDescription.xml: <the parser's reason>".)
+    #[error("cannot read modelDescription.xml")]
     Read(#[from] quick_xml::DeError),
-    /// The description could not be serialized.
-    #[error("cannot write modelDescription.xml: {0}")]
+    /// The description could not be serialized (the serializer's error is the source).
+    #[error("cannot write modelDescription.xml")]
     Write(#[from] quick_xml::SeError),
     /// The description was read but is not FMI 2.0.
     #[error("fmiVersion is \"{0}\", expected \"2.0\"")]

@@ -218,8 +218,9 @@ mod tests {
 
     #[test]
     fn the_list_has_every_co_simulation_function_once() {
-        // FMI 2.0 section 2.1 and 4: 3 functions without an instance, 27 common and 7 CS-specific
-        // ones that take an instance (the Model Exchange functions are not part of a CS-only FMU).
+        // FMI 2.0 sections 2.1 and 4: 3 functions without an instance, 22 common ones that take an
+        // instance and 9 for Co-Simulation (the Model Exchange functions are not part of a CS-only
+        // FMU).
         assert_eq!(NAMES.len(), 34);
         let mut sorted = NAMES.to_vec();
         sorted.sort_unstable();

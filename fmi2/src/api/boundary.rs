@@ -1,6 +1,7 @@
 //! The pointer-checking boundary: every call from the host passes through [`with_instance`] (handle
 //! lookup, state-table check, `catch_unwind`, logging of the outcome) and reads host memory only
-//! through [`slice`], [`slice_mut`] and [`host_str`].
+//! through [`slice`], [`slice_mut`], [`host_str`], [`host_bytes`], [`host_bytes_mut`],
+//! [`host_read`] and [`host_write`].
 
 use super::registry::lookup;
 use super::{Fail, INSTANCE_MAGIC, Instance, MAX_VALUE_REFERENCES, err};
@@ -49,8 +50,10 @@ pub(super) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// Run `body` for the instance behind `c`: registry lookup, magic check, state-table check,
 /// catch_unwind, logging of the outcome and the state change an error implies.
 ///
-/// Safe to call with any handle: one that is not a live instance of `M` in the registry is refused
-/// before anything behind it is read.
+/// Any handle may be passed: one that is not a live instance of `M` in the registry is refused
+/// before anything behind it is read. Sound only under the threading rule of the module (see
+/// [`crate::api`]): every public function that reaches it is `unsafe` with that contract, which is
+/// why this module-private function can be safe.
 pub(super) fn with_instance<M: Model>(
     c: sys::fmi2Component,
     f: Func,
@@ -171,6 +174,45 @@ pub(super) unsafe fn host_str<'a>(p: *const c_char, what: &str) -> Result<&'a st
     unsafe { CStr::from_ptr(p) }
         .to_str()
         .or_else(|_| err(format!("{what} is not valid UTF-8")))
+}
+
+/// The bytes of a buffer the host passes (a serialized FMU state): any length a slice can have,
+/// unlike [`slice`], whose limit is for value arrays.
+///
+/// # Safety
+/// When non-null, `p` must point to `n` readable bytes.
+pub(super) unsafe fn host_bytes<'a>(p: *const u8, n: usize, what: &str) -> Result<&'a [u8], Fail> {
+    if p.is_null() {
+        return err(format!("{what} is a null pointer"));
+    }
+    if n > isize::MAX as usize {
+        return err(format!(
+            "{what}: {n} bytes is more than any buffer can hold"
+        ));
+    }
+    // SAFETY: non-null, at most isize::MAX bytes, and the caller guarantees `n` readable bytes.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// A writable byte buffer of the host (for fmi2SerializeFMUstate); see [`host_bytes`].
+///
+/// # Safety
+/// When non-null, `p` must point to `n` writable bytes that nothing else accesses during the call.
+pub(super) unsafe fn host_bytes_mut<'a>(
+    p: *mut u8,
+    n: usize,
+    what: &str,
+) -> Result<&'a mut [u8], Fail> {
+    if p.is_null() {
+        return err(format!("{what} is a null pointer"));
+    }
+    if n > isize::MAX as usize {
+        return err(format!(
+            "{what}: {n} bytes is more than any buffer can hold"
+        ));
+    }
+    // SAFETY: non-null, at most isize::MAX bytes, and the caller guarantees `n` writable bytes.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
 /// Read a value the host passes by pointer (an in-out `fmi2FMUstate*`, for example).

@@ -1,7 +1,7 @@
 //! FMU states: get, set and free snapshots, and their serialization (the byte layout is in
 //! [`super::serial`]).
 
-use super::boundary::{host_read, host_write, slice_mut, with_instance};
+use super::boundary::{host_bytes, host_bytes_mut, host_read, host_write, with_instance};
 use super::serial::{decode, encode};
 use super::{FREED_MAGIC, Fail, Instance, SNAPSHOT_MAGIC, SnapshotBox, err};
 use crate::logger::Status;
@@ -12,6 +12,8 @@ use crate::{Model, sys};
 ///
 /// # Safety
 /// `state` must be null or point to a readable and writable `fmi2FMUstate`.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn get_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
@@ -32,6 +34,8 @@ pub unsafe fn get_fmu_state<M: Model>(
 ///
 /// # Safety
 /// `state` must be non-null and point to a writable `fmi2FMUstate`.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 unsafe fn store_new_snapshot<M: Model>(
     inst: &mut Instance<M>,
     state: *mut sys::fmi2FMUstate,
@@ -68,7 +72,7 @@ fn replace_snapshot<M: Model>(
 pub(super) fn own_snapshot<M: Model>(
     inst: &Instance<M>,
     state: sys::fmi2FMUstate,
-) -> Result<&'static SnapshotBox<M>, Fail> {
+) -> Result<&SnapshotBox<M>, Fail> {
     if state.is_null() {
         return err("FMUstate is a null pointer");
     }
@@ -76,7 +80,8 @@ pub(super) fn own_snapshot<M: Model>(
         return err("FMUstate was not created by this instance, or was already freed");
     }
     // SAFETY: in the live set, hence a SnapshotBox<M> allocated by get_fmu_state or deserialize and
-    // not yet freed; it lives until free_fmu_state or free_instance, which need `&mut inst`.
+    // not yet freed; only free_fmu_state and free_instance free it, and they need `&mut inst`,
+    // which the returned borrow (tied to `inst`) excludes while it lives.
     let b = unsafe { &*state.cast::<SnapshotBox<M>>() };
     if b.magic != SNAPSHOT_MAGIC {
         return err("FMUstate is corrupted");
@@ -87,7 +92,14 @@ pub(super) fn own_snapshot<M: Model>(
 /// fmi2SetFMUstate: restore everything, including the state-machine state it was taken in.
 ///
 /// `state` is checked against this instance's live states before it is read.
-pub fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) -> sys::fmi2Status {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn set_fmu_state<M: Model>(
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+) -> sys::fmi2Status {
     with_instance::<M>(c, Func::SetFMUstate, |inst| {
         let snap = own_snapshot(inst, state)?.snap.clone();
         inst.cur = snap;
@@ -99,6 +111,8 @@ pub fn set_fmu_state<M: Model>(c: sys::fmi2Component, state: sys::fmi2FMUstate) 
 ///
 /// # Safety
 /// `state` must be null or point to a readable and writable `fmi2FMUstate`.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn free_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
@@ -125,6 +139,8 @@ pub unsafe fn free_fmu_state<M: Model>(
 ///
 /// # Safety
 /// `size` must be null or point to a writable `size_t`.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
@@ -142,6 +158,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ///
 /// # Safety
 /// `out` must be null or hold `size` writable bytes.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
@@ -160,7 +178,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         // A larger buffer is fine: the bytes past the state are left as they are.
         // SAFETY: `out` is null or holds `size` >= bytes.len() writable bytes (this function's
         // contract; the length was checked above).
-        let dest = unsafe { slice_mut(out.cast::<u8>(), bytes.len()) }?;
+        let dest = unsafe { host_bytes_mut(out.cast::<u8>(), bytes.len(), "serializedState") }?;
         dest.copy_from_slice(&bytes);
         Ok(Status::Ok)
     })
@@ -170,6 +188,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ///
 /// # Safety
 /// `bytes` must be null or hold `size` readable bytes; `state` must be null or point to a readable
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 /// and writable `fmi2FMUstate`.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: sys::fmi2Component,
@@ -180,11 +200,8 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     with_instance::<M>(c, Func::DeSerializeFMUstate, |inst| {
         // SAFETY: `state` is null or a readable fmi2FMUstate (this function's contract).
         let existing = unsafe { host_read(state, "FMUstate") }?;
-        if bytes.is_null() {
-            return err("serializedState is a null pointer");
-        }
-        // SAFETY: `bytes` is non-null and holds `size` readable bytes (this function's contract).
-        let data = unsafe { std::slice::from_raw_parts(bytes.cast::<u8>(), size) };
+        // SAFETY: `bytes` is null or holds `size` readable bytes (this function's contract).
+        let data = unsafe { host_bytes(bytes.cast::<u8>(), size, "serializedState") }?;
         let snap = decode::<M>(&inst.guid, data)?;
         if !existing.is_null() && inst.live_snapshots.contains(&(existing as usize)) {
             return replace_snapshot(inst, existing, snap);

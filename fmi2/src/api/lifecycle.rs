@@ -1,7 +1,9 @@
 //! The life cycle: the functions without an instance, instantiation and freeing, debug logging,
 //! experiment setup, initialization mode, terminate and reset.
 
-use super::boundary::{PANIC_LOCATION, host_str, install_panic_hook, slice, with_instance};
+use super::boundary::{
+    PANIC_LOCATION, host_read, host_str, install_panic_hook, slice, with_instance,
+};
 use super::registry::{register, unregister};
 use super::{FREED_MAGIC, Fail, Instance, SnapshotBox, err};
 use crate::logger::{Category, Logger, Status};
@@ -30,6 +32,8 @@ pub fn get_version<M: Model>() -> *const c_char {
 ///
 /// # Safety
 /// Pointer arguments must be null or valid for their C types.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
     instance_name: sys::fmi2String,
@@ -42,11 +46,10 @@ pub unsafe fn instantiate<M: Model>(
 ) -> sys::fmi2Component {
     install_panic_hook();
     let r = catch_unwind(AssertUnwindSafe(|| {
-        if functions.is_null() {
+        // SAFETY: null or a valid fmi2CallbackFunctions (the C API's contract); it is copied.
+        let Ok(cb) = (unsafe { host_read(functions, "functions") }) else {
             return std::ptr::null_mut();
-        }
-        // SAFETY: non-null; the host passes a valid fmi2CallbackFunctions (we copy it).
-        let cb = unsafe { *functions };
+        };
         if cb.logger.is_none() {
             return std::ptr::null_mut();
         }
@@ -155,7 +158,11 @@ fn cached_guid<M: Model>() -> Option<[u8; 38]> {
 /// fmi2FreeInstance: frees the instance and any FMU states the host did not free.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn free_instance<M: Model>(c: sys::fmi2Component) {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
     let status = with_instance::<M>(c, Func::FreeInstance, |inst| {
         for p in inst.live_snapshots.drain() {
             // SAFETY: every pointer in the set came from Box::into_raw in get_fmu_state or
@@ -184,6 +191,8 @@ pub fn free_instance<M: Model>(c: sys::fmi2Component) {
 ///
 /// # Safety
 /// `categories` must hold `n` string pointers.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn set_debug_logging<M: Model>(
     c: sys::fmi2Component,
     logging_on: sys::fmi2Boolean,
@@ -208,7 +217,11 @@ pub unsafe fn set_debug_logging<M: Model>(
 /// fmi2SetupExperiment.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn setup_experiment<M: Model>(
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn setup_experiment<M: Model>(
     c: sys::fmi2Component,
     tolerance_defined: sys::fmi2Boolean,
     tolerance: f64,
@@ -247,7 +260,11 @@ pub fn setup_experiment<M: Model>(
 /// fmi2EnterInitializationMode.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Func::EnterInitializationMode, |inst| {
         inst.cur.state = State::InitializationMode;
         inst.cur.dirty = true;
@@ -258,7 +275,11 @@ pub fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2St
 /// fmi2ExitInitializationMode: validates the parameters and computes the initial state.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Func::ExitInitializationMode, |inst| {
         inst.cur.dirty = true;
         inst.refresh_initial()?;
@@ -272,7 +293,11 @@ pub fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Sta
 /// fmi2Terminate.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Func::Terminate, |inst| {
         inst.cur.state = State::Terminated;
         Ok(Status::Ok)
@@ -282,7 +307,11 @@ pub fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 /// fmi2Reset: back to the instantiated state with start values; logging settings are kept.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Func::Reset, |inst| {
         inst.cur = Instance::<M>::initial_snapshot();
         Ok(Status::Ok)

@@ -9,6 +9,11 @@
 //!   only readers of host memory;
 //! - `lifecycle`, `values`, `fmu_state` (with its byte layout in `serial`) and `step`: the
 //!   functions of the standard, grouped as in its section 2.1 and 4.2.
+//!
+//! Every function that takes an instance is `unsafe`, also those without pointer arguments: while
+//! a call runs, the layer holds the only reference to the instance, which is sound because the host
+//! calls an instance from one thread at a time and frees it during no other call on it (FMI 2.0
+//! section 2.1.1). A handle that is not a live instance is refused whatever the host passes.
 
 mod boundary;
 mod fmu_state;

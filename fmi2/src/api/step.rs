@@ -9,7 +9,11 @@ use crate::{Model, StepError, sys};
 /// fmi2GetDirectionalDerivative: not supported (providesDirectionalDerivative = false).
 ///
 /// Any handle may be passed: one that is not a live instance is refused. The arrays are not read.
-pub fn get_directional_derivative<M: Model>(
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn get_directional_derivative<M: Model>(
     c: sys::fmi2Component,
     _unknowns: *const sys::fmi2ValueReference,
     _n_unknowns: usize,
@@ -26,7 +30,11 @@ pub fn get_directional_derivative<M: Model>(
 /// fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false).
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn set_real_input_derivatives<M: Model>(
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn set_real_input_derivatives<M: Model>(
     c: sys::fmi2Component,
     _vr: *const sys::fmi2ValueReference,
     _n: usize,
@@ -41,7 +49,11 @@ pub fn set_real_input_derivatives<M: Model>(
 /// fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0).
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn get_real_output_derivatives<M: Model>(
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn get_real_output_derivatives<M: Model>(
     c: sys::fmi2Component,
     _vr: *const sys::fmi2ValueReference,
     _n: usize,
@@ -57,7 +69,11 @@ pub fn get_real_output_derivatives<M: Model>(
 /// and refuses to report success when any Real became non-finite.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn do_step<M: Model>(
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn do_step<M: Model>(
     c: sys::fmi2Component,
     t: f64,
     h: f64,
@@ -116,11 +132,13 @@ pub fn do_step<M: Model>(
             }
             Err(StepError::Error(reason)) => return err(reason),
         }
+        // The model has advanced: its deferred outputs are those of an earlier time from here on,
+        // also if the check below refuses the step (getters remain allowed in the error state).
+        inst.cur.outputs_pending = inst.any_deferred;
         inst.check_finite(|| format!("the step from {t} to {end}"))?;
         let cur = &mut inst.cur;
         cur.time = end;
         cur.last_successful_time = end;
-        cur.outputs_pending = inst.any_deferred;
         Ok(Status::Ok)
     })
 }
@@ -128,7 +146,11 @@ pub fn do_step<M: Model>(
 /// fmi2CancelStep: never legal (canRunAsynchronuously = false, so no step is ever in progress).
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
-pub fn cancel_step<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
+///
+/// # Safety
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
+pub unsafe fn cancel_step<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Func::CancelStep, |_| {
         err("not supported: the FMU declares canRunAsynchronuously=\"false\"")
     })
@@ -148,6 +170,8 @@ pub(super) fn status_kind_name(s: sys::fmi2StatusKind) -> String {
 ///
 /// # Safety
 /// `value` must be null or writable.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn get_status<M: Model>(
     c: sys::fmi2Component,
     s: sys::fmi2StatusKind,
@@ -171,6 +195,8 @@ pub unsafe fn get_status<M: Model>(
 ///
 /// # Safety
 /// `value` must be null or writable.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn get_real_status<M: Model>(
     c: sys::fmi2Component,
     s: sys::fmi2StatusKind,
@@ -193,6 +219,8 @@ pub unsafe fn get_real_status<M: Model>(
 ///
 /// # Safety
 /// `value` must be null or writable.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn get_integer_status<M: Model>(
     c: sys::fmi2Component,
     s: sys::fmi2StatusKind,
@@ -213,6 +241,8 @@ pub unsafe fn get_integer_status<M: Model>(
 ///
 /// # Safety
 /// `value` must be null or writable.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn get_boolean_status<M: Model>(
     c: sys::fmi2Component,
     s: sys::fmi2StatusKind,
@@ -236,6 +266,8 @@ pub unsafe fn get_boolean_status<M: Model>(
 ///
 /// # Safety
 /// `value` must be null or writable.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn get_string_status<M: Model>(
     c: sys::fmi2Component,
     s: sys::fmi2StatusKind,

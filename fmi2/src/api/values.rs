@@ -52,6 +52,8 @@ macro_rules! getter {
         ///
         /// # Safety
         /// `vr` and `value` must hold `nvr` elements.
+        /// The host calls an instance from one thread at a time and frees it during no other call on it
+        /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
         pub unsafe fn $name<M: Model>(
             c: sys::fmi2Component,
             vr: *const sys::fmi2ValueReference,
@@ -61,7 +63,7 @@ macro_rules! getter {
             with_instance::<M>(c, $func, |$inst| {
                 // SAFETY: `vr` and `value` are null or hold `nvr` elements (the contract above).
                 let vrs = unsafe { slice(vr, nvr) }?;
-                // SAFETY: as above; the host's output array does not overlap the value references.
+                // SAFETY: as above, and `value` does not overlap `vr` (the contract above).
                 let out = unsafe { slice_mut(value, nvr) }?;
                 $inst.check_vrs(vrs, $check, $tyname)?;
                 $inst.refresh_initial()?;
@@ -99,6 +101,8 @@ getter!(
 ///
 /// # Safety
 /// `vr` and `value` must hold `nvr` elements.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn set_real<M: Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -131,6 +135,8 @@ pub unsafe fn set_real<M: Model>(
 ///
 /// # Safety
 /// `vr` and `value` must hold `nvr` elements.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn set_integer<M: Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -159,6 +165,8 @@ pub unsafe fn set_integer<M: Model>(
 ///
 /// # Safety
 /// `vr` and `value` must hold `nvr` elements.
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn set_boolean<M: Model>(
     c: sys::fmi2Component,
     vr: *const sys::fmi2ValueReference,
@@ -184,6 +192,8 @@ pub unsafe fn set_boolean<M: Model>(
 ///
 /// # Safety
 /// `vr` and `value` must hold `nvr` elements, each string
+/// The host calls an instance from one thread at a time and frees it during no other call on it
+/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 /// NUL-terminated.
 pub unsafe fn set_string<M: Model>(
     c: sys::fmi2Component,

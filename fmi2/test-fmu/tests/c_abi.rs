@@ -548,6 +548,30 @@ fn a_deferred_output_is_computed_for_the_current_state_when_read() {
     assert_eq!(j.get_reals(&[ENERGY]).1[0].to_bits(), expected.to_bits());
 }
 
+#[test]
+fn a_state_larger_than_a_mebibyte_serializes_and_comes_back() {
+    // The per-call limit of 2^20 values is for value arrays, not for the bytes of a state.
+    let f = fmu();
+    let i = Inst::new(&f, "big_state");
+    i.init();
+    let text = CString::new("x".repeat(2 << 20)).unwrap();
+    // SAFETY: one valid string for one value reference.
+    let s = unsafe { (f.fmi2SetString)(i.c, [LABEL].as_ptr(), 1, [text.as_ptr()].as_ptr()) };
+    assert_eq!(s, OK);
+    let mut st: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid out pointer.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut st) }, OK);
+    let bytes = snapshot_bytes(&i, st);
+    assert!(bytes.len() > 2 << 20, "{} bytes", bytes.len());
+    let mut st2: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid bytes and out pointer.
+    let s =
+        unsafe { (f.fmi2DeSerializeFMUstate)(i.c, bytes.as_ptr().cast(), bytes.len(), &mut st2) };
+    assert_eq!(s, OK, "{:?}", i.log());
+    // SAFETY: a state of this instance.
+    assert_eq!(unsafe { (f.fmi2SetFMUstate)(i.c, st2) }, OK);
+}
+
 const CHILD_ENV: &str = "FMI2_TEST_CHILD_STATE";
 
 #[test]
