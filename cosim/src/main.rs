@@ -173,132 +173,146 @@ fn summary_line(name: &str, counts: &cosim::fmu::Counts) -> String {
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
-        Cmd::Check { common } => {
-            let (sys, _keep) = load(&common)?;
-            let fmus = open_fmus(&sys)?;
-            let p = plan(&sys, &fmus)?;
-            for w in &p.warnings {
-                eprintln!("warning: {w}");
-            }
-            println!(
-                "{}: {} instances, {} connections, {} steps of {} s; Gauss-Seidel order {:?}: OK",
-                common.system.display(),
-                sys.instances.len(),
-                sys.connections.len(),
-                ((sys.stop - sys.start) / sys.step).round(),
-                sys.step,
-                p.order
-                    .iter()
-                    .map(|&k| sys.instances[k].name.as_str())
-                    .collect::<Vec<_>>()
-            );
-            Ok(())
-        }
+        Cmd::Check { common } => check(&common),
         Cmd::Run {
             common,
             output,
             timeout,
             verbose,
-        } => {
-            let t_open = Instant::now();
-            let (sys, _keep) = load(&common)?;
-            let fmus = open_fmus(&sys)?;
-            let open_s = t_open.elapsed().as_secs_f64();
-            let mut p = plan(&sys, &fmus)?;
-            for w in &p.warnings {
-                eprintln!("warning: {w}");
-            }
-            let out = output.or(sys.output.clone());
-            let mut csv = match &out {
-                Some(path) => {
-                    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                        std::fs::create_dir_all(d).map_err(|source| Error::File {
-                            context: d.display().to_string(),
-                            source,
-                        })?;
-                    }
-                    Some(BackgroundCsv::new(std::io::BufWriter::new(
-                        std::fs::File::create(path).map_err(|source| Error::File {
-                            context: path.display().to_string(),
-                            source,
-                        })?,
-                    )))
-                }
-                None => None,
-            };
-            let opts = RunOptions {
-                deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
-                log_sink: verbose.then(|| {
-                    cosim::fmu::LogSink(std::sync::Arc::new(|inst: &str, cat: &str, msg: &str| {
-                        eprintln!("[{inst}] {cat}: {msg}")
-                    }))
-                }),
-            };
-            let mut last = LastValues::default();
-            let mut bar = Progress::new(std::io::stderr().is_terminal());
-            let mut observers: Vec<&mut dyn Observer> = vec![&mut last, &mut bar];
-            if let Some(w) = csv.as_mut() {
-                observers.push(w);
-            }
-            let o = p.run_with(&mut observers, &opts)?;
-            let sim = o.time - sys.start;
-            println!(
-                "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {}",
-                common.system.display(),
-                o.time,
-                o.wall.as_secs_f64(),
-                sim / o.wall.as_secs_f64().max(1e-12),
-                open_s,
-                match &out {
-                    Some(p) => format!("{} rows -> {}", o.rows, p.display()),
-                    None => "nothing recorded (no --output)".to_owned(),
-                }
-            );
-            for (n, c) in &o.counts {
-                println!("{}", summary_line(n, c));
-            }
-            match o.error {
-                Some(e) => Err(e),
-                None => Ok(()),
-            }
-        }
+        } => run_system(&common, output, timeout, verbose),
         Cmd::Sweep {
             common,
             vary,
             out_dir,
             jobs,
-        } => {
-            let (sys, _keep) = load(&common)?;
-            let mut variants: Vec<Vec<String>> = vec![vec![]];
-            for v in &vary {
-                let values = cosim::sweep::expand(v)?;
-                variants = variants
-                    .into_iter()
-                    .flat_map(|prefix| {
-                        values
-                            .iter()
-                            .map(move |a| [prefix.clone(), vec![a.clone()]].concat())
-                    })
-                    .collect();
-            }
-            let t0 = Instant::now();
-            let res = cosim::sweep::run(&sys, &variants, &out_dir, jobs)?;
-            let failed = res.iter().filter(|r| r.error.is_some()).count();
-            println!(
-                "{} runs on {jobs} threads in {:.3} s wall; {failed} failed; summary: {}",
-                res.len(),
-                t0.elapsed().as_secs_f64(),
-                Path::new(&out_dir).join("summary.csv").display()
-            );
-            if failed > 0 {
-                return Err(Error::System(format!(
-                    "{failed} of {} runs failed (see summary.csv)",
-                    res.len()
-                )));
-            }
-            Ok(())
-        }
+        } => sweep(&common, &vary, &out_dir, jobs),
     }
+}
+
+/// `cosim check`: the system against its FMUs, nothing run.
+fn check(common: &Common) -> Result<(), Error> {
+    let (sys, _keep) = load(common)?;
+    let fmus = open_fmus(&sys)?;
+    let p = plan(&sys, &fmus)?;
+    for w in &p.warnings {
+        eprintln!("warning: {w}");
+    }
+    println!(
+        "{}: {} instances, {} connections, {} steps of {} s; Gauss-Seidel order {:?}: OK",
+        common.system.display(),
+        sys.instances.len(),
+        sys.connections.len(),
+        ((sys.stop - sys.start) / sys.step).round(),
+        sys.step,
+        p.order
+            .iter()
+            .map(|&k| sys.instances[k].name.as_str())
+            .collect::<Vec<_>>()
+    );
+    Ok(())
+}
+
+/// `cosim run`: one run, its CSV and a summary.
+fn run_system(
+    common: &Common,
+    output: Option<PathBuf>,
+    timeout: Option<f64>,
+    verbose: bool,
+) -> Result<(), Error> {
+    let t_open = Instant::now();
+    let (sys, _keep) = load(common)?;
+    let fmus = open_fmus(&sys)?;
+    let open_s = t_open.elapsed().as_secs_f64();
+    let mut p = plan(&sys, &fmus)?;
+    for w in &p.warnings {
+        eprintln!("warning: {w}");
+    }
+    let out = output.or(sys.output.clone());
+    let mut csv = match &out {
+        Some(path) => {
+            if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(d).map_err(|source| Error::File {
+                    context: d.display().to_string(),
+                    source,
+                })?;
+            }
+            Some(BackgroundCsv::new(std::io::BufWriter::new(
+                std::fs::File::create(path).map_err(|source| Error::File {
+                    context: path.display().to_string(),
+                    source,
+                })?,
+            )))
+        }
+        None => None,
+    };
+    let opts = RunOptions {
+        deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
+        log_sink: verbose.then(|| {
+            cosim::fmu::LogSink(std::sync::Arc::new(|inst: &str, cat: &str, msg: &str| {
+                eprintln!("[{inst}] {cat}: {msg}")
+            }))
+        }),
+    };
+    let mut last = LastValues::default();
+    let mut bar = Progress::new(std::io::stderr().is_terminal());
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut last, &mut bar];
+    if let Some(w) = csv.as_mut() {
+        observers.push(w);
+    }
+    let o = p.run_with(&mut observers, &opts)?;
+    let sim = o.time - sys.start;
+    println!(
+        "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {}",
+        common.system.display(),
+        o.time,
+        o.wall.as_secs_f64(),
+        sim / o.wall.as_secs_f64().max(1e-12),
+        open_s,
+        match &out {
+            Some(p) => format!("{} rows -> {}", o.rows, p.display()),
+            None => "nothing recorded (no --output)".to_owned(),
+        }
+    );
+    for (n, c) in &o.counts {
+        println!("{}", summary_line(n, c));
+    }
+    match o.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// `cosim sweep`: every combination of the `--vary` values, on `jobs` threads.
+fn sweep(common: &Common, vary: &[String], out_dir: &Path, jobs: usize) -> Result<(), Error> {
+    let (sys, _keep) = load(common)?;
+    let mut variants: Vec<Vec<String>> = vec![vec![]];
+    for v in vary {
+        let values = cosim::sweep::expand(v)?;
+        variants = variants
+            .into_iter()
+            .flat_map(|prefix| {
+                values
+                    .iter()
+                    .map(move |a| [prefix.clone(), vec![a.clone()]].concat())
+            })
+            .collect();
+    }
+    let t0 = Instant::now();
+    let res = cosim::sweep::run(&sys, &variants, out_dir, jobs)?;
+    let failed = res.iter().filter(|r| r.error.is_some()).count();
+    println!(
+        "{} runs on {jobs} threads in {:.3} s wall; {failed} failed; summary: {}",
+        res.len(),
+        t0.elapsed().as_secs_f64(),
+        Path::new(&out_dir).join("summary.csv").display()
+    );
+    if failed > 0 {
+        return Err(Error::System(format!(
+            "{failed} of {} runs failed (see summary.csv)",
+            res.len()
+        )));
+    }
+    Ok(())
 }
 
 fn main() {

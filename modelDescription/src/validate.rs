@@ -109,18 +109,31 @@ fn check_variable(
     if v.name.is_empty() {
         push(out, &place, "empty name");
     }
+    check_combination(v, &place, out);
+    check_start_rules(v, &place, out);
+    match &v.kind {
+        VariableKind::Real(r) => check_real(md, units, r, &place, out),
+        VariableKind::Integer(i) => check_integer(i, &place, out),
+        _ => {}
+    }
+    check_declared_type(types, v, &place, out);
+}
+
+/// Variability against the type, and the causality/variability/initial combination (FMI 2.0
+/// section 2.2.7).
+fn check_combination(v: &ScalarVariable, place: &str, out: &mut Vec<Problem>) {
     let base = v.base_type();
     if v.variability == Variability::Continuous && base != BaseType::Real {
         push(
             out,
-            &place,
+            place,
             format!("variability \"continuous\" is only allowed for Real, not {base:?}"),
         );
     }
     match legal_initials(v.causality, v.variability) {
         None => push(
             out,
-            &place,
+            place,
             format!(
                 "causality {:?} with variability {:?} is not a legal combination",
                 v.causality, v.variability
@@ -132,7 +145,7 @@ fn check_variable(
             {
                 push(
                     out,
-                    &place,
+                    place,
                     format!(
                         "initial {init:?} is not allowed for causality {:?} and variability {:?} (allowed: {legal:?})",
                         v.causality, v.variability
@@ -141,13 +154,17 @@ fn check_variable(
             }
         }
     }
+}
+
+/// Which variables need a start value and which may not have one; the independent variable is Real.
+fn check_start_rules(v: &ScalarVariable, place: &str, out: &mut Vec<Problem>) {
     let init = v.effective_initial();
     let needs_start =
         matches!(init, Some(Initial::Exact | Initial::Approx)) || v.causality == Causality::Input;
     if needs_start && !v.has_start() {
         push(
             out,
-            &place,
+            place,
             format!(
                 "a start value is required (causality {:?}, initial {init:?})",
                 v.causality
@@ -158,83 +175,103 @@ fn check_variable(
     if forbids_start && v.has_start() {
         push(
             out,
-            &place,
+            place,
             format!(
                 "a start value is not allowed (causality {:?}, initial {init:?})",
                 v.causality
             ),
         );
     }
-    if v.causality == Causality::Independent && base != BaseType::Real {
-        push(out, &place, "the independent variable must be Real");
+    if v.causality == Causality::Independent && v.base_type() != BaseType::Real {
+        push(out, place, "the independent variable must be Real");
     }
-    if let VariableKind::Real(r) = &v.kind {
-        if let Some(u) = &r.unit {
-            match units.get(u.as_str()) {
-                None => push(
-                    out,
-                    &place,
-                    format!("unit \"{u}\" is not defined in UnitDefinitions"),
-                ),
-                Some(display) => {
-                    if let Some(d) = &r.display_unit
-                        && !display.contains(&d.as_str())
-                    {
-                        push(
-                            out,
-                            &place,
-                            format!("displayUnit \"{d}\" is not defined for unit \"{u}\""),
-                        );
-                    }
+}
+
+/// A Real: its unit and display unit, min ≤ max, a finite start within them, the derivative index.
+fn check_real(
+    md: &ModelDescription,
+    units: &HashMap<&str, Vec<&str>>,
+    r: &crate::RealVariable,
+    place: &str,
+    out: &mut Vec<Problem>,
+) {
+    if let Some(u) = &r.unit {
+        match units.get(u.as_str()) {
+            None => push(
+                out,
+                place,
+                format!("unit \"{u}\" is not defined in UnitDefinitions"),
+            ),
+            Some(display) => {
+                if let Some(d) = &r.display_unit
+                    && !display.contains(&d.as_str())
+                {
+                    push(
+                        out,
+                        place,
+                        format!("displayUnit \"{d}\" is not defined for unit \"{u}\""),
+                    );
                 }
             }
-        } else if r.display_unit.is_some() {
-            push(out, &place, "displayUnit given without unit");
         }
-        if let (Some(min), Some(max)) = (r.min, r.max)
-            && min > max
-        {
-            push(out, &place, format!("min {min} is greater than max {max}"));
-        }
-        if let Some(s) = r.start {
-            if !s.is_finite() {
-                push(out, &place, format!("start {s} is not finite"));
-            }
-            if r.min.is_some_and(|m| s < m) || r.max.is_some_and(|m| s > m) {
-                push(
-                    out,
-                    &place,
-                    format!("start {s} is outside [{:?}, {:?}]", r.min, r.max),
-                );
-            }
-        }
-        if let Some(d) = r.derivative {
-            let n = md.model_variables.variables.len() as u32;
-            if d == 0 || d > n {
-                push(
-                    out,
-                    &place,
-                    format!("derivative index {d} is outside 1..={n}"),
-                );
-            }
-        }
+    } else if r.display_unit.is_some() {
+        push(out, place, "displayUnit given without unit");
     }
-    if let VariableKind::Integer(i) = &v.kind {
-        if let (Some(min), Some(max)) = (i.min, i.max)
-            && min > max
-        {
-            push(out, &place, format!("min {min} is greater than max {max}"));
+    if let (Some(min), Some(max)) = (r.min, r.max)
+        && min > max
+    {
+        push(out, place, format!("min {min} is greater than max {max}"));
+    }
+    if let Some(s) = r.start {
+        if !s.is_finite() {
+            push(out, place, format!("start {s} is not finite"));
         }
-        if let Some(s) = i.start
-            && (i.min.is_some_and(|m| s < m) || i.max.is_some_and(|m| s > m))
-        {
+        if r.min.is_some_and(|m| s < m) || r.max.is_some_and(|m| s > m) {
             push(
                 out,
-                &place,
-                format!("start {s} is outside [{:?}, {:?}]", i.min, i.max),
+                place,
+                format!("start {s} is outside [{:?}, {:?}]", r.min, r.max),
             );
         }
     }
+    if let Some(d) = r.derivative {
+        let n = md.model_variables.variables.len() as u32;
+        if d == 0 || d > n {
+            push(
+                out,
+                place,
+                format!("derivative index {d} is outside 1..={n}"),
+            );
+        }
+    }
+}
+
+/// An Integer: min ≤ max and the start within them.
+fn check_integer(i: &crate::IntegerVariable, place: &str, out: &mut Vec<Problem>) {
+    if let (Some(min), Some(max)) = (i.min, i.max)
+        && min > max
+    {
+        push(out, place, format!("min {min} is greater than max {max}"));
+    }
+    if let Some(s) = i.start
+        && (i.min.is_some_and(|m| s < m) || i.max.is_some_and(|m| s > m))
+    {
+        push(
+            out,
+            place,
+            format!("start {s} is outside [{:?}, {:?}]", i.min, i.max),
+        );
+    }
+}
+
+/// The declared type exists and has the variable's base type.
+fn check_declared_type(
+    types: &HashMap<&str, BaseType>,
+    v: &ScalarVariable,
+    place: &str,
+    out: &mut Vec<Problem>,
+) {
+    let base = v.base_type();
     let declared = match &v.kind {
         VariableKind::Real(r) => r.declared_type.as_deref(),
         VariableKind::Integer(i) => i.declared_type.as_deref(),
@@ -244,10 +281,10 @@ fn check_variable(
     };
     if let Some(t) = declared {
         match types.get(t) {
-            None => push(out, &place, format!("declaredType \"{t}\" is not defined")),
+            None => push(out, place, format!("declaredType \"{t}\" is not defined")),
             Some(tb) if *tb != base => push(
                 out,
-                &place,
+                place,
                 format!("declaredType \"{t}\" is a {tb:?} type, the variable is {base:?}"),
             ),
             _ => {}
