@@ -5,9 +5,7 @@
 //! 4 a bad or unloadable FMU/SSP archive; 5 an input/output error.
 
 use clap::{Parser, Subcommand};
-use cosim::{
-    Algorithm, BackgroundCsv, Error, LastValues, Observer, RunOptions, System, open_fmus, plan,
-};
+use cosim::{Algorithm, BackgroundCsv, Error, Observer, RunOptions, System, open_fmus, plan};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -253,9 +251,8 @@ fn run_system(
             }))
         }),
     };
-    let mut last = LastValues::default();
     let mut bar = Progress::new(std::io::stderr().is_terminal());
-    let mut observers: Vec<&mut dyn Observer> = vec![&mut last, &mut bar];
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut bar];
     if let Some(w) = csv.as_mut() {
         observers.push(w);
     }
