@@ -19,7 +19,7 @@ fn main() -> Result<(), cosim::Error> {
         .find(|v| v.name == "substeps")
         .map(|v| v.value_reference);
     let mut i = Instance::new(fmu.clone(), "timing", None)?;
-    i.setup_experiment(0.0, None)?;
+    i.setup_experiment(None, 0.0, None)?;
     if let Some(vr) = substeps {
         i.set_integer(&[vr], &[1])?;
     }

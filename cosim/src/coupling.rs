@@ -8,6 +8,11 @@
 //! - **Gauss–Seidel**: instances step one after another in a fixed order; before its step an
 //!   instance takes the latest outputs of the others. A connection from an instance earlier in the
 //!   order carries no delay; one from a later instance carries one step.
+//! - **An FMU that ends the simulation** (fmi2Discard with fmi2Terminated, reported by a slave as
+//!   [`Error::Terminated`]) ends the run at its last successful time t_end, normally. Instances that
+//!   step after it in the same communication step are stepped only to t_end (not at all when t_end
+//!   is the step's start); those that stepped before it have completed the step to t + h (FMI 2.0
+//!   gives a master no way back without FMU states) and are named in [`Ended::ahead`].
 //! - **Initialization** (both): in the Gauss–Seidel order, each instance's inputs are set from the
 //!   outputs of the instances it reads from, so that start values propagate along the order.
 
@@ -84,6 +89,75 @@ impl Transfer {
     }
 }
 
+/// How a run ended when an instance ended the simulation (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    /// The instance that ended it.
+    pub instance: String,
+    /// Its last successful time: where the run ends.
+    pub time: f64,
+    /// What it logged.
+    pub message: String,
+    /// Instances that had already completed the step past `time` (to t + h) when it ended.
+    pub ahead: Vec<String>,
+}
+
+/// What one communication step did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stepped {
+    /// Every instance reached t + h.
+    Full,
+    /// An instance ended the simulation during the step.
+    Ended(Ended),
+}
+
+/// Step one slave within a communication step from `t` to `t + h`, shortened to the end time when
+/// an instance has already ended the simulation in this step.
+fn step_slave<S: Slave>(
+    s: &mut S,
+    t: f64,
+    h: f64,
+    ended: &mut Option<Ended>,
+    done: &mut Vec<String>,
+) -> Result<(), Error> {
+    let hk = match ended {
+        None => h,
+        Some(e) if e.time >= t + h => h,
+        Some(e) => e.time - t,
+    };
+    if hk <= 0.0 {
+        return Ok(());
+    }
+    match s.do_step(t, hk) {
+        Ok(()) => {
+            done.push(s.name().to_owned());
+            Ok(())
+        }
+        Err(Error::Terminated {
+            instance,
+            time,
+            message,
+        }) => {
+            if ended.as_ref().is_none_or(|e| time < e.time) {
+                // Those that completed more than the step to `time`.
+                let ahead = if time < t + hk {
+                    std::mem::take(done)
+                } else {
+                    Vec::new()
+                };
+                *ended = Some(Ended {
+                    instance,
+                    time,
+                    message,
+                    ahead,
+                });
+            }
+            Ok(())
+        }
+        Err(e) => Err(e.at(t)),
+    }
+}
+
 /// How a system's instances exchange values and step.
 #[derive(Debug, Clone)]
 pub struct Coupling {
@@ -126,7 +200,9 @@ impl Coupling {
     }
 
     /// One communication step from `t` to `t + h`.
-    pub fn step<S: Slave>(&mut self, slaves: &mut [S], t: f64, h: f64) -> Result<(), Error> {
+    pub fn step<S: Slave>(&mut self, slaves: &mut [S], t: f64, h: f64) -> Result<Stepped, Error> {
+        let mut ended = None;
+        let mut done = Vec::new();
         match self.algorithm {
             Algorithm::Jacobi => {
                 // Every output at t first, then every input: no value set in this step can reach
@@ -138,14 +214,17 @@ impl Coupling {
                     tr.write(slaves)?;
                 }
                 for s in slaves.iter_mut() {
-                    s.do_step(t, h).map_err(|e| e.at(t))?;
+                    step_slave(s, t, h, &mut ended, &mut done)?;
                 }
-                Ok(())
             }
             Algorithm::GaussSeidel => self.propagate_in_order(slaves, |slaves, k| {
-                slaves[k].do_step(t, h).map_err(|e| e.at(t))
-            }),
+                step_slave(&mut slaves[k], t, h, &mut ended, &mut done)
+            })?,
         }
+        Ok(match ended {
+            None => Stepped::Full,
+            Some(e) => Stepped::Ended(e),
+        })
     }
 }
 
@@ -199,7 +278,12 @@ pub(crate) mod mock {
         fn name(&self) -> &str {
             &self.name
         }
-        fn setup_experiment(&mut self, _: f64, _: Option<f64>) -> Result<(), Error> {
+        fn setup_experiment(
+            &mut self,
+            _: Option<f64>,
+            _: f64,
+            _: Option<f64>,
+        ) -> Result<(), Error> {
             self.log("setup".into());
             Ok(())
         }
@@ -325,7 +409,12 @@ pub(crate) mod mock {
         fn name(&self) -> &str {
             "store"
         }
-        fn setup_experiment(&mut self, _: f64, _: Option<f64>) -> Result<(), Error> {
+        fn setup_experiment(
+            &mut self,
+            _: Option<f64>,
+            _: f64,
+            _: Option<f64>,
+        ) -> Result<(), Error> {
             Ok(())
         }
         fn enter_initialization_mode(&mut self) -> Result<(), Error> {

@@ -7,7 +7,7 @@
 //! otherwise the recorded variables are read once, at the end.
 
 use crate::Error;
-use crate::coupling::{Coupling, Transfer};
+use crate::coupling::{Coupling, Ended, Stepped, Transfer};
 use crate::fmu::{Counts, Fmu, Instance, LogSink};
 use crate::observer::{CsvWriter, LastValues, Observer};
 use crate::plan::Assignment;
@@ -113,6 +113,8 @@ pub struct Plan {
     pub(crate) algorithm: Algorithm,
     pub(crate) start: f64,
     pub(crate) stop: f64,
+    /// The tolerance for every instance (else each FMU's DefaultExperiment tolerance).
+    pub(crate) tolerance: Option<f64>,
     pub(crate) grid: Grid,
 }
 
@@ -138,6 +140,9 @@ pub struct Outcome {
     pub counts: Vec<(String, Counts)>,
     /// Final values of the recorded variables.
     pub last_row: Vec<f64>,
+    /// Set when an instance ended the simulation itself (fmi2Discard with fmi2Terminated): the
+    /// run ended normally at its time, with every instance terminated.
+    pub ended: Option<Ended>,
     /// Why the run stopped early, if it did (the rows so far are kept).
     pub error: Option<Error>,
 }
@@ -151,6 +156,8 @@ pub struct Driven {
     pub time: f64,
     /// The recorded values at `time`.
     pub last_row: Vec<f64>,
+    /// Set when an instance ended the simulation (the run then ends normally at its time).
+    pub ended: Option<Ended>,
     /// Why the run stopped early, if it did.
     pub error: Option<Error>,
 }
@@ -174,55 +181,74 @@ pub fn drive<S: Slave>(
     let mut row = Vec::new();
     let mut rows = 0u64;
     let mut n = 0;
+    // The time every slave is at, and the time of the last sample.
+    let mut now = grid.time(0);
     let mut sampled_at = None;
+    let mut ended = None;
     let mut outcome = observers.iter_mut().try_for_each(|o| o.start(columns));
-    // Whether every slave is at tick `n` (not so after a failed initialization or step).
+    // Whether every slave is at `now` (not so after a failed initialization or step).
     let mut aligned = false;
     if outcome.is_ok() {
         outcome = coupling.initialize(slaves);
         aligned = outcome.is_ok();
     }
-    let mut report = |n: u64,
+    let mut report = |time: f64,
                       slaves: &mut [S],
                       row: &mut Vec<f64>,
                       observers: &mut [&mut dyn Observer]|
      -> Result<(), Error> {
         recorder.sample(slaves, row)?;
-        sampled_at = Some(n);
+        sampled_at = Some(time);
         rows += 1;
         observers
             .iter_mut()
             .filter(|o| o.wants_rows())
-            .try_for_each(|o| o.row(grid.time(n), row))
+            .try_for_each(|o| o.row(time, row))
     };
     if outcome.is_ok() && rows_wanted {
-        outcome = report(0, slaves, &mut row, observers);
+        outcome = report(now, slaves, &mut row, observers);
     }
     while outcome.is_ok() && n < grid.steps {
         let t = grid.time(n);
-        // The step is the difference of the two tick times, as libcosim passes it, so the FMU's
-        // own end time t + h lands on the next tick.
+        // The step is the difference of the two grid times, as libcosim passes it, so the FMU's
+        // own end time t + h lands on the next point.
         let h = grid.time(n + 1) - t;
-        outcome = coupling.step(slaves, t, h);
-        if outcome.is_err() {
-            aligned = false;
-            break;
+        match coupling.step(slaves, t, h) {
+            Err(e) => {
+                outcome = Err(e);
+                aligned = false;
+                break;
+            }
+            Ok(Stepped::Ended(e)) => {
+                // The run ends at the instance's last successful time, with a row there unless
+                // nothing moved in this step.
+                if e.time > t {
+                    now = e.time;
+                    if rows_wanted {
+                        outcome = report(now, slaves, &mut row, observers);
+                    }
+                }
+                ended = Some(e);
+                break;
+            }
+            Ok(Stepped::Full) => {}
         }
         n += 1;
+        now = grid.time(n);
         if rows_wanted {
-            outcome = report(n, slaves, &mut row, observers);
+            outcome = report(now, slaves, &mut row, observers);
         }
         for o in observers.iter_mut() {
-            o.progress(n, grid.steps, grid.time(n));
+            o.progress(n, grid.steps, now);
         }
         if outcome.is_ok()
             && let Some(d) = deadline
             && Instant::now() > d
         {
-            outcome = Err(Error::Deadline { time: grid.time(n) });
+            outcome = Err(Error::Deadline { time: now });
         }
     }
-    let mut have_last = sampled_at == Some(n);
+    let mut have_last = sampled_at == Some(now);
     if aligned && !have_last {
         // No observer wanted rows: read the final values once, for the caller's last row; an
         // error here does not mask the run's error.
@@ -238,7 +264,7 @@ pub fn drive<S: Slave>(
     if outcome.is_ok() {
         outcome = slaves.iter_mut().try_for_each(|s| s.terminate());
     }
-    let time = grid.time(n);
+    let time = now;
     for o in observers.iter_mut() {
         let last = if have_last && !o.wants_rows() {
             o.row(time, &row)
@@ -254,16 +280,23 @@ pub fn drive<S: Slave>(
         rows,
         time,
         last_row: row,
+        ended,
         error: outcome.err(),
     }
 }
 
 impl Plan {
+    /// The number of communication steps (the last one may be shorter, see [`crate::time`]).
+    pub fn steps(&self) -> u64 {
+        self.grid.steps
+    }
+
     fn instantiate(&self, sink: Option<LogSink>) -> Result<Vec<Instance>, Error> {
         let mut insts = Vec::with_capacity(self.names.len());
         for (k, name) in self.names.iter().enumerate() {
             let mut i = Instance::new(self.fmus[k].clone(), name, sink.clone())?;
-            i.setup_experiment(self.start, Some(self.stop))?;
+            let tolerance = i.tolerance(self.tolerance);
+            i.setup_experiment(tolerance, self.start, Some(self.stop))?;
             for (vr, ty, val, pname) in &self.parameters[k] {
                 set_value(&mut i, *vr, *ty, val)
                     .map_err(|e| Error::System(format!("setting {name}.{pname} = {val}: {e}")))?;
@@ -302,6 +335,7 @@ impl Plan {
             wall: t_wall.elapsed(),
             counts: insts.iter().map(|i| (i.name.clone(), i.counts)).collect(),
             last_row: d.last_row,
+            ended: d.ended,
             error: d.error,
         })
     }

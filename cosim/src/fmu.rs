@@ -84,9 +84,10 @@ impl Fmu {
                 reason: format!("no binary binaries/{plat}/{id}.{ext} for this platform"),
             });
         }
+        load_host_libraries();
         // SAFETY: loading a shared library runs its initialisers; that is what opening an FMU means,
         // and the archive came from the user who asked to run it.
-        let lib = unsafe { libloading::Library::new(&bin) }.map_err(|e| Error::Library {
+        let lib = unsafe { load_library(&bin) }.map_err(|e| Error::Library {
             path: path.to_path_buf(),
             reason: format!("cannot load binaries/{plat}/{id}.{ext}: {e}"),
         })?;
@@ -132,6 +133,62 @@ impl Fmu {
         }
         s
     }
+}
+
+/// Make libm's symbols visible to every library loaded later, once per process.
+///
+/// Some exporters' binaries call `fmax`, `sin` and friends without listing libm among their
+/// dependencies; they load in Python-based hosts (fmpy) because the interpreter has libm loaded
+/// globally. A Rust program need not link libm at all, so the master loads it itself, with
+/// RTLD_GLOBAL, and keeps it for the life of the process. Nothing to do off Linux (libm is part of
+/// the C library on macOS and Windows).
+pub fn load_host_libraries() {
+    #[cfg(target_os = "linux")]
+    {
+        use libloading::os::unix::{Library, RTLD_GLOBAL, RTLD_NOW};
+        static LIBM: std::sync::OnceLock<Option<Library>> = std::sync::OnceLock::new();
+        LIBM.get_or_init(|| {
+            // SAFETY: the system's C math library, whose initialisers are the C runtime's own.
+            unsafe { Library::open(Some("libm.so.6"), RTLD_NOW | RTLD_GLOBAL) }.ok()
+        });
+    }
+}
+
+/// Load an FMU's binary. On Unix with RTLD_NOW, so a binary with a symbol nothing provides is
+/// refused at open with the loader's message ("undefined symbol: ..."), instead of ending the
+/// process at the first call that needs it; RTLD_LOCAL keeps FMUs' symbols apart.
+///
+/// # Safety
+/// Loading a library runs its initialisers (see [`libloading::Library::new`]).
+unsafe fn load_library(path: &Path) -> Result<libloading::Library, libloading::Error> {
+    #[cfg(unix)]
+    {
+        use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
+        // SAFETY: the caller's contract.
+        unsafe { Library::open(Some(path), RTLD_NOW | RTLD_LOCAL) }.map(Into::into)
+    }
+    #[cfg(not(unix))]
+    {
+        // SAFETY: the caller's contract.
+        unsafe { libloading::Library::new(path) }
+    }
+}
+
+unsafe extern "C" {
+    fn calloc(nobj: usize, size: usize) -> *mut c_void;
+    fn free(obj: *mut c_void);
+}
+
+/// The allocateMemory callback: calloc, as FMI 2.0 (section 2.1.5) asks.
+unsafe extern "C" fn allocate_memory(nobj: usize, size: usize) -> *mut c_void {
+    // SAFETY: calloc accepts any sizes and returns null when it cannot allocate.
+    unsafe { calloc(nobj, size) }
+}
+
+/// The freeMemory callback: free (a null pointer is allowed).
+unsafe extern "C" fn free_memory(obj: *mut c_void) {
+    // SAFETY: the FMU passes null or a pointer it got from allocate_memory.
+    unsafe { free(obj) }
 }
 
 /// Receives the messages an FMU logs with status warning or worse as they are logged, as
@@ -261,8 +318,8 @@ impl Instance {
         let logger: sys::fmi2CallbackLogger = Some(cosim_logger);
         let callbacks = Box::new(sys::fmi2CallbackFunctions {
             logger,
-            allocateMemory: None,
-            freeMemory: None,
+            allocateMemory: Some(allocate_memory),
+            freeMemory: Some(free_memory),
             stepFinished: None,
             componentEnvironment: Arc::as_ptr(&log) as *mut c_void,
         });
@@ -333,14 +390,19 @@ impl Instance {
         })
     }
 
-    /// fmi2SetupExperiment.
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error> {
+    /// fmi2SetupExperiment, with a tolerance when one is given (see [`Instance::tolerance`]).
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Error> {
         // SAFETY: live instance.
         let s = unsafe {
             (self.fmu.api.fmi2SetupExperiment)(
                 self.comp,
-                0,
-                0.0,
+                i32::from(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
                 start,
                 i32::from(stop.is_some()),
                 stop.unwrap_or(0.0),
@@ -366,12 +428,81 @@ impl Instance {
         let s = unsafe { (self.fmu.api.fmi2Terminate)(self.comp) };
         self.check("fmi2Terminate", s)
     }
-    /// fmi2DoStep.
+    /// The tolerance fmpy and most masters pass to fmi2SetupExperiment: `given` if any, else the
+    /// FMU's DefaultExperiment tolerance, else none.
+    pub fn tolerance(&self, given: Option<f64>) -> Option<f64> {
+        given.or_else(|| {
+            self.fmu
+                .md
+                .default_experiment
+                .as_ref()
+                .and_then(|d| d.tolerance)
+        })
+    }
+
+    /// fmi2DoStep. fmi2Discard asks the FMU whether it ended the simulation
+    /// (fmi2GetBooleanStatus(fmi2Terminated)): if so, the error is [`Error::Terminated`] with its
+    /// fmi2LastSuccessfulTime; otherwise a failure (this master does not retry a step).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         self.counts.do_step += 1;
         // SAFETY: live instance.
         let s = unsafe { (self.fmu.api.fmi2DoStep)(self.comp, t, h, 1) };
-        self.check("fmi2DoStep", s)
+        if s != sys::fmi2Status_fmi2Discard {
+            return self.check("fmi2DoStep", s);
+        }
+        let message = self.last_message().unwrap_or_default();
+        let mut terminated: sys::fmi2Boolean = 0;
+        // SAFETY: live instance, one out value.
+        let st = unsafe {
+            (self.fmu.api.fmi2GetBooleanStatus)(
+                self.comp,
+                sys::fmi2StatusKind_fmi2Terminated,
+                &mut terminated,
+            )
+        };
+        let discard = |why: String| Error::Fmi {
+            instance: self.name.clone(),
+            function: "fmi2DoStep".into(),
+            status: "fmi2Discard".into(),
+            message: if message.is_empty() {
+                why
+            } else {
+                format!("{message} ({why})")
+            },
+        };
+        if st != sys::fmi2Status_fmi2OK || terminated == 0 {
+            return Err(discard(
+                "the FMU did not end the simulation (fmi2Terminated is not true) and this master \
+                 does not redo a step"
+                    .into(),
+            ));
+        }
+        let mut time = f64::NAN;
+        // SAFETY: live instance, one out value.
+        let st = unsafe {
+            (self.fmu.api.fmi2GetRealStatus)(
+                self.comp,
+                sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                &mut time,
+            )
+        };
+        let end = t + h;
+        if st != sys::fmi2Status_fmi2OK || !(time >= t && time <= end + 1e-9 * end.abs().max(1.0)) {
+            return Err(discard(format!(
+                "the FMU ended the simulation, but its fmi2LastSuccessfulTime ({}) is not within \
+                 the step from {t} to {end}",
+                if st == sys::fmi2Status_fmi2OK {
+                    time.to_string()
+                } else {
+                    format!("not given: {}", status_name(st))
+                }
+            )));
+        }
+        Err(Error::Terminated {
+            instance: self.name.clone(),
+            time: time.min(end),
+            message,
+        })
     }
     /// fmi2GetReal.
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {

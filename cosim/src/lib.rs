@@ -78,6 +78,18 @@ pub enum Error {
         /// The FMU's last log message.
         message: String,
     },
+    /// An FMU ended the simulation itself: fmi2DoStep returned fmi2Discard and
+    /// fmi2GetBooleanStatus(fmi2Terminated) is true (FMI 2.0 section 4.2.3). Not a failure: the
+    /// coupling algorithms end the run at `time` (see [`crate::coupling`]).
+    #[error("instance \"{instance}\" ended the simulation at t = {time} s{}", if message.is_empty() { String::new() } else { format!(": {message}") })]
+    Terminated {
+        /// Instance name.
+        instance: String,
+        /// Its fmi2LastSuccessfulTime.
+        time: f64,
+        /// The FMU's last log message.
+        message: String,
+    },
     /// The run passed its wall-clock limit.
     #[error("stopped at t = {time} s: the wall-clock limit was reached")]
     Deadline {
@@ -127,6 +139,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Fmi { .. } | Error::Instantiate { .. } => 1,
+            Error::Terminated { .. } => 0,
             Error::Deadline { .. } => 3,
             Error::ModelDescription { .. }
             | Error::Library { .. }

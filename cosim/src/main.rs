@@ -36,6 +36,10 @@ struct Common {
     /// Record every output of every instance (instead of the file's `record` list).
     #[arg(long)]
     all_outputs: bool,
+    /// Relative tolerance for every FMU's fmi2SetupExperiment (overrides the file; default: each
+    /// FMU's DefaultExperiment tolerance, when it declares one).
+    #[arg(long)]
+    tolerance: Option<f64>,
 }
 
 #[derive(Subcommand)]
@@ -93,6 +97,9 @@ fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
     if let Some(t) = c.stop {
         sys.stop = t;
     }
+    if let Some(t) = c.tolerance {
+        sys.tolerance = Some(t);
+    }
     if let Some(a) = &c.algorithm {
         sys.algorithm = if a == "jacobi" {
             Algorithm::Jacobi
@@ -106,6 +113,7 @@ fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
     if c.all_outputs {
         sys.record.clear();
     }
+    sys.check_shape()?;
     Ok((sys, keep))
 }
 
@@ -200,7 +208,7 @@ fn check(common: &Common) -> Result<(), Error> {
         common.system.display(),
         sys.instances.len(),
         sys.connections.len(),
-        ((sys.stop - sys.start) / sys.step).round(),
+        p.steps(),
         sys.step,
         p.order
             .iter()
@@ -273,10 +281,36 @@ fn run_system(
     for (n, c) in &o.counts {
         println!("{}", summary_line(n, c));
     }
+    if let Some(e) = &o.ended {
+        println!("{}", ended_note(e));
+    }
     match o.error {
         Some(e) => Err(e),
         None => Ok(()),
     }
+}
+
+/// The note for a run that an instance ended (fmi2Discard with fmi2Terminated).
+fn ended_note(e: &cosim::coupling::Ended) -> String {
+    let mut note = format!(
+        "note: instance \"{}\" ended the simulation at t = {} s (fmi2Discard with fmi2Terminated{}); \
+         the run ends there, every instance terminated",
+        e.instance,
+        e.time,
+        if e.message.is_empty() {
+            String::new()
+        } else {
+            format!(": {}", e.message)
+        }
+    );
+    if !e.ahead.is_empty() {
+        note.push_str(&format!(
+            "; {} had completed the communication step past it, so the last row holds their \
+             values at the step's end",
+            e.ahead.join(", ")
+        ));
+    }
+    note
 }
 
 /// `cosim sweep`: every combination of the `--vary` values, on `jobs` threads.

@@ -30,11 +30,19 @@ pub fn open_fmus(sys: &System) -> Result<HashMap<PathBuf, Arc<Fmu>>, Error> {
 }
 
 fn var<'a>(fmu: &'a Fmu, port: &Port) -> Result<&'a ScalarVariable, Error> {
+    var_at(fmu, port).map(|(_, v)| v)
+}
+
+/// A variable and its position in ModelVariables. The position, not the value reference, names a
+/// variable: FMI 2.0 lets variables of different types share a value reference (many exporters
+/// number each type from 0).
+fn var_at<'a>(fmu: &'a Fmu, port: &Port) -> Result<(usize, &'a ScalarVariable), Error> {
     fmu.md
         .model_variables
         .variables
         .iter()
-        .find(|v| v.name == port.variable)
+        .enumerate()
+        .find(|(_, v)| v.name == port.variable)
         .ok_or_else(|| {
             Error::System(format!(
                 "{port}: {} ({}) has no variable \"{}\"",
@@ -53,8 +61,8 @@ fn api_type(b: BaseType) -> BaseType {
     }
 }
 
-/// A variable of an instance: (instance index, value reference).
-type VarRef = (usize, u32);
+/// A variable of an instance: (instance index, position in its ModelVariables).
+type VarRef = (usize, usize);
 /// Connections grouped by (source, destination, type): source and destination value references.
 type Groups = BTreeMap<(usize, usize, u8), (Vec<u32>, Vec<u32>, BaseType)>;
 
@@ -126,7 +134,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         .collect::<Result<Vec<_>, _>>()?;
     let (groups, edges, connected) = connections(sys, &fmu_of)?;
     check_inputs_connected(sys, &fmu_of, &connected)?;
-    let warnings = feedthrough_cycle(&fmu_of, &edges)
+    let warnings: Vec<String> = feedthrough_cycle(&fmu_of, &edges)
         .map(|cycle| {
             format!(
                 "possible algebraic loop through direct feedthrough: {}",
@@ -143,7 +151,15 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         .into_iter()
         .map(|((src, dst, _), (s, d, ty))| Transfer::new(src, dst, ty, s, d))
         .collect();
-    let (record, columns) = recorded(sys, &fmu_of)?;
+    let (record, columns, left_out) = recorded(sys, &fmu_of)?;
+    let mut warnings = warnings;
+    if !left_out.is_empty() {
+        warnings.push(format!(
+            "not recorded: {} (String outputs; the CSV holds numbers, and a `record` list that \
+             names a String variable is refused)",
+            left_out.join(", ")
+        ));
+    }
     Ok(Plan {
         names: sys.instances.iter().map(|i| i.name.clone()).collect(),
         recorder: Recorder::new(&record),
@@ -156,6 +172,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         algorithm: sys.algorithm,
         start: sys.start,
         stop: sys.stop,
+        tolerance: sys.tolerance,
         grid: Grid::new(sys.start, sys.step, sys.stop)?,
     })
 }
@@ -200,6 +217,14 @@ fn assignment(fmu: &Fmu, instance: &str, name: &str, val: &Value) -> Result<Assi
             v.base_type()
         )));
     }
+    let number = match val {
+        Value::Real(x) => Some(*x),
+        Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    };
+    if let Some(why) = number.and_then(|x| fmu.md.limits(v).refuse(x)) {
+        return Err(Error::System(format!("{port} = {val}: {why}")));
+    }
     Ok((
         v.value_reference,
         api_type(v.base_type()),
@@ -221,9 +246,9 @@ fn connections(
     let mut edges: Vec<(VarRef, VarRef)> = Vec::new();
     for c in &sys.connections {
         let (a, b) = (idx[c.from.instance.as_str()], idx[c.to.instance.as_str()]);
-        let (vf, vt) = (var(&fmu_of[a], &c.from)?, var(&fmu_of[b], &c.to)?);
+        let ((pf, vf), (pt, vt)) = (var_at(&fmu_of[a], &c.from)?, var_at(&fmu_of[b], &c.to)?);
         let ty = check_connection(c, vf, vt)?;
-        if let Some(prev) = connected.insert((b, vt.value_reference), c.from.to_string()) {
+        if let Some(prev) = connected.insert((b, pt), c.from.to_string()) {
             return Err(Error::System(format!(
                 "connection {} -> {}: {} is already connected to {prev}",
                 c.from, c.to, c.to
@@ -234,7 +259,7 @@ fn connections(
             .or_insert_with(|| (Vec::new(), Vec::new(), ty));
         g.0.push(vf.value_reference);
         g.1.push(vt.value_reference);
-        edges.push(((a, vf.value_reference), (b, vt.value_reference)));
+        edges.push(((a, pf), (b, pt)));
     }
     Ok((groups, edges, connected))
 }
@@ -284,10 +309,10 @@ fn check_inputs_connected(
     connected: &HashMap<VarRef, String>,
 ) -> Result<(), Error> {
     for (k, inst) in sys.instances.iter().enumerate() {
-        for v in &fmu_of[k].md.model_variables.variables {
+        for (i, v) in fmu_of[k].md.model_variables.variables.iter().enumerate() {
             if v.causality == Causality::Input
                 && !v.has_start()
-                && !connected.contains_key(&(k, v.value_reference))
+                && !connected.contains_key(&(k, i))
                 && !inst.parameters.contains_key(&v.name)
             {
                 return Err(Error::System(format!(
@@ -300,12 +325,13 @@ fn check_inputs_connected(
     Ok(())
 }
 
-/// The recorded variables (the system's `record` list, or every output) and their column names.
+/// The recorded variables (the system's `record` list, or every output but the Strings), their
+/// column names, and the String outputs left out of the default.
 #[allow(clippy::type_complexity)]
 fn recorded(
     sys: &System,
     fmu_of: &[Arc<Fmu>],
-) -> Result<(Vec<(usize, u32, BaseType)>, Vec<String>), Error> {
+) -> Result<(Vec<(usize, u32, BaseType)>, Vec<String>, Vec<String>), Error> {
     let idx = sys.instance_index();
     let ports: Vec<Port> = if sys.record.is_empty() {
         sys.instances
@@ -329,19 +355,25 @@ fn recorded(
     };
     let mut record = Vec::new();
     let mut columns = Vec::new();
+    let mut left_out = Vec::new();
     for p in ports {
         let k = idx[p.instance.as_str()];
         let v = var(&fmu_of[k], &p)?;
         let ty = api_type(v.base_type());
         if ty == BaseType::String {
+            if sys.record.is_empty() {
+                left_out.push(p.to_string());
+                continue;
+            }
             return Err(Error::System(format!(
-                "{p}: String variables cannot be recorded to CSV"
+                "record {p}: a String variable cannot be recorded (the CSV holds numbers); \
+                 remove it from `record`"
             )));
         }
         record.push((k, v.value_reference, ty));
         columns.push(p.to_string());
     }
-    Ok((record, columns))
+    Ok((record, columns, left_out))
 }
 
 /// A cycle in the graph of connections plus direct-feedthrough dependencies inside instances
@@ -352,18 +384,8 @@ fn feedthrough_cycle(
 ) -> Option<Vec<(usize, String)>> {
     // Nodes: (instance, variable index).
     let mut adj: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
-    let pos = |k: usize, vr: u32| {
-        fmus[k]
-            .md
-            .model_variables
-            .variables
-            .iter()
-            .position(|v| v.value_reference == vr && v.causality != Causality::Local)
-    };
-    for ((a, va), (b, vb)) in edges {
-        if let (Some(x), Some(y)) = (pos(*a, *va), pos(*b, *vb)) {
-            adj.entry((*a, x)).or_default().push((*b, y));
-        }
+    for (from, to) in edges {
+        adj.entry(*from).or_default().push(*to);
     }
     for (k, f) in fmus.iter().enumerate() {
         let vars = &f.md.model_variables.variables;

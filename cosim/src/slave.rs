@@ -13,7 +13,9 @@
 //!    to `t + h`, outputs read; the outputs read after `do_step` are those at `t + h`;
 //! 3. getters never change what a later getter or step returns (reading is free of side effects);
 //! 4. `terminate` once at the end; the slave is released when dropped;
-//! 5. any `Err` is final for the run: the algorithm stops, keeps what it recorded and reports the
+//! 5. `do_step` returning [`Error::Terminated`] means the slave ended the simulation (FMI's
+//!    fmi2Discard with fmi2Terminated): the run ends there normally, every slave is terminated;
+//! 6. any other `Err` is final for the run: the algorithm stops, keeps what it recorded and reports the
 //!    error with the slave's name, the function and the time.
 //!
 //! Value slices: `vr.len()` must equal the length of the values slice; an implementation returns
@@ -26,13 +28,19 @@ use crate::Error;
 pub trait Slave {
     /// The instance name (for messages).
     fn name(&self) -> &str;
-    /// Start and (optional) stop time of the experiment.
-    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error>;
+    /// Tolerance (optional), start and (optional) stop time of the experiment.
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Error>;
     /// Enter initialization mode.
     fn enter_initialization_mode(&mut self) -> Result<(), Error>;
     /// Leave initialization mode; the slave is at the start time, ready to step.
     fn exit_initialization_mode(&mut self) -> Result<(), Error>;
-    /// Advance from `t` to `t + h`.
+    /// Advance from `t` to `t + h`. [`Error::Terminated`] says the slave ended the simulation at
+    /// its `time` (within the step): the algorithms end the run there, normally.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error>;
     /// End the simulation.
     fn terminate(&mut self) -> Result<(), Error>;
@@ -65,8 +73,13 @@ impl Slave for crate::fmu::Instance {
     fn name(&self) -> &str {
         &self.name
     }
-    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), Error> {
-        crate::fmu::Instance::setup_experiment(self, start, stop)
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Error> {
+        crate::fmu::Instance::setup_experiment(self, tolerance, start, stop)
     }
     fn enter_initialization_mode(&mut self) -> Result<(), Error> {
         crate::fmu::Instance::enter_initialization_mode(self)

@@ -34,7 +34,7 @@ fn ten_thousand_cycles_of_each_fmu_keep_memory_flat() {
             .value_reference;
         let cycle = |k: usize| -> f64 {
             let mut i = Instance::new(fmu.clone(), &format!("cycle{k}"), None).unwrap();
-            i.setup_experiment(0.0, None).unwrap();
+            i.setup_experiment(None, 0.0, None).unwrap();
             i.enter_initialization_mode().unwrap();
             i.exit_initialization_mode().unwrap();
             for n in 0..100 {

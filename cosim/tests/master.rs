@@ -439,7 +439,7 @@ fn jacobi_has_a_one_step_delay_and_gauss_seidel_none_on_the_values() {
     // The plant alone, fed `inputs[n]` over [t_n, t_(n+1)]; its positions at every t_n.
     let standalone = |inputs: &[&[f64]]| -> Vec<[f64; 3]> {
         let mut p = cosim::Instance::new(fmu.clone(), "plant_alone", None).unwrap();
-        p.setup_experiment(0.0, Some(1.0)).unwrap();
+        p.setup_experiment(None, 0.0, Some(1.0)).unwrap();
         p.enter_initialization_mode().unwrap();
         p.exit_initialization_mode().unwrap();
         let mut v = [0.0; 3];

@@ -304,6 +304,40 @@ pub struct DisplayUnit {
     pub offset: Option<f64>,
 }
 
+/// What values a variable may take ([`ModelDescription::limits`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Limits {
+    /// Smallest allowed value.
+    pub min: Option<f64>,
+    /// Largest allowed value.
+    pub max: Option<f64>,
+    /// For an Enumeration: its items' (value, name).
+    pub items: Option<Vec<(i32, String)>>,
+}
+
+impl Limits {
+    /// Why `x` is not allowed, or `None` when it is.
+    pub fn refuse(&self, x: f64) -> Option<String> {
+        if !x.is_finite() {
+            return Some(format!("{x} is not a finite number"));
+        }
+        if let Some(items) = &self.items
+            && !items.iter().any(|(v, _)| f64::from(*v) == x)
+        {
+            let list: Vec<String> = items.iter().map(|(v, n)| format!("{v} ({n})")).collect();
+            return Some(format!(
+                "{x} is not an item of the enumeration: {}",
+                list.join(", ")
+            ));
+        }
+        match (self.min, self.max) {
+            (Some(lo), _) if x < lo => Some(format!("{x} is below the declared min {lo}")),
+            (_, Some(hi)) if x > hi => Some(format!("{x} is above the declared max {hi}")),
+            _ => None,
+        }
+    }
+}
+
 /// `<TypeDefinitions>`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct TypeDefinitions {
@@ -496,6 +530,56 @@ impl ModelDescription {
             .enumerate()
             .find(|(_, v)| v.name == name)
             .map(|(i, v)| (i as u32 + 1, v))
+    }
+
+    /// The values a variable may take, from its own `min`/`max` or else its declared type's, and
+    /// for an Enumeration the values of its type's items (FMI 2.0 section 2.2.7: a variable's
+    /// attribute overrides its type's).
+    pub fn limits(&self, v: &ScalarVariable) -> Limits {
+        let declared = |name: Option<&str>| {
+            let name = name?;
+            self.type_definitions
+                .as_ref()?
+                .simple_types
+                .iter()
+                .find(|t| t.name == name)
+                .map(|t| &t.kind)
+        };
+        match &v.kind {
+            VariableKind::Real(r) => {
+                let t = match declared(r.declared_type.as_deref()) {
+                    Some(SimpleTypeKind::Real(t)) => Some(t),
+                    _ => None,
+                };
+                Limits {
+                    min: r.min.or(t.and_then(|t| t.min)),
+                    max: r.max.or(t.and_then(|t| t.max)),
+                    items: None,
+                }
+            }
+            VariableKind::Integer(i) => {
+                let t = match declared(i.declared_type.as_deref()) {
+                    Some(SimpleTypeKind::Integer(t)) => Some(t),
+                    _ => None,
+                };
+                Limits {
+                    min: i.min.or(t.and_then(|t| t.min)).map(f64::from),
+                    max: i.max.or(t.and_then(|t| t.max)).map(f64::from),
+                    items: None,
+                }
+            }
+            VariableKind::Enumeration(e) => Limits {
+                min: e.min.map(f64::from),
+                max: e.max.map(f64::from),
+                items: match declared(Some(&e.declared_type)) {
+                    Some(SimpleTypeKind::Enumeration(t)) => {
+                        Some(t.items.iter().map(|i| (i.value, i.name.clone())).collect())
+                    }
+                    _ => None,
+                },
+            },
+            _ => Limits::default(),
+        }
     }
 
     /// The semantic problems of this description (empty when it is valid).

@@ -186,6 +186,7 @@ pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
         order: None,
         record: Vec::new(),
         output: None,
+        tolerance: None,
     };
     system.check_shape()?;
     Ok(Ssp { system, _dir: dir })

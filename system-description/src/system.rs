@@ -128,8 +128,11 @@ pub struct System {
     pub order: Option<Vec<String>>,
     /// Variables to record (all outputs of all instances when empty).
     pub record: Vec<Port>,
-    /// CSV file, if any (relative to the current directory).
+    /// CSV file, if any. In a system file, relative to the file's folder, like the FMU paths.
     pub output: Option<PathBuf>,
+    /// The relative tolerance passed to every instance's fmi2SetupExperiment; when `None`, each
+    /// FMU's own DefaultExperiment tolerance (if it declares one), as fmpy does.
+    pub tolerance: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -167,6 +170,8 @@ struct File {
     record: Vec<String>,
     #[serde(default)]
     output: Option<PathBuf>,
+    #[serde(default)]
+    tolerance: Option<f64>,
     #[serde(rename = "instance", default)]
     instances: Vec<FileInstance>,
     #[serde(rename = "connection", default)]
@@ -178,7 +183,7 @@ fn default_algorithm() -> Algorithm {
 }
 
 impl System {
-    /// Read a TOML system file; FMU paths are relative to the file's folder.
+    /// Read a TOML system file; FMU and output paths are relative to the file's folder.
     pub fn from_toml_file(path: &Path) -> Result<System, Error> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
             path: path.to_path_buf(),
@@ -195,7 +200,7 @@ impl System {
         })
     }
 
-    /// Parse TOML text; FMU paths are relative to `base`.
+    /// Parse TOML text; FMU and output paths are relative to `base`.
     pub fn from_toml(text: &str, base: &Path) -> Result<System, Error> {
         let f: File = toml::from_str(text).map_err(|source| Error::Toml { file: None, source })?;
         let mut connections = Vec::new();
@@ -243,7 +248,8 @@ impl System {
             algorithm: f.algorithm,
             order: f.order,
             record,
-            output: f.output,
+            output: f.output.map(|o| base.join(o)),
+            tolerance: f.tolerance,
         };
         sys.check_shape()?;
         Ok(sys)
@@ -270,6 +276,13 @@ impl System {
             return Err(Error::System(format!(
                 "stop = {} must be a finite time at or after start = {}",
                 self.stop, self.start
+            )));
+        }
+        if let Some(tol) = self.tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return Err(Error::System(format!(
+                "tolerance = {tol} must be a positive number"
             )));
         }
         if self.instances.is_empty() {

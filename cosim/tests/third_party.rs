@@ -1,0 +1,330 @@
+//! The master against FMUs that behave like other tools' exports (the C FMUs of the `test-fmus`
+//! crate, built here with the system's C compiler): discard and terminate, memory callbacks, libm,
+//! the tolerance, a step that is not whole nanoseconds, feedthrough of every type under Jacobi in
+//! both instance orders, limits and enumerations, String outputs (issue 14).
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use cosim::{Error, Observer, Outcome, RunOptions, System, open_fmus, plan};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// The folder with Counter.fmu, Alloc.fmu and Feedthrough.fmu, built once per test binary.
+fn fmus() -> &'static Path {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("third-party-fmus");
+        test_fmus::build(&dir).expect("the C test FMUs build");
+        dir
+    })
+}
+
+/// Every row a run reports.
+#[derive(Default)]
+struct Rows {
+    columns: Vec<String>,
+    rows: Vec<(f64, Vec<f64>)>,
+}
+
+impl Observer for Rows {
+    fn start(&mut self, columns: &[String]) -> Result<(), Error> {
+        self.columns = columns.to_vec();
+        Ok(())
+    }
+    fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
+        self.rows.push((time, values.to_vec()));
+        Ok(())
+    }
+}
+
+impl Rows {
+    fn column(&self, name: &str) -> Vec<f64> {
+        let k = self
+            .columns
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.columns));
+        self.rows.iter().map(|r| r.1[k]).collect()
+    }
+    fn times(&self) -> Vec<f64> {
+        self.rows.iter().map(|r| r.0).collect()
+    }
+}
+
+fn system(text: &str) -> System {
+    System::from_toml(text, fmus()).unwrap()
+}
+
+fn run(sys: &System) -> (Outcome, Rows, Vec<String>) {
+    let fmus = open_fmus(sys).unwrap();
+    let mut p = plan(sys, &fmus).unwrap();
+    let mut rows = Rows::default();
+    let o = p
+        .run_with(&mut [&mut rows], &RunOptions::default())
+        .unwrap();
+    (o, rows, p.warnings.clone())
+}
+
+const COUNTER: &str = "[[instance]]\nname = \"counter\"\nfmu = \"Counter.fmu\"\n";
+
+#[test]
+fn an_fmu_that_ends_the_simulation_ends_the_run_normally_at_its_time() {
+    let (o, rows, _) = run(&system(&format!("stop = 1.0\nstep = 0.1\n{COUNTER}")));
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let e = o.ended.expect("the counter ended the run");
+    assert_eq!((e.instance.as_str(), e.time), ("counter", 0.35));
+    assert!(e.message.contains("end_time 0.35 reached"), "{}", e.message);
+    assert!(e.ahead.is_empty());
+    // Rows at 0, 0.1, 0.2, 0.3 and the last one at 0.35, as fmpy records it.
+    assert_eq!(rows.times(), [0.0, 0.1, 0.2, 0.3, 0.35]);
+    assert_eq!(rows.column("counter.clock"), [0.0, 0.1, 0.2, 0.3, 0.35]);
+    assert_eq!(rows.column("counter.count"), [0.0, 1.0, 2.0, 3.0, 3.0]);
+    assert_eq!(o.time, 0.35);
+    assert_eq!(o.last_row, rows.rows.last().unwrap().1);
+}
+
+#[test]
+fn a_discard_without_terminated_is_a_failure_with_the_rows_kept() {
+    let mut sys = system(&format!("stop = 1.0\nstep = 0.1\n{COUNTER}"));
+    sys.set("counter.terminate=false").unwrap();
+    let (o, rows, _) = run(&sys);
+    let e = o.error.expect("a failure");
+    assert_eq!(e.exit_code(), 1);
+    let msg = e.to_string();
+    assert!(
+        msg.contains("fmi2DoStep at t = 0.3 returned fmi2Discard")
+            && msg.contains("did not end the simulation"),
+        "{msg}"
+    );
+    assert!(o.ended.is_none());
+    assert_eq!(rows.times(), [0.0, 0.1, 0.2, 0.3]);
+}
+
+/// Counter and a Feedthrough reading its clock, in either instance order.
+fn counter_and_feedthrough(feedthrough_first: bool, algorithm: &str) -> String {
+    let f = "[[instance]]\nname = \"f\"\nfmu = \"Feedthrough.fmu\"\n";
+    let (a, b) = if feedthrough_first {
+        (f, COUNTER)
+    } else {
+        (COUNTER, f)
+    };
+    format!(
+        "stop = 1.0\nstep = 0.1\nalgorithm = \"{algorithm}\"\nrecord = [\"counter.clock\", \"f.r_out\"]\n{a}{b}\
+         [[connection]]\nfrom = \"counter.clock\"\nto = \"f.r_in\"\n"
+    )
+}
+
+#[test]
+fn instances_after_the_ending_one_stop_at_its_time_and_those_before_are_named() {
+    let (o, rows, _) = run(&system(&counter_and_feedthrough(false, "jacobi")));
+    let e = o.ended.unwrap();
+    assert!(e.ahead.is_empty(), "f steps after the counter: to 0.35");
+    assert_eq!(rows.times().last(), Some(&0.35));
+    // Jacobi: f.r_out shows the counter's clock one step late; at the end it reads the clock at
+    // 0.3, set before the last (short) step.
+    assert_eq!(rows.column("f.r_out"), [0.0, 0.0, 0.1, 0.2, 0.3]);
+    let (o, rows, _) = run(&system(&counter_and_feedthrough(true, "jacobi")));
+    let e = o.ended.unwrap();
+    assert_eq!(
+        e.ahead,
+        ["f"],
+        "f had stepped to 0.4 before the counter ended"
+    );
+    assert_eq!(rows.times().last(), Some(&0.35));
+    assert!(o.error.is_none());
+    // Gauss–Seidel: f (after the counter in the order) takes the clock at 0.35.
+    let (o, rows, _) = run(&system(&counter_and_feedthrough(false, "gauss-seidel")));
+    assert!(o.ended.unwrap().ahead.is_empty());
+    assert_eq!(rows.column("f.r_out"), [0.0, 0.1, 0.2, 0.3, 0.35]);
+}
+
+const ALLOC: &str = "[[instance]]\nname = \"a\"\nfmu = \"Alloc.fmu\"\n";
+
+#[test]
+fn an_fmu_that_needs_memory_callbacks_and_libm_runs_with_its_tolerance() {
+    // Alloc refuses to instantiate without allocateMemory/freeMemory, checks calloc semantics,
+    // and calls fmax without linking libm; it reports the tolerance it was given.
+    let sys = system(&format!(
+        "stop = 1.0\nstep = 0.03333333333333333\n{ALLOC}[instance.parameters]\nu = 2.0\n"
+    ));
+    let (o, rows, _) = run(&sys);
+    assert!(o.error.is_none(), "{:?}", o.error);
+    assert_eq!(rows.rows.len(), 31);
+    assert!(
+        rows.column("a.tolerance").iter().all(|&t| t == 1e-5),
+        "the DefaultExperiment tolerance is passed"
+    );
+    // x integrates u = 2; y = fmax(x, floor = 0.1) came from libm.
+    let (x, y) = (rows.column("a.x"), rows.column("a.y"));
+    assert!((x[30] - 2.0).abs() < 1e-12, "{}", x[30]);
+    assert_eq!(y[0], 0.1);
+    assert_eq!(y[30], x[30]);
+    let mut sys = sys;
+    sys.tolerance = Some(1e-3);
+    let (_, rows, _) = run(&sys);
+    assert_eq!(rows.column("a.tolerance")[0], 1e-3, "an override wins");
+}
+
+#[test]
+fn a_step_of_a_thirtieth_of_a_second_gives_exact_points_and_a_short_last_step() {
+    let (o, rows, _) = run(&system(&format!(
+        "stop = 0.5\nstep = 0.03333333333333333\n{ALLOC}"
+    )));
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let t = rows.times();
+    // 15 full steps and the point at 0.5 (15 · 0.0333… is 0.49999999999999994, within round-off).
+    assert_eq!(t.len(), 16);
+    for (n, &tn) in t.iter().enumerate().take(15) {
+        assert_eq!(tn, n as f64 * 0.03333333333333333, "n = {n}");
+    }
+    assert_eq!(t[15], 0.5);
+    // A stop between two points: the last step is shorter and ends on it.
+    let (o, rows, _) = run(&system(&format!(
+        "stop = 0.05\nstep = 0.03333333333333333\n{ALLOC}"
+    )));
+    assert!(o.error.is_none(), "{:?}", o.error);
+    assert_eq!(rows.times(), [0.0, 0.03333333333333333, 0.05]);
+}
+
+/// source (Counter, ends past the stop) -> f1 -> f2, two Feedthroughs of every type, with the
+/// instances declared in the given order.
+fn chain(order: [usize; 3]) -> System {
+    let blocks = [
+        "[[instance]]\nname = \"src\"\nfmu = \"Counter.fmu\"\n[instance.parameters]\nend_time = 10.0\n",
+        "[[instance]]\nname = \"f1\"\nfmu = \"Feedthrough.fmu\"\n[instance.parameters]\ngain = 2.0\ns_in = \"x\"\n",
+        "[[instance]]\nname = \"f2\"\nfmu = \"Feedthrough.fmu\"\n[instance.parameters]\nmode = 2\n",
+    ];
+    let mut text = String::from("stop = 1.0\nstep = 0.1\nalgorithm = \"jacobi\"\n");
+    for k in order {
+        text.push_str(blocks[k]);
+    }
+    text.push_str(
+        "[[connection]]\nfrom = \"src.clock\"\nto = \"f1.r_in\"\n\
+         [[connection]]\nfrom = \"src.count\"\nto = \"f1.i_in\"\n\
+         [[connection]]\nfrom = \"f1\"\nto = \"f2\"\nvariables = []\n\
+         [[connection]]\nfrom = \"f1.r_out\"\nto = \"f2.r_in\"\n\
+         [[connection]]\nfrom = \"f1.i_out\"\nto = \"f2.i_in\"\n\
+         [[connection]]\nfrom = \"f1.b_out\"\nto = \"f2.b_in\"\n\
+         [[connection]]\nfrom = \"f1.s_out\"\nto = \"f2.s_in\"\n",
+    );
+    system(&text)
+}
+
+#[test]
+fn jacobi_through_a_feedthrough_chain_does_not_depend_on_the_order_of_instances() {
+    let by_name = |rows: &Rows| {
+        let mut cols: Vec<(String, Vec<f64>)> = rows
+            .columns
+            .iter()
+            .map(|c| (c.clone(), rows.column(c)))
+            .collect();
+        cols.sort_by(|a, b| a.0.cmp(&b.0));
+        cols
+    };
+    let (o, reference, warnings) = run(&chain([0, 1, 2]));
+    assert!(o.error.is_none(), "{:?}", o.error);
+    // Every connection carries one step: f2.r_out = −2·clock two steps late.
+    let r2 = reference.column("f2.r_out");
+    assert_eq!(r2[..4], [0.0, 0.0, 0.0, -0.2]);
+    assert_eq!(reference.column("f2.i_out")[..4], [0.0, 0.0, 0.0, 1.0]);
+    // String outputs are left out of the default record, with a note.
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("not recorded: f1.s_out, f2.s_out")),
+        "{warnings:?}"
+    );
+    for order in [[2, 1, 0], [1, 0, 2], [2, 0, 1]] {
+        let (_, rows, _) = run(&chain(order));
+        assert_eq!(by_name(&rows), by_name(&reference), "order {order:?}");
+    }
+}
+
+#[test]
+fn values_outside_the_declared_limits_or_items_are_refused_before_anything_runs() {
+    let base =
+        system("stop = 1.0\nstep = 0.1\n[[instance]]\nname = \"f\"\nfmu = \"Feedthrough.fmu\"\n");
+    let fmus = open_fmus(&base).unwrap();
+    let check = |set: &str| {
+        let mut sys = base.clone();
+        sys.set(set).unwrap();
+        plan(&sys, &fmus).err().map(|e| e.to_string())
+    };
+    assert_eq!(
+        check("f.gain=-1").as_deref(),
+        Some("f.gain = -1: -1 is below the declared min 0")
+    );
+    assert_eq!(
+        check("f.gain=10.5").as_deref(),
+        Some("f.gain = 10.5: 10.5 is above the declared max 10")
+    );
+    assert_eq!(
+        check("f.mode=4").as_deref(),
+        Some("f.mode = 4: 4 is not an item of the enumeration: 1 (plain), 2 (negate), 3 (spare)")
+    );
+    assert_eq!(
+        check("f.gain=nan").as_deref(),
+        Some("f.gain = NaN: NaN is not a finite number")
+    );
+    assert_eq!(check("f.gain=10"), None);
+    assert_eq!(check("f.mode=3"), None);
+    // A String variable named in `record` is refused with the reason.
+    let mut sys = base.clone();
+    sys.record = vec![cosim::Port::parse("f.s_out").unwrap()];
+    let e = plan(&sys, &fmus).unwrap_err().to_string();
+    assert!(e.contains("a String variable cannot be recorded"), "{e}");
+}
+
+#[test]
+fn the_cli_ends_a_terminated_run_with_exit_code_0_and_a_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("counter.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "stop = 1.0\nstep = 0.1\noutput = \"counter.csv\"\n[[instance]]\nname = \"counter\"\nfmu = \"{}\"\n",
+            fmus().join("Counter.fmu").display()
+        ),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("run")
+        .arg(&file)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(
+        stdout.contains("note: instance \"counter\" ended the simulation at t = 0.35 s"),
+        "{stdout}"
+    );
+    // The output path is relative to the system file, like its FMU paths.
+    let csv = std::fs::read_to_string(dir.path().join("counter.csv")).unwrap();
+    assert_eq!(csv.lines().last(), Some("0.35,0.35,3.0"));
+}
+
+#[test]
+fn the_cli_loads_an_fmu_that_relies_on_the_hosts_libm() {
+    // The test harness links libm itself; the cosim binary does not, so only it shows whether the
+    // master makes libm visible to the FMUs it loads.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("alloc.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "stop = 1.0\nstep = 0.03333333333333333\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n",
+            fmus().join("Alloc.fmu").display()
+        ),
+    )
+    .unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("run")
+        .arg(&file)
+        .arg("--output")
+        .arg(dir.path().join("alloc.csv"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("undefined symbol"), "{stderr}");
+}

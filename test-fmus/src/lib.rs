@@ -1,0 +1,83 @@
+//! FMUs that behave like the exports of other tools, for the master's tests.
+//!
+//! The HAUV FMUs and the Oscillator are built with this project's export layer, which keeps every
+//! rule; a master must also cope with FMUs that do what other exporters do. Each FMU here is one
+//! kind of `c/fmu.c` (see its header comment) with a hand-written `modelDescription.xml`:
+//!
+//! | FMU | stands in for |
+//! |---|---|
+//! | `Counter` | a model that ends its own simulation (fmi2Discard + fmi2Terminated) |
+//! | `Alloc` | exports that need the host's memory callbacks, call libm without linking it, read the tolerance, and step 1/30 s |
+//! | `Feedthrough` | direct feedthrough of Real, Integer, Boolean and String; limits and an enumeration it does not check |
+//!
+//! [`build`] compiles them with the system's C compiler (`cc`, or `$CC`) and packs each into
+//! `<id>.fmu`; the `test-fmus` binary does the same from the command line.
+
+#![forbid(unsafe_code)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The source every FMU is compiled from.
+const SOURCE: &str = include_str!("../c/fmu.c");
+
+/// (model identifier, compile-time kind, modelDescription.xml) of every FMU.
+pub const FMUS: [(&str, &str, &str); 3] = [
+    ("Counter", "KIND_COUNTER", include_str!("../c/Counter.xml")),
+    ("Alloc", "KIND_ALLOC", include_str!("../c/Alloc.xml")),
+    (
+        "Feedthrough",
+        "KIND_FEEDTHROUGH",
+        include_str!("../c/Feedthrough.xml"),
+    ),
+];
+
+/// Build every FMU into `out` (created if needed); returns the `.fmu` paths in the order of
+/// [`FMUS`]. Errors say which step failed, with the compiler's output.
+pub fn build(out: &Path) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let src = out.join("test-fmus-source.c");
+    std::fs::write(&src, SOURCE).map_err(|e| format!("cannot write {}: {e}", src.display()))?;
+    FMUS.iter()
+        .map(|(id, kind, xml)| build_one(out, &src, id, kind, xml))
+        .collect()
+}
+
+fn build_one(out: &Path, src: &Path, id: &str, kind: &str, xml: &str) -> Result<PathBuf, String> {
+    let so = out.join(format!("{id}.so"));
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    // -fno-builtin keeps fmax a call into libm; no -lm, on purpose (see c/fmu.c).
+    let output = Command::new(&cc)
+        .args(["-shared", "-fPIC", "-O2", "-fno-builtin", "-Wall"])
+        .arg(format!("-D{kind}"))
+        .arg(src)
+        .arg("-o")
+        .arg(&so)
+        .output()
+        .map_err(|e| format!("cannot run the C compiler \"{cc}\": {e}"))?;
+    if !output.status.success() {
+        return Err(format!(
+            "{cc} failed to build {id}:\n{}",
+            String::from_utf8_lossy(&output.stderr)
+        ));
+    }
+    let binary = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let path = out.join(format!("{id}.fmu"));
+    let file = std::fs::File::create(&path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let zerr = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
+    zip.start_file("modelDescription.xml", opts).map_err(zerr)?;
+    zip.write_all(xml.as_bytes())
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    zip.start_file(format!("binaries/linux64/{id}.so"), opts)
+        .map_err(zerr)?;
+    zip.write_all(&binary)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    zip.finish().map_err(zerr)?;
+    std::fs::remove_file(&so).map_err(|e| format!("cannot remove {}: {e}", so.display()))?;
+    Ok(path)
+}
