@@ -167,6 +167,9 @@ pub struct Coupling {
     pub order: Vec<usize>,
     /// The value transfers, grouped by (source, destination, type).
     pub transfers: Vec<Transfer>,
+    /// Inputs driven by tables (see [`crate::input`]): set at initialization and before every
+    /// step, to the tables' values at the step's start.
+    pub inputs: Vec<crate::input::TableFeed>,
 }
 
 impl Coupling {
@@ -186,12 +189,13 @@ impl Coupling {
         Ok(())
     }
 
-    /// Initialization: enter initialization mode everywhere, propagate start values along the
-    /// order, exit initialization mode everywhere.
-    pub fn initialize<S: Slave>(&mut self, slaves: &mut [S]) -> Result<(), Error> {
+    /// Initialization at `start`: enter initialization mode everywhere, set the table-driven
+    /// inputs, propagate start values along the order, exit initialization mode everywhere.
+    pub fn initialize<S: Slave>(&mut self, slaves: &mut [S], start: f64) -> Result<(), Error> {
         for s in slaves.iter_mut() {
             s.enter_initialization_mode()?;
         }
+        self.apply_tables(slaves, start, false)?;
         self.propagate_in_order(slaves, |_, _| Ok(()))?;
         for s in slaves.iter_mut() {
             s.exit_initialization_mode()?;
@@ -199,8 +203,23 @@ impl Coupling {
         Ok(())
     }
 
+    /// Set the table-driven inputs to their values at `t`; `after_event` false in initialization
+    /// mode (a jump at the start time is not yet taken), true before a step.
+    fn apply_tables<S: Slave>(
+        &mut self,
+        slaves: &mut [S],
+        t: f64,
+        after_event: bool,
+    ) -> Result<(), Error> {
+        for feed in &mut self.inputs {
+            feed.apply(slaves, t, after_event)?;
+        }
+        Ok(())
+    }
+
     /// One communication step from `t` to `t + h`.
     pub fn step<S: Slave>(&mut self, slaves: &mut [S], t: f64, h: f64) -> Result<Stepped, Error> {
+        self.apply_tables(slaves, t, true)?;
         let mut ended = None;
         let mut done = Vec::new();
         match self.algorithm {
@@ -501,6 +520,7 @@ mod tests {
             } else {
                 vec![wire(s, ia), wire(ia, ib)]
             },
+            inputs: Vec::new(),
         };
         (slaves, c)
     }
@@ -512,7 +532,7 @@ mod tests {
     }
 
     fn run(mut slaves: Vec<Mock>, mut c: Coupling, steps: usize) -> Vec<Mock> {
-        c.initialize(&mut slaves).unwrap();
+        c.initialize(&mut slaves, 0.0).unwrap();
         for n in 0..steps {
             c.step(&mut slaves, n as f64 * 0.5, 0.5).unwrap();
         }
@@ -563,7 +583,7 @@ mod tests {
     fn gauss_seidel_steps_in_the_given_order_and_sets_inputs_just_before() {
         let (mut slaves, mut c) = chain(false, false, Algorithm::GaussSeidel);
         c.order = vec![2, 1, 0];
-        c.initialize(&mut slaves).unwrap();
+        c.initialize(&mut slaves, 0.0).unwrap();
         let log = slaves[0].calls.clone();
         log.borrow_mut().clear();
         c.step(&mut slaves, 0.0, 0.5).unwrap();
@@ -588,7 +608,7 @@ mod tests {
     #[test]
     fn jacobi_reads_every_output_before_setting_any_input_then_steps_all() {
         let (mut slaves, mut c) = chain(false, false, Algorithm::Jacobi);
-        c.initialize(&mut slaves).unwrap();
+        c.initialize(&mut slaves, 0.0).unwrap();
         let log = slaves[0].calls.clone();
         log.borrow_mut().clear();
         c.step(&mut slaves, 0.0, 0.5).unwrap();
@@ -621,8 +641,9 @@ mod tests {
             algorithm: Algorithm::Jacobi,
             order: vec![0, 1, 2],
             transfers: vec![wire(1, 2), wire(0, 1)],
+            inputs: Vec::new(),
         };
-        c.initialize(&mut slaves).unwrap();
+        c.initialize(&mut slaves, 0.0).unwrap();
         assert_eq!(slaves[1].u, 3.0);
         assert_eq!(slaves[2].u, 3.0, "through a's feedthrough, in one pass");
         let l = log.borrow();
@@ -636,7 +657,7 @@ mod tests {
     fn a_failing_slave_stops_the_step_with_its_name_and_time() {
         let (mut slaves, mut c) = chain(false, false, Algorithm::Jacobi);
         slaves[1].fail_at = Some(1.0);
-        c.initialize(&mut slaves).unwrap();
+        c.initialize(&mut slaves, 0.0).unwrap();
         c.step(&mut slaves, 0.0, 0.5).unwrap();
         c.step(&mut slaves, 0.5, 0.5).unwrap();
         let e = c.step(&mut slaves, 1.0, 0.5).unwrap_err();
@@ -664,8 +685,9 @@ mod tests {
                 Transfer::new(0, 1, BaseType::Boolean, vec![3], vec![30]),
                 Transfer::new(0, 1, BaseType::String, vec![4], vec![40]),
             ],
+            inputs: Vec::new(),
         };
-        c.initialize(&mut slaves).unwrap();
+        c.initialize(&mut slaves, 0.0).unwrap();
         c.step(&mut slaves, 0.0, 0.5).unwrap();
         let d = &slaves[1];
         assert_eq!(d.reals.get(&10), Some(&0.25));

@@ -103,6 +103,7 @@ pub struct Plan {
     pub(crate) fmus: Vec<Arc<Fmu>>,
     pub(crate) parameters: Vec<Vec<Assignment>>,
     pub(crate) transfers: Vec<Transfer>,
+    pub(crate) inputs: Vec<crate::input::TableFeed>,
     /// Gauss–Seidel order (indices into the instances).
     pub order: Vec<usize>,
     pub(crate) recorder: Recorder,
@@ -189,7 +190,7 @@ pub fn drive<S: Slave>(
     // Whether every slave is at `now` (not so after a failed initialization or step).
     let mut aligned = false;
     if outcome.is_ok() {
-        outcome = coupling.initialize(slaves);
+        outcome = coupling.initialize(slaves, grid.time(0));
         aligned = outcome.is_ok();
     }
     let mut report = |time: f64,
@@ -319,6 +320,7 @@ impl Plan {
             algorithm: self.algorithm,
             order: self.order.clone(),
             transfers: self.transfers.clone(),
+            inputs: self.inputs.clone(),
         };
         let d = drive(
             &mut insts,
@@ -408,6 +410,7 @@ mod tests {
             algorithm: Algorithm::Jacobi,
             order: vec![0, 1],
             transfers: vec![wire(0, 1)],
+            inputs: Vec::new(),
         };
         // Columns: src.y, dst.u
         let r = Recorder::new(&[(0, 1, BaseType::Real), (1, 0, BaseType::Real)]);
@@ -479,6 +482,7 @@ mod tests {
             algorithm: Algorithm::Jacobi,
             order: vec![0],
             transfers: vec![],
+            inputs: Vec::new(),
         };
         let mut r = Recorder::new(&[
             (0, 3, BaseType::Real),

@@ -12,6 +12,7 @@
 pub mod coupling;
 pub mod execution;
 pub mod fmu;
+pub mod input;
 pub mod observer;
 pub mod plan;
 pub mod slave;

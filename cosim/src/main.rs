@@ -36,6 +36,10 @@ struct Common {
     /// Record every output of every instance (instead of the file's `record` list).
     #[arg(long)]
     all_outputs: bool,
+    /// Drive unconnected inputs from a CSV table: a time column, then columns named
+    /// instance.variable (or variables of the only instance); repeatable. See the README.
+    #[arg(long = "input", value_name = "FILE")]
+    inputs: Vec<PathBuf>,
     /// Relative tolerance for every FMU's fmi2SetupExperiment (overrides the file; default: each
     /// FMU's DefaultExperiment tolerance, when it declares one).
     #[arg(long)]
@@ -100,6 +104,11 @@ fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
     if let Some(t) = c.tolerance {
         sys.tolerance = Some(t);
     }
+    sys.inputs
+        .extend(c.inputs.iter().map(|f| cosim::system::InputSpec {
+            file: f.clone(),
+            instance: None,
+        }));
     if let Some(a) = &c.algorithm {
         sys.algorithm = if a == "jacobi" {
             Algorithm::Jacobi

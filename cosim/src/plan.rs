@@ -4,6 +4,7 @@ use crate::Error;
 use crate::coupling::Transfer;
 use crate::execution::{Plan, Recorder};
 use crate::fmu::Fmu;
+use crate::input::{InputTable, TableFeed};
 use crate::system::{Port, System, Value};
 use crate::time::Grid;
 use model_description::{BaseType, Causality, Initial, ScalarVariable, Variability, VariableKind};
@@ -132,7 +133,8 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let (groups, edges, connected) = connections(sys, &fmu_of)?;
+    let (groups, edges, mut connected) = connections(sys, &fmu_of)?;
+    let inputs = table_inputs(sys, &fmu_of, &mut connected)?;
     check_inputs_connected(sys, &fmu_of, &connected)?;
     let warnings: Vec<String> = feedthrough_cycle(&fmu_of, &edges)
         .map(|cycle| {
@@ -166,6 +168,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         fmus: fmu_of,
         parameters,
         transfers,
+        inputs,
         order: gauss_seidel_order(sys),
         columns,
         warnings,
@@ -262,6 +265,61 @@ fn connections(
         edges.push(((a, pf), (b, pt)));
     }
     Ok((groups, edges, connected))
+}
+
+/// The tables of the system's `inputs`, read and mapped onto unconnected inputs, which are added
+/// to `connected` (as driven by the table).
+fn table_inputs(
+    sys: &System,
+    fmu_of: &[Arc<Fmu>],
+    connected: &mut HashMap<VarRef, String>,
+) -> Result<Vec<TableFeed>, Error> {
+    let idx = sys.instance_index();
+    let mut feeds = Vec::new();
+    for spec in &sys.inputs {
+        let table = InputTable::read(&spec.file)?;
+        let file = spec.file.display().to_string();
+        let mut targets = Vec::new();
+        for (col, name) in table.names.iter().enumerate() {
+            let port = match (&spec.instance, Port::parse(name)) {
+                (Some(i), _) => Port {
+                    instance: i.clone(),
+                    variable: name.clone(),
+                },
+                (None, Ok(p)) if idx.contains_key(p.instance.as_str()) => p,
+                (None, _) if sys.instances.len() == 1 => Port {
+                    instance: sys.instances[0].name.clone(),
+                    variable: name.clone(),
+                },
+                (None, _) => {
+                    return Err(Error::System(format!(
+                        "input table {file}: column \"{name}\" is not instance.variable of an \
+                         instance of the system"
+                    )));
+                }
+            };
+            let k = idx[port.instance.as_str()];
+            let (pos, v) = var_at(&fmu_of[k], &port)?;
+            let ty = api_type(v.base_type());
+            if v.causality != Causality::Input || ty == BaseType::String {
+                return Err(Error::System(format!(
+                    "input table {file}: {port} is not a Real, Integer, Boolean or Enumeration \
+                     input (causality {:?}, {:?})",
+                    v.causality,
+                    v.base_type()
+                )));
+            }
+            if let Some(prev) = connected.insert((k, pos), format!("the table {file}")) {
+                return Err(Error::System(format!(
+                    "input table {file}: {port} is already driven by {prev}"
+                )));
+            }
+            let discrete = !(ty == BaseType::Real && v.variability == Variability::Continuous);
+            targets.push((k, ty, v.value_reference, col, discrete));
+        }
+        feeds.push(TableFeed::new(Arc::new(table), &targets));
+    }
+    Ok(feeds)
 }
 
 /// One connection: from an output to an input, of the same type and unit. Returns the type.

@@ -328,3 +328,54 @@ fn the_cli_loads_an_fmu_that_relies_on_the_hosts_libm() {
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(!stderr.contains("undefined symbol"), "{stderr}");
 }
+
+#[test]
+fn a_table_drives_unconnected_inputs_interpolating_reals_and_holding_the_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("in.csv"),
+        "time,r_in,i_in,b_in\n0,0,1,false\n0.25,1,2,true\n0.25,3,2,true\n1,0,5,false\n",
+    )
+    .unwrap();
+    let text = format!(
+        "stop = 0.5\nstep = 0.1\n[[instance]]\nname = \"f\"\nfmu = \"{}\"\n\
+         [[input]]\nfile = \"in.csv\"\ninstance = \"f\"\n",
+        fmus().join("Feedthrough.fmu").display()
+    );
+    let sys = System::from_toml(&text, dir.path()).unwrap();
+    let (o, rows, _) = run(&sys);
+    assert!(o.error.is_none(), "{:?}", o.error);
+    // Rows at 0 (initialization: the table at 0) and after each step, which set the values at the
+    // step's start: the row at t shows the input set at t − 0.1 (the feedthrough output is read
+    // after the step, before the next input is set).
+    let r = rows.column("f.r_out");
+    assert_eq!(r[0], 0.0);
+    let w0 = |t: f64, t0: f64, t1: f64| (t1 - t) / (t1 - t0);
+    let lin = |t: f64, t0: f64, t1: f64, v0: f64, v1: f64| {
+        w0(t, t0, t1) * v0 + (1.0 - w0(t, t0, t1)) * v1
+    };
+    assert_eq!(r[1], lin(0.0, 0.0, 0.25, 0.0, 1.0));
+    assert_eq!(r[2], lin(0.1, 0.0, 0.25, 0.0, 1.0));
+    assert_eq!(r[3], lin(0.2, 0.0, 0.25, 0.0, 1.0));
+    assert_eq!(r[4], lin(0.3, 0.25, 1.0, 3.0, 0.0), "after the jump");
+    assert_eq!(rows.column("f.i_out"), [1.0, 1.0, 1.0, 1.0, 2.0, 2.0]);
+    assert_eq!(rows.column("f.b_out"), [0.0, 0.0, 0.0, 0.0, 1.0, 1.0]);
+    // A column that names a connected or unknown variable is refused.
+    let fmus_ = open_fmus(&sys).unwrap();
+    std::fs::write(dir.path().join("bad.csv"), "time,nope\n0,1\n").unwrap();
+    let mut bad = sys.clone();
+    bad.inputs[0].file = dir.path().join("bad.csv");
+    let e = plan(&bad, &fmus_).unwrap_err().to_string();
+    assert!(e.contains("has no variable \"nope\""), "{e}");
+    std::fs::write(dir.path().join("out.csv"), "time,r_out\n0,1\n").unwrap();
+    bad.inputs[0].file = dir.path().join("out.csv");
+    let e = plan(&bad, &fmus_).unwrap_err().to_string();
+    assert!(
+        e.contains("f.r_out is not a Real, Integer, Boolean or Enumeration input"),
+        "{e}"
+    );
+    let mut twice = sys.clone();
+    twice.inputs.push(twice.inputs[0].clone());
+    let e = plan(&twice, &fmus_).unwrap_err().to_string();
+    assert!(e.contains("f.r_in is already driven by the table"), "{e}");
+}

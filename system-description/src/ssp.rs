@@ -187,6 +187,7 @@ pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
         record: Vec::new(),
         output: None,
         tolerance: None,
+        inputs: Vec::new(),
     };
     system.check_shape()?;
     Ok(Ssp { system, _dir: dir })

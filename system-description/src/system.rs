@@ -109,6 +109,16 @@ pub struct Connection {
     pub to: Port,
 }
 
+/// A table of signals that drives unconnected inputs (see the master's `input` module).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputSpec {
+    /// The CSV file: a time column, then one column per input.
+    pub file: PathBuf,
+    /// When given, the columns name variables of this instance; otherwise `instance.variable`
+    /// (or a variable of the only instance).
+    pub instance: Option<String>,
+}
+
 /// A whole system and its experiment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct System {
@@ -133,6 +143,8 @@ pub struct System {
     /// The relative tolerance passed to every instance's fmi2SetupExperiment; when `None`, each
     /// FMU's own DefaultExperiment tolerance (if it declares one), as fmpy does.
     pub tolerance: Option<f64>,
+    /// Tables that drive unconnected inputs.
+    pub inputs: Vec<InputSpec>,
 }
 
 #[derive(Deserialize)]
@@ -157,6 +169,14 @@ struct FileConnection {
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+struct FileInput {
+    file: PathBuf,
+    #[serde(default)]
+    instance: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct File {
     #[serde(default)]
     start: f64,
@@ -176,6 +196,8 @@ struct File {
     instances: Vec<FileInstance>,
     #[serde(rename = "connection", default)]
     connections: Vec<FileConnection>,
+    #[serde(rename = "input", default)]
+    inputs: Vec<FileInput>,
 }
 
 fn default_algorithm() -> Algorithm {
@@ -250,6 +272,14 @@ impl System {
             record,
             output: f.output.map(|o| base.join(o)),
             tolerance: f.tolerance,
+            inputs: f
+                .inputs
+                .into_iter()
+                .map(|i| InputSpec {
+                    file: base.join(i.file),
+                    instance: i.instance,
+                })
+                .collect(),
         };
         sys.check_shape()?;
         Ok(sys)
@@ -313,6 +343,16 @@ impl System {
                 return Err(Error::System(format!(
                     "record {p}: no instance \"{}\"",
                     p.instance
+                )));
+            }
+        }
+        for i in &self.inputs {
+            if let Some(n) = &i.instance
+                && !known(n)
+            {
+                return Err(Error::System(format!(
+                    "input {}: no instance \"{n}\"",
+                    i.file.display()
                 )));
             }
         }
