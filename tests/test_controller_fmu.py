@@ -118,3 +118,30 @@ def test_issue_11_external_reference_mode_holds_a_point_underwater(plant_fmu, co
     tilt = np.degrees(np.arccos(np.clip(1 - 2 * (res["q1"] ** 2 + res["q2"] ** 2), -1, 1)))
     assert err[0] > 0.5 and np.max(err[res["time"] >= 10.0]) < 0.15 and err[-1] < 0.05
     assert np.max(tilt) < 75.0 and np.all(res["z"] < -1.0), "tumbled or left the water"
+
+
+def test_a_zero_quaternion_is_forgiven_on_the_first_step_only(controller_fmu):
+    # fmpy's SSP runner sets every connected input to 0 and steps before it passes outputs on.
+    fmu, vr, log = _instance(controller_fmu, "first_step")
+    fmu.setDebugLogging(True, [])  # warnings are logged with logging on (FMI 2.0 2.1.5)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    q = [vr[n] for n in ["q0", "q1", "q2", "q3"]]
+    cmd = [vr[n] for n in ["thrust", "torque_x", "torque_y", "torque_z"]]
+    fmu.setReal(q, [0.0, 0.0, 0.0, 0.0])
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.002)
+    assert fmu.getReal(cmd) == [0.0, 0.0, 0.0, 0.0]
+    warnings = [m for s, m in log if s == 1]
+    assert any("its inputs are not set yet" in m and "zero thrust and torques" in m for m in warnings), log
+    refused(log, "has norm 0, not 1: are the inputs connected?", fmu.doStep,
+            currentCommunicationPoint=0.002, communicationStepSize=0.002)
+    fmu.freeInstance()
+    # A valid quaternion on the first step is a normal step (non-zero thrust).
+    fmu, vr, log = _instance(controller_fmu, "first_step_valid")
+    fmu.setDebugLogging(True, [])
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.002)
+    assert fmu.getReal([vr["thrust"]])[0] > 0.0
+    assert not [m for s, m in log if s == 1]
+    fmu.freeInstance()

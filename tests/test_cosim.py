@@ -184,3 +184,20 @@ def test_each_fmu_alone_in_the_fmpy_cli_equals_the_master(tmp_path, fmu, start, 
     worst = max(float(np.max(np.abs(a[o][:n] - b[f"u.{o}"][:n]))) for o in outputs)
     print(f"{fmu} alone, fmpy CLI vs cosim over {n} points: max difference {worst:.2e}")
     assert worst < 1e-9
+
+
+def test_fmpys_ssp_runner_runs_the_system_archive(tmp_path):
+    """fmpy.ssp steps every FMU once before it passes outputs on (the controller forgives the zero
+    quaternion of that first step) and then moves values like Jacobi; it labels each row with the
+    step's start time. Against the master's Jacobi run of the same SSP, shifted by that row."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    ssp = ROOT / "out" / "HauvSystem.ssp"
+    ref = simulate_ssp(str(ssp), stop_time=2.0, step_size=0.002)
+    out = tmp_path / "ssp.csv"
+    cosim("run", ssp, "--algorithm", "jacobi", "--stop", 2.0, "--all-outputs", "--output", out)
+    ours = read_csv(out)
+    assert len(ref) == len(ours["time"]) - 1 == 1000
+    worst = max(np.max(np.abs(ref[f"plant.{k}"] - ours[f"plant.{k}"][1:])) for k in "xyz")
+    print(f"fmpy.ssp vs the master (Jacobi), plant position over 2 s: max difference {worst:.2e} m")
+    assert worst < 5e-3  # measured 1.9e-3 m: the first 2 ms without thrust

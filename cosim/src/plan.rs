@@ -136,25 +136,24 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
     let (groups, edges, mut connected) = connections(sys, &fmu_of)?;
     let inputs = table_inputs(sys, &fmu_of, &mut connected)?;
     check_inputs_connected(sys, &fmu_of, &connected)?;
-    let warnings: Vec<String> = feedthrough_cycle(&fmu_of, &edges)
-        .map(|cycle| {
-            format!(
-                "possible algebraic loop through direct feedthrough: {}",
+    let mut warnings: Vec<String> = Vec::new();
+    for (initial, when) in [(false, "while stepping"), (true, "at initialization")] {
+        if let Some(cycle) = feedthrough_cycle(&fmu_of, &edges, initial) {
+            warnings.push(format!(
+                "possible algebraic loop through direct feedthrough {when}: {}",
                 cycle
                     .iter()
                     .map(|(i, name)| format!("{}.{name}", sys.instances[*i].name))
                     .collect::<Vec<_>>()
                     .join(" -> ")
-            )
-        })
-        .into_iter()
-        .collect();
+            ));
+        }
+    }
     let transfers = groups
         .into_iter()
         .map(|((src, dst, _), (s, d, ty))| Transfer::new(src, dst, ty, s, d))
         .collect();
     let (record, columns, left_out) = recorded(sys, &fmu_of)?;
-    let mut warnings = warnings;
     if !left_out.is_empty() {
         warnings.push(format!(
             "not recorded: {} (String outputs; the CSV holds numbers, and a `record` list that \
@@ -435,10 +434,13 @@ fn recorded(
 }
 
 /// A cycle in the graph of connections plus direct-feedthrough dependencies inside instances
-/// (an output without a `dependencies` attribute is taken to depend on every input).
+/// (an output without a `dependencies` attribute is taken to depend on every input): from
+/// `ModelStructure/Outputs` while stepping, from `InitialUnknowns` at initialization (an output
+/// that is no initial unknown has its start value there and depends on nothing).
 fn feedthrough_cycle(
     fmus: &[Arc<Fmu>],
     edges: &[(VarRef, VarRef)],
+    initial: bool,
 ) -> Option<Vec<(usize, String)>> {
     // Nodes: (instance, variable index).
     let mut adj: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
@@ -453,12 +455,13 @@ fn feedthrough_cycle(
             .filter(|(_, v)| v.causality == Causality::Input)
             .map(|(i, _)| i)
             .collect();
-        for u in
-            f.md.model_structure
-                .outputs
-                .iter()
-                .flat_map(|l| &l.unknowns)
-        {
+        let ms = &f.md.model_structure;
+        let list = if initial {
+            &ms.initial_unknowns
+        } else {
+            &ms.outputs
+        };
+        for u in list.iter().flat_map(|l| &l.unknowns) {
             let out = u.index as usize - 1;
             let deps: Vec<usize> = match &u.dependencies {
                 None => inputs.clone(),

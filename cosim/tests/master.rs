@@ -498,3 +498,83 @@ fn jacobi_delays_every_connection_and_gauss_seidel_only_backward_ones() {
     let p = plan(&gs, &fmus).unwrap();
     assert_eq!(p.order, vec![0, 1], "file order: controller, then plant");
 }
+
+#[test]
+fn initial_unknowns_declare_their_dependencies_so_the_loop_is_none_at_initialization() {
+    // The plant's state outputs depend on parameters only at initialization, its accelerations
+    // on the inputs too; read back and validated by the modelDescription crate.
+    let plant = Fmu::open(&packaged("HauvPlant")).unwrap();
+    let md = &plant.md;
+    assert!(md.validate().is_empty(), "{:?}", md.validate());
+    let index = |name: &str| md.variable(name).unwrap().0;
+    let deps = |name: &str| {
+        let i = index(name);
+        md.model_structure
+            .initial_unknowns
+            .as_ref()
+            .unwrap()
+            .unknowns
+            .iter()
+            .find(|u| u.index == i)
+            .unwrap_or_else(|| panic!("{name} is no initial unknown"))
+            .dependencies
+            .clone()
+            .unwrap_or_else(|| panic!("{name} declares no dependencies"))
+    };
+    let (thrust, x0) = (index("thrust"), index("x0"));
+    assert!(!deps("x").contains(&thrust) && deps("x").contains(&x0));
+    assert!(deps("ax").contains(&thrust) && deps("ax").contains(&x0));
+    let sys = hauv_system("");
+    let p = plan(&sys, &open_fmus(&sys).unwrap()).unwrap();
+    assert!(
+        !p.warnings.iter().any(|w| w.contains("algebraic loop")),
+        "{:?}",
+        p.warnings
+    );
+    // Without the dependencies (every known, as the standard reads a missing list) the master
+    // sees the loop OMSimulator reported.
+    let dir = tempfile::tempdir().unwrap();
+    let stripped = dir.path().join("HauvPlant.fmu");
+    remake(
+        &packaged("HauvPlant"),
+        &stripped,
+        |name, data| {
+            if name != "modelDescription.xml" {
+                return Some((name.into(), data));
+            }
+            let xml = String::from_utf8(data).unwrap();
+            let (head, rest) = xml.split_once("<InitialUnknowns>").unwrap();
+            let (list, tail) = rest.split_once("</InitialUnknowns>").unwrap();
+            let list: String = list
+                .lines()
+                .map(|l| match l.find(" dependencies=") {
+                    Some(k) => format!("{}/>", &l[..k]),
+                    None => l.to_owned(),
+                })
+                .collect::<Vec<_>>()
+                .join("\n");
+            Some((
+                name.into(),
+                format!("{head}<InitialUnknowns>{list}</InitialUnknowns>{tail}").into_bytes(),
+            ))
+        },
+        &[],
+    );
+    std::fs::copy(
+        packaged("HauvController"),
+        dir.path().join("HauvController.fmu"),
+    )
+    .unwrap();
+    let mut sys = hauv_system("");
+    for i in &mut sys.instances {
+        i.fmu = dir.path().join(i.fmu.file_name().unwrap());
+    }
+    let p = plan(&sys, &open_fmus(&sys).unwrap()).unwrap();
+    assert!(
+        p.warnings
+            .iter()
+            .any(|w| w.contains("algebraic loop through direct feedthrough at initialization")),
+        "{:?}",
+        p.warnings
+    );
+}

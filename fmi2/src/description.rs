@@ -177,13 +177,34 @@ fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
         .filter(|(_, d)| d.causality == md::Causality::Input)
         .map(|(i, _)| i as u32 + 1)
         .collect();
-    let structure = md::ModelDescription::derive_model_structure(&variables, |i| {
-        Some(if table[i].feedthrough {
-            inputs.clone()
-        } else {
-            vec![]
+    // The knowns of initialization: inputs and variables with initial = exact (the parameters).
+    let exact: Vec<u32> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            v.causality != md::Causality::Input && v.effective_initial() == Some(md::Initial::Exact)
         })
-    });
+        .map(|(i, _)| i as u32 + 1)
+        .collect();
+    let mut knowns: Vec<u32> = inputs.iter().chain(&exact).copied().collect();
+    knowns.sort_unstable();
+    let structure = md::ModelDescription::derive_model_structure(
+        &variables,
+        |i| {
+            Some(if table[i].feedthrough {
+                inputs.clone()
+            } else {
+                vec![]
+            })
+        },
+        |i| {
+            Some(if table[i].initial_from_parameters {
+                exact.clone()
+            } else {
+                knowns.clone()
+            })
+        },
+    );
     let (start, stop, step) = info.default_experiment;
     Ok(md::ModelDescription {
         fmi_version: "2.0".into(),

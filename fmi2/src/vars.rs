@@ -49,6 +49,10 @@ pub struct VarDef {
     pub description: &'static str,
     /// Output that depends directly (algebraically) on the inputs.
     pub feedthrough: bool,
+    /// Output whose value at initialization depends on parameters only, not on the inputs (the
+    /// state outputs of a plant): declared so in `ModelStructure/InitialUnknowns`, which lets a
+    /// master see that a loop through such an output is no algebraic loop at initialization.
+    pub initial_from_parameters: bool,
 }
 
 impl VarDef {
@@ -65,6 +69,7 @@ impl VarDef {
             max: None,
             description: "",
             feedthrough: false,
+            initial_from_parameters: false,
         }
     }
     /// A Real variable (local, continuous until a modifier says otherwise).
@@ -146,6 +151,13 @@ impl VarDef {
     /// Mark an output as depending directly on the inputs.
     pub const fn feedthrough(mut self) -> Self {
         self.feedthrough = true;
+        self
+    }
+    /// Mark an output whose initial value depends on parameters only (see
+    /// [`VarDef::initial_from_parameters`]); without it, an output's initial value is declared to
+    /// depend on the inputs and parameters.
+    pub const fn initial_from_parameters(mut self) -> Self {
+        self.initial_from_parameters = true;
         self
     }
 

@@ -302,6 +302,8 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
 pub struct HauvController {
     controller: Option<Controller>,
     trajectory: Trajectory,
+    /// Whether a step has been taken since initialization (see [`HauvController::first_step_grace`]).
+    stepped: bool,
 }
 
 fn measurement(v: &Values<Var>) -> Measurement {
@@ -344,6 +346,27 @@ fn publish(v: &mut Values<Var>, c: &Command) {
 }
 
 impl HauvController {
+    /// Some masters step every FMU once before they pass any output on (fmpy's SSP runner sets
+    /// every connected input to 0 and steps): the controller then sees the quaternion (0, 0, 0, 0).
+    /// On the first step after initialization only, such a measurement (norm below 0.5) gives a
+    /// zero command (thrust and torques 0, the controller's state not advanced) and a logged
+    /// warning; from the second step on it is an error, as a disconnected input must be.
+    fn first_step_grace(v: &mut Values<Var>, t: f64, log: &Logger) -> bool {
+        let qn = measurement(v).q.norm();
+        if qn >= 0.5 {
+            return false;
+        }
+        log.warning(&format!(
+            "fmi2DoStep at t = {t}: the measured quaternion has norm {qn}: its inputs are not set \
+             yet (a master that steps before it passes outputs on); zero thrust and torques for \
+             this first step; from the next step on this is an error"
+        ));
+        for var in [V::Thrust, V::TorqueX, V::TorqueY, V::TorqueZ] {
+            v.set_real(var, 0.0);
+        }
+        true
+    }
+
     fn command(&mut self, v: &Values<Var>, t: f64, dt: f64) -> Result<Command, String> {
         let m = measurement(v);
         let qn = m.q.norm();
@@ -388,6 +411,7 @@ impl Model for HauvController {
         HauvController {
             controller: None,
             trajectory: Trajectory::Spiral,
+            stepped: false,
         }
     }
 
@@ -395,6 +419,7 @@ impl Model for HauvController {
         let (ctl, traj) = configure(v)?;
         self.controller = Some(ctl);
         self.trajectory = traj;
+        self.stepped = false;
         // The initial outputs are the command for the initial inputs; nothing advances.
         let c = self.command(v, t0, 0.0)?;
         publish(v, &c);
@@ -406,8 +431,13 @@ impl Model for HauvController {
         v: &mut Values<Var>,
         t: f64,
         h: f64,
-        _log: &Logger,
+        log: &Logger,
     ) -> Result<(), StepError> {
+        let first = !self.stepped;
+        self.stepped = true;
+        if first && Self::first_step_grace(v, t, log) {
+            return Ok(());
+        }
         let c = self.command(v, t, h).map_err(StepError::Error)?;
         publish(v, &c);
         Ok(())

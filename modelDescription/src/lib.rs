@@ -590,10 +590,13 @@ impl ModelDescription {
     /// The `ModelStructure` the standard requires for these variables: every output (with the given
     /// dependencies) and, as initial unknowns, the outputs with initial approx/calculated and the
     /// calculated parameters. `deps(position)` gives an output's dependencies during stepping
-    /// (1-based indices; `Some(vec![])` for an output that does not depend on any input directly).
+    /// (1-based indices; `Some(vec![])` for an output that does not depend on any input directly);
+    /// `initial_deps(position)` an initial unknown's dependencies on the knowns of initialization
+    /// (inputs and variables with initial exact; `None`: on all of them).
     pub fn derive_model_structure(
         variables: &[ScalarVariable],
         deps: impl Fn(usize) -> Option<Vec<u32>>,
+        initial_deps: impl Fn(usize) -> Option<Vec<u32>>,
     ) -> ModelStructure {
         let mut outputs = Vec::new();
         let mut initial = Vec::new();
@@ -611,11 +614,9 @@ impl ModelDescription {
                 && matches!(init, Some(Initial::Approx | Initial::Calculated)))
                 || v.causality == Causality::CalculatedParameter;
             if is_initial_unknown {
-                // Dependencies of initial unknowns are on the knowns of initialization (parameters
-                // and inputs); we do not declare them, which the standard reads as "all of them".
                 initial.push(Unknown {
                     index,
-                    dependencies: None,
+                    dependencies: initial_deps(i),
                     dependencies_kind: None,
                 });
             }

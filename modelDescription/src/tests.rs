@@ -61,7 +61,7 @@ fn sample() -> ModelDescription {
             }),
         },
     ];
-    let ms = ModelDescription::derive_model_structure(&vars, |_| Some(vec![]));
+    let ms = ModelDescription::derive_model_structure(&vars, |_| Some(vec![]), |_| None);
     ModelDescription {
         fmi_version: "2.0".into(),
         model_name: "Sample".into(),
@@ -154,7 +154,7 @@ fn reads_third_party_style() {
     <ScalarVariable name="e" valueReference="0" causality="parameter" variability="fixed"><Enumeration declaredType="E" start="1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="2" dependencies="1 3" dependenciesKind="dependent fixed"/></Outputs>
+    <Outputs><Unknown index="2" dependencies="1" dependenciesKind="dependent"/></Outputs>
     <InitialUnknowns><Unknown index="2"/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>"#;
@@ -173,7 +173,7 @@ fn reads_third_party_style() {
         BaseType::Enumeration
     );
     let out = &md.model_structure.outputs.as_ref().unwrap().unknowns[0];
-    assert_eq!(out.dependencies, Some(vec![1, 3]));
+    assert_eq!(out.dependencies, Some(vec![1]));
     // The enumeration's type is not defined: validation reports exactly that.
     let problems = md.validate();
     assert_eq!(problems.len(), 1, "{problems:?}");
@@ -556,6 +556,35 @@ const CASES: &[Case] = &[
         |m| m.model_structure.outputs.as_mut().unwrap().unknowns[0].dependencies = Some(vec![0]),
         "dependency 0 of index 2 is outside 1..=5",
     ),
+    (
+        "dependencies not ascending",
+        |m| {
+            m.model_structure
+                .initial_unknowns
+                .as_mut()
+                .unwrap()
+                .unknowns[0]
+                .dependencies = Some(vec![3, 1])
+        },
+        "ModelStructure/InitialUnknowns: the dependencies [3, 1] of index 2 are not in ascending",
+    ),
+    (
+        "an output depending on a parameter while stepping",
+        |m| m.model_structure.outputs.as_mut().unwrap().unknowns[0].dependencies = Some(vec![3]),
+        "ModelStructure/Outputs: dependency 3 (k) of index 2 is not an input, a continuous-time state",
+    ),
+    (
+        "an initial unknown depending on an output",
+        |m| {
+            m.model_structure
+                .initial_unknowns
+                .as_mut()
+                .unwrap()
+                .unknowns[0]
+                .dependencies = Some(vec![2])
+        },
+        "ModelStructure/InitialUnknowns: dependency 2 (y) of index 2 is not an input, a variable with initial exact",
+    ),
 ];
 
 #[test]
@@ -622,7 +651,12 @@ const VALID_EDGES: &[Edge] = &[
         })
     }),
     ("dependency on the last variable", |m| {
-        m.model_structure.outputs.as_mut().unwrap().unknowns[0].dependencies = Some(vec![5])
+        m.model_structure
+            .initial_unknowns
+            .as_mut()
+            .unwrap()
+            .unknowns[0]
+            .dependencies = Some(vec![5])
     }),
     ("declared type of the same base", |m| {
         m.type_definitions = Some(TypeDefinitions {
@@ -642,19 +676,30 @@ const VALID_EDGES: &[Edge] = &[
         v.causality = Causality::Output;
         v.variability = Variability::Constant;
         v.initial = Some(Initial::Exact);
-        m.model_structure =
-            ModelDescription::derive_model_structure(&m.model_variables.variables, |_| {
-                Some(vec![])
-            });
+        m.model_structure = ModelDescription::derive_model_structure(
+            &m.model_variables.variables,
+            |_| Some(vec![]),
+            |_| None,
+        );
     }),
     ("a calculated parameter", |m| {
         let v = var(m, 2);
         v.causality = Causality::CalculatedParameter;
         real_of(v).start = None;
-        m.model_structure =
-            ModelDescription::derive_model_structure(&m.model_variables.variables, |_| {
-                Some(vec![])
-            });
+        m.model_structure = ModelDescription::derive_model_structure(
+            &m.model_variables.variables,
+            |_| Some(vec![]),
+            |_| None,
+        );
+    }),
+    ("dependencies on every kind of known", |m| {
+        m.model_structure.outputs.as_mut().unwrap().unknowns[0].dependencies = Some(vec![1]);
+        m.model_structure
+            .initial_unknowns
+            .as_mut()
+            .unwrap()
+            .unknowns[0]
+            .dependencies = Some(vec![1, 3, 4]);
     }),
     ("an identifier with underscores and digits", |m| {
         m.co_simulation.as_mut().unwrap().model_identifier = "_my_FMU_2".into()

@@ -300,6 +300,7 @@ pub(crate) fn validate(md: &ModelDescription) -> Vec<Problem> {
     check_variables(md, &units, &types, &mut out);
     check_structure_sets(md, &mut out);
     check_index_lists(md, &mut out);
+    check_dependencies(md, &mut out);
     out
 }
 
@@ -581,6 +582,69 @@ fn check_index_lists(md: &ModelDescription, out: &mut Vec<Problem>) {
                             format!("dependency {d} of index {} is outside 1..={n}", u.index),
                         );
                     }
+                }
+            }
+        }
+    }
+}
+
+/// The dependencies of every Unknown name knowns, in ascending order without repeats (FMI 2.0
+/// section 2.2.8): for Outputs and Derivatives the inputs, continuous-time states and the
+/// independent variable; for InitialUnknowns the inputs, the variables with initial = exact and
+/// the independent variable.
+fn check_dependencies(md: &ModelDescription, out: &mut Vec<Problem>) {
+    let vars = &md.model_variables.variables;
+    let states: BTreeSet<u32> = vars
+        .iter()
+        .filter_map(|v| match &v.kind {
+            VariableKind::Real(r) => r.derivative,
+            _ => None,
+        })
+        .collect();
+    let ms = &md.model_structure;
+    for (what, list, initial) in [
+        ("Outputs", &ms.outputs, false),
+        ("Derivatives", &ms.derivatives, false),
+        ("InitialUnknowns", &ms.initial_unknowns, true),
+    ] {
+        for u in list.iter().flat_map(|l| &l.unknowns) {
+            let deps = u.dependencies.as_deref().unwrap_or(&[]);
+            if !deps.windows(2).all(|w| w[0] < w[1]) {
+                push(
+                    out,
+                    format!("ModelStructure/{what}"),
+                    format!(
+                        "the dependencies {deps:?} of index {} are not in ascending order without repeats",
+                        u.index
+                    ),
+                );
+            }
+            for &d in deps {
+                let Some(v) = vars.get((d as usize).wrapping_sub(1)) else {
+                    continue; // reported by check_index_lists
+                };
+                let known = v.causality == Causality::Input
+                    || v.causality == Causality::Independent
+                    || if initial {
+                        v.effective_initial() == Some(Initial::Exact)
+                    } else {
+                        states.contains(&d)
+                    };
+                if !known {
+                    push(
+                        out,
+                        format!("ModelStructure/{what}"),
+                        format!(
+                            "dependency {d} ({}) of index {} is not {}",
+                            v.name,
+                            u.index,
+                            if initial {
+                                "an input, a variable with initial exact or the independent variable"
+                            } else {
+                                "an input, a continuous-time state or the independent variable"
+                            }
+                        ),
+                    );
                 }
             }
         }

@@ -12,10 +12,10 @@ fmi2::variable_table! {
     /// The Oscillator's variables; the discriminant is the value reference.
     pub enum Var {
         Force = VarDef::real("force", 0.0).input().unit("N").doc("external force on the mass"),
-        X = VarDef::real("x", 0.0).output().unit("m").doc("position"),
-        V = VarDef::real("v", 0.0).output().unit("m/s").doc("velocity"),
-        Energy = VarDef::real("energy", 0.0).output().unit("J").doc("kinetic plus spring energy"),
-        Steps = VarDef::integer("steps", 0).output().doc("number of RK4 sub-steps taken"),
+        X = VarDef::real("x", 0.0).output().initial_from_parameters().unit("m").doc("position"),
+        V = VarDef::real("v", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity"),
+        Energy = VarDef::real("energy", 0.0).output().initial_from_parameters().unit("J").doc("kinetic plus spring energy"),
+        Steps = VarDef::integer("steps", 0).output().initial_from_parameters().doc("number of RK4 sub-steps taken"),
         Mass = VarDef::real("mass", 1.0).parameter().unit("kg").min(1e-9).doc("mass"),
         Stiffness = VarDef::real("k", 4.0).parameter().unit("N/m").min(0.0).doc("spring stiffness"),
         Damping = VarDef::real("c", 0.0).tunable().unit("N.s/m").min(0.0).doc("damping coefficient"),
