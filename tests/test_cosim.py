@@ -137,7 +137,8 @@ def test_the_ssp_runs_like_the_toml_system(tmp_path):
     ssp = ROOT / "out" / "HauvSystem.ssp"
     assert ssp.exists(), "build-fmu writes out/HauvSystem.ssp"
     a, b = tmp_path / "ssp.csv", tmp_path / "toml.csv"
-    cosim("run", ssp, "--step", "0.002", "--stop", "3", "--output", a)
+    # No --step: the archive carries it in OMSimulator's annotation.
+    cosim("run", ssp, "--stop", "3", "--output", a)
     cosim("run", ROOT / "examples" / "systems" / "case1.toml", "--stop", "3", "--output", b)
     sa, sb = read_csv(a), read_csv(b)
     for col in ["plant.x", "plant.z", "plant.q0", "controller.thrust"]:
@@ -201,3 +202,27 @@ def test_fmpys_ssp_runner_runs_the_system_archive(tmp_path):
     worst = max(np.max(np.abs(ref[f"plant.{k}"] - ours[f"plant.{k}"][1:])) for k in "xyz")
     print(f"fmpy.ssp vs the master (Jacobi), plant position over 2 s: max difference {worst:.2e} m")
     assert worst < 5e-3  # measured 1.9e-3 m: the first 2 ms without thrust
+
+
+def test_the_ssp_carries_omsimulators_system_annotation():
+    """OMSimulator takes a system's type only from its own annotation and refuses the import
+    without one; the structure is the one OMSimulator's SSD exports write (a FixedStepMaster under
+    oms:Annotations/oms:SimulationInformation in an ssc:Annotation of type org.openmodelica)."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+          "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"}
+    with zipfile.ZipFile(ROOT / "out" / "HauvSystem.ssp") as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    system = root.find("ssd:System", ns)
+    annotations = system.findall("ssd:Annotations/ssc:Annotation", ns)
+    assert [a.get("type") for a in annotations] == ["org.openmodelica"]
+    master = annotations[0].find("oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", ns)
+    assert master is not None
+    assert master.get("description") == "oms-ma"
+    assert float(master.get("stepSize")) == 0.002
+    # The annotation is the system's last child, after Elements and Connections (the SSD schema's
+    # order, which fmpy's reader checks).
+    assert [c.tag.split("}")[1] for c in system] == ["Elements", "Connections", "Annotations"]

@@ -287,6 +287,7 @@ fn write_system_ssp(out: &Path, system_file: &Path, name: &str) -> Result<PathBu
         &sys.connections,
         sys.start,
         sys.stop,
+        sys.step,
     )
     .with_context(|| format!("cannot write {}", path.display()))?;
     println!(

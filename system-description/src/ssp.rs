@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// The namespace of OMSimulator's own annotations (its SSD exports declare it so).
+const NS_OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 fn attrs(e: &BytesStart) -> Result<BTreeMap<String, String>, String> {
     let mut m = BTreeMap::new();
@@ -91,8 +93,9 @@ pub struct Ssp {
     _dir: tempfile::TempDir,
 }
 
-/// Read `path` (.ssp). SSP 1.0 has no communication step; `step` gives it.
-pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
+/// Read `path` (.ssp). SSP 1.0 has no communication step: it is OMSimulator's `FixedStepMaster`
+/// annotation's `stepSize` when the archive has one (as [`write`] writes it), else `default_step`.
+pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
     let dir = tempfile::Builder::new()
         .prefix("cosim-ssp-")
         .tempdir()
@@ -111,6 +114,7 @@ pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
     let mut instances: Vec<InstanceSpec> = Vec::new();
     let mut connections = Vec::new();
     let (mut start, mut stop) = (0.0, None::<f64>);
+    let mut step = default_step;
     let mut depth_in_component = false;
     loop {
         match r.read_event().map_err(|e| err(e.to_string()))? {
@@ -152,6 +156,14 @@ pub fn read(path: &Path, step: f64) -> Result<Ssp, Error> {
                                 variable: get("endConnector")?,
                             },
                         });
+                    }
+                    // OMSimulator's step annotation (as `write` writes it, or OMSimulator exports).
+                    "FixedStepMaster" => {
+                        if let Some(h) = a.get("stepSize") {
+                            step = h.parse().map_err(|_| {
+                                err(format!("FixedStepMaster stepSize \"{h}\" is not a number"))
+                            })?;
+                        }
                     }
                     "DefaultExperiment" => {
                         if let Some(s) = a.get("startTime") {
@@ -222,7 +234,21 @@ fn value_xml(v: &Value) -> String {
     }
 }
 
-/// Write an SSP 1.0 archive with the FMUs embedded under `resources/`.
+/// The tool annotation that tells OMSimulator how to run the system: it takes a system's type only
+/// from its own annotation (`type="org.openmodelica"`), and without one refuses the import
+/// ("[NewSystem] internal error"). A weakly coupled co-simulation system is a `FixedStepMaster`
+/// with its step under `SimulationInformation`, as OMSimulator's own SSD exports write it. SSP lets
+/// tools skip annotations of types they do not know, so other tools are unaffected (fmpy's SSP
+/// reader validates the file against the SSP 1.0 schema and runs it, tests/test_cosim.py). The tolerances are OMSimulator's defaults; the FMUs here use none.
+fn oms_annotation(step: f64) -> String {
+    format!(
+        "    <ssd:Annotations>\n      <ssc:Annotation type=\"org.openmodelica\">\n        <oms:Annotations>\n          <oms:SimulationInformation>\n            <oms:FixedStepMaster description=\"oms-ma\" stepSize=\"{step}\" absoluteTolerance=\"0.0001\" relativeTolerance=\"0.0001\"/>\n          </oms:SimulationInformation>\n        </oms:Annotations>\n      </ssc:Annotation>\n    </ssd:Annotations>\n"
+    )
+}
+
+/// Write an SSP 1.0 archive with the FMUs embedded under `resources/`; `step` is the
+/// communication step, written as OMSimulator's annotation (see [`read`]).
+#[allow(clippy::too_many_arguments)]
 pub fn write(
     path: &Path,
     name: &str,
@@ -230,6 +256,7 @@ pub fn write(
     connections: &[Connection],
     start: f64,
     stop: f64,
+    step: f64,
 ) -> Result<(), Error> {
     let io = |source: std::io::Error| Error::Io {
         context: path.display().to_string(),
@@ -240,7 +267,7 @@ pub fn write(
         source,
     };
     let mut ssd = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" version=\"1.0\" name=\"{n}\">\n  <ssd:System name=\"{n}\">\n    <ssd:Elements>\n",
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" xmlns:oms=\"{NS_OMS}\" version=\"1.0\" name=\"{n}\">\n  <ssd:System name=\"{n}\">\n    <ssd:Elements>\n",
         n = esc(name)
     );
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
@@ -299,8 +326,10 @@ pub fn write(
             esc(&c.to.variable)
         ));
     }
+    ssd.push_str("    </ssd:Connections>\n");
+    ssd.push_str(&oms_annotation(step));
     ssd.push_str(&format!(
-        "    </ssd:Connections>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n"
+        "  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n"
     ));
     files.insert(0, ("SystemStructure.ssd".into(), ssd.into_bytes()));
     let tmp = path.with_extension("ssp.partial");
