@@ -226,3 +226,42 @@ def test_the_ssp_carries_omsimulators_system_annotation():
     # The annotation is the system's last child, after Elements and Connections (the SSD schema's
     # order, which fmpy's reader checks).
     assert [c.tag.split("}")[1] for c in system] == ["Elements", "Connections", "Annotations"]
+
+
+def test_libcosim_runs_the_system_from_its_osp_is_files(plant_fmu, controller_fmu, tmp_path):
+    """build-fmu writes OspSystemStructure.xml (simulators, initial values, group connections) and
+    the FMUs' OSP model descriptions beside them; libcosim builds the execution from those files
+    alone and equals the master's Jacobi run of the same system file."""
+    from fmpy import read_model_description
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    log_output_level(CosimLogLevel.ERROR)
+
+    osp = ROOT / "out" / "OspSystemStructure.xml"
+    for f in [osp, ROOT / "out" / "HauvPlant_OspModelDescription.xml",
+              ROOT / "out" / "HauvController_OspModelDescription.xml"]:
+        assert f.exists(), f"build-fmu writes {f}"
+    text = osp.read_text()
+    # The 17 connections of the system file travel as 6 group connections, none as scalars.
+    assert text.count("<VariableGroupConnection>") == 6 and "<VariableConnection>" not in text
+    ex = CosimExecution.from_osp_config_file(str(osp))
+    pi, ci = ex.slave_index_from_instance_name("plant"), ex.slave_index_from_instance_name("controller")
+    vr_p = {v.name: v.valueReference for v in read_model_description(str(plant_fmu)).modelVariables}
+    vr_c = {v.name: v.valueReference for v in read_model_description(str(controller_fmu)).modelVariables}
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(observer=obs)
+    stop, step = 4.0, 0.002
+    out = tmp_path / "jacobi.csv"
+    cosim("run", ROOT / "examples" / "systems" / "case1.toml", "--algorithm", "jacobi", "--stop", stop,
+          "--output", out)
+    m = read_csv(out)
+    worst = 0.0
+    for k in range(int(round(stop / step))):
+        ex.step(step_count=1)
+        for n, x in zip(["x", "y", "z", "q0"], obs.last_real_values(pi, [vr_p[n] for n in ["x", "y", "z", "q0"]])):
+            worst = max(worst, abs(m[f"plant.{n}"][k + 1] - x))
+        (thrust,) = obs.last_real_values(ci, [vr_c["thrust"]])
+        worst = max(worst, abs(m["controller.thrust"][k + 1] - thrust))
+    print(f"libcosim from the OSP-IS files vs the master (Jacobi), {stop} s: max difference {worst:.2e}")
+    assert worst == 0.0

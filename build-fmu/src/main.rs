@@ -36,10 +36,18 @@ struct Cli {
     /// Name of the SSP archive and of its system.
     #[arg(long, default_value = "HauvSystem")]
     ssp_name: String,
+    /// The OSP-IS variable groups of the FMUs (default: the workspace's
+    /// examples/systems/osp-groups.toml), written with the system as OspSystemStructure.xml and
+    /// <model>_OspModelDescription.xml files beside the FMUs.
+    #[arg(long)]
+    osp_groups: Option<PathBuf>,
 }
 
 /// The system file of the default SSP, relative to the workspace root.
 const DEFAULT_SYSTEM: &str = "examples/systems/case1.toml";
+
+/// The OSP-IS variable groups of the HAUV FMUs, relative to the workspace root.
+const DEFAULT_OSP_GROUPS: &str = "examples/systems/osp-groups.toml";
 
 fn workspace_root(meta: &serde_json::Value) -> Result<PathBuf> {
     meta["workspace_root"]
@@ -304,6 +312,71 @@ fn write_system_ssp(out: &Path, system_file: &Path, name: &str) -> Result<PathBu
     Ok(path)
 }
 
+/// Write the system as OSP-IS beside its FMUs in `out`: `<modelName>_OspModelDescription.xml` for
+/// each FMU with groups in `groups_file` (every variable checked against the FMU's description)
+/// and `OspSystemStructure.xml` (libcosim reads both; see `system_description::osp`).
+fn write_system_osp(out: &Path, system_file: &Path, groups_file: &Path) -> Result<PathBuf> {
+    use model_description::{BaseType, ModelDescription};
+    use system_description::{System, osp};
+    let sys = System::from_toml_file(system_file)
+        .with_context(|| format!("cannot read the system file {}", system_file.display()))?;
+    let groups = osp::read_groups(groups_file)?;
+    let mut by_instance = std::collections::BTreeMap::new();
+    let mut mds: std::collections::BTreeMap<String, ModelDescription> = Default::default();
+    for inst in &sys.instances {
+        let file = inst
+            .fmu
+            .file_name()
+            .ok_or_else(|| anyhow!("instance \"{}\" names no FMU file", inst.name))?;
+        let md = read_md(&out.join(file))?;
+        let id = md
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.clone())
+            .unwrap_or_default();
+        let list = groups.get(&id).cloned().unwrap_or_default();
+        for g in &list {
+            for v in &g.variables {
+                if md.variable(v).is_none() {
+                    bail!(
+                        "{}: group \"{}\" of {id} names \"{v}\", which the FMU does not have",
+                        groups_file.display(),
+                        g.name
+                    );
+                }
+            }
+        }
+        let path = out.join(format!("{}_OspModelDescription.xml", md.model_name));
+        let xml = osp::model_description_xml(&list).map_err(|e| anyhow!(e))?;
+        std::fs::write(&path, xml).with_context(|| format!("cannot write {}", path.display()))?;
+        by_instance.insert(inst.name.clone(), list);
+        mds.insert(inst.name.clone(), md);
+    }
+    let type_of = |inst: &str, var: &str| -> Option<&'static str> {
+        let (_, v) = mds.get(inst)?.variable(var)?;
+        Some(match v.base_type() {
+            BaseType::Real => "Real",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
+            BaseType::Integer | BaseType::Enumeration => "Integer",
+        })
+    };
+    let xml = osp::system_structure_xml(&sys, &by_instance, &type_of).map_err(|e| anyhow!(e))?;
+    let path = out.join("OspSystemStructure.xml");
+    std::fs::write(&path, xml).with_context(|| format!("cannot write {}", path.display()))?;
+    println!(
+        "wrote {} and the OSP model descriptions of {} (groups from {})",
+        path.display(),
+        sys.instances
+            .iter()
+            .map(|i| i.name.as_str())
+            .collect::<Vec<_>>()
+            .join(" + "),
+        groups_file.display()
+    );
+    Ok(path)
+}
+
 /// The SSP connectors of an FMU: its inputs and outputs as (name, kind, type).
 fn connectors(md: &ModelDescription) -> Vec<(String, String, String)> {
     use model_description::{BaseType, Causality};
@@ -387,6 +460,11 @@ fn run(cli: Cli) -> Result<()> {
     };
     if cli.system.is_some() || system_fmus_present(&cli.out, &system_file) {
         write_system_ssp(&cli.out, &system_file, &cli.ssp_name)?;
+        let groups = match &cli.osp_groups {
+            Some(f) => f.clone(),
+            None => workspace_root(&meta)?.join(DEFAULT_OSP_GROUPS),
+        };
+        write_system_osp(&cli.out, &system_file, &groups)?;
     }
     Ok(())
 }

@@ -379,3 +379,28 @@ fn a_table_drives_unconnected_inputs_interpolating_reals_and_holding_the_rest() 
     let e = plan(&twice, &fmus_).unwrap_err().to_string();
     assert!(e.contains("f.r_in is already driven by the table"), "{e}");
 }
+
+#[test]
+fn value_slices_shorter_than_the_references_are_refused_before_the_fmu_is_called() {
+    // The C Feedthrough FMU trusts the lengths it is given, as C exports do: a master that passed
+    // two references with one value would make it read or write past the slice.
+    let fmu = cosim::Fmu::open(&fmus().join("Feedthrough.fmu")).unwrap();
+    let mut i = cosim::Instance::new(fmu, "f", None).unwrap();
+    let (vr, mut one_r, mut one_i) = ([0u32, 1], [0.0f64], [0i32]);
+    let errors = [
+        i.get_real(&vr, &mut one_r).unwrap_err(),
+        i.set_real(&vr, &one_r).unwrap_err(),
+        i.get_integer(&vr, &mut one_i).unwrap_err(),
+        i.set_integer(&vr, &one_i).unwrap_err(),
+        i.get_boolean(&vr, &mut one_i).unwrap_err(),
+        i.set_boolean(&vr, &one_i).unwrap_err(),
+    ];
+    for e in errors {
+        assert!(
+            e.to_string()
+                .contains("with 2 value references and 1 values"),
+            "{e}"
+        );
+    }
+    assert_eq!(i.counts.get + i.counts.set, 0, "the FMU was never called");
+}

@@ -4,6 +4,8 @@
 //!   the coupling scheme and what to record, read from the master's TOML system files;
 //! - [`ssp`]: the same read from and written to an SSP 1.0 archive (`SystemStructure.ssd`, `.ssv`
 //!   parameter sets, the FMUs inside);
+//! - [`osp`]: the same written as OSP-IS (`OspSystemStructure.xml` and the FMUs' variable groups)
+//!   for libcosim and the Open Simulation Platform's tools;
 //! - [`archive`]: extraction of ZIP archives (SSP and FMU) with limits on names, sizes and counts.
 //!
 //! The master (`cosim`) runs what this crate reads; the packager (`build-fmu`) writes the SSP of the
@@ -11,6 +13,7 @@
 #![forbid(unsafe_code)]
 
 pub mod archive;
+pub mod osp;
 pub mod ssp;
 pub mod system;
 

@@ -13,7 +13,8 @@ const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 /// The namespace of OMSimulator's own annotations (its SSD exports declare it so).
-const NS_OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
+const NS_OMS: &str =
+    "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
 fn attrs(e: &BytesStart) -> Result<BTreeMap<String, String>, String> {
     let mut m = BTreeMap::new();
