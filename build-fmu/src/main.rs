@@ -38,7 +38,7 @@ struct Cli {
     ssp_name: String,
     /// The OSP-IS variable groups of the FMUs (default: the workspace's
     /// examples/systems/osp-groups.toml), written with the system as OspSystemStructure.xml and
-    /// <model>_OspModelDescription.xml files beside the FMUs.
+    /// `<model>_OspModelDescription.xml` files beside the FMUs.
     #[arg(long)]
     osp_groups: Option<PathBuf>,
 }
@@ -301,11 +301,7 @@ fn write_system_ssp(out: &Path, system_file: &Path, name: &str) -> Result<PathBu
     println!(
         "wrote {} ({}, {} connections, from {})",
         path.display(),
-        sys.instances
-            .iter()
-            .map(|i| i.name.as_str())
-            .collect::<Vec<_>>()
-            .join(" + "),
+        instance_names(&sys),
         sys.connections.len(),
         system_file.display()
     );
@@ -367,14 +363,19 @@ fn write_system_osp(out: &Path, system_file: &Path, groups_file: &Path) -> Resul
     println!(
         "wrote {} and the OSP model descriptions of {} (groups from {})",
         path.display(),
-        sys.instances
-            .iter()
-            .map(|i| i.name.as_str())
-            .collect::<Vec<_>>()
-            .join(" + "),
+        instance_names(&sys),
         groups_file.display()
     );
     Ok(path)
+}
+
+/// The instance names of a system, "a + b".
+fn instance_names(sys: &system_description::System) -> String {
+    sys.instances
+        .iter()
+        .map(|i| i.name.as_str())
+        .collect::<Vec<_>>()
+        .join(" + ")
 }
 
 /// The SSP connectors of an FMU: its inputs and outputs as (name, kind, type).

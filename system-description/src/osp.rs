@@ -14,6 +14,7 @@
 //! appear in the schema's order of group types ([`GROUP_KINDS`]).
 
 use crate::Error;
+use crate::ssp::esc;
 use crate::system::{Connection, System, Value};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -99,13 +100,6 @@ pub fn read_groups(path: &Path) -> Result<BTreeMap<String, Vec<Group>>, Error> {
         });
     }
     Ok(out)
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// `<modelName>_OspModelDescription.xml` for the given groups (sorted into the schema's order of

@@ -95,7 +95,7 @@ pub struct Ssp {
 }
 
 /// Read `path` (.ssp). SSP 1.0 has no communication step: it is OMSimulator's `FixedStepMaster`
-/// annotation's `stepSize` when the archive has one (as [`write`] writes it), else `default_step`.
+/// annotation's `stepSize` when the archive has one (as [`write()`] writes it), else `default_step`.
 pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
     let dir = tempfile::Builder::new()
         .prefix("cosim-ssp-")
@@ -206,7 +206,8 @@ pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
     Ok(Ssp { system, _dir: dir })
 }
 
-fn esc(s: &str) -> String {
+/// Text escaped for an XML attribute or element.
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
