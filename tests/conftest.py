@@ -64,10 +64,35 @@ def rust_closed_loop(case, algorithm, step=0.002):
     return {n: data[:, i] for i, n in enumerate(names)}
 
 
+# Callbacks handed to fmpy's logger proxy, kept for the whole session: the proxy is one global that
+# forwards to the logger registered last, so a logger freed with its test would leave it dangling.
+_KEPT = []
+_PROXY_CHANGED = []
+
+
+@pytest.fixture(autouse=True)
+def restore_fmpys_default_logger():
+    """After a test that registered its own logger (log_callbacks), point fmpy's proxy back to
+    fmpy's default logger, so that later FMUs logging through fmpy's default callbacks (for
+    example in simulate_fmu) reach a live Python function, not a test's freed one."""
+    yield
+    if _PROXY_CHANGED:
+        from ctypes import byref
+
+        import fmpy.fmi2 as f2
+        from fmpy.logging import addLoggerProxy
+
+        f2.defaultCallbacks.logger = f2.fmi2CallbackLoggerTYPE(f2.printLogMessage)
+        _KEPT.append(f2.defaultCallbacks.logger)
+        addLoggerProxy(byref(f2.defaultCallbacks))
+        _PROXY_CHANGED.clear()
+
+
 def log_callbacks():
     """fmi2CallbackFunctions whose logger appends (status, message) to the returned list. fmpy's
     proxy formats the FMU's printf-style message first; it forwards to the callbacks registered
-    last, so keep one such instance alive at a time when reading its messages."""
+    last, so keep one such instance alive at a time when reading its messages (the default
+    logger is restored after the test, see restore_fmpys_default_logger)."""
     from ctypes import byref
 
     from fmpy.fmi2 import (calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
@@ -84,6 +109,8 @@ def log_callbacks():
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(cb))
+    _KEPT.append((cb, logger))
+    _PROXY_CHANGED.append(True)
     return cb, messages
 
 
