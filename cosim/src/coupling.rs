@@ -92,14 +92,20 @@ impl Transfer {
 /// How a run ended when an instance ended the simulation (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ended {
-    /// The instance that ended it.
+    /// The instance that ended it (the earliest, when several did in one step).
     pub instance: String,
     /// Its last successful time: where the run ends.
     pub time: f64,
-    /// What it logged.
+    /// What it logged during that step.
     pub message: String,
-    /// Instances that had already completed the step past `time` (to t + h) when it ended.
-    pub ahead: Vec<String>,
+    /// Instances that had stepped past `time` in that step, with the time each reached.
+    pub ahead: Vec<(String, f64)>,
+    /// Instances left at the step's start, t, because they cannot take a step of another size
+    /// (canHandleVariableCommunicationStepSize = false).
+    pub behind: Vec<String>,
+    /// Whether the last recorded row mixes times: it was read after instances stepped past `time`
+    /// (set by [`crate::execution::drive`]).
+    pub last_row_mixed: bool,
 }
 
 /// What one communication step did.
@@ -111,26 +117,58 @@ pub enum Stepped {
     Ended(Ended),
 }
 
+/// What the instances did in one communication step: the time each reached, the first (earliest)
+/// end of the simulation, and those not stepped.
+#[derive(Default)]
+struct StepLog {
+    reached: Vec<(String, f64)>,
+    ended: Option<(String, f64, String)>,
+    behind: Vec<String>,
+}
+
+impl StepLog {
+    /// The step's outcome: [`Stepped::Ended`] with the instances past the end time when an
+    /// instance ended the simulation.
+    fn outcome(self) -> Stepped {
+        match self.ended {
+            None => Stepped::Full,
+            Some((instance, time, message)) => {
+                let tol = 1e-9 * time.abs().max(1.0);
+                Stepped::Ended(Ended {
+                    ahead: self
+                        .reached
+                        .into_iter()
+                        .filter(|(_, r)| *r > time + tol)
+                        .collect(),
+                    instance,
+                    time,
+                    message,
+                    behind: self.behind,
+                    last_row_mixed: false,
+                })
+            }
+        }
+    }
+}
+
 /// Step one slave within a communication step from `t` to `t + h`, shortened to the end time when
-/// an instance has already ended the simulation in this step.
-fn step_slave<S: Slave>(
-    s: &mut S,
-    t: f64,
-    h: f64,
-    ended: &mut Option<Ended>,
-    done: &mut Vec<String>,
-) -> Result<(), Error> {
-    let hk = match ended {
-        None => h,
-        Some(e) if e.time >= t + h => h,
-        Some(e) => e.time - t,
+/// an instance has already ended the simulation in this step (an instance that cannot take a step
+/// of another size is then left at `t`).
+fn step_slave<S: Slave>(s: &mut S, t: f64, h: f64, log: &mut StepLog) -> Result<(), Error> {
+    let hk = match &log.ended {
+        Some((_, end, _)) if *end < t + h => end - t,
+        _ => h,
     };
     if hk <= 0.0 {
         return Ok(());
     }
+    if hk != h && !s.can_vary_step() {
+        log.behind.push(s.name().to_owned());
+        return Ok(());
+    }
     match s.do_step(t, hk) {
         Ok(()) => {
-            done.push(s.name().to_owned());
+            log.reached.push((s.name().to_owned(), t + hk));
             Ok(())
         }
         Err(Error::Terminated {
@@ -138,19 +176,9 @@ fn step_slave<S: Slave>(
             time,
             message,
         }) => {
-            if ended.as_ref().is_none_or(|e| time < e.time) {
-                // Those that completed more than the step to `time`.
-                let ahead = if time < t + hk {
-                    std::mem::take(done)
-                } else {
-                    Vec::new()
-                };
-                *ended = Some(Ended {
-                    instance,
-                    time,
-                    message,
-                    ahead,
-                });
+            log.reached.push((instance.clone(), time));
+            if log.ended.as_ref().is_none_or(|(_, end, _)| time < *end) {
+                log.ended = Some((instance, time, message));
             }
             Ok(())
         }
@@ -219,31 +247,31 @@ impl Coupling {
 
     /// One communication step from `t` to `t + h`.
     pub fn step<S: Slave>(&mut self, slaves: &mut [S], t: f64, h: f64) -> Result<Stepped, Error> {
-        self.apply_tables(slaves, t, true)?;
-        let mut ended = None;
-        let mut done = Vec::new();
+        let mut log = StepLog::default();
         match self.algorithm {
             Algorithm::Jacobi => {
-                // Every output at t first, then every input: no value set in this step can reach
-                // another instance through a feedthrough output before everyone stepped.
+                // Every output at t first, then every input (tables included): no value set in
+                // this step can reach another instance through a feedthrough output before
+                // everyone stepped.
                 for tr in self.transfers.iter_mut() {
                     tr.read(slaves)?;
                 }
+                self.apply_tables(slaves, t, true)?;
                 for tr in &self.transfers {
                     tr.write(slaves)?;
                 }
                 for s in slaves.iter_mut() {
-                    step_slave(s, t, h, &mut ended, &mut done)?;
+                    step_slave(s, t, h, &mut log)?;
                 }
             }
-            Algorithm::GaussSeidel => self.propagate_in_order(slaves, |slaves, k| {
-                step_slave(&mut slaves[k], t, h, &mut ended, &mut done)
-            })?,
+            Algorithm::GaussSeidel => {
+                self.apply_tables(slaves, t, true)?;
+                self.propagate_in_order(slaves, |slaves, k| {
+                    step_slave(&mut slaves[k], t, h, &mut log)
+                })?
+            }
         }
-        Ok(match ended {
-            None => Stepped::Full,
-            Some(e) => Stepped::Ended(e),
-        })
+        Ok(log.outcome())
     }
 }
 

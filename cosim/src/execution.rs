@@ -220,15 +220,18 @@ pub fn drive<S: Slave>(
                 aligned = false;
                 break;
             }
-            Ok(Stepped::Ended(e)) => {
+            Ok(Stepped::Ended(mut e)) => {
                 // The run ends at the instance's last successful time, with a row there unless
-                // nothing moved in this step.
+                // nothing moved in this step. A row read now (or the final values read below when
+                // no observer wants rows) mixes times when instances stepped past the end.
                 if e.time > t {
                     now = e.time;
                     if rows_wanted {
                         outcome = report(now, slaves, &mut row, observers);
                     }
                 }
+                e.last_row_mixed = (!e.ahead.is_empty() && (e.time > t || !rows_wanted))
+                    || (!e.behind.is_empty() && e.time > t);
                 ended = Some(e);
                 break;
             }

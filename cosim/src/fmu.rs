@@ -378,6 +378,26 @@ impl Instance {
             .and_then(|m| m.last().map(|x| x.2.clone()))
     }
 
+    /// How many messages the FMU has logged (to tell the ones of a call from earlier ones).
+    fn logged(&self) -> usize {
+        self.log.messages.lock().map(|m| m.len()).unwrap_or(0)
+    }
+
+    /// The messages logged since `from`, joined.
+    fn messages_since(&self, from: usize) -> String {
+        self.log
+            .messages
+            .lock()
+            .map(|m| {
+                m.iter()
+                    .skip(from)
+                    .map(|x| x.2.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            })
+            .unwrap_or_default()
+    }
+
     fn check(&self, function: &str, s: sys::fmi2Status) -> Result<(), Error> {
         if s == sys::fmi2Status_fmi2OK || s == sys::fmi2Status_fmi2Warning {
             return Ok(());
@@ -445,12 +465,14 @@ impl Instance {
     /// fmi2LastSuccessfulTime; otherwise a failure (this master does not retry a step).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         self.counts.do_step += 1;
+        let before = self.logged();
         // SAFETY: live instance.
         let s = unsafe { (self.fmu.api.fmi2DoStep)(self.comp, t, h, 1) };
         if s != sys::fmi2Status_fmi2Discard {
             return self.check("fmi2DoStep", s);
         }
-        let message = self.last_message().unwrap_or_default();
+        // Only what the FMU logged during this step describes the discard.
+        let message = self.messages_since(before);
         let mut terminated: sys::fmi2Boolean = 0;
         // SAFETY: live instance, one out value.
         let st = unsafe {
@@ -487,7 +509,10 @@ impl Instance {
             )
         };
         let end = t + h;
-        if st != sys::fmi2Status_fmi2OK || !(time >= t && time <= end + 1e-9 * end.abs().max(1.0)) {
+        // The FMU's own time may differ from the master's by round-off (an FMU that adds up its
+        // steps): the same tolerance on both sides, then clamped into the step.
+        let tol = 1e-9 * end.abs().max(1.0);
+        if st != sys::fmi2Status_fmi2OK || !(time >= t - tol && time <= end + tol) {
             return Err(discard(format!(
                 "the FMU ended the simulation, but its fmi2LastSuccessfulTime ({}) is not within \
                  the step from {t} to {end}",
@@ -500,7 +525,7 @@ impl Instance {
         }
         Err(Error::Terminated {
             instance: self.name.clone(),
-            time: time.min(end),
+            time: time.clamp(t, end),
             message,
         })
     }

@@ -1,4 +1,5 @@
-//! Inputs from a table: unconnected inputs driven by a signal read from CSV, in the FMI
+//! Inputs from a table: unconnected inputs (and tunable parameters, as fmpy drives them) set from a
+//! signal read from CSV, in the FMI
 //! cross-check `_in.csv` format (a time column first, then one column per input, one header line).
 //!
 //! Values are taken as fmpy takes them, so that a master run and an fmpy run of the same table

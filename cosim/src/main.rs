@@ -90,7 +90,7 @@ fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
     let (mut sys, keep) = if is_ssp {
-        let ssp = cosim::ssp::read(&c.system, c.step.unwrap_or(0.002))?;
+        let ssp = cosim::ssp::read(&c.system, c.step)?;
         (ssp.system.clone(), Some(ssp))
     } else {
         (System::from_toml_file(&c.system)?, None)
@@ -313,10 +313,26 @@ fn ended_note(e: &cosim::coupling::Ended) -> String {
         }
     );
     if !e.ahead.is_empty() {
+        let ahead: Vec<String> = e
+            .ahead
+            .iter()
+            .map(|(n, t)| format!("{n} (to t = {t} s)"))
+            .collect();
         note.push_str(&format!(
-            "; {} had completed the communication step past it, so the last row holds their \
-             values at the step's end",
-            e.ahead.join(", ")
+            "; {} had stepped past it in that communication step, {}",
+            ahead.join(", "),
+            if e.last_row_mixed {
+                "so the last row holds their values at those times"
+            } else {
+                "after the last row was recorded"
+            }
+        ));
+    }
+    if !e.behind.is_empty() {
+        note.push_str(&format!(
+            "; {} cannot take a shorter step (canHandleVariableCommunicationStepSize = false) and \
+             stayed at the step's start",
+            e.behind.join(", ")
         ));
     }
     note

@@ -154,6 +154,25 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         .map(|((src, dst, _), (s, d, ty))| Transfer::new(src, dst, ty, s, d))
         .collect();
     let (record, columns, left_out) = recorded(sys, &fmu_of)?;
+    let grid = Grid::new(sys.start, sys.step, sys.stop)?;
+    if grid.short_last {
+        for (inst, f) in sys.instances.iter().zip(&fmu_of) {
+            let varies =
+                f.md.co_simulation
+                    .as_ref()
+                    .is_some_and(|c| c.can_handle_variable_communication_step_size);
+            if !varies {
+                return Err(Error::System(format!(
+                    "stop - start = {} s is not a whole number of steps of {} s, so the last step \
+                     would be shorter, and instance \"{}\" cannot take steps of another size \
+                     (canHandleVariableCommunicationStepSize is false): choose a stop on the grid",
+                    sys.stop - sys.start,
+                    sys.step,
+                    inst.name
+                )));
+            }
+        }
+    }
     if !left_out.is_empty() {
         warnings.push(format!(
             "not recorded: {} (String outputs; the CSV holds numbers, and a `record` list that \
@@ -175,7 +194,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         start: sys.start,
         stop: sys.stop,
         tolerance: sys.tolerance,
-        grid: Grid::new(sys.start, sys.step, sys.stop)?,
+        grid,
     })
 }
 
@@ -300,13 +319,36 @@ fn table_inputs(
             let k = idx[port.instance.as_str()];
             let (pos, v) = var_at(&fmu_of[k], &port)?;
             let ty = api_type(v.base_type());
-            if v.causality != Causality::Input || ty == BaseType::String {
+            // What fmpy drives from a table: inputs and tunable parameters.
+            let drivable = v.causality == Causality::Input
+                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable);
+            if !drivable || ty == BaseType::String {
                 return Err(Error::System(format!(
                     "input table {file}: {port} is not a Real, Integer, Boolean or Enumeration \
-                     input (causality {:?}, {:?})",
+                     input or tunable parameter (causality {:?}, variability {:?}, {:?})",
                     v.causality,
+                    v.variability,
                     v.base_type()
                 )));
+            }
+            let limits = fmu_of[k].md.limits(v);
+            for (row, x) in table.columns[col].iter().enumerate() {
+                let bad = match ty {
+                    BaseType::Boolean => {
+                        (*x != 0.0 && *x != 1.0).then(|| format!("{x} is not a Boolean"))
+                    }
+                    BaseType::Integer if x.fract() != 0.0 || x.abs() > f64::from(i32::MAX) => {
+                        Some(format!("{x} is not a 32-bit Integer"))
+                    }
+                    _ => limits.refuse(*x),
+                };
+                if let Some(why) = bad {
+                    return Err(Error::System(format!(
+                        "input table {file}, row {} (t = {}): {port}: {why}",
+                        row + 1,
+                        table.times[row]
+                    )));
+                }
             }
             if let Some(prev) = connected.insert((k, pos), format!("the table {file}")) {
                 return Err(Error::System(format!(

@@ -39,6 +39,11 @@ pub trait Slave {
     fn enter_initialization_mode(&mut self) -> Result<(), Error>;
     /// Leave initialization mode; the slave is at the start time, ready to step.
     fn exit_initialization_mode(&mut self) -> Result<(), Error>;
+    /// Whether the slave accepts communication steps of different sizes (FMI's
+    /// canHandleVariableCommunicationStepSize); default true.
+    fn can_vary_step(&self) -> bool {
+        true
+    }
     /// Advance from `t` to `t + h`. [`Error::Terminated`] says the slave ended the simulation at
     /// its `time` (within the step): the algorithms end the run there, normally.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error>;
@@ -86,6 +91,13 @@ impl Slave for crate::fmu::Instance {
     }
     fn exit_initialization_mode(&mut self) -> Result<(), Error> {
         crate::fmu::Instance::exit_initialization_mode(self)
+    }
+    fn can_vary_step(&self) -> bool {
+        self.fmu
+            .md
+            .co_simulation
+            .as_ref()
+            .is_some_and(|c| c.can_handle_variable_communication_step_size)
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         crate::fmu::Instance::do_step(self, t, h)

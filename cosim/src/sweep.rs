@@ -25,6 +25,8 @@ pub struct RunResult {
     pub last_row: Vec<f64>,
     /// The error that stopped the run, if any.
     pub error: Option<String>,
+    /// When an instance ended the simulation itself: which, and when (a normal end).
+    pub ended: Option<(String, f64)>,
 }
 
 /// Parse `inst.var=a:b` (integers a..=b) or `inst.var=v1,v2,...` into one assignment per value.
@@ -118,6 +120,7 @@ pub fn run(
                     wall: t0.elapsed(),
                     last_row: o.last_row,
                     error: o.error.map(|e| e.to_string()),
+                    ended: o.ended.map(|e| (e.instance, e.time)),
                 })
             })
             .collect()
@@ -137,7 +140,11 @@ pub fn run(
             r.assignments.join(" "),
             r.time,
             r.wall.as_secs_f64(),
-            r.error.as_deref().unwrap_or("ok").replace('"', "'")
+            match (&r.error, &r.ended) {
+                (Some(e), _) => e.replace('"', "'"),
+                (None, Some((i, t))) => format!("ok: ended by {} at t = {t}", i.replace('"', "'")),
+                (None, None) => "ok".into(),
+            }
         ));
         for x in &r.last_row {
             text.push_str(&format!(",{x}"));

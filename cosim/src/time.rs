@@ -1,13 +1,14 @@
 //! The time grid: communication points computed from a step count, never an accumulated float.
 //!
-//! - When start, step and stop are whole nanoseconds (every step this project's systems use), time
-//!   is an integer tick as in libcosim: t_n = (start_ns + n·step_ns) / 1e9, so that masters
-//!   stepping the same FMUs pass bit-identical communication points.
+//! - When start and step are whole nanoseconds (every step this project's systems use), time is an
+//!   integer tick as in libcosim: t_n = (start_ns + n·step_ns) / 1e9, so that masters stepping the
+//!   same FMUs pass bit-identical communication points; the stop time only ends the grid.
 //! - Otherwise (a step of 1/30 s, as Simulink exports write it): t_n = start + n·step, one
 //!   multiplication and one addition from the exact count n, so no error accumulates.
 //! - The step passed to fmi2DoStep is t_{n+1} − t_n. When stop − start is not a whole number of
-//!   steps, the last step is shorter and ends exactly at stop (as fmpy and OMSimulator do); a
-//!   remainder under 1e-9 of a step counts as none.
+//!   steps, the last step is shorter and ends exactly at stop (FMUs must then declare
+//!   canHandleVariableCommunicationStepSize; the plan checks it); a remainder under 1e-9 of a step
+//!   counts as none.
 
 use crate::Error;
 
@@ -22,14 +23,17 @@ pub struct Grid {
     pub stop: f64,
     /// Number of steps (the last one may be shorter).
     pub steps: u64,
-    /// Start, step and stop in nanoseconds, when all three are whole nanoseconds.
-    ns: Option<(i64, i64, i64)>,
+    /// Whether the last step is shorter than `step`.
+    pub short_last: bool,
+    /// Start and step in nanoseconds, when both are whole nanoseconds.
+    ns: Option<(i64, i64)>,
 }
 
-/// `x` in whole nanoseconds, if it is one (to 1e-6 ns) and fits.
+/// `x` in whole nanoseconds, if it is one (to 1e-12 relative, or 1e-6 ns) and fits.
 fn whole_ns(x: f64) -> Option<i64> {
     let ns = (x * 1e9).round();
-    ((x * 1e9 - ns).abs() <= 1e-6 && ns.abs() <= 9.0e18).then_some(ns as i64)
+    let off = (x * 1e9 - ns).abs();
+    (off <= 1e-6_f64.max(1e-12 * ns.abs()) && ns.abs() <= 9.0e18).then_some(ns as i64)
 }
 
 /// The largest step count the grid accepts (n·step is exact in a double up to 2^53).
@@ -46,53 +50,50 @@ impl Grid {
                 "stop = {stop} s must be a finite time at or after start = {start} s"
             )));
         }
-        let too_many = || {
-            Error::System(format!(
-                "{start} s to {stop} s in steps of {step} s is more than 2^53 steps"
-            ))
+        let ns = match (whole_ns(start), whole_ns(step)) {
+            (Some(s0), Some(h)) if h > 0 => Some((s0, h)),
+            _ => None,
         };
-        if let (Some(s0), Some(h), Some(s1)) = (whole_ns(start), whole_ns(step), whole_ns(stop))
-            && h > 0
-        {
-            let span = s1 - s0;
-            let steps = (span / h) as u64 + u64::from(span % h != 0);
-            if steps > MAX_STEPS {
-                return Err(too_many());
+        // Full steps: the stop's own ticks when it is whole nanoseconds too, else its ratio.
+        let (full, remainder) = match (ns, whole_ns(stop)) {
+            (Some((s0, h)), Some(s1)) => {
+                let span = s1 - s0;
+                ((span / h) as f64, if span % h == 0 { 0.0 } else { 1.0 })
             }
-            return Ok(Grid {
-                start,
-                step,
-                stop,
-                steps,
-                ns: Some((s0, h, s1)),
-            });
+            _ => {
+                let r = (stop - start) / step;
+                let k = r.round();
+                // A remainder below 1e-9 of a step (or the division's round-off) is none.
+                if (r - k).abs() <= 1e-9_f64.max(4.0 * f64::EPSILON * k) {
+                    (k, 0.0)
+                } else {
+                    (r.floor(), r - r.floor())
+                }
+            }
+        };
+        if full.is_nan() || full + 1.0 > MAX_STEPS as f64 {
+            return Err(Error::System(format!(
+                "{start} s to {stop} s in steps of {step} s is more than 2^53 steps"
+            )));
         }
-        let r = (stop - start) / step;
-        if r.is_nan() || r > MAX_STEPS as f64 {
-            return Err(too_many());
-        }
-        let k = r.round();
-        let steps = if (r - k).abs() <= 1e-9 * k.max(1.0) {
-            k
-        } else {
-            r.ceil()
-        } as u64;
+        let short_last = remainder > 0.0;
         Ok(Grid {
             start,
             step,
             stop,
-            steps,
-            ns: None,
+            steps: full as u64 + u64::from(short_last),
+            short_last,
+            ns,
         })
     }
 
-    /// The time of point `n` (0 ..= steps); point `steps` is `stop`.
+    /// The time of point `n` (0 ..= steps): the start, the grid's points, and `stop` last.
     pub fn time(&self, n: u64) -> f64 {
+        let on_grid = n < self.steps || (n == self.steps && !self.short_last);
         match self.ns {
-            Some((s0, h, _)) if n < self.steps => (s0 + n as i64 * h) as f64 / 1e9,
-            Some((_, _, s1)) => s1 as f64 / 1e9,
-            None if n < self.steps => self.start + n as f64 * self.step,
-            None => self.stop,
+            Some((s0, h)) if on_grid => (s0 + n as i64 * h) as f64 / 1e9,
+            None if on_grid => self.start + n as f64 * self.step,
+            _ => self.stop,
         }
     }
 
@@ -176,5 +177,28 @@ mod tests {
         }
         let g = Grid::new(2.0, 0.5, 2.0).unwrap();
         assert_eq!((g.steps, g.time(0)), (0, 2.0));
+        // A stop just after the start: one short step, the first point is the start; a stop
+        // within 1e-9 of a step of the start is no step at all.
+        let g = Grid::new(0.0, 0.002, 1e-5).unwrap();
+        assert_eq!((g.steps, g.time(0), g.time(1)), (1, 0.0, 1e-5));
+        let g = Grid::new(0.0, 0.002, 1e-12).unwrap();
+        assert_eq!((g.steps, g.time(0)), (0, 0.0));
+    }
+
+    #[test]
+    fn a_stop_off_the_nanosecond_grid_keeps_the_ticks_of_every_other_point() {
+        // 16.01 · 1e9 is 16010000000.000002: still whole nanoseconds.
+        let g = Grid::new(0.0, 0.002, 16.01).unwrap();
+        assert!(g.is_nanosecond_grid());
+        assert_eq!((g.steps, g.short_last), (8005, false));
+        assert_eq!(g.time(9), 0.018);
+        assert_eq!(g.time(8005), 16.01);
+        // A stop that is not whole nanoseconds moves only the last point.
+        let stop = 1.0 / 3.0;
+        let g = Grid::new(0.0, 0.1, stop).unwrap();
+        assert!(g.is_nanosecond_grid());
+        assert_eq!((g.steps, g.short_last), (4, true));
+        assert_eq!(g.time(3), 0.3, "a tick, not 3 · 0.1");
+        assert_eq!(g.time(4), stop);
     }
 }

@@ -126,9 +126,10 @@ fn instances_after_the_ending_one_stop_at_its_time_and_those_before_are_named() 
     let e = o.ended.unwrap();
     assert_eq!(
         e.ahead,
-        ["f"],
+        [("f".to_string(), 0.4)],
         "f had stepped to 0.4 before the counter ended"
     );
+    assert!(e.last_row_mixed);
     assert_eq!(rows.times().last(), Some(&0.35));
     assert!(o.error.is_none());
     // Gauss–Seidel: f (after the counter in the order) takes the clock at 0.35.
@@ -374,6 +375,21 @@ fn a_table_drives_unconnected_inputs_interpolating_reals_and_holding_the_rest() 
         e.contains("f.r_out is not a Real, Integer, Boolean or Enumeration input"),
         "{e}"
     );
+    std::fs::write(
+        dir.path().join("bool.csv"),
+        "time,b_in,i_in\n0,0,1\n1,2,1\n",
+    )
+    .unwrap();
+    bad.inputs[0].file = dir.path().join("bool.csv");
+    let e = plan(&bad, &fmus_).unwrap_err().to_string();
+    assert!(
+        e.contains("row 2 (t = 1): f.b_in: 2 is not a Boolean"),
+        "{e}"
+    );
+    std::fs::write(dir.path().join("int.csv"), "time,i_in\n0,1.5\n").unwrap();
+    bad.inputs[0].file = dir.path().join("int.csv");
+    let e = plan(&bad, &fmus_).unwrap_err().to_string();
+    assert!(e.contains("f.i_in: 1.5 is not a 32-bit Integer"), "{e}");
     let mut twice = sys.clone();
     twice.inputs.push(twice.inputs[0].clone());
     let e = plan(&twice, &fmus_).unwrap_err().to_string();
@@ -403,4 +419,144 @@ fn value_slices_shorter_than_the_references_are_refused_before_the_fmu_is_called
         );
     }
     assert_eq!(i.counts.get + i.counts.set, 0, "the FMU was never called");
+}
+
+/// A copy of one of the C FMUs under another name with its modelDescription.xml edited.
+fn edited(name: &str, copy: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    use std::io::{Read, Write};
+    let dir = fmus().join("edited");
+    std::fs::create_dir_all(&dir).unwrap();
+    let dst = dir.join(copy);
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(fmus().join(name)).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(&dst).unwrap());
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        let entry = e.name().unwrap().into_owned();
+        let mut data = Vec::new();
+        e.read_to_end(&mut data).unwrap();
+        if entry == "modelDescription.xml" {
+            data = edit(&String::from_utf8(data).unwrap()).into_bytes();
+        }
+        zout.start_file(entry.as_str(), zip::write::SimpleFileOptions::default())
+            .unwrap();
+        zout.write_all(&data).unwrap();
+    }
+    zout.finish().unwrap();
+    dst
+}
+
+#[test]
+fn two_fmus_ending_in_one_step_end_the_run_at_the_earlier_time_with_the_others_named() {
+    // f steps first (to 0.4), c1 ends at 0.35, c2 (stepped only to 0.35) ends earlier, at 0.32.
+    let text = "stop = 1.0\nstep = 0.1\nalgorithm = \"jacobi\"\n\
+        [[instance]]\nname = \"f\"\nfmu = \"Feedthrough.fmu\"\n\
+        [[instance]]\nname = \"c1\"\nfmu = \"Counter.fmu\"\n\
+        [[instance]]\nname = \"c2\"\nfmu = \"Counter.fmu\"\n[instance.parameters]\nend_time = 0.32\n";
+    let (o, rows, _) = run(&system(text));
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let e = o.ended.unwrap();
+    assert_eq!((e.instance.as_str(), e.time), ("c2", 0.32));
+    assert_eq!(
+        e.ahead,
+        [("f".to_string(), 0.4), ("c1".to_string(), 0.35)],
+        "both past 0.32"
+    );
+    assert!(e.last_row_mixed);
+    assert_eq!(rows.times().last(), Some(&0.32));
+    assert_eq!(rows.column("c1.clock").last(), Some(&0.35));
+}
+
+#[test]
+fn an_fmu_ending_at_the_start_of_a_step_adds_no_row_and_the_last_row_is_not_mixed() {
+    // Counter ends at 0.3 = the start of the step from 0.3; f (before it) has stepped to 0.4.
+    let text = "stop = 1.0\nstep = 0.1\nalgorithm = \"jacobi\"\n\
+        [[instance]]\nname = \"f\"\nfmu = \"Feedthrough.fmu\"\n\
+        [[instance]]\nname = \"c\"\nfmu = \"Counter.fmu\"\n[instance.parameters]\nend_time = 0.3\n";
+    let (o, rows, _) = run(&system(text));
+    let e = o.ended.unwrap();
+    assert_eq!(e.time, 0.3);
+    assert_eq!(e.ahead, [("f".to_string(), 0.4)]);
+    assert!(
+        !e.last_row_mixed,
+        "the row at 0.3 was recorded before f stepped on"
+    );
+    assert_eq!(rows.times(), [0.0, 0.1, 0.2, 0.3]);
+    // An end time a rounding error before the step's start (as an FMU summing its steps reports)
+    // is the step's start, not a failure.
+    let text = "stop = 1.0\nstep = 0.1\n\
+        [[instance]]\nname = \"c\"\nfmu = \"Counter.fmu\"\n[instance.parameters]\nend_time = 0.29999999999999993\n";
+    let (o, rows, _) = run(&system(text));
+    assert!(o.error.is_none(), "{:?}", o.error);
+    assert_eq!(o.ended.unwrap().time, 0.3);
+    assert_eq!(rows.times(), [0.0, 0.1, 0.2, 0.3]);
+}
+
+#[test]
+fn an_fmu_that_cannot_vary_its_step_is_never_given_a_shorter_one() {
+    let fixed = edited("Feedthrough.fmu", "Fixed.fmu", |xml| {
+        xml.replace(
+            "canHandleVariableCommunicationStepSize=\"true\"",
+            "canHandleVariableCommunicationStepSize=\"false\"",
+        )
+    });
+    let block = format!(
+        "[[instance]]\nname = \"f\"\nfmu = \"{}\"\n",
+        fixed.display()
+    );
+    // A stop between grid points would need a shorter last step: refused before anything runs.
+    let sys = system(&format!("stop = 0.35\nstep = 0.1\n{block}"));
+    let e = plan(&sys, &open_fmus(&sys).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("instance \"f\" cannot take steps of another size"),
+        "{e}"
+    );
+    // An FMU ending the run within a step: f (after it) stays at the step's start.
+    let sys = system(&format!(
+        "stop = 1.0\nstep = 0.1\nalgorithm = \"jacobi\"\n{COUNTER}{block}"
+    ));
+    let (o, _, _) = run(&sys);
+    let e = o.ended.unwrap();
+    assert_eq!(
+        (e.time, e.behind.as_slice()),
+        (0.35, ["f".to_string()].as_slice())
+    );
+    assert!(e.last_row_mixed);
+}
+
+#[test]
+fn strings_and_booleans_travel_through_a_chain_of_real_fmus() {
+    use cosim::coupling::{Coupling, Transfer};
+    use model_description::BaseType;
+    let open = || {
+        let fmu = cosim::Fmu::open(&fmus().join("Feedthrough.fmu")).unwrap();
+        let mut i = cosim::Instance::new(fmu, "f", None).unwrap();
+        i.setup_experiment(None, 0.0, Some(1.0)).unwrap();
+        i
+    };
+    let mut slaves = vec![open(), open()];
+    slaves[0].set_string(0, "x y, \"z\"").unwrap();
+    slaves[0].set_boolean(&[0], &[1]).unwrap();
+    let mut c = Coupling {
+        algorithm: cosim::Algorithm::Jacobi,
+        order: vec![0, 1],
+        transfers: vec![
+            Transfer::new(0, 1, BaseType::String, vec![1], vec![0]),
+            Transfer::new(0, 1, BaseType::Boolean, vec![1], vec![0]),
+        ],
+        inputs: Vec::new(),
+    };
+    c.initialize(&mut slaves, 0.0).unwrap();
+    assert_eq!(slaves[1].get_string(1).unwrap(), "x y, \"z\"");
+    let mut b = [0];
+    slaves[1].get_boolean(&[1], &mut b).unwrap();
+    assert_eq!(b, [1]);
+    slaves[0].set_string(0, "next").unwrap();
+    c.step(&mut slaves, 0.0, 0.1).unwrap();
+    assert_eq!(
+        slaves[1].get_string(1).unwrap(),
+        "next",
+        "read at t_n, set, stepped"
+    );
 }

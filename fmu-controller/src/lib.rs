@@ -348,12 +348,13 @@ fn publish(v: &mut Values<Var>, c: &Command) {
 impl HauvController {
     /// Some masters step every FMU once before they pass any output on (fmpy's SSP runner sets
     /// every connected input to 0 and steps): the controller then sees the quaternion (0, 0, 0, 0).
-    /// On the first step after initialization only, such a measurement (norm below 0.5) gives a
+    /// On the first step after initialization only, such a measurement (norm below 1e-12: the
+    /// zeros such a master sets, not a measurement that is merely poor) gives a
     /// zero command (thrust and torques 0, the controller's state not advanced) and a logged
     /// warning; from the second step on it is an error, as a disconnected input must be.
     fn first_step_grace(v: &mut Values<Var>, t: f64, log: &Logger) -> bool {
         let qn = measurement(v).q.norm();
-        if qn >= 0.5 {
+        if qn >= 1e-12 {
             return false;
         }
         log.warning(&format!(

@@ -154,7 +154,7 @@ fn reads_third_party_style() {
     <ScalarVariable name="e" valueReference="0" causality="parameter" variability="fixed"><Enumeration declaredType="E" start="1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="2" dependencies="1" dependenciesKind="dependent"/></Outputs>
+    <Outputs><Unknown index="2" dependencies="1 3" dependenciesKind="dependent fixed"/></Outputs>
     <InitialUnknowns><Unknown index="2"/></InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>"#;
@@ -173,11 +173,17 @@ fn reads_third_party_style() {
         BaseType::Enumeration
     );
     let out = &md.model_structure.outputs.as_ref().unwrap().unknowns[0];
-    assert_eq!(out.dependencies, Some(vec![1]));
-    // The enumeration's type is not defined: validation reports exactly that.
-    let problems = md.validate();
-    assert_eq!(problems.len(), 1, "{problems:?}");
-    assert!(problems[0].message.contains("declaredType \"E\""));
+    assert_eq!(out.dependencies, Some(vec![1, 3]));
+    // Read leniently, validated strictly: the enumeration's type is not defined, and an output
+    // depends on a parameter while stepping (FMI 2.0 allows inputs, states and the independent
+    // variable there); validation reports exactly these two.
+    let problems: Vec<String> = md.validate().iter().map(|p| p.to_string()).collect();
+    assert_eq!(problems.len(), 2, "{problems:?}");
+    assert!(problems[0].contains("declaredType \"E\""), "{problems:?}");
+    assert!(
+        problems[1].contains("dependency 3 (e) of index 2 is not an input"),
+        "{problems:?}"
+    );
 }
 
 #[test]

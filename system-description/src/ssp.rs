@@ -94,9 +94,10 @@ pub struct Ssp {
     _dir: tempfile::TempDir,
 }
 
-/// Read `path` (.ssp). SSP 1.0 has no communication step: it is OMSimulator's `FixedStepMaster`
-/// annotation's `stepSize` when the archive has one (as [`write()`] writes it), else `default_step`.
-pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
+/// Read `path` (.ssp). SSP 1.0 has no communication step: it is `step` when given, else
+/// OMSimulator's `FixedStepMaster` annotation's `stepSize` when the archive has one (as [`write()`]
+/// writes it); with neither, an error says to give one.
+pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
     let dir = tempfile::Builder::new()
         .prefix("cosim-ssp-")
         .tempdir()
@@ -115,7 +116,7 @@ pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
     let mut instances: Vec<InstanceSpec> = Vec::new();
     let mut connections = Vec::new();
     let (mut start, mut stop) = (0.0, None::<f64>);
-    let mut step = default_step;
+    let mut annotated = None;
     let mut depth_in_component = false;
     loop {
         match r.read_event().map_err(|e| err(e.to_string()))? {
@@ -161,9 +162,9 @@ pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
                     // OMSimulator's step annotation (as `write` writes it, or OMSimulator exports).
                     "FixedStepMaster" => {
                         if let Some(h) = a.get("stepSize") {
-                            step = h.parse().map_err(|_| {
+                            annotated = Some(h.parse().map_err(|_| {
                                 err(format!("FixedStepMaster stepSize \"{h}\" is not a number"))
-                            })?;
+                            })?);
                         }
                     }
                     "DefaultExperiment" => {
@@ -189,6 +190,13 @@ pub fn read(path: &Path, default_step: f64) -> Result<Ssp, Error> {
     }
     let stop =
         stop.ok_or_else(|| err("no DefaultExperiment stopTime; give one with --stop".into()))?;
+    let step = step.or(annotated).ok_or_else(|| {
+        err(
+            "SSP 1.0 has no communication step and the archive has no OMSimulator \
+             FixedStepMaster annotation with one; give one with --step"
+                .into(),
+        )
+    })?;
     let system = System {
         instances,
         connections,
@@ -347,4 +355,65 @@ pub fn write(
     z.finish().map_err(zip_err)?;
     std::fs::rename(&tmp, path).map_err(io)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write_sample(path: &Path, step: f64) {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let fmu = dir.join("A.fmu");
+        std::fs::write(&fmu, b"not read by the writer's test").unwrap();
+        let components = [ComponentOut {
+            name: "a".into(),
+            fmu,
+            connectors: vec![("u".into(), "input".into(), "Real".into())],
+            parameters: vec![("k".into(), Value::Real(2.5))],
+        }];
+        write(path, "S", &components, &[], 0.0, 3.0, step).unwrap();
+    }
+
+    #[test]
+    fn the_step_travels_in_omsimulators_annotation_and_without_one_must_be_given() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.ssp");
+        write_sample(&path, 0.004);
+        let ssp = read(&path, None).unwrap();
+        assert_eq!((ssp.system.step, ssp.system.stop), (0.004, 3.0));
+        assert_eq!(ssp.system.instances[0].parameters["k"], Value::Real(2.5));
+        assert_eq!(
+            read(&path, Some(0.01)).unwrap().system.step,
+            0.01,
+            "--step wins"
+        );
+        // The same archive without the annotation: no step unless one is given.
+        let stripped = dir.path().join("bare.ssp");
+        {
+            let mut zin = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+            let mut zout = zip::ZipWriter::new(std::fs::File::create(&stripped).unwrap());
+            for i in 0..zin.len() {
+                let mut e = zin.by_index(i).unwrap();
+                let name = e.name().unwrap().into_owned();
+                let mut data = Vec::new();
+                std::io::Read::read_to_end(&mut e, &mut data).unwrap();
+                if name == "SystemStructure.ssd" {
+                    let text = String::from_utf8(data).unwrap();
+                    let (a, rest) = text.split_once("    <ssd:Annotations>").unwrap();
+                    let (_, b) = rest.split_once("</ssd:Annotations>\n").unwrap();
+                    data = format!("{a}{b}").into_bytes();
+                }
+                zout.start_file(name.as_str(), zip::write::SimpleFileOptions::default())
+                    .unwrap();
+                zout.write_all(&data).unwrap();
+            }
+            zout.finish().unwrap();
+        }
+        let e = match read(&stripped, None) {
+            Ok(_) => panic!("read without a step"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains("give one with --step"), "{e}");
+        assert_eq!(read(&stripped, Some(0.002)).unwrap().system.step, 0.002);
+    }
 }

@@ -118,7 +118,9 @@ static fmi2Status step(Inst *c, double t, double h) {
 #if defined(KIND_COUNTER)
   double end = c->r[R_END];
   if (t + h > end + 1e-12) {
-    c->last_successful = end > t ? end : t;
+    /* As an FMU that keeps its own time would, it reports end_time itself when that is within
+       round-off before t (a master must accept it), else the step's start. */
+    c->last_successful = end > t - 1e-9 ? end : t;
     c->time = c->last_successful;
     c->terminated = c->b[B_TERMINATE];
     say(c, DISCARD, "logStatusDiscard", "end_time %g reached: the simulation ends at %g%s", end,
