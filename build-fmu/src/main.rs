@@ -12,6 +12,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod platforms;
+use platforms::Platform;
+
 /// The FMU crates of the HAUV system, packaged when no package is named.
 const DEFAULT_PACKAGES: &[&str] = &["fmu-plant", "fmu-controller"];
 
@@ -36,6 +39,11 @@ struct Cli {
     /// Name of the SSP archive and of its system.
     #[arg(long, default_value = "HauvSystem")]
     ssp_name: String,
+    /// Platforms to put binaries of into every FMU, comma-separated FMI folder names (linux64,
+    /// win64). Default: the host's and every other whose toolchain this machine has (win64: the
+    /// Rust target x86_64-pc-windows-gnu and x86_64-w64-mingw32-gcc).
+    #[arg(long)]
+    platforms: Option<String>,
     /// The OSP-IS variable groups of the FMUs (default: the workspace's
     /// examples/systems/osp-groups.toml), written with the system as OspSystemStructure.xml and
     /// `<model>_OspModelDescription.xml` files beside the FMUs.
@@ -122,13 +130,6 @@ fn find_package(meta: &serde_json::Value, name: &str) -> Result<FmuPackage> {
     })
 }
 
-/// The FMI 2.0 platform folder for the host.
-fn platform() -> Result<(&'static str, &'static str)> {
-    use std::env::consts::{ARCH, OS};
-    fmi2_abi::host_platform()
-        .ok_or_else(|| anyhow!("FMI 2.0 defines no binary folder for {OS}/{ARCH}"))
-}
-
 /// `xs:dateTime` of SOURCE_DATE_EPOCH (reproducible builds) or of now.
 fn build_date() -> Result<(String, u64)> {
     let secs = match std::env::var("SOURCE_DATE_EPOCH") {
@@ -182,14 +183,16 @@ fn zip_time(unix: u64) -> zip::DateTime {
     .unwrap_or_default()
 }
 
+/// One FMU: its description from the host's describe binary (in `bin_dir`), and a binary for each
+/// platform from its build folder.
 fn package(
     pkg: &FmuPackage,
     bin_dir: &Path,
+    builds: &[(Platform, PathBuf)],
     out_dir: &Path,
     date: &str,
     unix: u64,
 ) -> Result<PathBuf> {
-    let (plat, ext) = platform()?;
     let stage = out_dir.join(format!(".stage-{}", pkg.name));
     if stage.exists() {
         std::fs::remove_dir_all(&stage)
@@ -228,30 +231,37 @@ fn package(
         .as_ref()
         .map(|c| c.model_identifier.clone())
         .ok_or_else(|| anyhow!("{}: the description declares no CoSimulation", pkg.name))?;
-    let lib_file = if ext == "dll" {
-        format!("{}.{ext}", pkg.lib_name)
-    } else {
-        format!("lib{}.{ext}", pkg.lib_name)
-    };
-    let lib = bin_dir.join(&lib_file);
-    let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
     let html = std::fs::read(stage.join("documentation/index.html"))
         .context("the describe binary wrote no documentation/index.html")?;
-    let files = vec![
-        ("modelDescription.xml".to_string(), xml.into_bytes(), 0o644),
-        (format!("binaries/{plat}/{id}.{ext}"), binary.clone(), 0o755),
-        ("documentation/index.html".to_string(), html, 0o644),
-    ];
+    let mut files = vec![("modelDescription.xml".to_string(), xml.into_bytes(), 0o644)];
+    let mut sizes = Vec::new();
+    for (p, dir) in builds {
+        let lib = dir.join(p.library_file(&pkg.lib_name));
+        let binary =
+            std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
+        if p.ext == "dll" {
+            platforms::check_dll(&binary).map_err(|why| {
+                anyhow!("refusing to package {}: {}: {why}", pkg.name, lib.display())
+            })?;
+        }
+        sizes.push(format!("{} {} KiB", p.folder, binary.len() / 1024));
+        files.push((
+            format!("binaries/{}/{id}.{}", p.folder, p.ext),
+            binary,
+            0o755,
+        ));
+    }
+    files.push(("documentation/index.html".to_string(), html, 0o644));
     let path = out_dir.join(format!("{id}.fmu"));
     write_fmu(&path, &files, unix)?;
     std::fs::remove_dir_all(&stage).ok();
     let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     println!(
-        "wrote {} (modelIdentifier {id}, GUID {}, {} variables, binary {} KiB, archive {} KiB)",
+        "wrote {} (modelIdentifier {id}, GUID {}, {} variables, binaries {}, archive {} KiB)",
         path.display(),
         md.guid,
         md.model_variables.variables.len(),
-        binary.len() / 1024,
+        sizes.join(", "),
         size / 1024
     );
     Ok(path)
@@ -448,12 +458,21 @@ fn run(cli: Cli) -> Result<()> {
     if !st.success() {
         bail!("`cargo build` failed ({st})");
     }
-    let bin_dir = target_dir.join(if cli.debug { "debug" } else { "release" });
+    let profile = if cli.debug { "debug" } else { "release" };
+    let bin_dir = target_dir.join(profile);
+    let chosen = platforms::chosen(cli.platforms.as_deref())?;
+    let names: Vec<String> = pkgs.iter().map(|p| p.name.clone()).collect();
+    let mut builds = Vec::new();
+    for p in chosen {
+        platforms::cross_build(&p, &cargo(), &names, cli.debug)?;
+        let dir = p.bin_dir(&target_dir, profile);
+        builds.push((p, dir));
+    }
     std::fs::create_dir_all(&cli.out)
         .with_context(|| format!("cannot create {}", cli.out.display()))?;
     let (date, unix) = build_date()?;
     for p in &pkgs {
-        package(p, &bin_dir, &cli.out, &date, unix)?;
+        package(p, &bin_dir, &builds, &cli.out, &date, unix)?;
     }
     let system_file = match &cli.system {
         Some(f) => f.clone(),

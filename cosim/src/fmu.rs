@@ -119,20 +119,42 @@ impl Fmu {
         }))
     }
 
-    /// The `file://` URI of the extracted resources folder.
+    /// The `file://` URI of the extracted resources folder (see [`file_uri`]).
     pub fn resource_uri(&self) -> String {
         let p = self.dir.path().join("resources");
-        let mut s = String::from("file://");
-        for b in p.to_string_lossy().bytes() {
-            match b {
-                b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
-                    s.push(b as char)
-                }
-                _ => s.push_str(&format!("%{b:02X}")),
-            }
-        }
-        s
+        file_uri(&p.to_string_lossy(), cfg!(windows))
     }
+}
+
+/// An RFC 8089 `file:` URI of an absolute path, percent-encoded except for unreserved characters
+/// and `/`. A Windows path (`windows`: `C:\Users\a b`) becomes `file:///C:/Users/a%20b`: its
+/// backslashes are slashes and its drive letter follows a third slash, unescaped.
+pub fn file_uri(path: &str, windows: bool) -> String {
+    let mut s = String::from("file://");
+    let path = if windows {
+        path.replace('\\', "/")
+    } else {
+        path.to_owned()
+    };
+    let b = path.as_bytes();
+    let drive = windows && b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1] == b':';
+    let rest = if drive {
+        s.push('/');
+        s.push(b[0] as char);
+        s.push(':');
+        &b[2..]
+    } else {
+        b
+    };
+    for &c in rest {
+        match c {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
+                s.push(c as char)
+            }
+            _ => s.push_str(&format!("%{c:02X}")),
+        }
+    }
+    s
 }
 
 /// Make libm's symbols visible to every library loaded later, once per process.
@@ -665,5 +687,34 @@ impl Drop for Instance {
     fn drop(&mut self) {
         // SAFETY: live instance, freed exactly once.
         unsafe { (self.fmu.api.fmi2FreeInstance)(self.comp) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::file_uri;
+
+    #[test]
+    fn resource_uris_of_unix_and_windows_paths() {
+        assert_eq!(
+            file_uri("/tmp/cosim-fmu-x/resources", false),
+            "file:///tmp/cosim-fmu-x/resources"
+        );
+        assert_eq!(file_uri("/a b/{c}", false), "file:///a%20b/%7Bc%7D");
+        assert_eq!(
+            file_uri(r"C:\Users\A B\Temp\resources", true),
+            "file:///C:/Users/A%20B/Temp/resources"
+        );
+        // The export layer reads them back to the same folders.
+        for (uri, path) in [
+            (file_uri("/a b/{c}", false), "/a b/{c}"),
+            (file_uri(r"C:\x y\ü", true), "C:/x y/ü"),
+        ] {
+            assert_eq!(
+                fmi2::resource_path(&uri),
+                Ok(std::path::PathBuf::from(path)),
+                "{uri}"
+            );
+        }
     }
 }

@@ -1,5 +1,7 @@
 //! Load: 10,000 instantiate / initialize / 100 steps / free cycles of each packaged HAUV FMU in one
-//! process through the master's FMU layer; resident memory must stay flat.
+//! process through the master's FMU layer; resident memory must stay flat. Linux only: it reads
+//! the resident size from /proc.
+#![cfg(target_os = "linux")]
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use cosim::{Fmu, Instance};

@@ -63,9 +63,13 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
     let osc = packaged("Oscillator");
     let tmp = tempfile::tempdir().unwrap();
     let sentinel = std::env::temp_dir().join("cosim-zip-slip-sentinel.txt");
-    let slip_entry = format!("../../../../../..{}", sentinel.display());
-    let absolute_entry = sentinel.display().to_string();
+    // ZIP entry names use "/" (a Windows temp path's backslashes would be refused for that alone).
+    let zip_name = sentinel.display().to_string().replace('\\', "/");
+    let slip_entry = format!("../../../../../../{}", zip_name.trim_start_matches('/'));
+    let absolute_entry = zip_name;
     let _ = std::fs::remove_file(&sentinel);
+    let (plat, ext) = fmi2_abi::host_platform().unwrap();
+    let missing_binary = format!("no binary binaries/{plat}/Oscillator.{ext}");
     let cases: Vec<(&str, PathBuf, &str)> = {
         let mut v = Vec::new();
         let p = tmp.path().join("slip.fmu");
@@ -138,11 +142,8 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
             |n, d| (!n.starts_with("binaries/")).then(|| (n.into(), d)),
             &[],
         );
-        v.push((
-            "missing binary",
-            p,
-            "no binary binaries/linux64/Oscillator.so",
-        ));
+        v.push(("missing binary", p, missing_binary.as_str()));
+        #[cfg(unix)]
         let libm = [
             "/lib/x86_64-linux-gnu/libm.so.6",
             "/usr/lib/x86_64-linux-gnu/libm.so.6",
@@ -150,6 +151,9 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
         .into_iter()
         .find(|p| Path::new(p).exists())
         .expect("libm");
+        // A library that is no FMU in place of the binary (under Windows the C library).
+        #[cfg(windows)]
+        let libm = r"C:\windows\system32\msvcrt.dll";
         let foreign = std::fs::read(libm).unwrap();
         let p = tmp.path().join("nosym.fmu");
         remake(
@@ -158,7 +162,7 @@ fn hostile_archives_are_refused_with_a_reason_and_write_nothing_outside() {
             |n, d| {
                 Some((
                     n.into(),
-                    if n.ends_with("Oscillator.so") {
+                    if n.ends_with(&format!("Oscillator.{ext}")) {
                         foreign.clone()
                     } else {
                         d

@@ -1,7 +1,9 @@
 //! The master against FMUs that behave like other tools' exports (the C FMUs of the `test-fmus`
 //! crate, built here with the system's C compiler): discard and terminate, memory callbacks, libm,
 //! the tolerance, a step that is not whole nanoseconds, feedthrough of every type under Jacobi in
-//! both instance orders, limits and enumerations, String outputs (issue 14).
+//! both instance orders, limits and enumerations, String outputs (issue 14). On Linux: the FMUs are
+//! linux64 binaries built by the system's C compiler while the test runs.
+#![cfg(target_os = "linux")]
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use cosim::{Error, Observer, Outcome, RunOptions, System, open_fmus, plan};

@@ -53,7 +53,12 @@ pub fn messages(instance: &str) -> Vec<String> {
 /// the test executable in the `deps` folder (the copy one level up is only refreshed by `cargo build`).
 pub fn library_path() -> PathBuf {
     let exe = std::env::current_exe().expect("test exe path");
-    exe.parent().expect("deps dir").join("liboscillator.so")
+    let file = if cfg!(windows) {
+        "oscillator.dll"
+    } else {
+        "liboscillator.so"
+    };
+    exe.parent().expect("deps dir").join(file)
 }
 
 pub const GUID_PLACEHOLDER: &str = "";

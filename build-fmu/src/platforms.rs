@@ -1,0 +1,235 @@
+//! The platforms an FMU is built for: the host's (linux64 here) and win64, cross-built with the
+//! Rust target `x86_64-pc-windows-gnu` and the MinGW-w64 linker, and what a win64 DLL must be.
+
+use anyhow::{Context, Result, anyhow, bail};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The Rust target of win64 binaries.
+pub const WIN64_TARGET: &str = "x86_64-pc-windows-gnu";
+
+/// The MinGW-w64 C compiler and linker of that target.
+pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+
+/// One platform an FMU holds a binary for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Platform {
+    /// The FMI 2.0 folder under `binaries/` ("linux64", "win64").
+    pub folder: &'static str,
+    /// The file extension of its shared libraries.
+    pub ext: &'static str,
+    /// The Rust target to cross-build for, `None` for the host.
+    pub target: Option<&'static str>,
+}
+
+impl Platform {
+    /// The host's platform.
+    pub fn host() -> Result<Platform> {
+        use std::env::consts::{ARCH, OS};
+        let (folder, ext) = fmi2_abi::host_platform()
+            .ok_or_else(|| anyhow!("FMI 2.0 defines no binary folder for {OS}/{ARCH}"))?;
+        Ok(Platform {
+            folder,
+            ext,
+            target: None,
+        })
+    }
+
+    /// win64, cross-built.
+    pub fn win64() -> Platform {
+        Platform {
+            folder: "win64",
+            ext: "dll",
+            target: Some(WIN64_TARGET),
+        }
+    }
+
+    /// The file name cargo gives the cdylib `lib_name` on this platform.
+    pub fn library_file(&self, lib_name: &str) -> String {
+        if self.ext == "dll" {
+            format!("{lib_name}.dll")
+        } else {
+            format!("lib{lib_name}.{}", self.ext)
+        }
+    }
+
+    /// Where cargo puts this platform's build of a profile.
+    pub fn bin_dir(&self, target_dir: &Path, profile: &str) -> PathBuf {
+        match self.target {
+            None => target_dir.join(profile),
+            Some(t) => target_dir.join(t).join(profile),
+        }
+    }
+
+    /// What is missing to build for this platform (empty when it can be built here).
+    pub fn missing_toolchain(&self) -> Vec<String> {
+        let Some(target) = self.target else {
+            return Vec::new();
+        };
+        let mut missing = Vec::new();
+        if !rust_target_installed(target) {
+            missing.push(format!(
+                "the Rust target {target} (rustup target add {target})"
+            ));
+        }
+        let gcc_runs = Command::new(MINGW_GCC)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if !gcc_runs {
+            missing.push(format!(
+                "the MinGW-w64 compiler {MINGW_GCC} (Debian package gcc-mingw-w64-x86-64)"
+            ));
+        }
+        missing
+    }
+}
+
+/// Whether rustc has the standard library of `target`.
+fn rust_target_installed(target: &str) -> bool {
+    Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
+        .args(["--print", "sysroot"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| {
+            PathBuf::from(String::from_utf8_lossy(&o.stdout).trim())
+                .join("lib/rustlib")
+                .join(target)
+                .join("lib")
+                .is_dir()
+        })
+        .unwrap_or(false)
+}
+
+/// The platforms of `--platforms` (comma-separated folder names), or by default the host's and
+/// every other whose toolchain is present.
+pub fn chosen(list: Option<&str>) -> Result<Vec<Platform>> {
+    let host = Platform::host()?;
+    let known = [host.clone(), Platform::win64()];
+    let Some(list) = list else {
+        return Ok(known
+            .into_iter()
+            .filter(|p| p.missing_toolchain().is_empty())
+            .collect());
+    };
+    let mut out = Vec::new();
+    for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        let p = known
+            .iter()
+            .find(|p| p.folder == name)
+            .ok_or_else(|| {
+                anyhow!(
+                    "--platforms: \"{name}\" is not one this packager builds ({})",
+                    known
+                        .iter()
+                        .map(|p| p.folder)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })?
+            .clone();
+        let missing = p.missing_toolchain();
+        if !missing.is_empty() {
+            bail!(
+                "--platforms {name}: this machine lacks {} (scripts/setup.sh installs them)",
+                missing.join(" and ")
+            );
+        }
+        if !out.contains(&p) {
+            out.push(p);
+        }
+    }
+    if out.is_empty() {
+        bail!("--platforms names no platform");
+    }
+    Ok(out)
+}
+
+/// `cargo build` of the packages' libraries for a cross platform. bindgen (in fmi-sys) parses the
+/// FMI headers for the target with libclang, which does not find the MinGW compiler's own headers
+/// (`mm_malloc.h`) by itself: they are added from `x86_64-w64-mingw32-gcc -print-file-name=include`
+/// unless the user set `BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu`.
+pub fn cross_build(p: &Platform, cargo: &str, packages: &[String], debug: bool) -> Result<()> {
+    let Some(target) = p.target else {
+        return Ok(());
+    };
+    let mut cmd = Command::new(cargo);
+    cmd.args(["build", "--target", target, "--lib"]);
+    if !debug {
+        cmd.arg("--release");
+    }
+    for name in packages {
+        cmd.args(["-p", name]);
+    }
+    let var = format!("BINDGEN_EXTRA_CLANG_ARGS_{}", target.replace('-', "_"));
+    if std::env::var_os(&var).is_none() {
+        let out = Command::new(MINGW_GCC)
+            .arg("-print-file-name=include")
+            .output()
+            .with_context(|| format!("cannot run {MINGW_GCC}"))?;
+        let dir = String::from_utf8_lossy(&out.stdout).trim().to_owned();
+        cmd.env(&var, format!("-I{dir}"));
+    }
+    let st = cmd
+        .status()
+        .with_context(|| format!("cannot run `cargo build --target {target}`"))?;
+    if !st.success() {
+        bail!("`cargo build --target {target}` failed ({st})");
+    }
+    Ok(())
+}
+
+/// DLLs a win64 FMU may import: Windows' own, present on every Windows machine (what a Rust cdylib
+/// built with MinGW-w64 imports; no MinGW runtime DLL).
+const WINDOWS_SYSTEM_DLLS: [&str; 9] = [
+    "kernel32.dll",
+    "msvcrt.dll",
+    "ntdll.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "bcryptprimitives.dll",
+    "advapi32.dll",
+    "bcrypt.dll",
+    "synchronization.dll",
+];
+
+/// Why a win64 DLL cannot go into an FMU: an FMI function it does not export, or a DLL it imports
+/// outside Windows' system set (`api-ms-win-*` API sets included).
+pub fn check_dll(bytes: &[u8]) -> Result<(), String> {
+    use object::Object;
+    let file = object::File::parse(bytes).map_err(|e| format!("not a PE file: {e}"))?;
+    if file.format() != object::BinaryFormat::Pe {
+        return Err(format!("a {:?} file, not a PE DLL", file.format()));
+    }
+    let exports: Vec<String> = file
+        .exports()
+        .map_err(|e| format!("cannot read its export table: {e}"))?
+        .iter()
+        .map(|e| String::from_utf8_lossy(e.name()).into_owned())
+        .collect();
+    let missing: Vec<&str> = fmi2_abi::NAMES
+        .iter()
+        .copied()
+        .filter(|n| !exports.iter().any(|e| e == n))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("it does not export {}", missing.join(", ")));
+    }
+    let mut foreign: Vec<String> = file
+        .imports()
+        .map_err(|e| format!("cannot read its import table: {e}"))?
+        .iter()
+        .map(|i| String::from_utf8_lossy(i.library()).to_ascii_lowercase())
+        .filter(|l| !(WINDOWS_SYSTEM_DLLS.contains(&l.as_str()) || l.starts_with("api-ms-win-")))
+        .collect();
+    foreign.sort();
+    foreign.dedup();
+    if !foreign.is_empty() {
+        return Err(format!(
+            "it imports {}, which a Windows machine need not have (only Windows' system DLLs are allowed)",
+            foreign.join(", ")
+        ));
+    }
+    Ok(())
+}
