@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Shared set-up for the project's commands: system packages (libclang for bindgen, a C compiler,
-# Python's venv), the Rust toolchain check, and the pinned Python virtual environment in .venv.
+# Python's venv, MinGW-w64 and wine for the win64 binaries), the Rust toolchain and its win64
+# target, and the pinned Python virtual environment in .venv.
 # Safe to run repeatedly. Every check below tests the very thing that is used later, so that it
 # cannot pass on a machine where the build would then fail (issue 10: a check that matched
 # libclang-cpp.so.14, which bindgen cannot load, hid a missing libclang-dev).
@@ -33,6 +34,11 @@ have_libclang || need libclang-dev "bindgen needs libclang.so to read the FMI 2.
 command -v cc >/dev/null 2>&1 || need build-essential "cc links the crates and builds the C shim"
 # .venv is made with `python3 -m venv`, which needs both venv and ensurepip (pip in the venv).
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need python3-venv "python3 -m venv makes .venv"
+# Every FMU also holds a win64 binary (issue 16): MinGW-w64 links it, wine runs the Windows tests.
+command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 \
+  || need gcc-mingw-w64-x86-64 "links the win64 binaries of the FMUs and the master"
+have_wine() { [ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null 2>&1 || command -v wine >/dev/null 2>&1; }
+have_wine || need wine64 "runs the Windows builds of the tests"
 
 if [ ${#need_pkgs[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
@@ -44,6 +50,10 @@ if [ ${#need_pkgs[@]} -gt 0 ]; then
       echo "setup: libclang.so is still missing after installing libclang-dev" >&2
       exit 1
     fi
+    if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || ! have_wine; then
+      echo "setup: x86_64-w64-mingw32-gcc or wine is still missing after installing them" >&2
+      exit 1
+    fi
   else
     echo "setup: please install these Debian packages first: ${need_pkgs[*]} (sudo apt-get install ${need_pkgs[*]})" >&2
     exit 1
@@ -53,6 +63,18 @@ fi
 if ! command -v cargo >/dev/null 2>&1; then
   echo "setup: cargo not found; install Rust (rustup) first" >&2
   exit 1
+fi
+
+# The Rust standard library for win64 (the target the FMUs' Windows binaries are built for).
+win_target=x86_64-pc-windows-gnu
+if [ ! -d "$(rustc --print sysroot)/lib/rustlib/$win_target/lib" ]; then
+  if command -v rustup >/dev/null 2>&1; then
+    echo "setup: installing the Rust target $win_target (the win64 binaries of the FMUs)"
+    rustup target add "$win_target" >/dev/null
+  else
+    echo "setup: the Rust target $win_target is missing and there is no rustup to add it" >&2
+    exit 1
+  fi
 fi
 
 if [ ! -x .venv/bin/python ] || ! cmp -s tests/requirements.txt .venv/.requirements 2>/dev/null; then

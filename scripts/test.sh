@@ -19,5 +19,17 @@ cargo run --quiet --release -p test-fmus -- out/test-fmus >/dev/null
 echo "== cargo test"
 # The fault-injection tests panic inside the FMU on purpose; without backtraces that is one line each.
 RUST_BACKTRACE=0 cargo test --workspace
+echo "== win64: the export layer's C-ABI tests and the master's tests, cross-built, under wine"
+# shellcheck source=scripts/wine-env.sh
+source scripts/wine-env.sh
+wine_env
+win=x86_64-pc-windows-gnu
+RUST_BACKTRACE=0 cargo test --release --target "$win" -p fmi2-test-fmu -p cosim
+# A state serialized by the linux64 Oscillator continues in the win64 one (the Windows c_abi test
+# binary as the child process).
+child=$(cargo test --release --target "$win" -p fmi2-test-fmu --test c_abi --no-run --message-format=json \
+  | .venv/bin/python -c 'import json, sys; print([json.loads(l)["executable"] for l in sys.stdin if "\"executable\":\"" in l][-1])')
+FMI2_WINE_CHILD="$child" FMI2_WINE="$WINE" cargo test --quiet --release -p fmi2-test-fmu --test c_abi -- \
+  --ignored --exact a_state_serialized_on_linux_continues_in_the_windows_binary
 echo "== pytest"
 .venv/bin/python -m pytest -q tests

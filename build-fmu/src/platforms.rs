@@ -233,3 +233,99 @@ pub fn check_dll(bytes: &[u8]) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Build a DLL with MinGW-w64 from C sources (the C test FMUs' source among them).
+    fn dll(name: &str, sources: &[(&str, &str)], flags: &[&str]) -> Vec<u8> {
+        let dir = std::env::temp_dir().join(format!("build-fmu-dll-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut cmd = Command::new(MINGW_GCC);
+        cmd.args(["-shared", "-O1", "-o"]).arg(dir.join("x.dll"));
+        for (file, text) in sources {
+            std::fs::write(dir.join(file), text).unwrap();
+            cmd.arg(dir.join(file));
+        }
+        cmd.args(flags);
+        let out = cmd
+            .output()
+            .expect("x86_64-w64-mingw32-gcc (scripts/setup.sh installs it)");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let bytes = std::fs::read(dir.join("x.dll")).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        bytes
+    }
+
+    const FMU_C: &str = include_str!("../../test-fmus/c/fmu.c");
+
+    #[test]
+    fn a_dll_with_every_fmi_function_and_only_system_imports_passes() {
+        let ok = dll("ok", &[("fmu.c", FMU_C)], &["-DKIND_FEEDTHROUGH"]);
+        assert_eq!(check_dll(&ok), Ok(()));
+    }
+
+    #[test]
+    fn a_dll_missing_a_function_or_importing_a_foreign_dll_is_refused() {
+        let one = dll(
+            "one",
+            &[(
+                "one.c",
+                "__declspec(dllexport) const char *fmi2GetVersion(void) { return \"2.0\"; }\n",
+            )],
+            &[],
+        );
+        let e = check_dll(&one).unwrap_err();
+        assert!(
+            e.starts_with("it does not export fmi2GetTypesPlatform, fmi2Instantiate"),
+            "{e}"
+        );
+        // Every function, but it also needs a DLL no Windows machine has (one built here).
+        let dir = std::env::temp_dir().join(format!("build-fmu-foreign-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("helper.c"),
+            "__declspec(dllexport) int hauv_helper(void) { return 1; }\n",
+        )
+        .unwrap();
+        std::fs::write(dir.join("fmu.c"), FMU_C).unwrap();
+        std::fs::write(
+            dir.join("extra.c"),
+            "int hauv_helper(void);\nint use_it(void) { return hauv_helper(); }\n",
+        )
+        .unwrap();
+        let gcc = |args: &[&str]| {
+            let out = Command::new(MINGW_GCC)
+                .current_dir(&dir)
+                .args(args)
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        };
+        gcc(&["-shared", "-o", "hauvhelper.dll", "helper.c"]);
+        gcc(&[
+            "-shared",
+            "-DKIND_FEEDTHROUGH",
+            "-o",
+            "foreign.dll",
+            "fmu.c",
+            "extra.c",
+            "hauvhelper.dll",
+        ]);
+        let foreign = std::fs::read(dir.join("foreign.dll")).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        let e = check_dll(&foreign).unwrap_err();
+        assert!(e.contains("it imports hauvhelper.dll"), "{e}");
+        let e = check_dll(b"MZ but not a PE file").unwrap_err();
+        assert!(e.starts_with("not a PE file"), "{e}");
+    }
+}

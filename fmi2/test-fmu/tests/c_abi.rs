@@ -574,8 +574,10 @@ fn a_state_larger_than_a_mebibyte_serializes_and_comes_back() {
 
 const CHILD_ENV: &str = "FMI2_TEST_CHILD_STATE";
 
-#[test]
-fn serialized_state_continues_in_another_process() {
+/// Serialize a state at t = 0.4 here, let `child` (a command running this test binary's
+/// `child_continues_from_serialized_state`, given the state file's path as the child sees it)
+/// continue from it to 0.8, and compare with this process's own continuation, bit for bit.
+fn continues_elsewhere(child: impl FnOnce(&std::path::Path) -> std::process::Command) {
     let f = fmu();
     let i = Inst::new(&f, "cross_process");
     i.init();
@@ -591,7 +593,7 @@ fn serialized_state_continues_in_another_process() {
     std::fs::create_dir_all(&dir).unwrap();
     let state_file = dir.join("state.bin");
     std::fs::write(&state_file, &bytes).unwrap();
-    let out = std::process::Command::new(std::env::current_exe().unwrap())
+    let out = child(&state_file)
         .args([
             "--exact",
             "child_continues_from_serialized_state",
@@ -599,13 +601,13 @@ fn serialized_state_continues_in_another_process() {
             "--nocapture",
             "--test-threads=1",
         ])
-        .env(CHILD_ENV, &state_file)
         .output()
         .unwrap();
     assert!(
         out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
     );
     let got: Vec<u64> = std::fs::read_to_string(state_file.with_extension("out"))
         .unwrap()
@@ -614,6 +616,34 @@ fn serialized_state_continues_in_another_process() {
         .collect();
     assert_eq!(got, reference);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn serialized_state_continues_in_another_process() {
+    continues_elsewhere(|state| {
+        let mut c = std::process::Command::new(std::env::current_exe().unwrap());
+        c.env(CHILD_ENV, state);
+        c
+    });
+}
+
+/// A state serialized by the linux64 binary is accepted by the win64 binary of the same FMU and
+/// continues bit for bit (the layout is little-endian on both, the GUID is the FMU's, one for both
+/// platforms; the Oscillator's arithmetic uses no libm function). Needs the Windows build of this
+/// test binary and wine: scripts/test.sh runs it with FMI2_WINE_CHILD (that executable) and
+/// FMI2_WINE (the wine binary, with its prefix in WINEPREFIX).
+#[test]
+#[cfg(unix)]
+#[ignore = "run by scripts/test.sh with FMI2_WINE_CHILD and FMI2_WINE (the Windows build of this test, under wine)"]
+fn a_state_serialized_on_linux_continues_in_the_windows_binary() {
+    let exe = std::env::var("FMI2_WINE_CHILD").expect("FMI2_WINE_CHILD: the Windows c_abi test");
+    let wine = std::env::var("FMI2_WINE").expect("FMI2_WINE: the wine binary");
+    continues_elsewhere(|state| {
+        let mut c = std::process::Command::new(wine);
+        // Wine maps the Linux root to drive Z:.
+        c.arg(exe).env(CHILD_ENV, format!("Z:{}", state.display()));
+        c
+    });
 }
 
 /// Runs only as the child of `serialized_state_continues_in_another_process` (ignored otherwise,

@@ -1,0 +1,87 @@
+"""The win64 side of every FMU (issue 16): each packaged FMU holds binaries/win64/<id>.dll beside
+the linux64 library, one modelDescription for both; the DLLs export every FMI 2.0 CS function and
+import only Windows' system DLLs (read with MinGW's objdump, apart from build-fmu's own check); and
+the master built for Windows runs case 1 and case 2 under wine with those DLLs, with the RMS errors
+of the Linux run to 3 significant digits. scripts/test.sh builds cosim.exe and the wine prefix
+(scripts/wine-env.sh) before pytest runs."""
+import csv
+import os
+import pathlib
+import shutil
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+
+from conftest import OUT, ROOT
+
+COSIM_EXE = ROOT / "target" / "x86_64-pc-windows-gnu" / "release" / "cosim.exe"
+COSIM = ROOT / "target" / "release" / "cosim"
+PREFIX = ROOT / "target" / "wine-prefix"
+FMI2_FUNCTIONS = 34
+SYSTEM_DLLS = {"kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll",
+               "bcryptprimitives.dll", "advapi32.dll", "bcrypt.dll", "synchronization.dll"}
+
+
+def wine():
+    for w in ["/usr/lib/wine/wine64", shutil.which("wine64"), shutil.which("wine")]:
+        if w and os.access(w, os.X_OK):
+            return w
+    pytest.fail("wine is not installed (scripts/setup.sh installs it)")
+
+
+def wine_env():
+    if not (PREFIX / "drive_c" / "windows" / "system32" / "bcryptprimitives.dll").exists():
+        pytest.fail(f"no wine prefix in {PREFIX}: scripts/test.sh makes it (scripts/wine-env.sh)")
+    return {**os.environ, "WINEPREFIX": str(PREFIX), "WINEDEBUG": "-all"}
+
+
+@pytest.mark.parametrize("name", ["Oscillator", "HauvPlant", "HauvController"])
+def test_every_fmu_holds_a_linux64_and_a_win64_binary_that_export_every_function(name, tmp_path):
+    with zipfile.ZipFile(OUT / f"{name}.fmu") as z:
+        names = z.namelist()
+        assert f"binaries/linux64/{name}.so" in names and f"binaries/win64/{name}.dll" in names, names
+        assert names.count("modelDescription.xml") == 1
+        dll = tmp_path / f"{name}.dll"
+        dll.write_bytes(z.read(f"binaries/win64/{name}.dll"))
+    dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True,
+                          text=True, check=True).stdout
+    imports = {line.split("DLL Name:")[1].strip().lower() for line in dump.splitlines() if "DLL Name:" in line}
+    foreign = {d for d in imports if d not in SYSTEM_DLLS and not d.startswith("api-ms-win-")}
+    assert not foreign, f"{name}.dll imports {foreign}"
+    # The export table lists "[ordinal] name" lines after "[Ordinal/Name Pointer] Table".
+    table = dump.split("[Ordinal/Name Pointer] Table", 1)[1]
+    exported = {line.split()[-1] for line in table.splitlines()[1:] if line.strip().startswith("[")}
+    fmi = {e for e in exported if e.startswith("fmi2")}
+    assert len(fmi) == FMI2_FUNCTIONS, sorted(fmi)
+
+
+def rms_errors(csv_path):
+    with open(csv_path) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+    col = {h: data[:, i] for i, h in enumerate(header)}
+    after = col["time"] >= 5.0
+    return [float(np.sqrt(np.mean(col[f"controller.e_{a}"][after] ** 2))) for a in "xyz"], col
+
+
+@pytest.mark.parametrize("case", [1, 2])
+def test_the_windows_master_runs_the_cases_with_the_win64_binaries_like_linux(case, tmp_path):
+    assert COSIM_EXE.exists(), "scripts/test.sh builds cosim.exe (cargo test --target x86_64-pc-windows-gnu)"
+    system = pathlib.Path("examples") / "systems" / f"case{case}.toml"
+    win_csv, lin_csv = tmp_path / "win.csv", tmp_path / "linux.csv"
+    # Paths relative to the repository: wine maps the working directory to drive Z:.
+    r = subprocess.run([wine(), str(COSIM_EXE), "run", str(system), "--output", os.path.relpath(win_csv, ROOT)],
+                       cwd=ROOT, env=wine_env(), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    subprocess.run([str(COSIM), "run", str(system), "--output", str(lin_csv)], cwd=ROOT, check=True,
+                   capture_output=True, timeout=600)
+    win, wcol = rms_errors(win_csv)
+    lin, lcol = rms_errors(lin_csv)
+    worst = max(np.max(np.abs(wcol[f"plant.{k}"] - lcol[f"plant.{k}"])) for k in "xyz")
+    print(f"case {case}: RMS e_x, e_y, e_z Linux {[f'{x * 1e3:.4f}' for x in lin]} mm, "
+          f"Windows {[f'{x * 1e3:.4f}' for x in win]} mm; largest position difference {worst:.2e} m")
+    assert np.array_equal(wcol["time"], lcol["time"])
+    for a, b in zip(win, lin):
+        assert f"{a:.3g}" == f"{b:.3g}", (win, lin)
