@@ -15,7 +15,7 @@ echo "== build-fmu (the master's Rust tests and the Python tests use the package
 cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller
 cargo build --quiet --release -p cosim
 echo "== test-fmus (C FMUs that behave like other tools' exports, for the master's Python tests)"
-cargo run --quiet --release -p test-fmus -- out/test-fmus >/dev/null
+cargo run --quiet --release -p test-fmus -- out/test-fmus --win64 >/dev/null
 echo "== cargo test"
 # The fault-injection tests panic inside the FMU on purpose; without backtraces that is one line each.
 RUST_BACKTRACE=0 cargo test --workspace

@@ -85,3 +85,21 @@ def test_the_windows_master_runs_the_cases_with_the_win64_binaries_like_linux(ca
     assert np.array_equal(wcol["time"], lcol["time"])
     for a, b in zip(win, lin):
         assert f"{a:.3g}" == f"{b:.3g}", (win, lin)
+
+
+def test_the_windows_master_finds_dlls_beside_the_fmus_own(tmp_path):
+    """A win64 FMU whose DLL imports a second DLL shipped in the same binaries folder (the C
+    Counter built with counterhelper.dll, out/test-fmus/win64): the master loads it with
+    LOAD_WITH_ALTERED_SEARCH_PATH, as fmpy does (a plain LoadLibrary fails: "LoadLibraryExW
+    failed", checked by hand), and the run ends as the FMU ends it."""
+    fmu = OUT / "test-fmus" / "win64" / "Counter.fmu"
+    assert fmu.exists(), "scripts/test.sh builds it (test-fmus --win64)"
+    system = tmp_path / "counter.toml"
+    system.write_text(f'stop = 1.0\nstep = 0.125\n[[instance]]\nname = "c"\nfmu = "{os.path.relpath(fmu, tmp_path)}"\n')
+    out = tmp_path / "counter.csv"
+    r = subprocess.run([wine(), str(COSIM_EXE), "run", os.path.relpath(system, ROOT), "--output",
+                        os.path.relpath(out, ROOT)], cwd=ROOT, env=wine_env(), capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert 'instance "c" ended the simulation at t = 0.35 s' in r.stdout
+    assert out.read_text().splitlines()[-1] == "0.35,0.35,2.0"

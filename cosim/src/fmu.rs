@@ -178,7 +178,8 @@ pub fn load_host_libraries() {
 
 /// Load an FMU's binary. On Unix with RTLD_NOW, so a binary with a symbol nothing provides is
 /// refused at open with the loader's message ("undefined symbol: ..."), instead of ending the
-/// process at the first call that needs it; RTLD_LOCAL keeps FMUs' symbols apart.
+/// process at the first call that needs it; RTLD_LOCAL keeps FMUs' symbols apart. On Windows with
+/// LOAD_WITH_ALTERED_SEARCH_PATH, so DLLs beside the FMU's DLL are found.
 ///
 /// # Safety
 /// Loading a library runs its initialisers (see [`libloading::Library::new`]).
@@ -189,7 +190,16 @@ unsafe fn load_library(path: &Path) -> Result<libloading::Library, libloading::E
         // SAFETY: the caller's contract.
         unsafe { Library::open(Some(path), RTLD_NOW | RTLD_LOCAL) }.map(Into::into)
     }
-    #[cfg(not(unix))]
+    #[cfg(windows)]
+    {
+        // As fmpy does: DLLs the FMU's binary needs are looked for in its own folder first
+        // (exporters ship them beside it), then where Windows looks by default. The path is
+        // absolute (the extraction folder), as LOAD_WITH_ALTERED_SEARCH_PATH requires.
+        use libloading::os::windows::{LOAD_WITH_ALTERED_SEARCH_PATH, Library};
+        // SAFETY: the caller's contract.
+        unsafe { Library::load_with_flags(path, LOAD_WITH_ALTERED_SEARCH_PATH) }.map(Into::into)
+    }
+    #[cfg(not(any(unix, windows)))]
     {
         // SAFETY: the caller's contract.
         unsafe { libloading::Library::new(path) }

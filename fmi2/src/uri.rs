@@ -34,11 +34,23 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
         .strip_prefix("file:")
         .or_else(|| uri.strip_prefix("FILE:"))
         .ok_or_else(|| format!("resource location \"{uri}\" is not a file: URI"))?;
+    // Windows masters write backslashes and drive letters in many ways: "file:///C:/x",
+    // "file:/C:/x", "file://C:/x" (the drive where the host goes) and "file:///C:\x".
+    let rest = rest.replace('\\', "/");
+    let rest = rest.as_str();
+    let drive_as_host = |s: &str| {
+        let b = s.as_bytes();
+        b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1] == b':' && (b.len() == 2 || b[2] == b'/')
+    };
     let path = if let Some(after) = rest.strip_prefix("//") {
         let (host, path) = match after.find('/') {
             Some(i) => after.split_at(i),
             None => (after, ""),
         };
+        if drive_as_host(after) {
+            // "file://C:/x": no host, the path starts at the drive.
+            return resource_path(&format!("file:///{after}"));
+        }
         if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
             return Err(format!(
                 "resource location \"{uri}\" names the remote host \"{host}\""
@@ -106,6 +118,23 @@ mod tests {
             resource_path("file:///C:/Users/x").unwrap(),
             PathBuf::from("C:/Users/x")
         );
+    }
+
+    #[test]
+    fn windows_locations_in_the_forms_masters_write() {
+        for uri in [
+            "file:///C:/Program%20Files/Tool/fmu/resources",
+            "file:/C:/Program%20Files/Tool/fmu/resources",
+            "file://C:/Program%20Files/Tool/fmu/resources",
+            "file:///C:\\Program Files\\Tool\\fmu\\resources",
+            "file://localhost/C:/Program%20Files/Tool/fmu/resources",
+        ] {
+            assert_eq!(
+                resource_path(uri),
+                Ok(PathBuf::from("C:/Program Files/Tool/fmu/resources")),
+                "{uri}"
+            );
+        }
     }
 
     #[test]

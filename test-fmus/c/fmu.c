@@ -13,6 +13,10 @@
  *                     its DefaultExperiment step is 1/30 s (as Simulink exports write it).
  *   KIND_FEEDTHROUGH  direct feedthrough of every type (Real, Integer, Boolean, String), a Real
  *                     gain with declared limits and an Enumeration it does not check itself.
+ *
+ * With -DWITH_HELPER (the win64 build of Counter), the count comes from a function of a second
+ * DLL shipped beside the FMU's own (counterhelper.dll), as exporters ship their runtime DLLs: a
+ * master must let Windows find DLLs in the FMU's binaries folder.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -51,6 +55,12 @@ enum { NREAL = 8, NINT = 4, NBOOL = 4, NSTR = 2, STRLEN = 256 };
 
 #if defined(KIND_ALLOC)
 double fmax(double, double); /* from libm, which this library does not link */
+#endif
+#if defined(WITH_HELPER)
+__declspec(dllimport) int counter_increment(void);
+#define INCREMENT counter_increment()
+#else
+#define INCREMENT 1
 #endif
 
 typedef struct {
@@ -127,7 +137,7 @@ static fmi2Status step(Inst *c, double t, double h) {
         c->time, c->terminated ? "" : " (fmi2Terminated is false)");
     return DISCARD;
   }
-  c->i[I_COUNT] += 1;
+  c->i[I_COUNT] += INCREMENT;
   c->time = t + h;
 #elif defined(KIND_ALLOC)
   c->r[R_X] += c->r[R_U] * h;

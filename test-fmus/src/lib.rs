@@ -22,6 +22,9 @@ use std::process::Command;
 /// The source every FMU is compiled from.
 const SOURCE: &str = include_str!("../c/fmu.c");
 
+/// The second DLL of the win64 Counter (see [`build_win64_counter`]).
+const HELPER: &str = include_str!("../c/counterhelper.c");
+
 /// (model identifier, compile-time kind, modelDescription.xml) of every FMU.
 pub const FMUS: [(&str, &str, &str); 3] = [
     ("Counter", "KIND_COUNTER", include_str!("../c/Counter.xml")),
@@ -44,6 +47,83 @@ pub fn build(out: &Path) -> Result<Vec<PathBuf>, String> {
         .collect()
 }
 
+/// Build `Counter.fmu` for win64 into `out` with MinGW-w64: `binaries/win64/Counter.dll` and,
+/// beside it, `counterhelper.dll`, which Counter.dll imports (as exporters ship runtime DLLs).
+pub fn build_win64_counter(out: &Path) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let gcc = "x86_64-w64-mingw32-gcc";
+    let run = |args: &[&str]| -> Result<(), String> {
+        let o = Command::new(gcc)
+            .current_dir(out)
+            .args(args)
+            .output()
+            .map_err(|e| format!("cannot run {gcc}: {e}"))?;
+        if o.status.success() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{gcc} {}: {}",
+                args.join(" "),
+                String::from_utf8_lossy(&o.stderr)
+            ))
+        }
+    };
+    let write = |name: &str, text: &str| {
+        std::fs::write(out.join(name), text)
+            .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
+    };
+    write("counterhelper.c", HELPER)?;
+    write("test-fmus-source.c", SOURCE)?;
+    run(&[
+        "-shared",
+        "-O2",
+        "-o",
+        "counterhelper.dll",
+        "counterhelper.c",
+    ])?;
+    run(&[
+        "-shared",
+        "-O2",
+        "-DKIND_COUNTER",
+        "-DWITH_HELPER",
+        "-o",
+        "Counter.dll",
+        "test-fmus-source.c",
+        "counterhelper.dll",
+    ])?;
+    let read =
+        |name: &str| std::fs::read(out.join(name)).map_err(|e| format!("cannot read {name}: {e}"));
+    let xml = FMUS[0].2;
+    pack(
+        &out.join("Counter.fmu"),
+        &[
+            ("modelDescription.xml", xml.as_bytes().to_vec()),
+            ("binaries/win64/Counter.dll", read("Counter.dll")?),
+            (
+                "binaries/win64/counterhelper.dll",
+                read("counterhelper.dll")?,
+            ),
+        ],
+    )
+}
+
+/// Zip `files` (name, bytes) into `path`.
+fn pack(path: &Path, files: &[(&str, Vec<u8>)]) -> Result<PathBuf, String> {
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let zerr = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
+    for (name, data) in files {
+        zip.start_file(*name, opts).map_err(zerr)?;
+        zip.write_all(data)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    zip.finish().map_err(zerr)?;
+    Ok(path.to_path_buf())
+}
+
 fn build_one(out: &Path, src: &Path, id: &str, kind: &str, xml: &str) -> Result<PathBuf, String> {
     let so = out.join(format!("{id}.so"));
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
@@ -63,21 +143,13 @@ fn build_one(out: &Path, src: &Path, id: &str, kind: &str, xml: &str) -> Result<
         ));
     }
     let binary = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
-    let path = out.join(format!("{id}.fmu"));
-    let file = std::fs::File::create(&path)
-        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    let zerr = |e: zip::result::ZipError| format!("cannot write {}: {e}", path.display());
-    zip.start_file("modelDescription.xml", opts).map_err(zerr)?;
-    zip.write_all(xml.as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    zip.start_file(format!("binaries/linux64/{id}.so"), opts)
-        .map_err(zerr)?;
-    zip.write_all(&binary)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    zip.finish().map_err(zerr)?;
+    let path = pack(
+        &out.join(format!("{id}.fmu")),
+        &[
+            ("modelDescription.xml", xml.as_bytes().to_vec()),
+            (&format!("binaries/linux64/{id}.so"), binary),
+        ],
+    )?;
     std::fs::remove_file(&so).map_err(|e| format!("cannot remove {}: {e}", so.display()))?;
     Ok(path)
 }
