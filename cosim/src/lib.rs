@@ -114,7 +114,15 @@ pub enum Error {
     /// A system description or archive (the error of the `system-description` crate, kept as the
     /// source).
     #[error(transparent)]
-    Description(#[from] system_description::Error),
+    Description(Box<system_description::Error>),
+}
+
+impl From<system_description::Error> for Error {
+    fn from(e: system_description::Error) -> Self {
+        // Boxed: the description's errors carry paths and I/O errors, and would make every
+        // `Result` of the master as large as they are.
+        Error::Description(Box::new(e))
+    }
 }
 
 impl Error {
@@ -147,7 +155,7 @@ impl Error {
             | Error::MissingSymbol { .. } => 4,
             Error::System(_) => 2,
             Error::Io(_) | Error::File { .. } => 5,
-            Error::Description(e) => match e {
+            Error::Description(e) => match e.as_ref() {
                 system_description::Error::Archive { .. } => 4,
                 system_description::Error::Read { .. }
                 | system_description::Error::Toml { .. }
