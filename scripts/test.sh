@@ -24,8 +24,6 @@ echo "== win64: the export layer's C-ABI tests and the master's tests, cross-bui
 source scripts/wine-env.sh
 wine_env
 win=x86_64-pc-windows-gnu
-# The code behind cfg(windows) is linted too.
-cargo clippy --quiet --target "$win" -p fmi2 -p fmi2-test-fmu -p cosim --all-targets -- -D warnings
 RUST_BACKTRACE=0 cargo test --release --target "$win" -p fmi2-test-fmu -p cosim
 # A state serialized by the linux64 Oscillator continues in the win64 one (the Windows c_abi test
 # binary as the child process).

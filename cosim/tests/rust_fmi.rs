@@ -1,5 +1,7 @@
 //! An independent Rust importer (rust-fmi's `fmi` crate) loads and steps both packaged FMUs in the
-//! Gauss–Seidel loop (controller first) and must give exactly what this master gives.
+//! Gauss–Seidel loop (controller first) and must give exactly what this master gives. Linux only
+//! (see the dev-dependency in Cargo.toml).
+#![cfg(target_os = "linux")]
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use cosim::{RunOptions, System, open_fmus, plan};
