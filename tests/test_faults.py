@@ -155,7 +155,9 @@ def test_ten_thousand_cycles_of_each_fmu(plant_fmu, controller_fmu, which):
             fmu.setupExperiment(startTime=0.0)
             fmu.enterInitializationMode()
             fmu.exitInitializationMode()
-            for n in range(100):
+            # A few steps per cycle: the cycles test loading and freeing (10,000 of them); the
+            # stepping itself is tested at length elsewhere.
+            for n in range(10):
                 fmu.doStep(currentCommunicationPoint=n * 0.002, communicationStepSize=0.002)
             x = fmu.getReal([out])[0]
             fmu.terminate()
