@@ -121,7 +121,8 @@ pub enum Stepped {
 /// end of the simulation, and those not stepped.
 #[derive(Default)]
 struct StepLog {
-    reached: Vec<(String, f64)>,
+    /// (instance index, time reached): indices, so that a step allocates no names.
+    reached: Vec<(usize, f64)>,
     ended: Option<(String, f64, String)>,
     behind: Vec<String>,
 }
@@ -129,7 +130,7 @@ struct StepLog {
 impl StepLog {
     /// The step's outcome: [`Stepped::Ended`] with the instances past the end time when an
     /// instance ended the simulation.
-    fn outcome(self) -> Stepped {
+    fn outcome<S: Slave>(self, slaves: &[S]) -> Stepped {
         match self.ended {
             None => Stepped::Full,
             Some((instance, time, message)) => {
@@ -139,6 +140,7 @@ impl StepLog {
                         .reached
                         .into_iter()
                         .filter(|(_, r)| *r > time + tol)
+                        .map(|(k, r)| (slaves[k].name().to_owned(), r))
                         .collect(),
                     instance,
                     time,
@@ -154,7 +156,13 @@ impl StepLog {
 /// Step one slave within a communication step from `t` to `t + h`, shortened to the end time when
 /// an instance has already ended the simulation in this step (an instance that cannot take a step
 /// of another size is then left at `t`).
-fn step_slave<S: Slave>(s: &mut S, t: f64, h: f64, log: &mut StepLog) -> Result<(), Error> {
+fn step_slave<S: Slave>(
+    s: &mut S,
+    k: usize,
+    t: f64,
+    h: f64,
+    log: &mut StepLog,
+) -> Result<(), Error> {
     let hk = match &log.ended {
         Some((_, end, _)) if *end < t + h => end - t,
         _ => h,
@@ -168,7 +176,7 @@ fn step_slave<S: Slave>(s: &mut S, t: f64, h: f64, log: &mut StepLog) -> Result<
     }
     match s.do_step(t, hk) {
         Ok(()) => {
-            log.reached.push((s.name().to_owned(), t + hk));
+            log.reached.push((k, t + hk));
             Ok(())
         }
         Err(Error::Terminated {
@@ -176,7 +184,7 @@ fn step_slave<S: Slave>(s: &mut S, t: f64, h: f64, log: &mut StepLog) -> Result<
             time,
             message,
         }) => {
-            log.reached.push((instance.clone(), time));
+            log.reached.push((k, time));
             if log.ended.as_ref().is_none_or(|(_, end, _)| time < *end) {
                 log.ended = Some((instance, time, message));
             }
@@ -260,18 +268,18 @@ impl Coupling {
                 for tr in &self.transfers {
                     tr.write(slaves)?;
                 }
-                for s in slaves.iter_mut() {
-                    step_slave(s, t, h, &mut log)?;
+                for (k, s) in slaves.iter_mut().enumerate() {
+                    step_slave(s, k, t, h, &mut log)?;
                 }
             }
             Algorithm::GaussSeidel => {
                 self.apply_tables(slaves, t, true)?;
                 self.propagate_in_order(slaves, |slaves, k| {
-                    step_slave(&mut slaves[k], t, h, &mut log)
+                    step_slave(&mut slaves[k], k, t, h, &mut log)
                 })?
             }
         }
-        Ok(log.outcome())
+        Ok(log.outcome(slaves))
     }
 }
 

@@ -707,8 +707,8 @@ mod tests {
     #[test]
     fn resource_uris_of_unix_and_windows_paths() {
         assert_eq!(
-            file_uri("/tmp/cosim-fmu-x/resources", false),
-            "file:///tmp/cosim-fmu-x/resources"
+            file_uri("/var/fmu/resources", false),
+            "file:///var/fmu/resources"
         );
         assert_eq!(file_uri("/a b/{c}", false), "file:///a%20b/%7Bc%7D");
         assert_eq!(
