@@ -10,3 +10,6 @@ cargo bench -p dynamics --bench plant
 cargo bench -p control --bench controller
 cargo bench -p fmu-ocean --bench ocean
 .venv/bin/python examples/bench.py
+# The Python package and the Dask sweep against the CLI, Parquet against CSV (issue 17).
+scripts/python-package.sh
+.venv/bin/python examples/bench_cosim_py.py

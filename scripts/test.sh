@@ -14,6 +14,8 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
 cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean
 cargo build --quiet --release -p cosim
+echo "== the master's Python package (hauv_cosim: PyO3 + maturin) into .venv"
+scripts/python-package.sh
 echo "== test-fmus (C FMUs that behave like other tools' exports, for the master's Python tests)"
 cargo run --quiet --release -p test-fmus -- out/test-fmus --win64 >/dev/null
 echo "== cargo test"

@@ -6,14 +6,18 @@
 //! - [`system`]: a system of instances, parameters and connections from a TOML file, or from an
 //!   SSP 1.0 archive ([`ssp`]);
 //! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
-//!   Jacobi or Gauss–Seidel coupling and record CSV;
+//!   Jacobi or Gauss–Seidel coupling and record CSV, or Parquet ([`parquet`]);
+//! - [`load`]: read a system file with the command line's overrides (the CLI and the Python
+//!   package share it);
 //! - [`sweep`]: run N variants of a system in parallel.
 
 pub mod coupling;
 pub mod execution;
 pub mod fmu;
 pub mod input;
+pub mod load;
 pub mod observer;
+pub mod parquet;
 pub mod plan;
 pub mod slave;
 pub mod sweep;
@@ -24,6 +28,7 @@ pub use system_description::{archive, ssp, system};
 pub use execution::{Outcome, Plan, RunOptions};
 pub use fmu::{Fmu, Instance};
 pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};
+pub use parquet::ParquetWriter;
 pub use plan::{open_fmus, plan};
 pub use slave::Slave;
 pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};

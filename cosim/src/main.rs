@@ -5,7 +5,7 @@
 //! 4 a bad or unloadable FMU/SSP archive; 5 an input/output error.
 
 use clap::{Parser, Subcommand};
-use cosim::{Algorithm, BackgroundCsv, Error, Observer, RunOptions, System, open_fmus, plan};
+use cosim::{BackgroundCsv, Error, Observer, ParquetWriter, RunOptions, System, open_fmus, plan};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -53,11 +53,11 @@ enum Cmd {
         #[command(flatten)]
         common: Common,
     },
-    /// Run a system and write its CSV.
+    /// Run a system and write its CSV (or Parquet).
     Run {
         #[command(flatten)]
         common: Common,
-        /// CSV output (overrides the file's `output`).
+        /// Output file (overrides the file's `output`): CSV, or Parquet when it ends in .parquet.
         #[arg(long, short)]
         output: Option<PathBuf>,
         /// Stop with exit code 3 if the run takes longer than this many seconds of wall time.
@@ -83,47 +83,28 @@ enum Cmd {
     },
 }
 
+impl Common {
+    /// The overrides these options give (see [`cosim::load`]).
+    fn overrides(&self) -> Result<cosim::load::Overrides, Error> {
+        Ok(cosim::load::Overrides {
+            set: self.set.clone(),
+            algorithm: self
+                .algorithm
+                .as_deref()
+                .map(cosim::load::algorithm)
+                .transpose()?,
+            step: self.step,
+            stop: self.stop,
+            all_outputs: self.all_outputs,
+            inputs: self.inputs.clone(),
+            tolerance: self.tolerance,
+        })
+    }
+}
+
 /// A system file read, with an SSP's temporary folder kept alive.
 fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
-    let is_ssp = c
-        .system
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
-    let (mut sys, keep) = if is_ssp {
-        let ssp = cosim::ssp::read(&c.system, c.step)?;
-        (ssp.system.clone(), Some(ssp))
-    } else {
-        (System::from_toml_file(&c.system)?, None)
-    };
-    if let Some(h) = c.step {
-        sys.step = h;
-    }
-    if let Some(t) = c.stop {
-        sys.stop = t;
-    }
-    if let Some(t) = c.tolerance {
-        sys.tolerance = Some(t);
-    }
-    sys.inputs
-        .extend(c.inputs.iter().map(|f| cosim::system::InputSpec {
-            file: f.clone(),
-            instance: None,
-        }));
-    if let Some(a) = &c.algorithm {
-        sys.algorithm = if a == "jacobi" {
-            Algorithm::Jacobi
-        } else {
-            Algorithm::GaussSeidel
-        };
-    }
-    for s in &c.set {
-        sys.set(s)?;
-    }
-    if c.all_outputs {
-        sys.record.clear();
-    }
-    sys.check_shape()?;
-    Ok((sys, keep))
+    cosim::load::load(&c.system, &c.overrides()?)
 }
 
 /// A progress bar on stderr, shown when the run takes more than a second (and stderr is a
@@ -243,7 +224,7 @@ fn run_system(
         eprintln!("warning: {w}");
     }
     let out = output.or(sys.output.clone());
-    let mut csv = match &out {
+    let mut recording = match &out {
         Some(path) => {
             if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
                 std::fs::create_dir_all(d).map_err(|source| Error::File {
@@ -251,12 +232,18 @@ fn run_system(
                     source,
                 })?;
             }
-            Some(BackgroundCsv::new(std::io::BufWriter::new(
-                std::fs::File::create(path).map_err(|source| Error::File {
-                    context: path.display().to_string(),
-                    source,
-                })?,
-            )))
+            let file = std::fs::File::create(path).map_err(|source| Error::File {
+                context: path.display().to_string(),
+                source,
+            })?;
+            let w = std::io::BufWriter::new(file);
+            // The format follows the file name: .parquet is Parquet, anything else CSV.
+            let rec: Box<dyn Observer> = if is_parquet(path) {
+                Box::new(ParquetWriter::new(w))
+            } else {
+                Box::new(BackgroundCsv::new(w))
+            };
+            Some(rec)
         }
         None => None,
     };
@@ -270,8 +257,8 @@ fn run_system(
     };
     let mut bar = Progress::new(std::io::stderr().is_terminal());
     let mut observers: Vec<&mut dyn Observer> = vec![&mut bar];
-    if let Some(w) = csv.as_mut() {
-        observers.push(w);
+    if let Some(w) = recording.as_mut() {
+        observers.push(w.as_mut());
     }
     let o = p.run_with(&mut observers, &opts)?;
     let sim = o.time - sys.start;
@@ -297,6 +284,12 @@ fn run_system(
         Some(e) => Err(e),
         None => Ok(()),
     }
+}
+
+/// Whether a recording goes to Parquet (by its extension, in any case).
+fn is_parquet(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
 }
 
 /// The note for a run that an instance ended (fmi2Discard with fmi2Terminated).
@@ -341,18 +334,7 @@ fn ended_note(e: &cosim::coupling::Ended) -> String {
 /// `cosim sweep`: every combination of the `--vary` values, on `jobs` threads.
 fn sweep(common: &Common, vary: &[String], out_dir: &Path, jobs: usize) -> Result<(), Error> {
     let (sys, _keep) = load(common)?;
-    let mut variants: Vec<Vec<String>> = vec![vec![]];
-    for v in vary {
-        let values = cosim::sweep::expand(v)?;
-        variants = variants
-            .into_iter()
-            .flat_map(|prefix| {
-                values
-                    .iter()
-                    .map(move |a| [prefix.clone(), vec![a.clone()]].concat())
-            })
-            .collect();
-    }
+    let variants = cosim::sweep::variants(vary)?;
     let t0 = Instant::now();
     let res = cosim::sweep::run(&sys, &variants, out_dir, jobs)?;
     let failed = res.iter().filter(|r| r.error.is_some()).count();

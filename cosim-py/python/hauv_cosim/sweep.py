@@ -1,0 +1,400 @@
+"""Sweeps of a system over parameters and seeds on a Dask cluster (dask.distributed).
+
+The same runs as ``cosim sweep``, with the same arguments, but on any number of machines: each
+Dask task runs a chunk of the variants in-process through the master (the GIL released while
+it steps). The system file and its FMUs travel to the workers with the work (scattered once to
+every worker; no shared filesystem is assumed) and are unpacked once per worker process. Each
+run's CSV comes back to the client, which writes ``run_<k>.csv`` byte-identical to ``cosim
+sweep``'s, and ``summary.csv`` (the same table ``cosim sweep`` writes) and ``summary.parquet``:
+one row per run, with the value of each varied variable and the final value of each recorded
+column.
+
+A worker that dies mid-sweep loses only the runs it was doing; Dask gives them to another
+worker. A run whose values are invalid (outside an FMU's range, a name that does not exist)
+comes back as an error row with its message; the other runs complete.
+
+    hauv-sweep examples/systems/case1.toml --vary plant.seed=1:256 --stop 10 --out-dir sweep
+    hauv-sweep ... --scheduler tcp://10.0.0.5:8786     # an existing cluster
+
+Without ``--scheduler`` the sweep starts a LocalCluster on this machine (``--workers``
+processes of ``--threads-per-worker`` threads).
+"""
+
+from __future__ import annotations
+
+import argparse
+import atexit
+import hashlib
+import os
+import pickle
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Optional, Sequence
+
+from . import CosimError, System, summary_csv, variants
+
+__all__ = ["sweep", "main", "SweepError", "SweepResult"]
+
+# Exit codes of hauv-sweep: those of `cosim sweep` (README), and one of its own.
+EXIT_RUNS_FAILED = 2
+EXIT_NO_SCHEDULER = 6
+
+
+class SweepError(Exception):
+    """The sweep could not run (no scheduler, a bad system or --vary); ``exit_code`` is the
+    console script's."""
+
+    def __init__(self, message: str, exit_code: int):
+        super().__init__(message)
+        self.exit_code = exit_code
+
+
+@dataclass
+class SweepResult:
+    """What a sweep did: ``results`` are the summary fields of every run, by index."""
+
+    out_dir: str
+    columns: list
+    results: list = field(default_factory=list)
+    wall: float = 0.0
+    tasks: int = 0
+
+    @property
+    def failed(self) -> list:
+        """The runs that ended with an error."""
+        return [r for r in self.results if r["error"] is not None]
+
+
+# --- the worker side -------------------------------------------------------------------------
+
+_CACHE: dict = {}
+_CACHE_LOCK = threading.Lock()
+_WORKDIR: Optional[str] = None
+
+
+def _workdir() -> str:
+    """This process's folder for unpacked bundles, removed when the process exits."""
+    global _WORKDIR
+    if _WORKDIR is None:
+        _WORKDIR = tempfile.mkdtemp(prefix="hauv-sweep-")
+        atexit.register(shutil.rmtree, _WORKDIR, True)
+    return _WORKDIR
+
+
+def _system_for(bundle: dict) -> System:
+    """The bundle's system in this process, unpacked and opened the first time only."""
+    key = bundle["hash"]
+    with _CACHE_LOCK:
+        s = _CACHE.get(key)
+        if s is not None:
+            return s
+        d = os.path.join(_workdir(), key[:16])
+        os.makedirs(d, exist_ok=True)
+
+        def put(name: str, data: bytes) -> str:
+            path = os.path.join(d, name)
+            with open(path, "wb") as f:
+                f.write(data)
+            return path
+
+        system_path = put(bundle["name"], bundle["system"])
+        o = dict(bundle["overrides"])
+        o["inputs"] = [os.path.join(d, "missing-input.csv")] * len(o.get("inputs", []))
+        s = System(system_path, **o)
+        fmus = {inst: put(f"fmu-{k}-{name}", data) for k, (inst, name, data) in enumerate(bundle["fmus"])}
+        # One copy of an FMU that several instances share.
+        for inst, same in bundle["shared"].items():
+            fmus[inst] = fmus[same]
+        inputs = [put(f"input-{k}-{name}", data) for k, (name, data) in enumerate(bundle["inputs"])]
+        s.relocate(fmus, inputs if bundle["inputs"] else None)
+        _CACHE[key] = s
+        return s
+
+
+def _write(path: str, data: bytes):
+    """Write a file whole or not at all (a worker killed mid-write leaves no partial CSV, and
+    the run's second attempt replaces the file)."""
+    part = f"{path}.part-{os.getpid()}-{threading.get_ident()}"
+    with open(part, "wb") as f:
+        f.write(data)
+    os.replace(part, path)
+
+
+def _run_chunk(bundle: dict, items: list, out_dir: Optional[str] = None) -> list:
+    """Run the variants ``items`` [(index, assignments)] of the bundle's system: a list of
+    (index, csv bytes, summary fields). With ``out_dir`` (a folder this worker can reach) the
+    worker writes each CSV there itself and sends back no bytes."""
+    s = _system_for(bundle)
+    out = []
+    for index, assignments in items:
+        path = None if out_dir is None else os.path.join(out_dir, f"run_{index}.csv")
+        csv, result = s.run_variant(index, assignments, path)
+        out.append((index, csv, result))
+    return out
+
+
+# --- the client side -------------------------------------------------------------------------
+
+
+def _read(path: str) -> bytes:
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def _bundle(path: str, overrides: dict) -> tuple[dict, System]:
+    """The system file, its FMUs and input tables as one picklable dict (with its hash), and the
+    system as the client reads it."""
+    base = System(path, **overrides)
+    is_ssp = path.lower().endswith(".ssp")
+    fmus, shared, seen = [], {}, {}
+    if not is_ssp:
+        for inst, fmu in sorted(base.fmus().items()):
+            fmu = os.path.realpath(fmu)
+            if fmu in seen:
+                shared[inst] = seen[fmu]
+                continue
+            seen[fmu] = inst
+            fmus.append((inst, os.path.basename(fmu), _read(fmu)))
+    # The input tables of the system file and of the command line.
+    inputs = [(os.path.basename(p), _read(p)) for p in base.inputs()]
+    b = {
+        "name": os.path.basename(path),
+        "system": _read(path),
+        "overrides": overrides,
+        "fmus": fmus,
+        "shared": shared,
+        "inputs": inputs,
+    }
+    b["hash"] = hashlib.sha256(pickle.dumps(b, protocol=pickle.HIGHEST_PROTOCOL)).hexdigest()
+    return b, base
+
+
+def _connect(scheduler: Optional[str], workers: int, threads: int, timeout: float):
+    """A dask.distributed Client: to `scheduler`, or to a new LocalCluster. Returns (client,
+    cluster or None)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            return Client(scheduler, timeout=timeout), None
+        except (OSError, TimeoutError) as e:
+            raise SweepError(
+                f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s ({type(e).__name__}: {e})",
+                EXIT_NO_SCHEDULER,
+            ) from None
+    cluster = LocalCluster(
+        n_workers=workers,
+        threads_per_worker=threads,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=40,
+    )
+    return Client(cluster), cluster
+
+
+class _Progress:
+    """A progress bar on stderr (when it is a terminal, or when asked for)."""
+
+    def __init__(self, total: int, enabled: Optional[bool]):
+        self.total = total
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.t0 = time.monotonic()
+        self.last = 0.0
+
+    def update(self, done: int, failed: int):
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if done < self.total and now - self.last < 0.2:
+            return
+        self.last = now
+        frac = done / max(self.total, 1)
+        bar = "=" * int(30 * frac)
+        sys.stderr.write(f"\r[{bar:<30}] {done}/{self.total} runs, {failed} failed, {now - self.t0:.1f} s")
+        if done == self.total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def _chunks(items: list, size: int) -> list:
+    return [items[k : k + size] for k in range(0, len(items), size)]
+
+
+def sweep(
+    system: str,
+    vary: Sequence[str],
+    *,
+    out_dir: str = "sweep",
+    set: Sequence[str] = (),
+    algorithm: Optional[str] = None,
+    step: Optional[float] = None,
+    stop: Optional[float] = None,
+    all_outputs: bool = False,
+    inputs: Sequence[str] = (),
+    tolerance: Optional[float] = None,
+    scheduler: Optional[str] = None,
+    workers: int = 2,
+    threads_per_worker: int = 1,
+    chunk: Optional[int] = None,
+    timeout: float = 10.0,
+    progress: Optional[bool] = None,
+    shared_dir: Optional[bool] = None,
+) -> SweepResult:
+    """Run every combination of the ``vary`` specifications (as ``cosim sweep --vary``) of the
+    system at ``system`` on a Dask cluster, writing ``out_dir/run_<k>.csv``, ``summary.csv`` and
+    ``summary.parquet``.
+
+    ``scheduler`` is a Dask scheduler's address (``tcp://host:8786``); without it a LocalCluster
+    of ``workers`` processes with ``threads_per_worker`` threads each is started and shut down.
+    ``chunk`` is the number of runs per task (default: about 16 tasks per worker thread, at
+    most 16 runs each: few enough that Dask's cost per task stays small, many enough that no
+    thread waits long at the end). ``timeout`` is how long to wait for the scheduler, in s.
+
+    ``shared_dir``: whether every worker can reach ``out_dir`` (this machine's folder, or a
+    shared filesystem), so that the workers write the CSVs themselves instead of sending them
+    to the client. Default: yes on the LocalCluster this function starts, no on a scheduler
+    given by address (no shared filesystem assumed). The files are the same either way.
+
+    The other arguments are those of :class:`hauv_cosim.System`.
+    """
+    t0 = time.monotonic()
+    overrides = {
+        "set": list(set),
+        "algorithm": algorithm,
+        "step": step,
+        "stop": stop,
+        "all_outputs": all_outputs,
+        "inputs": [os.fspath(p) for p in inputs],
+        "tolerance": tolerance,
+    }
+    try:
+        runs = variants(list(vary))
+        bundle, base = _bundle(os.fspath(system), overrides)
+        columns, _warnings = base.check()
+    except CosimError as e:
+        raise SweepError(str(e), e.exit_code) from None
+    except OSError as e:
+        raise SweepError(str(e), 5) from None
+    os.makedirs(out_dir, exist_ok=True)
+
+    client, cluster = _connect(scheduler, workers, threads_per_worker, timeout)
+    result = SweepResult(out_dir=os.fspath(out_dir), columns=list(columns))
+    try:
+        from distributed import as_completed
+
+        threads = sum(client.nthreads().values()) or max(1, workers * threads_per_worker)
+        size = chunk or max(1, min(16, len(runs) // (16 * threads)))
+        items = list(enumerate(runs))
+        if shared_dir is None:
+            shared_dir = cluster is not None
+        target = os.path.abspath(out_dir) if shared_dir else None
+        b = client.scatter(bundle, broadcast=True, hash=False)
+        futures = [
+            client.submit(_run_chunk, b, part, target, key=f"hauv-sweep-{bundle['hash'][:12]}-{k}", pure=False)
+            for k, part in enumerate(_chunks(items, size))
+        ]
+        result.tasks = len(futures)
+        bar = _Progress(len(runs), progress)
+        done, failed = 0, 0
+        for fut in as_completed(futures):
+            for index, csv, r in fut.result():
+                if csv:
+                    _write(os.path.join(out_dir, f"run_{index}.csv"), csv)
+                result.results.append(r)
+                done += 1
+                failed += r["error"] is not None
+            fut.release()
+            bar.update(done, failed)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    result.results.sort(key=lambda r: r["index"])
+    text = summary_csv(result.columns, result.results)
+    with open(os.path.join(out_dir, "summary.csv"), "w", encoding="utf-8", newline="") as f:
+        f.write(text)
+    _write_parquet(os.path.join(out_dir, "summary.csv"), os.path.join(out_dir, "summary.parquet"))
+    result.wall = time.monotonic() - t0
+    return result
+
+
+def _write_parquet(csv_path: str, parquet_path: str):
+    """summary.parquet: summary.csv's table, typed (numbers as numbers; empty final values of a
+    run that could not start as nulls)."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    with open(csv_path, newline="", encoding="utf-8") as f:
+        header = next(__import__("csv").reader(f))
+    real = {c: pa.float64() for c in header if c in ("time", "wall_s") or c.startswith("final ")}
+    table = pacsv.read_csv(csv_path, convert_options=pacsv.ConvertOptions(column_types=real))
+    pq.write_table(table, parquet_path, compression="zstd")
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """The console script ``hauv-sweep``: the arguments of ``cosim sweep`` plus the cluster's."""
+    p = argparse.ArgumentParser(
+        prog="hauv-sweep",
+        description="Run variants of a system on a Dask cluster: one CSV per run, summary.csv and summary.parquet.",
+    )
+    p.add_argument("system", help="the system: a .toml system file or a .ssp archive")
+    p.add_argument("--vary", action="append", required=True, metavar="INST.VAR=A:B|V1,V2",
+                   help="inst.var=a:b (integers a..=b) or inst.var=v1,v2,... ; several give their product")
+    p.add_argument("--set", action="append", default=[], metavar="INST.VAR=VALUE",
+                   help="override a parameter or start value (repeatable)")
+    p.add_argument("--algorithm", choices=["jacobi", "gauss-seidel"], help="coupling scheme (overrides the file)")
+    p.add_argument("--step", type=float, help="communication step in s (overrides the file)")
+    p.add_argument("--stop", type=float, help="stop time in s (overrides the file)")
+    p.add_argument("--all-outputs", action="store_true", help="record every output of every instance")
+    p.add_argument("--input", action="append", default=[], metavar="FILE", help="a CSV table that drives unconnected inputs")
+    p.add_argument("--tolerance", type=float, help="relative tolerance for every FMU")
+    p.add_argument("--out-dir", default="sweep", help="folder for the CSV files (default: sweep)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes of the LocalCluster (default: 2)")
+    p.add_argument("--threads-per-worker", type=int, default=1, help="threads per LocalCluster worker (default: 1)")
+    p.add_argument("--chunk", type=int, help="runs per Dask task (default: about 16 tasks per worker thread, at most 16 runs each)")
+    p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the scheduler (default: 10)")
+    d = p.add_mutually_exclusive_group()
+    d.add_argument("--shared-dir", dest="shared_dir", action="store_true", default=None,
+                   help="every worker can reach --out-dir (one machine, or a shared filesystem): the workers write "
+                        "the CSVs (default on a LocalCluster)")
+    d.add_argument("--no-shared-dir", dest="shared_dir", action="store_false",
+                   help="the workers send the CSVs to this process (default with --scheduler)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_true", default=None, help="show the progress bar")
+    g.add_argument("--no-progress", dest="progress", action="store_false", help="hide the progress bar")
+    a = p.parse_args(argv)
+    for name in ("workers", "threads_per_worker", "chunk"):
+        v = getattr(a, name)
+        if v is not None and v < 1:
+            p.error(f"--{name.replace('_', '-')} must be at least 1")
+    try:
+        r = sweep(
+            a.system, a.vary, out_dir=a.out_dir, set=a.set, algorithm=a.algorithm, step=a.step, stop=a.stop,
+            all_outputs=a.all_outputs, inputs=a.input, tolerance=a.tolerance, scheduler=a.scheduler,
+            workers=a.workers, threads_per_worker=a.threads_per_worker, chunk=a.chunk, timeout=a.timeout,
+            progress=a.progress, shared_dir=a.shared_dir,
+        )
+    except SweepError as e:
+        print(f"hauv-sweep: error: {e}", file=sys.stderr)
+        return e.exit_code
+    failed = r.failed
+    print(
+        f"{len(r.results)} runs in {r.tasks} Dask tasks in {r.wall:.3f} s wall; {len(failed)} failed; "
+        f"summary: {os.path.join(r.out_dir, 'summary.csv')} and summary.parquet"
+    )
+    if failed:
+        for f in failed[:5]:
+            print(f"hauv-sweep: run {f['index']} ({' '.join(f['assignments'])}): {f['error']}", file=sys.stderr)
+        print(f"hauv-sweep: error: {len(failed)} of {len(r.results)} runs failed (see summary.csv)", file=sys.stderr)
+        return EXIT_RUNS_FAILED
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
