@@ -20,7 +20,9 @@ echo "== test-fmus (C FMUs that behave like other tools' exports, for the master
 cargo run --quiet --release -p test-fmus -- out/test-fmus --win64 >/dev/null
 echo "== cargo test"
 # The fault-injection tests panic inside the FMU on purpose; without backtraces that is one line each.
-RUST_BACKTRACE=0 cargo test --workspace
+# cosim-py is an extension module (no test harness without libpython): its tests are the Python
+# ones, through the wheel built above.
+RUST_BACKTRACE=0 cargo test --workspace --exclude cosim-py
 echo "== win64: the export layer's C-ABI tests and the master's tests, cross-built, under wine"
 # shellcheck source=scripts/wine-env.sh
 source scripts/wine-env.sh

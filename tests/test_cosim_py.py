@@ -174,6 +174,58 @@ def test_the_type_stubs_name_what_the_module_has():
         assert names == have, (cls, names ^ have)
 
 
+def test_the_type_stubs_give_the_modules_signatures():
+    """Every function and method of the stub has the parameters, in order and of the same kind
+    (positional or keyword-only), of the compiled one."""
+    import ast
+
+    tree = ast.parse((pathlib.Path(_native.__file__).parent / "_native.pyi").read_text())
+
+    def stub_params(f):
+        a = f.args
+        return [(x.arg, "kw" if x in a.kwonlyargs else "pos") for x in [*a.posonlyargs, *a.args, *a.kwonlyargs]
+                if x.arg not in ("self", "cls")]
+
+    def real_params(obj):
+        kinds = {inspect.Parameter.KEYWORD_ONLY: "kw"}
+        return [(n, kinds.get(p.kind, "pos")) for n, p in inspect.signature(obj).parameters.items()
+                if n not in ("self", "cls")]
+
+    checked = 0
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            assert stub_params(node) == real_params(getattr(_native, node.name)), node.name
+            checked += 1
+        elif isinstance(node, ast.ClassDef):
+            cls = getattr(_native, node.name)
+            for f in node.body:
+                if not isinstance(f, ast.FunctionDef) or any(getattr(d, "id", "") == "property" for d in f.decorator_list):
+                    continue
+                real = cls if f.name == "__new__" else getattr(cls, f.name)
+                assert stub_params(f) == real_params(real), f"{node.name}.{f.name}"
+                checked += 1
+    assert checked == 11, "every function and method of the stub"
+
+
+def test_a_system_runs_after_the_working_folder_changed(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    s = System("examples/systems/case2.toml", stop=0.5)
+    assert all(p.is_absolute() for p in s.fmus().values())
+    monkeypatch.chdir(tmp_path)
+    assert s.run().rows == 251
+
+
+def test_output_makes_its_folder_and_a_bad_timeout_is_an_error(tmp_path):
+    out = tmp_path / "a" / "b" / "run.csv"
+    r = System(SYSTEMS / "case2.toml").run(stop=0.1, output=out)
+    assert out.read_text().count("\n") == r.rows + 1
+    assert System(SYSTEMS / "case2.toml").run(stop=0.1, timeout=float("inf")).rows == 51
+    with pytest.raises(CosimError, match="is not a number of seconds >= 0"):
+        System(SYSTEMS / "case2.toml").run(stop=0.1, timeout=-1)
+    r = cosim("run", SYSTEMS / "case2.toml", "--stop", 0.1, "--timeout", "inf", check=False)
+    assert r.returncode == 0, r.stderr
+
+
 def test_parquet_holds_the_columns_and_values_of_the_csv(tmp_path):
     csv_path, parquet_path = tmp_path / "run.csv", tmp_path / "run.parquet"
     for out in (csv_path, parquet_path):

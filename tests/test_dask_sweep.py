@@ -155,13 +155,18 @@ def test_killing_a_worker_mid_sweep_loses_nothing(cluster, tmp_path):
             assert time.monotonic() < deadline, "no run came back"
             time.sleep(0.01)
         victim = cluster.workers[1]
+        from distributed import Client
+
+        with Client(cluster.address, timeout=5) as c:
+            addr = next(a for a, w in c.scheduler_info()["workers"].items() if w.get("name") == "w1")
+            busy = c.processing()[addr]
         os.kill(victim.pid, signal.SIGKILL)
         done_at_kill = len(list(out.glob("run_*.csv")))
         victim.wait(timeout=10)
         stdout, stderr = p.communicate(timeout=300)
     finally:
         stop_processes([p])
-    assert done_at_kill < 32, "the worker was killed mid-sweep"
+    assert done_at_kill < 32 and busy, ("the worker was killed mid-sweep, with work of it in hand", done_at_kill, busy)
     assert p.returncode == 0, stderr
     assert "32 runs in" in stdout and "0 failed" in stdout
     cosim("sweep", CASE1, "--vary", "plant.seed=1:32", "--stop", 30, "--out-dir", tmp_path / "cosim", "--jobs", 2)
@@ -205,3 +210,78 @@ def test_bad_arguments_are_clear_errors(tmp_path):
     assert r.returncode == 2 and "none.toml" in r.stderr and "Traceback" not in r.stderr
     r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--chunk", 0)
     assert r.returncode == 2 and "--chunk must be at least 1" in r.stderr
+
+
+def test_a_worker_unpacks_a_bundle_once_and_keeps_only_the_last_few(tmp_path):
+    import gc
+
+    from hauv_cosim import sweep as S
+
+    S._CACHE.clear()
+    bundles = [S._bundle(str(CASE1), {"stop": float(k + 1)})[0] for k in range(S._CACHE_SIZE + 2)]
+    first = S._system_for(bundles[0])
+    folder = pathlib.Path(next(iter(first.fmus().values()))).parent
+    assert folder.parent == pathlib.Path(S._workdir()) and folder.is_dir()
+    assert S._system_for(bundles[0]) is first, "unpacked once, then reused"
+    # What the system runs are the copies sent with the work.
+    assert all(pathlib.Path(p).parent == folder for p in first.fmus().values())
+    csv, r = first.run_variant(0, ["plant.seed=3"])
+    assert r["error"] is None and r["time"] == 1.0 and csv.startswith(b'"time"')
+    for b in bundles[1:]:
+        S._system_for(b)
+    assert list(S._CACHE) == [b["hash"] for b in bundles[-S._CACHE_SIZE:]]
+    # Dropped from the cache but still in use: it runs, and its folder stays until it is gone.
+    assert folder.is_dir() and first.run_variant(1, ["plant.seed=4"])[1]["error"] is None
+    del first
+    gc.collect()
+    assert not folder.exists(), "the folder goes with the last reference"
+    S._CACHE.clear()
+    gc.collect()
+
+
+def test_a_task_that_fails_gives_error_rows_and_the_summary(tmp_path, monkeypatch):
+    """A bundle the workers cannot open (its FMU's bytes broken on the way): every task fails, each
+    run is an error row naming why, and the summary is still written."""
+    from distributed import LocalCluster
+
+    from hauv_cosim import sweep as S
+
+    real = S._bundle
+
+    def broken(path, overrides):
+        b, base = real(path, overrides)
+        b["fmus"] = [(inst, name, b"not a zip archive") for inst, name, _ in b["fmus"]]
+        return b, base
+
+    monkeypatch.setattr(S, "_bundle", broken)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as c:
+        r = S.sweep(str(CASE1), ["plant.seed=1:3"], stop=1, out_dir=str(tmp_path / "x"), scheduler=c.scheduler_address)
+    assert len(r.failed) == 3 and r.tasks >= 1
+    assert all(f["error"].startswith("task failed: CosimError: ") and "fmu-" in f["error"] for f in r.failed)
+    rows = summary_rows(tmp_path / "x" / "summary.csv")
+    assert len(rows) == 4 and all(row[4].startswith("task failed") for row in rows[1:])
+    assert not list((tmp_path / "x").glob("run_*.csv"))
+
+
+def test_an_ssp_and_an_input_table_sweep_as_in_cosim_with_shared_dir(cluster, tmp_path):
+    ssp = ROOT / "out" / "HauvSystem.ssp"
+    table = tmp_path / "push.csv"
+    table.write_text('"time","plant.f_ext_z"\n0,0\n0.5,20\n1,-20\n')
+    for name, system, extra in (("ssp", ssp, []), ("toml", CASE1, ["--input", table])):
+        args = [system, "--vary", "plant.seed=1:4", "--stop", 1, *extra]
+        r = hauv_sweep(*args, "--out-dir", tmp_path / f"{name}-dask", "--scheduler", cluster.address, "--shared-dir")
+        assert r.returncode == 0, r.stderr
+        cosim("sweep", *args, "--out-dir", tmp_path / f"{name}-cosim", "--jobs", 2)
+        assert_same_sweep(tmp_path / f"{name}-dask", tmp_path / f"{name}-cosim", 4)
+    # The table did push: the runs differ from those without it.
+    cosim("run", CASE1, "--set", "plant.seed=1", "--stop", 1, "--output", tmp_path / "plain.csv")
+    assert (tmp_path / "toml-dask" / "run_0.csv").read_bytes() != (tmp_path / "plain.csv").read_bytes()
+
+
+def test_more_bad_arguments_are_clear_errors(tmp_path):
+    (tmp_path / "file").write_text("")
+    r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "file", "--scheduler", "tcp://127.0.0.1:1")
+    assert r.returncode == 5 and "--out-dir" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "y", "--scheduler", "127.0.0.1", "--timeout", 2)
+    assert r.returncode == 6 and "cannot reach the Dask scheduler at 127.0.0.1" in r.stderr, r.stderr
+    assert "Traceback" not in r.stderr

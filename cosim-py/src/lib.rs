@@ -10,7 +10,7 @@
 use cosim::fmu::Fmu;
 use cosim::load::{Overrides, algorithm};
 use cosim::sweep::RunResult;
-use cosim::{Error, Observer, ParquetWriter, RunOptions, System, open_fmus, plan};
+use cosim::{Error, Observer, RunOptions, System, open_fmus, plan};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -194,6 +194,23 @@ struct PySystem {
     fmus: Mutex<HashMap<PathBuf, Arc<Fmu>>>,
 }
 
+/// Make the FMU and input-table paths of `sys` absolute (against the working folder now).
+fn absolute(sys: &mut System) -> Result<(), Error> {
+    let abs = |p: &Path| {
+        std::path::absolute(p).map_err(|source| Error::File {
+            context: p.display().to_string(),
+            source,
+        })
+    };
+    for i in &mut sys.instances {
+        i.fmu = abs(&i.fmu)?;
+    }
+    for i in &mut sys.inputs {
+        i.file = abs(&i.file)?;
+    }
+    Ok(())
+}
+
 /// The opened FMUs of `sys`, opening those not yet open.
 fn opened(
     cache: &Mutex<HashMap<PathBuf, Arc<Fmu>>>,
@@ -246,30 +263,13 @@ fn run_system(
 ) -> Result<(PyRun, Option<Error>), Error> {
     let mut p = plan(sys, fmus)?;
     let mut rows = Rows::default();
-    let mut file: Option<Box<dyn Observer>> = match output {
-        Some(path) => {
-            let f = std::fs::File::create(path).map_err(|source| Error::File {
-                context: path.display().to_string(),
-                source,
-            })?;
-            let w = std::io::BufWriter::new(f);
-            if path
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
-            {
-                Some(Box::new(ParquetWriter::new(w)))
-            } else {
-                Some(Box::new(cosim::BackgroundCsv::new(w)))
-            }
-        }
-        None => None,
-    };
+    let mut file = output.map(cosim::observer::file_recorder).transpose()?;
     let mut observers: Vec<&mut dyn Observer> = vec![&mut rows];
     if let Some(f) = file.as_mut() {
         observers.push(f.as_mut());
     }
     let opts = RunOptions {
-        deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
+        deadline: cosim::execution::deadline_after(timeout)?,
         log_sink: None,
     };
     let o = p.run_with(&mut observers, &opts)?;
@@ -341,7 +341,7 @@ fn result_from(d: &Bound<'_, PyDict>) -> PyResult<RunResult> {
         index: item(d, "index")?,
         assignments: item(d, "assignments")?,
         time: item(d, "time")?,
-        wall: Duration::from_secs_f64(item::<f64>(d, "wall")?.max(0.0)),
+        wall: Duration::try_from_secs_f64(item::<f64>(d, "wall")?).unwrap_or_default(),
         last_row: item(d, "last_row")?,
         error: item(d, "error")?,
         ended: item(d, "ended")?,
@@ -374,7 +374,10 @@ impl PySystem {
             o.tolerance = tolerance;
             cosim::load::load(&path, &o)
         };
-        let (system, ssp) = read().map_err(|e| to_py(py, &e, None))?;
+        let (mut system, ssp) = read().map_err(|e| to_py(py, &e, None))?;
+        // Absolute paths: the FMUs open on first use and the input tables are read at every
+        // run, which may come after the program changed its working folder.
+        absolute(&mut system).map_err(|e| to_py(py, &e, None))?;
         Ok(PySystem {
             system,
             path,
@@ -476,6 +479,8 @@ impl PySystem {
     ) -> PyResult<()> {
         let err = |m: String| to_py(py, &Error::System(m), None);
         for (name, path) in fmus {
+            let path = std::path::absolute(&path)
+                .map_err(|e| err(format!("relocate: {}: {e}", path.display())))?;
             let inst = self
                 .system
                 .instances
@@ -493,7 +498,8 @@ impl PySystem {
                 )));
             }
             for (i, f) in self.system.inputs.iter_mut().zip(inputs) {
-                i.file = f;
+                i.file = std::path::absolute(&f)
+                    .map_err(|e| err(format!("relocate: {}: {e}", f.display())))?;
             }
         }
         Ok(())

@@ -128,6 +128,21 @@ pub struct RunOptions {
     pub log_sink: Option<LogSink>,
 }
 
+/// The deadline `seconds` of wall time from now, for [`RunOptions::deadline`]: `None` for no
+/// limit. A limit too far away to represent (`inf`, 1e300 s) is no limit; a negative or NaN one
+/// is an error that names it.
+pub fn deadline_after(seconds: Option<f64>) -> Result<Option<Instant>, Error> {
+    match seconds {
+        None => Ok(None),
+        Some(s) if s.is_nan() || s < 0.0 => Err(Error::System(format!(
+            "the wall-clock limit {s} s is not a number of seconds >= 0"
+        ))),
+        Some(s) => Ok(Duration::try_from_secs_f64(s)
+            .ok()
+            .and_then(|d| Instant::now().checked_add(d))),
+    }
+}
+
 /// What a run did.
 #[derive(Debug)]
 pub struct Outcome {
@@ -378,6 +393,23 @@ fn set_value<S: Slave>(s: &mut S, vr: u32, ty: BaseType, val: &Value) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_deadline_too_far_is_none_and_a_bad_one_an_error() {
+        assert!(deadline_after(None).unwrap().is_none());
+        assert!(deadline_after(Some(f64::INFINITY)).unwrap().is_none());
+        assert!(deadline_after(Some(1e300)).unwrap().is_none());
+        let soon = deadline_after(Some(0.5)).unwrap().unwrap();
+        assert!(soon > Instant::now() && soon < Instant::now() + Duration::from_secs(1));
+        assert!(deadline_after(Some(0.0)).unwrap().is_some());
+        for bad in [-1.0, f64::NAN] {
+            let e = deadline_after(Some(bad)).unwrap_err();
+            assert!(
+                e.to_string().contains("is not a number of seconds >= 0"),
+                "{e}"
+            );
+        }
+    }
     use crate::coupling::mock::{Mock, wire};
     use std::cell::RefCell;
     use std::rc::Rc;

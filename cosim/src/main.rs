@@ -5,7 +5,7 @@
 //! 4 a bad or unloadable FMU/SSP archive; 5 an input/output error.
 
 use clap::{Parser, Subcommand};
-use cosim::{BackgroundCsv, Error, Observer, ParquetWriter, RunOptions, System, open_fmus, plan};
+use cosim::{Error, Observer, RunOptions, System, open_fmus, plan};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -224,31 +224,12 @@ fn run_system(
         eprintln!("warning: {w}");
     }
     let out = output.or(sys.output.clone());
-    let mut recording = match &out {
-        Some(path) => {
-            if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(d).map_err(|source| Error::File {
-                    context: d.display().to_string(),
-                    source,
-                })?;
-            }
-            let file = std::fs::File::create(path).map_err(|source| Error::File {
-                context: path.display().to_string(),
-                source,
-            })?;
-            let w = std::io::BufWriter::new(file);
-            // The format follows the file name: .parquet is Parquet, anything else CSV.
-            let rec: Box<dyn Observer> = if is_parquet(path) {
-                Box::new(ParquetWriter::new(w))
-            } else {
-                Box::new(BackgroundCsv::new(w))
-            };
-            Some(rec)
-        }
-        None => None,
-    };
+    let mut recording = out
+        .as_deref()
+        .map(cosim::observer::file_recorder)
+        .transpose()?;
     let opts = RunOptions {
-        deadline: timeout.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0))),
+        deadline: cosim::execution::deadline_after(timeout)?,
         log_sink: verbose.then(|| {
             cosim::fmu::LogSink(std::sync::Arc::new(|inst: &str, cat: &str, msg: &str| {
                 eprintln!("[{inst}] {cat}: {msg}")
@@ -284,12 +265,6 @@ fn run_system(
         Some(e) => Err(e),
         None => Ok(()),
     }
-}
-
-/// Whether a recording goes to Parquet (by its extension, in any case).
-fn is_parquet(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
 }
 
 /// The note for a run that an instance ended (fmi2Discard with fmi2Terminated).

@@ -249,6 +249,28 @@ impl Drop for BackgroundCsv {
     }
 }
 
+/// The recorder of a run into the file at `path`, as the CLI writes it: Parquet
+/// ([`crate::ParquetWriter`]) when the name ends in `.parquet` (in any case), else CSV
+/// ([`BackgroundCsv`]). Missing parent folders are created.
+pub fn file_recorder(path: &std::path::Path) -> Result<Box<dyn Observer>, Error> {
+    let file_error = |p: &std::path::Path| {
+        let context = p.display().to_string();
+        move |source| Error::File { context, source }
+    };
+    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d).map_err(file_error(d))?;
+    }
+    let w = std::io::BufWriter::new(std::fs::File::create(path).map_err(file_error(path))?);
+    let parquet = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
+    Ok(if parquet {
+        Box::new(crate::ParquetWriter::new(w))
+    } else {
+        Box::new(BackgroundCsv::new(w))
+    })
+}
+
 /// Keeps the final values only (it asks for no rows, so a run with no other observer of rows reads
 /// the recorded variables once, at the end).
 #[derive(Debug, Default, Clone)]

@@ -1,15 +1,14 @@
 //! [`ParquetWriter`]: the recorded rows as an Apache Parquet file (issue 17), for recordings too
 //! large for CSV. Every column (`time`, then `inst.var` as in the CSV header) is a required
-//! DOUBLE; the values are the same bits the CSV would print. Pages use dictionary encoding while
-//! it pays (constant and few-valued columns), else BYTE_STREAM_SPLIT, and zstd; pyarrow, pandas,
-//! Polars, DuckDB and Spark read it.
+//! DOUBLE; the values are the same bits the CSV would print. Pages are BYTE_STREAM_SPLIT without
+//! dictionaries, compressed with LZ4 (LZ4_RAW); pyarrow, pandas, Polars, DuckDB and Spark read it.
 //!
 //! The stepping thread only copies each row into column buffers; a writer thread encodes and
 //! compresses each row group of [`ROW_GROUP_ROWS`] rows and writes it.
 
 use crate::Error;
 use crate::observer::Observer;
-use parquet::basic::{Compression, Encoding, Repetition, Type as Physical, ZstdLevel};
+use parquet::basic::{Compression, Encoding, Repetition, Type as Physical};
 use parquet::data_type::DoubleType;
 use parquet::file::properties::{EnabledStatistics, WriterProperties};
 use parquet::file::writer::SerializedFileWriter;
@@ -22,9 +21,6 @@ use std::thread::JoinHandle;
 /// Rows per row group (about 8 MB of doubles per group for the HAUV system's 34 recorded columns
 /// of a full recording; two groups are in flight at most).
 pub const ROW_GROUP_ROWS: usize = 32_768;
-
-/// The zstd level: 1 is the fastest, and compresses these columns within a few per cent of 3.
-const ZSTD_LEVEL: i32 = 1;
 
 fn parquet_error(e: parquet::errors::ParquetError) -> Error {
     Error::Io(format!("writing the Parquet file: {e}"))
@@ -67,29 +63,30 @@ impl ParquetWriter {
             .map_err(parquet_error)
     }
 
-    fn properties() -> Result<WriterProperties, Error> {
-        Ok(WriterProperties::builder()
+    fn properties() -> WriterProperties {
+        WriterProperties::builder()
             .set_created_by(format!("cosim {}", env!("CARGO_PKG_VERSION")))
-            .set_compression(Compression::ZSTD(
-                ZstdLevel::try_new(ZSTD_LEVEL).map_err(parquet_error)?,
-            ))
+            // LZ4_RAW, not zstd: measured on a full 500 s recording of case 1 with pyarrow, zstd
+            // level 1 gave 114.6 MB, level 9 113.6 MB, LZ4 116.6 MB (and snappy 125.0 MB), and
+            // LZ4 is pure Rust here (lz4_flex) where zstd is a C library built for every target.
+            .set_compression(Compression::LZ4_RAW)
             // No dictionaries: nearly every value of a simulated signal is distinct, and a
             // dictionary of distinct doubles is larger than the doubles (measured: 176 MB against
             // 115 MB for a full 500 s recording of case 1). Constant columns cost nothing anyway:
-            // zstd compresses their repeated bytes to almost nothing.
+            // LZ4 compresses their repeated bytes to almost nothing.
             .set_dictionary_enabled(false)
             // The bytes of each double split into eight streams (signs and exponents together,
-            // then the mantissa from its high bytes down), which zstd compresses far better than
+            // then the mantissa from its high bytes down), which LZ4 compresses far better than
             // plain doubles.
             .set_encoding(Encoding::BYTE_STREAM_SPLIT)
             .set_statistics_enabled(EnabledStatistics::Chunk)
             .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
-            .build())
+            .build()
     }
 
     fn spawn(&mut self, columns: &[String]) -> Result<(), Error> {
         let schema = Arc::new(Self::schema(columns)?);
-        let props = Arc::new(Self::properties()?);
+        let props = Arc::new(Self::properties());
         let out = self.out.take().unwrap_or_else(|| Box::new(std::io::sink()));
         let mut file = SerializedFileWriter::new(out, schema, props).map_err(parquet_error)?;
         let (tx, rx) = sync_channel::<Vec<Vec<f64>>>(1);
@@ -278,7 +275,7 @@ mod tests {
     }
 
     #[test]
-    fn pages_are_byte_split_and_zstd_without_dictionaries() {
+    fn pages_are_byte_split_and_lz4_without_dictionaries() {
         let shared = Shared::default();
         let mut w = ParquetWriter::new(shared.clone());
         w.start(&["x".into()]).unwrap();
@@ -290,11 +287,7 @@ mod tests {
         f.write_all(&shared.0.lock().unwrap()).unwrap();
         let r = SerializedFileReader::new(f).unwrap();
         for c in r.metadata().row_group(0).columns() {
-            assert!(
-                matches!(c.compression(), Compression::ZSTD(_)),
-                "{:?}",
-                c.compression()
-            );
+            assert_eq!(c.compression(), Compression::LZ4_RAW);
             let encodings: Vec<Encoding> = c.encodings().collect();
             assert!(
                 encodings.contains(&Encoding::BYTE_STREAM_SPLIT),

@@ -42,7 +42,7 @@ def _assignments(set: Union[None, Mapping[str, object], Iterable[str]]) -> list[
     if isinstance(set, Mapping):
         out = []
         for k, v in set.items():
-            if isinstance(v, bool):
+            if isinstance(v, (bool, np.bool_)):
                 v = "true" if v else "false"
             out.append(f"{k}={v}")
         return out

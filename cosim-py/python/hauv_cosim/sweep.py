@@ -32,10 +32,13 @@ import sys
 import tempfile
 import threading
 import time
+import uuid
+import weakref
+from collections import OrderedDict
 from dataclasses import dataclass, field
-from typing import Optional, Sequence
+from typing import Mapping, Optional, Sequence, Union
 
-from . import CosimError, System, summary_csv, variants
+from . import CosimError, System, _assignments, summary_csv, variants
 
 __all__ = ["sweep", "main", "SweepError", "SweepResult"]
 
@@ -71,47 +74,70 @@ class SweepResult:
 
 # --- the worker side -------------------------------------------------------------------------
 
-_CACHE: dict = {}
+# Systems unpacked in this process, by bundle hash, most recent last. A long-lived worker that
+# serves many sweeps keeps the last few (their FMUs stay loaded); an older one is dropped from the
+# cache, and its folder is removed once no chunk still runs it.
+_CACHE: "OrderedDict[str, System]" = OrderedDict()
+_CACHE_SIZE = 4
 _CACHE_LOCK = threading.Lock()
 _WORKDIR: Optional[str] = None
 
 
 def _workdir() -> str:
-    """This process's folder for unpacked bundles, removed when the process exits."""
+    """This process's folder for unpacked bundles: inside the Dask worker's own local directory
+    when this is a worker (Dask clears the directories of dead workers when a worker next starts
+    there), else a temporary folder; removed when the process exits normally."""
     global _WORKDIR
     if _WORKDIR is None:
-        _WORKDIR = tempfile.mkdtemp(prefix="hauv-sweep-")
+        base = None
+        try:
+            from distributed import get_worker
+
+            base = get_worker().local_directory
+        except (ImportError, ValueError):
+            pass
+        _WORKDIR = tempfile.mkdtemp(prefix="hauv-sweep-", dir=base)
         atexit.register(shutil.rmtree, _WORKDIR, True)
     return _WORKDIR
 
 
 def _system_for(bundle: dict) -> System:
-    """The bundle's system in this process, unpacked and opened the first time only."""
+    """The bundle's system in this process, unpacked, checked and opened the first time only."""
     key = bundle["hash"]
     with _CACHE_LOCK:
         s = _CACHE.get(key)
         if s is not None:
+            _CACHE.move_to_end(key)
             return s
-        d = os.path.join(_workdir(), key[:16])
-        os.makedirs(d, exist_ok=True)
+        d = tempfile.mkdtemp(prefix=key[:16] + "-", dir=_workdir())
+        try:
+            def put(name: str, data: bytes) -> str:
+                path = os.path.join(d, name)
+                with open(path, "wb") as f:
+                    f.write(data)
+                return path
 
-        def put(name: str, data: bytes) -> str:
-            path = os.path.join(d, name)
-            with open(path, "wb") as f:
-                f.write(data)
-            return path
-
-        system_path = put(bundle["name"], bundle["system"])
-        o = dict(bundle["overrides"])
-        o["inputs"] = [os.path.join(d, "missing-input.csv")] * len(o.get("inputs", []))
-        s = System(system_path, **o)
-        fmus = {inst: put(f"fmu-{k}-{name}", data) for k, (inst, name, data) in enumerate(bundle["fmus"])}
-        # One copy of an FMU that several instances share.
-        for inst, same in bundle["shared"].items():
-            fmus[inst] = fmus[same]
-        inputs = [put(f"input-{k}-{name}", data) for k, (name, data) in enumerate(bundle["inputs"])]
-        s.relocate(fmus, inputs if bundle["inputs"] else None)
+            system_path = put(bundle["name"], bundle["system"])
+            o = dict(bundle["overrides"])
+            o["inputs"] = [os.path.join(d, "missing-input.csv")] * len(o.get("inputs", []))
+            s = System(system_path, **o)
+            fmus = {inst: put(f"fmu-{k}-{name}", data) for k, (inst, name, data) in enumerate(bundle["fmus"])}
+            # One copy of an FMU that several instances share.
+            for inst, same in bundle["shared"].items():
+                fmus[inst] = fmus[same]
+            inputs = [put(f"input-{k}-{name}", data) for k, (name, data) in enumerate(bundle["inputs"])]
+            s.relocate(fmus, inputs if bundle["inputs"] else None)
+            # Open the FMUs now, so that a bad bundle fails here, once, with its reason.
+            s.check()
+        except BaseException:
+            shutil.rmtree(d, ignore_errors=True)
+            raise
+        # The folder goes with the last reference to the system: a chunk still running a system
+        # that was dropped from the cache keeps its input tables.
+        weakref.finalize(s, shutil.rmtree, d, True)
         _CACHE[key] = s
+        while len(_CACHE) > _CACHE_SIZE:
+            _CACHE.popitem(last=False)
         return s
 
 
@@ -174,18 +200,27 @@ def _bundle(path: str, overrides: dict) -> tuple[dict, System]:
 
 
 def _connect(scheduler: Optional[str], workers: int, threads: int, timeout: float):
-    """A dask.distributed Client: to `scheduler`, or to a new LocalCluster. Returns (client,
-    cluster or None)."""
+    """A dask.distributed Client: to `scheduler` (with at least one worker within `timeout`), or
+    to a new LocalCluster. Returns (client, cluster or None)."""
     from distributed import Client, LocalCluster
 
     if scheduler:
         try:
-            return Client(scheduler, timeout=timeout), None
-        except (OSError, TimeoutError) as e:
+            client = Client(scheduler, timeout=timeout)
+        except (OSError, TimeoutError, ValueError) as e:
             raise SweepError(
                 f"cannot reach the Dask scheduler at {scheduler} within {timeout:g} s ({type(e).__name__}: {e})",
                 EXIT_NO_SCHEDULER,
             ) from None
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except (OSError, TimeoutError) as e:
+            client.close()
+            raise SweepError(
+                f"the Dask scheduler at {scheduler} has no worker (waited {timeout:g} s: {type(e).__name__})",
+                EXIT_NO_SCHEDULER,
+            ) from None
+        return client, None
     cluster = LocalCluster(
         n_workers=workers,
         threads_per_worker=threads,
@@ -193,7 +228,11 @@ def _connect(scheduler: Optional[str], workers: int, threads: int, timeout: floa
         dashboard_address=None,
         silence_logs=40,
     )
-    return Client(cluster), cluster
+    try:
+        return Client(cluster), cluster
+    except BaseException:
+        cluster.close()
+        raise
 
 
 class _Progress:
@@ -229,7 +268,7 @@ def sweep(
     vary: Sequence[str],
     *,
     out_dir: str = "sweep",
-    set: Sequence[str] = (),
+    set: Union[Sequence[str], Mapping[str, object]] = (),
     algorithm: Optional[str] = None,
     step: Optional[float] = None,
     stop: Optional[float] = None,
@@ -263,7 +302,7 @@ def sweep(
     """
     t0 = time.monotonic()
     overrides = {
-        "set": list(set),
+        "set": _assignments(set),
         "algorithm": algorithm,
         "step": step,
         "stop": stop,
@@ -272,6 +311,12 @@ def sweep(
         "tolerance": tolerance,
     }
     try:
+        import distributed  # noqa: F401
+        import pyarrow  # noqa: F401
+    except ImportError as e:
+        raise SweepError(f"the sweep needs dask.distributed and pyarrow ({e}): pip install 'hauv_cosim[sweep]'",
+                         2) from None
+    try:
         runs = variants(list(vary))
         bundle, base = _bundle(os.fspath(system), overrides)
         columns, _warnings = base.check()
@@ -279,7 +324,10 @@ def sweep(
         raise SweepError(str(e), e.exit_code) from None
     except OSError as e:
         raise SweepError(str(e), 5) from None
-    os.makedirs(out_dir, exist_ok=True)
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        raise SweepError(f"--out-dir {out_dir}: {e}", 5) from None
 
     client, cluster = _connect(scheduler, workers, threads_per_worker, timeout)
     result = SweepResult(out_dir=os.fspath(out_dir), columns=list(columns))
@@ -288,20 +336,29 @@ def sweep(
 
         threads = sum(client.nthreads().values()) or max(1, workers * threads_per_worker)
         size = chunk or max(1, min(16, len(runs) // (16 * threads)))
-        items = list(enumerate(runs))
         if shared_dir is None:
             shared_dir = cluster is not None
         target = os.path.abspath(out_dir) if shared_dir else None
         b = client.scatter(bundle, broadcast=True, hash=False)
-        futures = [
-            client.submit(_run_chunk, b, part, target, key=f"hauv-sweep-{bundle['hash'][:12]}-{k}", pure=False)
-            for k, part in enumerate(_chunks(items, size))
-        ]
-        result.tasks = len(futures)
+        # Keys of this sweep alone: two sweeps of one system on one cluster never share a task.
+        tag = uuid.uuid4().hex
+        parts = {}
+        for k, part in enumerate(_chunks(list(enumerate(runs)), size)):
+            fut = client.submit(_run_chunk, b, part, target, key=f"hauv-sweep-{tag}-{k}", pure=False)
+            parts[fut.key] = (fut, part)
+        result.tasks = len(parts)
         bar = _Progress(len(runs), progress)
         done, failed = 0, 0
-        for fut in as_completed(futures):
-            for index, csv, r in fut.result():
+        for fut in as_completed([f for f, _ in parts.values()]):
+            try:
+                chunk_results = fut.result()
+            except Exception as e:  # noqa: BLE001 - any failure of a task is that task's runs' error
+                # A task that failed as a whole (its workers died every time, the worker could not
+                # unpack the system, a worker without this package): error rows for its runs.
+                why = f"task failed: {type(e).__name__}: {e}"
+                chunk_results = [(index, b"", _error_row(index, assignments, base.start, why))
+                                 for index, assignments in parts[fut.key][1]]
+            for index, csv, r in chunk_results:
                 if csv:
                     _write(os.path.join(out_dir, f"run_{index}.csv"), csv)
                 result.results.append(r)
@@ -309,17 +366,32 @@ def sweep(
                 failed += r["error"] is not None
             fut.release()
             bar.update(done, failed)
+    except OSError as e:
+        raise SweepError(f"writing into {out_dir}: {e}", 5) from None
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+        # A worker killed while it wrote a CSV (--shared-dir) leaves its temporary file.
+        for name in os.listdir(out_dir):
+            if name.startswith("run_") and ".csv.part-" in name:
+                os.remove(os.path.join(out_dir, name))
     result.results.sort(key=lambda r: r["index"])
     text = summary_csv(result.columns, result.results)
-    with open(os.path.join(out_dir, "summary.csv"), "w", encoding="utf-8", newline="") as f:
-        f.write(text)
-    _write_parquet(os.path.join(out_dir, "summary.csv"), os.path.join(out_dir, "summary.parquet"))
+    try:
+        with open(os.path.join(out_dir, "summary.csv"), "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+        _write_parquet(os.path.join(out_dir, "summary.csv"), os.path.join(out_dir, "summary.parquet"))
+    except OSError as e:
+        raise SweepError(f"writing the summary into {out_dir}: {e}", 5) from None
     result.wall = time.monotonic() - t0
     return result
+
+
+def _error_row(index: int, assignments: list, start: float, error: str) -> dict:
+    """The summary fields of a run that did not run (the keys System.run_variant returns)."""
+    return {"index": index, "assignments": list(assignments), "time": start, "wall": 0.0, "last_row": [],
+            "error": error, "ended": None}
 
 
 def _write_parquet(csv_path: str, parquet_path: str):
@@ -355,7 +427,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--tolerance", type=float, help="relative tolerance for every FMU")
     p.add_argument("--out-dir", default="sweep", help="folder for the CSV files (default: sweep)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
-    p.add_argument("--workers", type=int, default=2, help="worker processes of the LocalCluster (default: 2)")
+    p.add_argument("--workers", "--jobs", dest="workers", type=int, default=2,
+                   help="worker processes of the LocalCluster (default: 2; --jobs as in cosim sweep)")
     p.add_argument("--threads-per-worker", type=int, default=1, help="threads per LocalCluster worker (default: 1)")
     p.add_argument("--chunk", type=int, help="runs per Dask task (default: about 16 tasks per worker thread, at most 16 runs each)")
     p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the scheduler (default: 10)")
@@ -383,6 +456,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except SweepError as e:
         print(f"hauv-sweep: error: {e}", file=sys.stderr)
         return e.exit_code
+    except Exception as e:  # noqa: BLE001 - the console script says what went wrong, never a traceback
+        print(f"hauv-sweep: error: {type(e).__name__}: {e}", file=sys.stderr)
+        return 1
     failed = r.failed
     print(
         f"{len(r.results)} runs in {r.tasks} Dask tasks in {r.wall:.3f} s wall; {len(failed)} failed; "
