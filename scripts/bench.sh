@@ -3,7 +3,7 @@
 # (examples/bench.py, which also updates the table in README.md). Run on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --tests
 cargo run --quiet --release -p build-fmu -- --out out fmu-plant fmu-controller fmu-ocean
 cargo build --quiet --release -p cosim
 cargo bench -p dynamics --bench plant

@@ -6,7 +6,7 @@
 # Results land in mutants.out/ (caught.txt, missed.txt, ...); the summary line says the score.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --tests
 version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -q "$version"; then
   echo "mutants: installing cargo-mutants $version"

@@ -5,7 +5,7 @@
 # (pip install target/wheels/hauv_cosim-*.whl).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ -x .venv/bin/maturin ] || scripts/setup.sh
+[ -x .venv/bin/maturin ] || scripts/setup.sh --tests
 rm -f target/wheels/hauv_cosim-*.whl
 # The interpreter pyo3 builds against: the venv's (the wheel is abi3, for CPython 3.9 and later).
 log=$(mktemp)

@@ -4,7 +4,7 @@
 # the three controllers in four seas with HauvOcean (docs/ocean.md, docs/figures/ocean_spectrum.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --tests
 cargo run --quiet --release -p build-fmu -- --out out fmu-plant fmu-controller fmu-ocean
 cargo build --quiet --release -p cosim
 .venv/bin/python examples/reproduce.py

@@ -2,6 +2,7 @@
 # Shared set-up for the project's commands: system packages (libclang for bindgen, a C compiler,
 # Python's venv, MinGW-w64 and wine for the win64 binaries), the Rust toolchain and its win64
 # target, and the pinned Python virtual environment in .venv.
+# With --tests, also the Python packages of the test suite and the examples.
 # Safe to run repeatedly. Every check below tests the very thing that is used later, so that it
 # cannot pass on a machine where the build would then fail (issue 10: a check that matched
 # libclang-cpp.so.14, which bindgen cannot load, hid a missing libclang-dev).
@@ -77,10 +78,21 @@ if [ ! -d "$(rustc --print sysroot)/lib/rustlib/$win_target/lib" ]; then
   fi
 fi
 
-if [ ! -x .venv/bin/python ] || ! cmp -s tests/requirements.txt .venv/.requirements 2>/dev/null; then
-  echo "setup: creating the Python environment .venv (pinned in tests/requirements.txt)"
+# The pinned Python environment .venv: the main job's packages (requirements.txt), and with
+# --tests those of the test suite and the examples (tests/requirements.txt, which includes the
+# first). Each file is installed again when it changed since it was last installed.
+reqs=(requirements.txt)
+[ "${1:-}" = "--tests" ] && reqs+=(tests/requirements.txt)
+if [ ! -x .venv/bin/python ]; then
+  echo "setup: creating the Python environment .venv"
   python3 -m venv .venv
   .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-  .venv/bin/python -m pip install -q -r tests/requirements.txt
-  cp tests/requirements.txt .venv/.requirements
 fi
+for r in "${reqs[@]}"; do
+  stamp=".venv/.installed-${r//\//-}"
+  if ! cmp -s "$r" "$stamp" 2>/dev/null; then
+    echo "setup: installing the Python packages pinned in $r into .venv"
+    .venv/bin/python -m pip install -q -r "$r"
+    cp "$r" "$stamp"
+  fi
+done

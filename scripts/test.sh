@@ -3,12 +3,14 @@
 # the Python tests that drive the packaged .fmu files through fmpy and the validators.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --tests
 
 echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+# The master as the main job builds it, without Parquet output.
+cargo clippy -p cosim --no-default-features --all-targets --quiet -- -D warnings
 echo "== cargo doc (warnings denied: broken links, missing docs)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"

@@ -17,6 +17,7 @@ pub mod fmu;
 pub mod input;
 pub mod load;
 pub mod observer;
+#[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod plan;
 pub mod slave;
@@ -28,6 +29,7 @@ pub use system_description::{archive, ssp, system};
 pub use execution::{Outcome, Plan, RunOptions};
 pub use fmu::{Fmu, Instance};
 pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};
+#[cfg(feature = "parquet")]
 pub use parquet::ParquetWriter;
 pub use plan::{open_fmus, plan};
 pub use slave::Slave;

@@ -260,15 +260,23 @@ pub fn file_recorder(path: &std::path::Path) -> Result<Box<dyn Observer>, Error>
     if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(d).map_err(file_error(d))?;
     }
-    let w = std::io::BufWriter::new(std::fs::File::create(path).map_err(file_error(path))?);
     let parquet = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("parquet"));
-    Ok(if parquet {
-        Box::new(crate::ParquetWriter::new(w))
-    } else {
-        Box::new(BackgroundCsv::new(w))
-    })
+    #[cfg(not(feature = "parquet"))]
+    if parquet {
+        return Err(Error::System(format!(
+            "{}: this cosim was built without Parquet output (the cargo feature `parquet`, on by \
+             default: cargo build --release -p cosim)",
+            path.display()
+        )));
+    }
+    let w = std::io::BufWriter::new(std::fs::File::create(path).map_err(file_error(path))?);
+    #[cfg(feature = "parquet")]
+    if parquet {
+        return Ok(Box::new(crate::ParquetWriter::new(w)));
+    }
+    Ok(Box::new(BackgroundCsv::new(w)))
 }
 
 /// Keeps the final values only (it asks for no rows, so a run with no other observer of rows reads
