@@ -30,13 +30,18 @@ import hauv_cosim  # noqa: E402
 COSIM = ROOT / "target" / "release" / "cosim"
 SWEEP = pathlib.Path(sys.executable).parent / "hauv-sweep"
 CASE1 = ROOT / "examples" / "systems" / "case1.toml"
-ROUNDS = int(os.environ.get("BENCH_ROUNDS", "3"))
+ROUNDS = int(os.environ.get("BENCH_ROUNDS", "5"))
 
 
-def wall(args):
+def wall(args, own=None):
+    """The wall time of a whole process; with `own`, also the time the process reports itself
+    (hauv-sweep's "in X s wall": its sweep, without the interpreter's start and the imports)."""
     t0 = time.perf_counter()
-    subprocess.run([str(a) for a in args], cwd=ROOT, check=True, capture_output=True)
-    return time.perf_counter() - t0
+    out = subprocess.run([str(a) for a in args], cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    t = time.perf_counter() - t0
+    if own is not None:
+        own.append(float(re.search(r"in ([0-9.]+) s wall", out).group(1)))
+    return t
 
 
 def stepping(out):
@@ -47,16 +52,16 @@ def main():
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="bench-cosim-py-"))
     vary = ["--vary", "plant.seed=1:256", "--stop", "10"]
     times = {k: [] for k in ("cosim", "dask_send", "dask_shared", "dask_local", "cli", "py", "fmpy",
-                             "csv", "parquet")}
+                             "csv", "parquet", "own_send", "own_shared", "own_local")}
     cluster = Cluster(tmp)
     try:
         for r in range(ROUNDS):
             times["cosim"].append(wall([COSIM, "sweep", CASE1, *vary, "--jobs", 2, "--out-dir", tmp / "cosim"]))
             times["dask_send"].append(wall([SWEEP, CASE1, *vary, "--scheduler", cluster.address,
-                                            "--out-dir", tmp / "send"]))
+                                            "--out-dir", tmp / "send"], times["own_send"]))
             times["dask_shared"].append(wall([SWEEP, CASE1, *vary, "--scheduler", cluster.address, "--shared-dir",
-                                              "--out-dir", tmp / "shared"]))
-            times["dask_local"].append(wall([SWEEP, CASE1, *vary, "--out-dir", tmp / "local"]))
+                                              "--out-dir", tmp / "shared"], times["own_shared"]))
+            times["dask_local"].append(wall([SWEEP, CASE1, *vary, "--out-dir", tmp / "local"], times["own_local"]))
     finally:
         cluster.close()
     for k in range(256):
@@ -87,12 +92,11 @@ def main():
     m = {k: statistics.median(v) for k, v in times.items()}
     rows = [
         ("256 runs of case 1 to 10 s: `cosim sweep --jobs 2`", f"{m['cosim']:.2f} s", "1.00"),
-        ("… `hauv-sweep` on a 2-worker Dask cluster, CSVs sent to the client", f"{m['dask_send']:.2f} s",
-         f"{m['dask_send'] / m['cosim']:.2f}"),
-        ("… `hauv-sweep` on the same cluster, `--shared-dir`", f"{m['dask_shared']:.2f} s",
-         f"{m['dask_shared'] / m['cosim']:.2f}"),
-        ("… `hauv-sweep` with its own LocalCluster (start-up included)", f"{m['dask_local']:.2f} s",
-         f"{m['dask_local'] / m['cosim']:.2f}"),
+        *[(what, f"{m['dask_' + k]:.2f} s (its sweep {m['own_' + k]:.2f} s)",
+           f"{m['dask_' + k] / m['cosim']:.2f} ({m['own_' + k] / m['cosim']:.2f})")
+          for k, what in (("send", "… `hauv-sweep` on a 2-worker Dask cluster, CSVs sent to the client"),
+                          ("shared", "… `hauv-sweep` on the same cluster, `--shared-dir`"),
+                          ("local", "… `hauv-sweep` with its own LocalCluster (start-up included)"))],
         ("case 1, 50 s: the CLI's stepping time", f"{m['cli']:.3f} s", "1.00"),
         ("… `hauv_cosim.System.run` (the same clock)", f"{m['py']:.3f} s", f"{m['py'] / m['cli']:.2f}"),
         ("… a plain fmpy loop on the same FMUs", f"{m['fmpy']:.3f} s",
@@ -105,7 +109,8 @@ def main():
                platform.processor())
     table = [
         f"Measured by `examples/bench_cosim_py.py` on {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores ({cpu}), "
-        f"median of {ROUNDS} interleaved rounds; whole processes for the sweeps, the master's own clock for runs.",
+        f"median of {ROUNDS} interleaved rounds; whole processes for the sweeps (in brackets: the time hauv-sweep "
+        f"reports for its sweep, without the interpreter's start and imports), the master's own clock for runs.",
         "",
         "| what | time | ratio |",
         "|---|---|---|",
