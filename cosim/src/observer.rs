@@ -301,8 +301,62 @@ impl Observer for LastValues {
     }
 }
 
+/// Writers and checks the tests of every recorder share (CSV here, Parquet in [`crate::parquet`]).
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::*;
+
+    /// A writer whose bytes the test can read after a writer thread handed it back.
+    #[derive(Clone, Default)]
+    pub(crate) struct Shared(pub(crate) std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
+    impl Write for Shared {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// A disk that is full.
+    pub(crate) struct Failing;
+    impl Write for Failing {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::other("disk full"))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// A recorder refuses a row whose width is not its header's, and finishes after it.
+    pub(crate) fn refuses_a_row_of_another_width(o: &mut dyn Observer) {
+        o.start(&["a".into(), "b".into()]).unwrap();
+        assert!(o.row(0.0, &[1.0, 2.0]).is_ok());
+        let e = o.row(0.0, &[1.0]).unwrap_err();
+        assert!(e.to_string().contains("1 values for 2 columns"), "{e}");
+        o.finish().unwrap();
+    }
+
+    /// A recorder writing into [`Failing`] gives the write error to the run, by a row or at the
+    /// end, within `rows` rows.
+    pub(crate) fn gives_a_write_error_to_the_run(o: &mut dyn Observer, rows: usize) {
+        let mut result = o.start(&["x".into()]);
+        for k in 0..rows {
+            if result.is_err() {
+                break;
+            }
+            result = o.row(k as f64, &[k as f64]);
+        }
+        let e = result.and_then(|()| o.finish()).unwrap_err();
+        assert!(e.to_string().contains("disk full"), "{e}");
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    use super::testing::*;
     use super::*;
 
     #[test]
@@ -323,19 +377,6 @@ mod tests {
         assert_eq!(row[1].to_bits(), (1.0f64 / 3.0).to_bits());
         assert_eq!(row[2].to_bits(), (-0.0f64).to_bits());
         assert_eq!(lines.next(), None);
-    }
-
-    /// A writer whose bytes the test can read after the thread handed it back.
-    #[derive(Clone, Default)]
-    struct Shared(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
-    impl Write for Shared {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.0.lock().unwrap().extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
     }
 
     /// Counts flushes.
@@ -393,35 +434,11 @@ mod tests {
 
     #[test]
     fn the_background_writer_refuses_a_row_of_another_width() {
-        let mut bg = BackgroundCsv::new(Shared::default());
-        bg.start(&["a".into(), "b".into()]).unwrap();
-        assert!(bg.row(0.0, &[1.0, 2.0]).is_ok());
-        let e = bg.row(0.0, &[1.0]).unwrap_err();
-        assert!(e.to_string().contains("1 values for 2 columns"), "{e}");
-        bg.finish().unwrap();
-    }
-
-    struct Failing;
-    impl Write for Failing {
-        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
-            Err(std::io::Error::other("disk full"))
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
+        refuses_a_row_of_another_width(&mut BackgroundCsv::new(Shared::default()));
     }
 
     #[test]
     fn a_write_error_of_the_background_writer_reaches_the_run() {
-        let mut bg = BackgroundCsv::new(Failing);
-        let mut result = bg.start(&["x".into()]);
-        for k in 0..10 * BATCH_ROWS {
-            if result.is_err() {
-                break;
-            }
-            result = bg.row(k as f64, &[1.0]);
-        }
-        let e = result.and_then(|()| bg.finish()).unwrap_err();
-        assert!(e.to_string().contains("disk full"), "{e}");
+        gives_a_write_error_to_the_run(&mut BackgroundCsv::new(Failing), 10 * BATCH_ROWS);
     }
 }

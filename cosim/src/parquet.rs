@@ -185,24 +185,9 @@ impl Drop for ParquetWriter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::observer::testing::*;
     use parquet::file::reader::{FileReader, SerializedFileReader};
     use parquet::record::Field;
-
-    /// A file the test can read back after the writer thread handed it over.
-    #[derive(Clone, Default)]
-    struct Shared(Arc<std::sync::Mutex<Vec<u8>>>);
-    impl Write for Shared {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.0
-                .lock()
-                .map_err(|_| std::io::Error::other("poisoned"))?
-                .extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
 
     /// Column names, rows and the number of row groups.
     fn read_back(bytes: Vec<u8>) -> (Vec<String>, Vec<Vec<f64>>, usize) {
@@ -316,35 +301,11 @@ mod tests {
 
     #[test]
     fn a_row_of_another_width_is_refused() {
-        let mut w = ParquetWriter::new(Shared::default());
-        w.start(&["a".into(), "b".into()]).unwrap();
-        assert!(w.row(0.0, &[1.0, 2.0]).is_ok());
-        let e = w.row(0.0, &[1.0]).unwrap_err();
-        assert!(e.to_string().contains("1 values for 2 columns"), "{e}");
-        w.finish().unwrap();
-    }
-
-    struct Failing;
-    impl Write for Failing {
-        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
-            Err(std::io::Error::other("disk full"))
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
+        refuses_a_row_of_another_width(&mut ParquetWriter::new(Shared::default()));
     }
 
     #[test]
     fn a_write_error_reaches_the_run() {
-        let mut w = ParquetWriter::new(Failing);
-        let mut result = w.start(&["x".into()]);
-        for k in 0..4 * ROW_GROUP_ROWS {
-            if result.is_err() {
-                break;
-            }
-            result = w.row(k as f64, &[k as f64]);
-        }
-        let e = result.and_then(|()| w.finish()).unwrap_err();
-        assert!(e.to_string().contains("disk full"), "{e}");
+        gives_a_write_error_to_the_run(&mut ParquetWriter::new(Failing), 4 * ROW_GROUP_ROWS);
     }
 }
