@@ -81,18 +81,21 @@ fi
 # The pinned Python environment .venv: the main job's packages (requirements.txt), and with
 # --tests those of the test suite and the examples (tests/requirements.txt, which includes the
 # first). Each file is installed again when it changed since it was last installed.
-reqs=(requirements.txt)
-[ "${1:-}" = "--tests" ] && reqs+=(tests/requirements.txt)
+case "${1:-}" in
+  "") reqs=requirements.txt ;;
+  --tests) reqs=tests/requirements.txt ;;
+  *) echo "setup: unknown argument \"$1\" (none, or --tests)" >&2; exit 2 ;;
+esac
 if [ ! -x .venv/bin/python ]; then
   echo "setup: creating the Python environment .venv"
   python3 -m venv .venv
   .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 fi
-for r in "${reqs[@]}"; do
-  stamp=".venv/.installed-${r//\//-}"
-  if ! cmp -s "$r" "$stamp" 2>/dev/null; then
-    echo "setup: installing the Python packages pinned in $r into .venv"
-    .venv/bin/python -m pip install -q -r "$r"
-    cp "$r" "$stamp"
-  fi
-done
+# One pip run per level, so that pip resolves the pins together; the stamp holds every file the
+# level reads (tests/requirements.txt includes requirements.txt), so a change to either reinstalls.
+stamp=".venv/.installed-${reqs//\//-}"
+if ! cat requirements.txt "$reqs" | cmp -s - "$stamp" 2>/dev/null; then
+  echo "setup: installing the Python packages pinned in $reqs into .venv"
+  .venv/bin/python -m pip install -q -r "$reqs"
+  cat requirements.txt "$reqs" >"$stamp"
+fi

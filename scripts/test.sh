@@ -25,6 +25,8 @@ echo "== cargo test"
 # cosim-py is an extension module (no test harness without libpython): its tests are the Python
 # ones, through the wheel built above.
 RUST_BACKTRACE=0 cargo test --workspace --exclude cosim-py
+# The master's unit tests as the main job builds it, without Parquet output.
+cargo test --quiet -p cosim --no-default-features --lib
 echo "== win64: the export layer's C-ABI tests and the master's tests, cross-built, under wine"
 # shellcheck source=scripts/wine-env.sh
 source scripts/wine-env.sh

@@ -285,3 +285,27 @@ def test_more_bad_arguments_are_clear_errors(tmp_path):
     r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "y", "--scheduler", "127.0.0.1", "--timeout", 2)
     assert r.returncode == 6 and "cannot reach the Dask scheduler at 127.0.0.1" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_a_lost_scheduler_gives_error_rows_and_the_summary(cluster, tmp_path):
+    out = tmp_path / "out"
+    p = subprocess.Popen([str(VENV_BIN / "hauv-sweep"), str(CASE1), "--vary", "plant.seed=1:64", "--stop", "30",
+                          "--chunk", "1", "--out-dir", str(out), "--scheduler", cluster.address],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(out.glob("run_*.csv"))) < 2:
+            assert p.poll() is None, p.communicate()
+            assert time.monotonic() < deadline, "no run came back"
+            time.sleep(0.01)
+        os.kill(cluster.scheduler.pid, signal.SIGKILL)
+        stdout, stderr = p.communicate(timeout=120)
+    finally:
+        stop_processes([p])
+    assert p.returncode == 2, (stdout, stderr)
+    rows = summary_rows(out / "summary.csv")
+    assert len(rows) == 65, "every run has its row"
+    lost = [r for r in rows[1:] if r[4] != "ok"]
+    assert lost and all(r[4].startswith("lost the Dask scheduler: ") for r in lost), sorted({r[4][:80] for r in lost})
+    ok = [int(r[0]) for r in rows[1:] if r[4] == "ok"]
+    assert sorted(int(p.name[4:-4]) for p in out.glob("run_*.csv")) == ok, "a CSV for each run that came back"

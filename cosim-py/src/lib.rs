@@ -263,13 +263,15 @@ fn run_system(
 ) -> Result<(PyRun, Option<Error>), Error> {
     let mut p = plan(sys, fmus)?;
     let mut rows = Rows::default();
+    // The limit first: a bad one must not truncate an existing output file.
+    let deadline = cosim::execution::deadline_after(timeout)?;
     let mut file = output.map(cosim::observer::file_recorder).transpose()?;
     let mut observers: Vec<&mut dyn Observer> = vec![&mut rows];
     if let Some(f) = file.as_mut() {
         observers.push(f.as_mut());
     }
     let opts = RunOptions {
-        deadline: cosim::execution::deadline_after(timeout)?,
+        deadline,
         log_sink: None,
     };
     let o = p.run_with(&mut observers, &opts)?;
@@ -299,8 +301,18 @@ fn write_whole<T>(
         let context = p.display().to_string();
         move |source| Error::File { context, source }
     };
+    // Unique to this write: the process, the time and a counter (a rescheduled duplicate of the
+    // run on another machine of a shared filesystem may have the same process id).
+    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
     let mut name = path.as_os_str().to_owned();
-    name.push(format!(".part-{}", std::process::id()));
+    name.push(format!(
+        ".part-{}-{nanos}-{}",
+        std::process::id(),
+        WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    ));
     let part = PathBuf::from(name);
     let written = (|| {
         let file = std::fs::File::create(&part).map_err(file_error(&part))?;

@@ -6,7 +6,7 @@
 //! - [`system`]: a system of instances, parameters and connections from a TOML file, or from an
 //!   SSP 1.0 archive ([`ssp`]);
 //! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
-//!   Jacobi or Gauss–Seidel coupling and record CSV, or Parquet ([`parquet`]);
+//!   Jacobi or Gauss–Seidel coupling and record CSV, or Parquet (the `parquet` module, cargo feature `parquet`);
 //! - [`load`]: read a system file with the command line's overrides (the CLI and the Python
 //!   package share it);
 //! - [`sweep`]: run N variants of a system in parallel.

@@ -224,12 +224,14 @@ fn run_system(
         eprintln!("warning: {w}");
     }
     let out = output.or(sys.output.clone());
+    // The limit first: a bad one must not truncate an existing output file.
+    let deadline = cosim::execution::deadline_after(timeout)?;
     let mut recording = out
         .as_deref()
         .map(cosim::observer::file_recorder)
         .transpose()?;
     let opts = RunOptions {
-        deadline: cosim::execution::deadline_after(timeout)?,
+        deadline,
         log_sink: verbose.then(|| {
             cosim::fmu::LogSink(std::sync::Arc::new(|inst: &str, cat: &str, msg: &str| {
                 eprintln!("[{inst}] {cat}: {msg}")

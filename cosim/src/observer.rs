@@ -249,9 +249,9 @@ impl Drop for BackgroundCsv {
     }
 }
 
-/// The recorder of a run into the file at `path`, as the CLI writes it: Parquet
-/// ([`crate::ParquetWriter`]) when the name ends in `.parquet` (in any case), else CSV
-/// ([`BackgroundCsv`]). Missing parent folders are created.
+/// The recorder of a run into the file at `path`, as the CLI writes it: Parquet (`ParquetWriter`,
+/// with the cargo feature `parquet`; without it an error) when the name ends in `.parquet` (in any
+/// case), else CSV ([`BackgroundCsv`]). Missing parent folders are created.
 pub fn file_recorder(path: &std::path::Path) -> Result<Box<dyn Observer>, Error> {
     let file_error = |p: &std::path::Path| {
         let context = p.display().to_string();
@@ -430,6 +430,36 @@ mod tests {
             a == b,
             "same bytes, rows in order (2000 rows span several batches)"
         );
+    }
+
+    #[test]
+    fn the_file_recorder_makes_the_folders_and_follows_the_extension() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut cases = vec![("a/b/run.csv", &b"\"time\""[..])];
+        if cfg!(feature = "parquet") {
+            cases.push(("c/run.PARQUET", b"PAR1"));
+        }
+        for (name, magic) in cases {
+            let path = dir.path().join(name);
+            let mut r = file_recorder(&path).unwrap();
+            r.start(&["x".into()]).unwrap();
+            r.row(0.0, &[1.5]).unwrap();
+            r.finish().unwrap();
+            assert!(std::fs::read(&path).unwrap().starts_with(magic), "{name}");
+        }
+    }
+
+    #[cfg(not(feature = "parquet"))]
+    #[test]
+    fn without_the_parquet_feature_a_parquet_file_is_a_clear_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.parquet");
+        let e = file_recorder(&path).err().unwrap();
+        assert!(
+            e.to_string().contains("built without Parquet output"),
+            "{e}"
+        );
+        assert!(!path.exists(), "no file made");
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! [`ParquetWriter`]: the recorded rows as an Apache Parquet file (issue 17), for recordings too
 //! large for CSV. Every column (`time`, then `inst.var` as in the CSV header) is a required
 //! DOUBLE; the values are the same bits the CSV would print. Pages are BYTE_STREAM_SPLIT without
-//! dictionaries, compressed with LZ4 (LZ4_RAW); pyarrow, pandas, Polars, DuckDB and Spark read it.
+//! dictionaries, compressed with LZ4 (LZ4_RAW, which readers have had since 2021); pyarrow reads it.
 //!
 //! The stepping thread only copies each row into column buffers; a writer thread encodes and
 //! compresses each row group of [`ROW_GROUP_ROWS`] rows and writes it.

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import atexit
+import contextlib
 import hashlib
 import os
 import pickle
@@ -42,9 +43,12 @@ from . import CosimError, System, _assignments, summary_csv, variants
 
 __all__ = ["sweep", "main", "SweepError", "SweepResult"]
 
-# Exit codes of hauv-sweep: those of `cosim sweep` (README), and one of its own.
+# Exit codes of hauv-sweep: those of `cosim sweep` (README), and two of its own.
+EXIT_BAD_INPUT = 2
 EXIT_RUNS_FAILED = 2
+EXIT_IO = 5
 EXIT_NO_SCHEDULER = 6
+EXIT_UNEXPECTED = 7
 
 
 class SweepError(Exception):
@@ -77,7 +81,7 @@ class SweepResult:
 # Systems unpacked in this process, by bundle hash, most recent last. A long-lived worker that
 # serves many sweeps keeps the last few (their FMUs stay loaded); an older one is dropped from the
 # cache, and its folder is removed once no chunk still runs it.
-_CACHE: "OrderedDict[str, System]" = OrderedDict()
+_CACHE: "OrderedDict[str, tuple[System, str]]" = OrderedDict()
 _CACHE_SIZE = 4
 _CACHE_LOCK = threading.Lock()
 _WORKDIR: Optional[str] = None
@@ -88,7 +92,8 @@ def _workdir() -> str:
     when this is a worker (Dask clears the directories of dead workers when a worker next starts
     there), else a temporary folder; removed when the process exits normally."""
     global _WORKDIR
-    if _WORKDIR is None:
+    # Gone when the directory it was in went (an in-process cluster's worker that closed).
+    if _WORKDIR is None or not os.path.isdir(_WORKDIR):
         base = None
         try:
             from distributed import get_worker
@@ -105,10 +110,11 @@ def _system_for(bundle: dict) -> System:
     """The bundle's system in this process, unpacked, checked and opened the first time only."""
     key = bundle["hash"]
     with _CACHE_LOCK:
-        s = _CACHE.get(key)
-        if s is not None:
+        hit = _CACHE.get(key)
+        if hit is not None and os.path.isdir(hit[1]):
             _CACHE.move_to_end(key)
-            return s
+            return hit[0]
+        _CACHE.pop(key, None)
         d = tempfile.mkdtemp(prefix=key[:16] + "-", dir=_workdir())
         try:
             def put(name: str, data: bytes) -> str:
@@ -135,7 +141,7 @@ def _system_for(bundle: dict) -> System:
         # The folder goes with the last reference to the system: a chunk still running a system
         # that was dropped from the cache keeps its input tables.
         weakref.finalize(s, shutil.rmtree, d, True)
-        _CACHE[key] = s
+        _CACHE[key] = (s, d)
         while len(_CACHE) > _CACHE_SIZE:
             _CACHE.popitem(last=False)
         return s
@@ -301,6 +307,7 @@ def sweep(
     The other arguments are those of :class:`hauv_cosim.System`.
     """
     t0 = time.monotonic()
+    timeout = 10.0 if timeout is None else float(timeout)
     overrides = {
         "set": _assignments(set),
         "algorithm": algorithm,
@@ -315,7 +322,7 @@ def sweep(
         import pyarrow  # noqa: F401
     except ImportError as e:
         raise SweepError(f"the sweep needs dask.distributed and pyarrow ({e}): pip install 'hauv_cosim[sweep]'",
-                         2) from None
+                         EXIT_BAD_INPUT) from None
     try:
         runs = variants(list(vary))
         bundle, base = _bundle(os.fspath(system), overrides)
@@ -323,59 +330,37 @@ def sweep(
     except CosimError as e:
         raise SweepError(str(e), e.exit_code) from None
     except OSError as e:
-        raise SweepError(str(e), 5) from None
+        raise SweepError(str(e), EXIT_IO) from None
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as e:
-        raise SweepError(f"--out-dir {out_dir}: {e}", 5) from None
+        raise SweepError(f"--out-dir {out_dir}: {e}", EXIT_IO) from None
 
     client, cluster = _connect(scheduler, workers, threads_per_worker, timeout)
     result = SweepResult(out_dir=os.fspath(out_dir), columns=list(columns))
     try:
-        from distributed import as_completed
-
-        threads = sum(client.nthreads().values()) or max(1, workers * threads_per_worker)
-        size = chunk or max(1, min(16, len(runs) // (16 * threads)))
-        if shared_dir is None:
-            shared_dir = cluster is not None
-        target = os.path.abspath(out_dir) if shared_dir else None
-        b = client.scatter(bundle, broadcast=True, hash=False)
-        # Keys of this sweep alone: two sweeps of one system on one cluster never share a task.
-        tag = uuid.uuid4().hex
-        parts = {}
-        for k, part in enumerate(_chunks(list(enumerate(runs)), size)):
-            fut = client.submit(_run_chunk, b, part, target, key=f"hauv-sweep-{tag}-{k}", pure=False)
-            parts[fut.key] = (fut, part)
-        result.tasks = len(parts)
-        bar = _Progress(len(runs), progress)
-        done, failed = 0, 0
-        for fut in as_completed([f for f, _ in parts.values()]):
+        try:
+            _run_on(client, cluster is not None, bundle, runs, base.start, out_dir, result, chunk,
+                    workers * threads_per_worker, shared_dir, progress)
+        finally:
             try:
-                chunk_results = fut.result()
-            except Exception as e:  # noqa: BLE001 - any failure of a task is that task's runs' error
-                # A task that failed as a whole (its workers died every time, the worker could not
-                # unpack the system, a worker without this package): error rows for its runs.
-                why = f"task failed: {type(e).__name__}: {e}"
-                chunk_results = [(index, b"", _error_row(index, assignments, base.start, why))
-                                 for index, assignments in parts[fut.key][1]]
-            for index, csv, r in chunk_results:
-                if csv:
-                    _write(os.path.join(out_dir, f"run_{index}.csv"), csv)
-                result.results.append(r)
-                done += 1
-                failed += r["error"] is not None
-            fut.release()
-            bar.update(done, failed)
-    except OSError as e:
-        raise SweepError(f"writing into {out_dir}: {e}", 5) from None
+                client.close()
+            finally:
+                if cluster is not None:
+                    cluster.close()
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
         # A worker killed while it wrote a CSV (--shared-dir) leaves its temporary file.
-        for name in os.listdir(out_dir):
-            if name.startswith("run_") and ".csv.part-" in name:
-                os.remove(os.path.join(out_dir, name))
+        with contextlib.suppress(OSError):
+            for name in os.listdir(out_dir):
+                if name.startswith("run_") and ".csv.part-" in name:
+                    with contextlib.suppress(OSError):
+                        os.remove(os.path.join(out_dir, name))
+    # A run that did not run has no CSV (not one of an earlier sweep into this folder, nor a
+    # whole one of a worker that died after writing it, for a task that then failed).
+    for r in result.results:
+        if r["error"] is not None and not r["last_row"]:
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(os.path.join(out_dir, f"run_{r['index']}.csv"))
     result.results.sort(key=lambda r: r["index"])
     text = summary_csv(result.columns, result.results)
     try:
@@ -383,9 +368,72 @@ def sweep(
             f.write(text)
         _write_parquet(os.path.join(out_dir, "summary.csv"), os.path.join(out_dir, "summary.parquet"))
     except OSError as e:
-        raise SweepError(f"writing the summary into {out_dir}: {e}", 5) from None
+        raise SweepError(f"writing the summary into {out_dir}: {e}", EXIT_IO) from None
     result.wall = time.monotonic() - t0
     return result
+
+
+def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir: str, result: SweepResult,
+            chunk: Optional[int], threads_hint: int, shared_dir: Optional[bool], progress: Optional[bool]):
+    """Run the variants on the client's cluster, collecting the rows into `result`. Runs that did
+    not come back (a task that failed, the scheduler lost) become error rows."""
+    from distributed import as_completed
+    from distributed.comm.core import CommClosedError
+
+    if shared_dir is None:
+        shared_dir = local
+    target = os.path.abspath(out_dir) if shared_dir else None
+    parts, pending = {}, set()
+    bar = _Progress(len(runs), progress)
+    done, failed = 0, 0
+
+    def collect(rows):
+        nonlocal done, failed
+        for index, csv, r in rows:
+            if csv:
+                try:
+                    _write(os.path.join(out_dir, f"run_{index}.csv"), csv)
+                except OSError as e:
+                    raise SweepError(f"writing into {out_dir}: {e}", EXIT_IO) from None
+            result.results.append(r)
+            done += 1
+            failed += r["error"] is not None
+        bar.update(done, failed)
+
+    try:
+        threads = sum(client.nthreads().values()) or max(1, threads_hint)
+        size = chunk or max(1, min(16, len(runs) // (16 * threads)))
+        b = client.scatter(bundle, broadcast=True, hash=False)
+        # Keys of this sweep alone: two sweeps of one system on one cluster never share a task.
+        tag = uuid.uuid4().hex
+        for k, part in enumerate(_chunks(list(enumerate(runs)), size)):
+            parts[f"hauv-sweep-{tag}-{k}"] = part
+        pending = set(parts)
+        futures = [client.submit(_run_chunk, b, part, target, key=key, pure=False) for key, part in parts.items()]
+        result.tasks = len(futures)
+        for fut in as_completed(futures):
+            pending.discard(fut.key)
+            try:
+                rows = fut.result()
+            except Exception as e:  # noqa: BLE001 - any failure of a task is that task's runs' error
+                # A task that failed as a whole (its workers died again and again, the worker
+                # could not unpack the system, a worker without this package): error rows.
+                why = f"task failed: {type(e).__name__}: {e}"
+                if isinstance(e, CommClosedError) or "scheduler-connection-lost" in str(e):
+                    # The connection to the scheduler went (the client cancels what it was
+                    # waiting for).
+                    why = f"lost the Dask scheduler: {type(e).__name__}: {e}"
+                rows = [(i, b"", _error_row(i, a, start, why)) for i, a in parts[fut.key]]
+            collect(rows)
+            fut.release()
+    except (OSError, TimeoutError) as e:
+        # The scheduler was lost (distributed's CommClosedError is an OSError): the runs that did
+        # not come back are error rows, and the summary says so.
+        why = f"lost the Dask scheduler: {type(e).__name__}: {e}"
+        if not parts:
+            parts = {"all": list(enumerate(runs))}
+            pending = {"all"}
+        collect([(i, b"", _error_row(i, a, start, why)) for key in sorted(pending) for i, a in parts[key]])
 
 
 def _error_row(index: int, assignments: list, start: float, error: str) -> dict:
@@ -457,8 +505,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"hauv-sweep: error: {e}", file=sys.stderr)
         return e.exit_code
     except Exception as e:  # noqa: BLE001 - the console script says what went wrong, never a traceback
-        print(f"hauv-sweep: error: {type(e).__name__}: {e}", file=sys.stderr)
-        return 1
+        print(f"hauv-sweep: error: unexpected {type(e).__name__}: {e}", file=sys.stderr)
+        return EXIT_UNEXPECTED
     failed = r.failed
     print(
         f"{len(r.results)} runs in {r.tasks} Dask tasks in {r.wall:.3f} s wall; {len(failed)} failed; "
