@@ -303,6 +303,7 @@ def test_a_lost_scheduler_gives_error_rows_and_the_summary(cluster, tmp_path):
     finally:
         stop_processes([p])
     assert p.returncode == 2, (stdout, stderr)
+    assert "lost the Dask scheduler" in stderr
     rows = summary_rows(out / "summary.csv")
     assert len(rows) == 65, "every run has its row"
     lost = [r for r in rows[1:] if r[4] != "ok"]

@@ -490,6 +490,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     g.add_argument("--progress", dest="progress", action="store_true", default=None, help="show the progress bar")
     g.add_argument("--no-progress", dest="progress", action="store_false", help="hide the progress bar")
     a = p.parse_args(argv)
+    # The sweep reports what the client meets (a lost scheduler, failed tasks) as error rows and
+    # exit codes; the client's own log of it is a traceback a console user does not need.
+    import logging
+
+    with contextlib.suppress(ImportError):
+        import distributed  # noqa: F401 - it sets its loggers' levels when imported
+    for name in ("distributed.client", "distributed.batched"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
     for name in ("workers", "threads_per_worker", "chunk"):
         v = getattr(a, name)
         if v is not None and v < 1:
