@@ -117,6 +117,22 @@ def assert_same_sweep(dask_dir, cosim_dir, n):
     assert without(d, "wall_s") == without(c, "wall_s"), "the same summary but for the wall times"
 
 
+def start_sweep(cluster, out, runs):
+    """hauv-sweep of `runs` seeds of case 1 to 30 s, one run per task, on `cluster`, running."""
+    return subprocess.Popen([str(VENV_BIN / "hauv-sweep"), str(CASE1), "--vary", f"plant.seed=1:{runs}", "--stop", "30",
+                             "--chunk", "1", "--out-dir", str(out), "--scheduler", cluster.address],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+
+
+def wait_for_runs(p, out, n, timeout=120):
+    """Until `n` runs of the sweep `p` have come back into `out` (the sweep still running)."""
+    deadline = time.monotonic() + timeout
+    while len(list(out.glob("run_*.csv"))) < n:
+        assert p.poll() is None, p.communicate()
+        assert time.monotonic() < deadline, "no run came back"
+        time.sleep(0.01)
+
+
 VARY = ["--vary", "plant.seed=1:16", "--vary", "controller.algorithm=1,2"]
 
 
@@ -145,15 +161,9 @@ def test_a_sweep_on_a_cluster_equals_cosim_sweep(cluster, tmp_path):
 
 def test_killing_a_worker_mid_sweep_loses_nothing(cluster, tmp_path):
     out = tmp_path / "dask"
-    args = [str(VENV_BIN / "hauv-sweep"), str(CASE1), "--vary", "plant.seed=1:32", "--stop", "30", "--chunk", "1",
-            "--out-dir", str(out), "--scheduler", cluster.address]
-    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    p = start_sweep(cluster, out, 32)
     try:
-        deadline = time.monotonic() + 120
-        while len(list(out.glob("run_*.csv"))) < 2:
-            assert p.poll() is None, p.communicate()
-            assert time.monotonic() < deadline, "no run came back"
-            time.sleep(0.01)
+        wait_for_runs(p, out, 2)
         victim = cluster.workers[1]
         from distributed import Client
 
@@ -289,15 +299,9 @@ def test_more_bad_arguments_are_clear_errors(tmp_path):
 
 def test_a_lost_scheduler_gives_error_rows_and_the_summary(cluster, tmp_path):
     out = tmp_path / "out"
-    p = subprocess.Popen([str(VENV_BIN / "hauv-sweep"), str(CASE1), "--vary", "plant.seed=1:64", "--stop", "30",
-                          "--chunk", "1", "--out-dir", str(out), "--scheduler", cluster.address],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    p = start_sweep(cluster, out, 64)
     try:
-        deadline = time.monotonic() + 120
-        while len(list(out.glob("run_*.csv"))) < 2:
-            assert p.poll() is None, p.communicate()
-            assert time.monotonic() < deadline, "no run came back"
-            time.sleep(0.01)
+        wait_for_runs(p, out, 2)
         os.kill(cluster.scheduler.pid, signal.SIGKILL)
         stdout, stderr = p.communicate(timeout=120)
     finally:
