@@ -167,3 +167,85 @@ fn write_description<M: Model>(args: &[String]) -> Result<(), String> {
         .map_err(|e| format!("cannot write {}: {e}", html_path.display()))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::tests::{BadUnit, Probe, Twice};
+
+    fn args(a: &[&str]) -> Vec<String> {
+        a.iter().map(|s| (*s).to_owned()).collect()
+    }
+
+    /// A fresh folder under the target directory's temporary space, removed by the test.
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("fmi2-describe-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    #[test]
+    fn the_describe_binary_refuses_bad_arguments_with_its_usage() {
+        let usage = "usage: <describe> OUT_DIR [--date YYYY-MM-DDThh:mm:ssZ]";
+        for bad in [
+            &[][..],
+            &["out", "--date"],
+            &["out", "--when", "x"],
+            &["out", "x"],
+        ] {
+            assert_eq!(
+                write_description::<Probe>(&args(bad)),
+                Err(usage.to_owned()),
+                "{bad:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_describe_binary_writes_the_description_and_the_documentation() {
+        let dir = scratch("ok");
+        let d = dir.to_str().expect("utf-8 path");
+        write_description::<Probe>(&args(&[d, "--date", "2026-12-18T10:00:00Z"])).expect("written");
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("xml");
+        let read = model_description::ModelDescription::from_xml(&xml).expect("valid XML");
+        assert_eq!(
+            read,
+            model_description::<Probe>(Some("2026-12-18T10:00:00Z".into())).expect("md")
+        );
+        let html = std::fs::read_to_string(dir.join("documentation/index.html")).expect("html");
+        assert_eq!(
+            html,
+            documentation_html::<Probe>(Probe::documentation()).expect("html")
+        );
+        write_description::<Probe>(&args(&[d])).expect("written without a date");
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("xml");
+        assert!(!xml.contains("generationDateAndTime"), "{xml}");
+        std::fs::remove_dir_all(&dir).expect("cleaned up");
+    }
+
+    #[test]
+    fn the_describe_binary_reports_what_it_cannot_do() {
+        let dir = scratch("bad");
+        let d = dir.to_str().expect("utf-8 path");
+        let err = write_description::<BadUnit>(&args(&[d])).expect_err("bad unit");
+        assert!(err.starts_with("unit \"furlong\""), "{err}");
+        assert!(!dir.exists(), "nothing written for a bad description");
+        let err = write_description::<Twice>(&args(&[d])).expect_err("bad table");
+        assert_eq!(
+            err,
+            "the variable table has problems:\n  \"a\" is declared twice"
+        );
+        assert!(!dir.exists(), "nothing written for a bad table");
+        // A file where the folder should be.
+        std::fs::write(&dir, b"not a folder").expect("file");
+        let err = write_description::<Probe>(&args(&[d])).expect_err("not a folder");
+        assert!(
+            err.starts_with(&format!(
+                "cannot create {}",
+                dir.join("documentation").display()
+            )),
+            "{err}"
+        );
+        std::fs::remove_file(&dir).expect("cleaned up");
+    }
+}

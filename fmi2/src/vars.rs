@@ -417,3 +417,171 @@ pub fn check_table<V: Variables>() -> Vec<String> {
     }
     problems
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    crate::variable_table! {
+        /// One mistake of every kind `check_table` knows, and a clean variable between them.
+        enum Bad {
+            AboveMax = VarDef::real("above", 1.5).parameter().min(0.0).max(1.0).doc("start above max"),
+            BelowMin = VarDef::real("below", -0.5).parameter().min(0.0).max(1.0).doc("start below min"),
+            Twice = VarDef::real("above", 0.0).input().doc("a name declared twice"),
+            IntOut = VarDef::integer("n", 7).parameter().min(0.0).max(5.0).doc("Integer start above max"),
+            IntUnit = VarDef::integer("k", 0).parameter().unit("m").doc("unit on an Integer"),
+            BoolDisplay = VarDef::boolean("b", false).output().display("deg").doc("display unit on a Boolean"),
+            Undocumented = VarDef::real("u", 0.0).input(),
+            InputFeed = VarDef::real("i", 0.0).input().feedthrough().doc("feedthrough on an input"),
+            Clean = VarDef::real("y", 0.0).output().feedthrough().unit("m").doc("a feedthrough output"),
+        }
+    }
+
+    crate::variable_table! {
+        /// Starts on the bounds, and every type once: nothing to complain about.
+        enum Good {
+            AtMin = VarDef::real("at_min", 0.0).parameter().min(0.0).max(1.0).doc("start on min"),
+            AtMax = VarDef::real("at_max", 1.0).parameter().min(0.0).max(1.0).doc("start on max"),
+            IntAtMax = VarDef::integer("n", 5).parameter().min(0.0).max(5.0).doc("Integer on max"),
+            Flag = VarDef::boolean("flag", true).parameter().doc("a Boolean"),
+            Label = VarDef::string("label", "a\0b").parameter().doc("a String with a NUL"),
+            Speed = VarDef::real("speed", 2.5).input().unit("m/s").doc("a Real input"),
+        }
+    }
+
+    #[test]
+    fn check_table_finds_each_mistake_and_nothing_else() {
+        let mut got = check_table::<Bad>();
+        got.sort();
+        let mut want = vec![
+            "\"above\": start 1.5 is outside [Some(0.0), Some(1.0)]".to_string(),
+            "\"below\": start -0.5 is outside [Some(0.0), Some(1.0)]".to_string(),
+            "\"above\" is declared twice".to_string(),
+            "\"n\": start 7 is outside [Some(0.0), Some(5.0)]".to_string(),
+            "\"k\": only Real variables have units".to_string(),
+            "\"b\": only Real variables have units".to_string(),
+            "\"u\" has no description".to_string(),
+            "\"i\": feedthrough is only meaningful for outputs".to_string(),
+        ];
+        want.sort();
+        assert_eq!(got, want);
+        assert_eq!(check_table::<Good>(), Vec::<String>::new());
+    }
+
+    /// The standard's rules (FMI 2.0 section 4.2.4 and the table of `initial` defaults in 2.2.7),
+    /// written out per kind of variable: (variable, effective initial, settable after
+    /// instantiation, during initialization, between steps).
+    #[test]
+    fn settable_phases_and_default_initial_follow_the_standard() {
+        let constant = VarDef {
+            variability: Variability::Constant,
+            ..VarDef::real("c", 1.0).output()
+        };
+        let approx_local = VarDef {
+            initial: Some(Initial::Approx),
+            ..VarDef::real("guess", 1.0)
+        };
+        let exact_output = VarDef {
+            initial: Some(Initial::Exact),
+            ..VarDef::real("o", 1.0).output()
+        };
+        let independent = VarDef {
+            causality: Causality::Independent,
+            ..VarDef::real("time", 0.0)
+        };
+        let cases = [
+            (VarDef::real("u", 0.0).input(), None, true, true, true),
+            (VarDef::integer("m", 0).input(), None, true, true, true),
+            (
+                VarDef::real("p", 0.0).parameter(),
+                Some(Initial::Exact),
+                true,
+                true,
+                false,
+            ),
+            (
+                VarDef::real("t", 0.0).tunable(),
+                Some(Initial::Exact),
+                true,
+                true,
+                true,
+            ),
+            (
+                VarDef::real("y", 0.0).output(),
+                Some(Initial::Calculated),
+                false,
+                false,
+                false,
+            ),
+            (
+                VarDef::real("l", 0.0),
+                Some(Initial::Calculated),
+                false,
+                false,
+                false,
+            ),
+            (constant, Some(Initial::Exact), false, false, false),
+            (approx_local, Some(Initial::Approx), true, false, false),
+            (exact_output, Some(Initial::Exact), true, true, false),
+            (independent, None, false, false, false),
+        ];
+        for (d, initial, inst, init, step) in cases {
+            assert_eq!(d.effective_initial(), initial, "{}", d.name);
+            assert_eq!(
+                d.settable_in(SetPhase::Instantiated),
+                inst,
+                "{} after instantiation",
+                d.name
+            );
+            assert_eq!(
+                d.settable_in(SetPhase::Initialization),
+                init,
+                "{} in initialization",
+                d.name
+            );
+            assert_eq!(
+                d.settable_in(SetPhase::Stepping),
+                step,
+                "{} between steps",
+                d.name
+            );
+        }
+    }
+
+    #[test]
+    fn values_start_from_the_table_and_keep_each_type_apart() {
+        let mut v = Values::<Good>::from_start();
+        assert_eq!((v.len(), v.is_empty()), (6, false));
+        assert_eq!(v.real(Good::AtMax), 1.0);
+        assert_eq!(v.real(Good::Speed), 2.5);
+        assert_eq!(v.integer(Good::IntAtMax), 5);
+        assert!(v.boolean(Good::Flag));
+        // The interior NUL is replaced, not a truncation point.
+        assert_eq!(v.string(Good::Label), "a\u{fffd}b");
+        assert_eq!(v.real_named("speed"), Some(2.5));
+        assert_eq!(
+            v.real_named("n"),
+            None,
+            "an Integer is not a Real of that name"
+        );
+        assert_eq!(v.real_named("nothing"), None);
+        v.set_real(Good::Speed, -3.0);
+        v.set_integer(Good::IntAtMax, -4);
+        v.set_boolean(Good::Flag, false);
+        v.set_string(Good::Label, "x");
+        assert_eq!(v.real(Good::Speed), -3.0);
+        assert_eq!(v.real(Good::AtMax), 1.0, "setting one Real left the others");
+        assert_eq!(v.integer(Good::IntAtMax), -4);
+        assert!(!v.boolean(Good::Flag));
+        assert_eq!(v.string(Good::Label), "x");
+        assert_eq!(v.real_named("speed"), Some(-3.0));
+    }
+
+    #[test]
+    fn declared_real_gives_unit_and_start_of_reals_only() {
+        assert_eq!(declared_real::<Good>("speed"), Some((Some("m/s"), 2.5)));
+        assert_eq!(declared_real::<Good>("at_min"), Some((None, 0.0)));
+        assert_eq!(declared_real::<Good>("n"), None);
+        assert_eq!(declared_real::<Good>("missing"), None);
+    }
+}
