@@ -58,8 +58,11 @@ def test_c2_observer_converges_and_tracks_the_disturbance(m):
         err, true = m[(case, 1)]["do_err_rms"], m[(case, 1)]["do_true_rms"]
         print(f"case {case}: position-DO RMS error after 2 s {[round(e, 4) for e in err]} m/s², "
               f"true disturbance RMS {[round(t, 3) for t in true]} m/s²")
+        # [PROTO] after 2 s: DO error 0.03-0.04 m/s² against a true RMS of 0.1-0.23 m/s², +-30 %.
+        # The lower bound is the claim's "not exactly zero-error in steady state".
         for e, t in zip(err, true):
-            assert e < 0.5 * t and e < 0.04 * 1.3
+            assert 0.03 * 0.7 < e < 0.04 * 1.3 and e < 0.5 * t
+            assert 0.1 * 0.7 < t < 0.23 * 1.3
 
 
 def test_c3_adaptive_gains_bounded_and_larger_without_observer(m):
@@ -68,7 +71,11 @@ def test_c3_adaptive_gains_bounded_and_larger_without_observer(m):
         print(f"case {case}: final rho_hat with DO {[round(x, 3) for x in with_do]}, without {[round(x, 3) for x in without]}")
         assert all(a < b for a, b in zip(with_do, without))
         assert m[(case, 1)]["rho_max"] < 1.0 and m[(case, 2)]["rho_max"] < 1.0
-    assert max(m[(1, 1)]["rho_final"]) < 0.02 * 1.3 * 1.3
+        # [PROTO] final rho_hat, +-30 %: case 1 about 0.02 with the DO against 0.10-0.25 without;
+        # case 2 0.03-0.05 against 0.11-0.40.
+        (lo_do, hi_do), (lo, hi) = {1: ((0.02, 0.02), (0.10, 0.25)), 2: ((0.03, 0.05), (0.11, 0.40))}[case]
+        assert all(0.7 * lo_do < x < 1.3 * hi_do for x in with_do), (case, with_do)
+        assert all(0.7 * lo < x < 1.3 * hi for x in without), (case, without)
 
 
 def test_c4_learning_rates_peak_early_and_settle(m):
@@ -76,8 +83,11 @@ def test_c4_learning_rates_peak_early_and_settle(m):
         r = m[(case, 1)]
         print(f"case {case}: learning-rate peak {r['eta_peak']:.2f} at t = {r['eta_peak_time']:.2f} s, "
               f"mean after 10 s {r['eta_mean_after10']:.4f}")
-        assert r["eta_peak_time"] < 2.0 and r["eta_peak"] > 0.3
-        assert r["eta_mean_after10"] < 0.03 * 1.3
+        assert r["eta_peak_time"] < 2.0 and r["eta_mean_after10"] < 0.03 * 1.3
+        # [PROTO], +-30 %: case 1 peak about 0.8 at t about 0.4 s; case 2 0.5-0.7 at t about 0 (the
+        # first 0.1 s).
+        (lo, hi), (t_lo, t_hi) = {1: ((0.8, 0.8), (0.4 * 0.7, 0.4 * 1.3)), 2: ((0.5, 0.7), (0.0, 0.1))}[case]
+        assert 0.7 * lo < r["eta_peak"] < 1.3 * hi and t_lo <= r["eta_peak_time"] <= t_hi
 
 
 def test_c4_the_learning_rates_make_the_initial_transient_faster(runs, plant_fmu, controller_fmu):
@@ -102,13 +112,21 @@ def test_c5_thrust_underwater_well_below_air(m):
         print(f"case {case}: mean thrust underwater {r['thrust_under']:.2f} N, in air {r['thrust_air']:.2f} N")
         assert r["thrust_under"] < 0.15 * r["thrust_air"]
     assert abs(m[(1, 1)]["thrust_under"] - 1.8) < 0.3 * 1.8 and abs(m[(1, 1)]["thrust_air"] - 25.5) < 0.3 * 25.5
+    # Buoyancy compensation is the plant's, not the controller's: every controller shows it.
+    for (case, alg), r in m.items():
+        assert r["thrust_under"] < 0.15 * r["thrust_air"], (case, alg)
 
 
 def test_c6_tilt_large_underwater_small_in_air(m):
     for case, proto in [(1, 50.0), (2, 27.0)]:
         r = m[(case, 1)]
         print(f"case {case}: peak tilt underwater {r['tilt_under_deg']:.1f} deg, in air {r['tilt_air_deg']:.1f} deg")
-        assert abs(r["tilt_under_deg"] - proto) < 0.3 * proto and r["tilt_air_deg"] < 2.6 * 1.3
+        assert abs(r["tilt_under_deg"] - proto) < 0.3 * proto
+        # [PROTO] in air about 2.5 deg (case 1) and 2.6 deg (case 2), +-30 %.
+        air = {1: 2.5, 2: 2.6}[case]
+        assert abs(r["tilt_air_deg"] - air) < 0.3 * air
+    for (case, alg), r in m.items():
+        assert r["tilt_under_deg"] > 5 * r["tilt_air_deg"], (case, alg, r["tilt_under_deg"], r["tilt_air_deg"])
 
 
 def test_c7_attitude_error_small_and_smaller_than_baseline(m):
