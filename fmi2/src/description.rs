@@ -387,7 +387,7 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> Result<String, String> 
 pub(crate) mod tests {
     use super::*;
     use crate::{Logger, StepError, Values, VarDef};
-    use md::{Causality as C, Initial, VariableKind as K};
+    use md::{Causality as C, VariableKind as K};
 
     /// A model for the writer's tests, with the variable table given and `$name` as identifier.
     macro_rules! probe_model {
