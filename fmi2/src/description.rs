@@ -392,6 +392,9 @@ pub(crate) mod tests {
     /// A model for the writer's tests, with the variable table given and `$name` as identifier.
     macro_rules! probe_model {
         ($model:ident, $var:ident, $name:literal, { $($variant:ident = $def:expr),* $(,)? }) => {
+            probe_model!($model, $var, $name, { $($variant = $def),* }, {});
+        };
+        ($model:ident, $var:ident, $name:literal, { $($variant:ident = $def:expr),* $(,)? }, { $($doc:tt)* }) => {
             crate::variable_table! {
                 /// The probe's variables.
                 pub(crate) enum $var { $($variant = $def),* }
@@ -420,9 +423,7 @@ pub(crate) mod tests {
                 fn do_step(&mut self, _: &mut Values<$var>, _: f64, _: f64, _: &Logger) -> Result<(), StepError> {
                     Ok(())
                 }
-                fn documentation() -> &'static str {
-                    "<p>extra <b>HTML</b></p>"
-                }
+                $($doc)*
             }
         };
     }
@@ -438,6 +439,10 @@ pub(crate) mod tests {
         Steps = VarDef::integer("steps", 0).output().doc("an Integer output"),
         On = VarDef::boolean("on", true).tunable().doc("a Boolean"),
         Label = VarDef::string("label", "hi").parameter().doc("a String"),
+    }, {
+        fn documentation() -> &'static str {
+            "<p>extra <b>HTML</b></p>"
+        }
     });
     probe_model!(Unitless, UVar, "Unitless", {
         X = VarDef::real("x", 0.0).input().doc("no unit"),
@@ -745,6 +750,9 @@ pub(crate) mod tests {
         assert!(html.contains("<td><code>label</code></td><td>9</td><td>String</td><td>Parameter</td><td>Fixed</td><td></td><td>hi</td>"));
         assert_eq!(html.matches("<tr><td><code>").count(), 10);
         assert!(documentation_html::<BadUnit>("").is_err());
+        // A model that does not say otherwise adds no documentation and defers no output.
+        assert_eq!(Unitless::documentation(), "");
+        assert!(!Unitless::is_deferred(UVar::X) && !Unitless::is_deferred(UVar::Y));
     }
 
     #[test]
@@ -759,6 +767,69 @@ pub(crate) mod tests {
         assert_eq!(parse_unit("s-1"), Some([0, 0, -1, 0, 0, 0, 0, 0]));
         assert_eq!(parse_unit("furlong"), None);
         assert_eq!(parse_unit("m.x"), None);
+    }
+
+    /// Every symbol of the grammar, with its SI exponents written out from the SI brochure
+    /// (kg, m, s, A, K, mol, cd, rad).
+    #[test]
+    fn every_unit_symbol_has_its_si_exponents() {
+        let table: [(&str, [i32; 8]); 14] = [
+            ("kg", [1, 0, 0, 0, 0, 0, 0, 0]),
+            ("m", [0, 1, 0, 0, 0, 0, 0, 0]),
+            ("s", [0, 0, 1, 0, 0, 0, 0, 0]),
+            ("A", [0, 0, 0, 1, 0, 0, 0, 0]),
+            ("K", [0, 0, 0, 0, 1, 0, 0, 0]),
+            ("mol", [0, 0, 0, 0, 0, 1, 0, 0]),
+            ("cd", [0, 0, 0, 0, 0, 0, 1, 0]),
+            ("rad", [0, 0, 0, 0, 0, 0, 0, 1]),
+            ("N", [1, 1, -2, 0, 0, 0, 0, 0]),
+            ("J", [1, 2, -2, 0, 0, 0, 0, 0]),
+            ("W", [1, 2, -3, 0, 0, 0, 0, 0]),
+            ("Pa", [1, -1, -2, 0, 0, 0, 0, 0]),
+            ("Hz", [0, 0, -1, 0, 0, 0, 0, 0]),
+            ("1", [0; 8]),
+        ];
+        for (sym, e) in table {
+            assert_eq!(parse_unit(sym), Some(e), "{sym}");
+        }
+        // Derived: W = J/s, Pa = N/m2, Hz.s = 1.
+        assert_eq!(parse_unit("J/s"), parse_unit("W"));
+        assert_eq!(parse_unit("N/m2"), parse_unit("Pa"));
+        assert_eq!(parse_unit("Hz.s"), Some([0; 8]));
+        for bad in ["", "2", "-1", "m/", "m..s", "g", "m2x"] {
+            assert_eq!(parse_unit(bad), None, "{bad:?}");
+        }
+    }
+
+    /// Every day from 1970 to 2500 against a calendar walked one day at a time (Gregorian leap
+    /// years), and the time of day within one.
+    #[test]
+    fn every_day_is_the_walked_calendars() {
+        let leap = |y: i64| (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+        let (mut y, mut m, mut d) = (1970i64, 1i64, 1i64);
+        let mut day = 0u64;
+        while y <= 2500 {
+            let want = format!("{y:04}-{m:02}-{d:02}T00:00:00Z");
+            assert_eq!(xs_date_time(day * 86_400), want, "day {day}");
+            let len = match m {
+                2 if leap(y) => 29,
+                2 => 28,
+                4 | 6 | 9 | 11 => 30,
+                _ => 31,
+            };
+            d += 1;
+            if d > len {
+                d = 1;
+                m += 1;
+                if m > 12 {
+                    m = 1;
+                    y += 1;
+                }
+            }
+            day += 1;
+        }
+        assert_eq!(xs_date_time(86_399), "1970-01-01T23:59:59Z");
+        assert_eq!(xs_date_time(3_661), "1970-01-01T01:01:01Z");
     }
 
     #[test]

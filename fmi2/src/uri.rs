@@ -141,6 +141,13 @@ mod tests {
     fn refuses_what_is_not_a_local_file() {
         assert!(resource_path("http://host/x").is_err());
         assert!(resource_path("file://server/share").is_err());
+        // A two-letter host is a host, not a drive; a drive as host is "X:" alone or "X:/...".
+        assert_eq!(
+            resource_path("file://ab/x"),
+            Err("resource location \"file://ab/x\" names the remote host \"ab\"".into())
+        );
+        assert!(resource_path("file://C:x/y").is_err());
+        assert_eq!(resource_path("file://C:"), resource_path("file:///C:"));
         assert!(resource_path("file:relative/x").is_err());
         assert!(resource_path("file:///bad%2").is_err());
         assert!(resource_path("file:///bad%zz").is_err());

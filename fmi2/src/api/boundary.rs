@@ -37,6 +37,16 @@ pub(super) fn install_panic_hook() {
     });
 }
 
+/// The log category of a failed call's message, by the status it returns.
+fn category_of(s: Status) -> Category {
+    match s {
+        Status::Discard => Category::Discard,
+        Status::Warning => Category::Warning,
+        Status::Fatal => Category::Fatal,
+        _ => Category::Error,
+    }
+}
+
 pub(super) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         (*s).to_owned()
@@ -87,13 +97,8 @@ pub(super) fn with_instance<M: Model>(
     let status = match outcome {
         Ok(Ok(s)) => s,
         Ok(Err(Fail(s, msg))) => {
-            let cat = match s {
-                Status::Discard => Category::Discard,
-                Status::Warning => Category::Warning,
-                Status::Fatal => Category::Fatal,
-                _ => Category::Error,
-            };
-            inst.log.log(s, cat, &format!("{}: {msg}", f.c_name()));
+            inst.log
+                .log(s, category_of(s), &format!("{}: {msg}", f.c_name()));
             s
         }
         Err(p) => {
@@ -238,4 +243,28 @@ pub(super) unsafe fn host_write<T>(p: *mut T, what: &str, value: T) -> Result<()
     // SAFETY: non-null, and the caller guarantees a writable `T`.
     unsafe { p.write(value) };
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failure_is_logged_in_the_category_of_its_status() {
+        assert_eq!(category_of(Status::Discard), Category::Discard);
+        assert_eq!(category_of(Status::Warning), Category::Warning);
+        assert_eq!(category_of(Status::Fatal), Category::Fatal);
+        assert_eq!(category_of(Status::Error), Category::Error);
+    }
+
+    #[test]
+    fn a_panic_message_is_its_text_whatever_its_type() {
+        let p = std::panic::catch_unwind(|| panic!("plain text")).expect_err("panicked");
+        assert_eq!(panic_message(&*p), "plain text");
+        let n = 3;
+        let p = std::panic::catch_unwind(|| panic!("formatted {n}")).expect_err("panicked");
+        assert_eq!(panic_message(&*p), "formatted 3");
+        let p = std::panic::catch_unwind(|| std::panic::panic_any(42_u8)).expect_err("panicked");
+        assert_eq!(panic_message(&*p), "unknown panic payload");
+    }
 }

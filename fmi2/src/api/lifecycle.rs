@@ -317,3 +317,25 @@ pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
         Ok(Status::Ok)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::tests::{Probe, Unitless};
+
+    /// Two model types in one process (a test binary): each gets its own GUID from the cache,
+    /// the first call and every later one.
+    #[test]
+    fn the_guid_cache_keeps_each_model_apart() {
+        let want = |g: String| -> [u8; 38] { g.as_bytes().try_into().expect("38 bytes") };
+        let (p, u) = (
+            want(crate::description::guid::<Probe>().expect("guid")),
+            want(crate::description::guid::<Unitless>().expect("guid")),
+        );
+        assert_ne!(p, u);
+        for _ in 0..2 {
+            assert_eq!(cached_guid::<Probe>(), Some(p));
+            assert_eq!(cached_guid::<Unitless>(), Some(u));
+        }
+    }
+}

@@ -283,3 +283,66 @@ impl<M: Model> Instance<M> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::tests::{UVar, Unitless};
+
+    #[test]
+    fn an_instance_keeps_the_resource_folder_it_was_given() {
+        let log = || Logger::new(None, std::ptr::null_mut(), "resources", false);
+        let dir = std::path::PathBuf::from("/some/fmu/resources");
+        let inst = Instance::<Unitless>::fresh(log(), String::new(), Some(dir.clone()));
+        assert_eq!(inst.resource_dir(), Some(dir.as_path()));
+        assert_eq!(
+            Instance::<Unitless>::fresh(log(), String::new(), None).resource_dir(),
+            None
+        );
+    }
+
+    /// The finiteness check on a table of Reals only (no 0.0 slots of other types to lean on):
+    /// every count of non-finite values, including an even one, is found and named.
+    #[test]
+    fn check_finite_finds_any_number_of_non_finite_reals() {
+        let log = Logger::new(None, std::ptr::null_mut(), "finite", false);
+        let mut inst = Instance::<Unitless>::fresh(log, String::new(), None);
+        let (x, y) = (UVar::X.vr() as usize, UVar::Y.vr() as usize);
+        let check = |inst: &Instance<Unitless>| {
+            inst.check_finite(|| "the test".into())
+                .map_err(|Fail(_, m)| m)
+        };
+        inst.cur.values.reals[x] = 1.5;
+        inst.cur.values.reals[y] = -2.0;
+        assert_eq!(check(&inst), Ok(()));
+        for (bad_x, bad_y, named) in [
+            (1.5, f64::NAN, "\"y\" = NaN"),
+            (f64::INFINITY, -2.0, "\"x\" = inf"),
+            (f64::NAN, f64::NAN, "\"x\" = NaN"),
+            (f64::NEG_INFINITY, f64::INFINITY, "\"x\" = -inf"),
+        ] {
+            inst.cur.values.reals[x] = bad_x;
+            inst.cur.values.reals[y] = bad_y;
+            let e = check(&inst).expect_err("not finite");
+            assert!(e.starts_with(&format!("the test gives {named}")), "{e}");
+        }
+    }
+
+    /// The three bounds of the tolerance, each where it is the one that holds; the expected values
+    /// are worked out by hand from the rule (ulp(1e9) = 2^-23, ulp(5) = 2^-50).
+    #[test]
+    fn the_time_tolerance_is_relative_capped_by_the_step_and_floored_by_the_ulp() {
+        // Relative: 1e-9 of max(1, |t|).
+        assert_eq!(time_tolerance(0.0, 0.002), 1e-9);
+        assert_eq!(time_tolerance(0.5, 1.0), 1e-9);
+        assert_eq!(time_tolerance(-5.0, 1.0), 5e-9);
+        assert_eq!(time_tolerance(2.0, 10.0), 2e-9);
+        // Capped at a thousandth of the step: at t = 1e9 the relative bound alone would be 1 s.
+        assert_eq!(time_tolerance(1e9, 0.002), 2e-6);
+        assert_eq!(time_tolerance(-1e9, 0.002), 2e-6);
+        // Floored at four ulps of t: with a 1 µs step at t = 1e9 the cap would be 1e-9 s, below
+        // what a host adding up its steps in floating point can hit.
+        assert_eq!(time_tolerance(1e9, 1e-6), 4.0 * 2f64.powi(-23));
+        assert_eq!(time_tolerance(5.0, 1e-12), 4.0 * 2f64.powi(-50));
+    }
+}

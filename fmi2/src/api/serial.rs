@@ -143,3 +143,141 @@ pub(super) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, 
     })?;
     Ok(snap)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::Instance;
+    use crate::description::tests::{PVar, Probe};
+    use std::ffi::CString;
+
+    const GUID: &str = "{probe}";
+
+    /// A state the probe could be in after a few steps.
+    fn stepping() -> Snapshot<Probe> {
+        let mut s = Instance::<Probe>::initial_snapshot();
+        s.state = State::StepComplete;
+        (s.start_time, s.last_successful_time, s.time, s.stop_time) = (1.0, 2.0, 2.0, Some(5.0));
+        s
+    }
+
+    fn decoded(s: &Snapshot<Probe>) -> Result<(), String> {
+        let bytes = encode(GUID, s).map_err(|Fail(_, m)| m)?;
+        decode::<Probe>(GUID, &bytes)
+            .map(|_| ())
+            .map_err(|Fail(_, m)| m)
+    }
+
+    #[test]
+    fn a_state_the_fmu_could_be_in_comes_back_whole() {
+        let mut s = stepping();
+        s.values.reals[PVar::K.vr() as usize] = 10.0; // on its maximum
+        s.values.integers[PVar::Count.vr() as usize] = 9; // on its maximum
+        s.values.strings[PVar::Label.vr() as usize] = CString::new("kept").unwrap_or_default();
+        let bytes = encode(GUID, &s).map_err(|Fail(_, m)| m).expect("encoded");
+        let back = decode::<Probe>(GUID, &bytes)
+            .map_err(|Fail(_, m)| m)
+            .expect("decoded");
+        assert_eq!(back.values, s.values);
+        assert_eq!(
+            encode(GUID, &back)
+                .map_err(|Fail(_, m)| m)
+                .expect("encoded again"),
+            bytes
+        );
+        // Before initialization ends the clock is not checked, only the stop.
+        let mut early = Instance::<Probe>::initial_snapshot();
+        (
+            early.start_time,
+            early.last_successful_time,
+            early.time,
+            early.stop_time,
+        ) = (3.0, 0.0, 1.0, Some(3.0));
+        assert_eq!(
+            decoded(&early),
+            Ok(()),
+            "a stop equal to the start is a valid stop"
+        );
+    }
+
+    #[test]
+    fn every_array_must_have_one_entry_per_variable() {
+        for which in 0..4 {
+            let mut s = stepping();
+            match which {
+                0 => drop(s.values.reals.pop()),
+                1 => drop(s.values.integers.pop()),
+                2 => drop(s.values.booleans.pop()),
+                _ => drop(s.values.strings.pop()),
+            }
+            let e = decoded(&s).expect_err("short array");
+            assert!(
+                e.starts_with("serialized state holds ") && e.ends_with("this FMU has 10"),
+                "{which}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn times_must_be_in_the_order_the_clock_makes_them() {
+        let cases: [(f64, f64, f64, Option<f64>, bool); 6] = [
+            // start, last successful, now, stop, accepted
+            (1.0, 2.0, 2.0, Some(5.0), true),
+            (1.0, 1.0, 1.0, None, true),
+            (3.0, 2.0, 4.0, None, false), // last successful before the start
+            (1.0, 3.0, 2.0, None, false), // last successful after now
+            (1.0, 2.0, 2.0, Some(0.5), false), // stop before the start
+            (1.0, 1.0, 1.0, Some(1.0), true), // stop on the start
+        ];
+        for (start, last, now, stop, ok) in cases {
+            let mut s = stepping();
+            (s.start_time, s.last_successful_time, s.time, s.stop_time) = (start, last, now, stop);
+            let got = decoded(&s);
+            assert_eq!(got.is_ok(), ok, "{start} {last} {now} {stop:?}: {got:?}");
+            if !ok {
+                assert!(
+                    got.unwrap_err()
+                        .starts_with("serialized state holds times out of order")
+                );
+            }
+        }
+        let mut s = stepping();
+        s.stop_time = Some(0.5);
+        s.state = State::Instantiated;
+        assert!(decoded(&s).is_err(), "the stop is checked in every state");
+    }
+
+    #[test]
+    fn values_outside_their_bounds_are_refused_for_reals_and_integers() {
+        let mut s = stepping();
+        s.values.reals[PVar::K.vr() as usize] = 10.5;
+        assert_eq!(
+            decoded(&s),
+            Err("serialized state holds \"k\" = 10.5, outside [Some(0.0), Some(10.0)]".into())
+        );
+        let mut s = stepping();
+        s.values.reals[PVar::K.vr() as usize] = -0.5;
+        assert!(decoded(&s).is_err());
+        let mut s = stepping();
+        s.values.integers[PVar::Count.vr() as usize] = 10;
+        assert_eq!(
+            decoded(&s),
+            Err("serialized state holds \"count\" = 10, outside [Some(1.0), Some(9.0)]".into())
+        );
+        let mut s = stepping();
+        s.values.reals[PVar::Gain.vr() as usize] = f64::NAN;
+        assert_eq!(
+            decoded(&s),
+            Err("serialized state holds a non-finite value for \"gain\"".into())
+        );
+        for state in [State::Fatal, State::StepInProgress, State::StepCanceled] {
+            let mut s = stepping();
+            s.state = state;
+            assert!(
+                decoded(&s)
+                    .expect_err("no saved state is in it")
+                    .contains("which no saved state can be in")
+            );
+        }
+    }
+}

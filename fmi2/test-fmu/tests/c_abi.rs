@@ -320,7 +320,8 @@ fn fault_outcomes_have_the_right_status() {
     assert!(
         i.log()
             .iter()
-            .any(|m| m.contains("panic") && m.contains("fmi2DoStep")),
+            .any(|m| m.contains("fault injection: panic requested at t = ")
+                && m.contains("fmi2DoStep")),
         "{:?}",
         i.log()
     );
@@ -744,6 +745,20 @@ fn logging_honours_loggingon_and_categories() {
     let n = j.log().len();
     j.step(0.0, 0.1);
     assert!(j.log().len() > n);
+    // Logging on with another category only: the calls are not logged.
+    let k = Inst::new(&f, "logging3");
+    k.init();
+    // SAFETY: valid arguments.
+    unsafe {
+        assert_eq!((f.fmi2SetDebugLogging)(k.c, 0, 0, null()), OK);
+        assert_eq!(
+            (f.fmi2SetDebugLogging)(k.c, 1, 1, [c"logStatusWarning".as_ptr()].as_ptr()),
+            OK
+        );
+    }
+    let n = k.log().len();
+    k.step(0.0, 0.1);
+    assert_eq!(k.log().len(), n, "logCalls is off: {:?}", k.log());
 }
 
 #[test]
@@ -779,4 +794,142 @@ fn strings_are_copied_and_reset_restores_start_values() {
     assert_eq!(unsafe { (f.fmi2Reset)(i.c) }, OK);
     i.init();
     assert_eq!(i.get_reals(&[X]).1, vec![1.0]);
+}
+
+/// Every getter and setter refuses a value reference of another type, before it reads or writes
+/// anything, and says which variable and which type: one case per function and wrong type (each
+/// on a fresh instance, since an fmi2Error leaves the instance in the error state).
+#[test]
+fn every_getter_and_setter_refuses_a_variable_of_another_type() {
+    const DAMPING_ON: u32 = 11;
+    let f = fmu();
+    // (variable, its name) of each type: Real, Integer, Boolean, String.
+    let of_type = [
+        (FORCE, "force"),
+        (FAULT, "fault"),
+        (DAMPING_ON, "damping_on"),
+        (LABEL, "label"),
+    ];
+    let type_names = ["Real", "Integer", "Boolean", "String"];
+    for (t, want) in type_names.iter().enumerate() {
+        for (u, &(vr, name)) in of_type.iter().enumerate() {
+            for setter in [false, true] {
+                let i = Inst::new(&f, "types");
+                i.init();
+                let vrs = [vr];
+                let mut real = [0.0];
+                let mut int = [0];
+                let mut boolean = [0];
+                let mut string: [sys::fmi2String; 1] = [null()];
+                let text = CString::new("x").unwrap();
+                // SAFETY: one-element arrays for one value reference; the instance is live.
+                let status = unsafe {
+                    match (t, setter) {
+                        (0, false) => (f.fmi2GetReal)(i.c, vrs.as_ptr(), 1, real.as_mut_ptr()),
+                        (0, true) => (f.fmi2SetReal)(i.c, vrs.as_ptr(), 1, [1.0].as_ptr()),
+                        (1, false) => (f.fmi2GetInteger)(i.c, vrs.as_ptr(), 1, int.as_mut_ptr()),
+                        (1, true) => (f.fmi2SetInteger)(i.c, vrs.as_ptr(), 1, [1].as_ptr()),
+                        (2, false) => {
+                            (f.fmi2GetBoolean)(i.c, vrs.as_ptr(), 1, boolean.as_mut_ptr())
+                        }
+                        (2, true) => (f.fmi2SetBoolean)(i.c, vrs.as_ptr(), 1, [1].as_ptr()),
+                        (_, false) => (f.fmi2GetString)(i.c, vrs.as_ptr(), 1, string.as_mut_ptr()),
+                        (_, true) => {
+                            (f.fmi2SetString)(i.c, vrs.as_ptr(), 1, [text.as_ptr()].as_ptr())
+                        }
+                    }
+                };
+                let what = format!(
+                    "{name} through fmi2{}{want}",
+                    if setter { "Set" } else { "Get" }
+                );
+                if u == t {
+                    assert_eq!(status, OK, "{what}: its own type");
+                    continue;
+                }
+                assert_eq!(status, ERROR, "{what}");
+                let expected = format!("value reference {vr} (\"{name}\") is not of type {want}");
+                assert!(i.last_log().contains(&expected), "{what}: {:?}", i.log());
+                assert_eq!(
+                    (real, int, boolean),
+                    ([0.0], [0], [0]),
+                    "{what}: nothing written"
+                );
+                assert!(string[0].is_null(), "{what}: nothing written");
+            }
+        }
+    }
+}
+
+/// A bound is inclusive: a value on its minimum or maximum is accepted, one just beyond is not.
+#[test]
+fn values_on_their_bounds_are_accepted() {
+    const X0: u32 = 8;
+    let f = fmu();
+    let i = Inst::new(&f, "bounds");
+    assert_eq!(
+        i.set_reals(&[MASS, C, X0], &[1e-9, 0.0, 1e6]),
+        OK,
+        "{:?}",
+        i.log()
+    );
+    assert_eq!(i.set_ints(&[SUBSTEPS], &[100_000]), OK, "{:?}", i.log());
+    assert_eq!(i.set_ints(&[SUBSTEPS], &[1]), OK, "{:?}", i.log());
+    let j = Inst::new(&f, "beyond");
+    assert_eq!(j.set_reals(&[X0], &[1e6 * (1.0 + f64::EPSILON)]), ERROR);
+    assert!(
+        j.last_log().contains("is above its maximum"),
+        "{:?}",
+        j.log()
+    );
+}
+
+/// fmi2GetFMUstate into a state the host got before from the same instance overwrites it
+/// (FMI 2.0 section 2.1.8); a pointer that is not one of its states is refused.
+#[test]
+fn a_state_can_be_taken_again_into_the_same_pointer() {
+    let f = fmu();
+    let i = Inst::new(&f, "reuse");
+    i.init();
+    let mut st: sys::fmi2FMUstate = null_mut();
+    // SAFETY: valid out pointer.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut st) }, OK);
+    let first = st;
+    let later = run_to(&i, 0.0, 0.5, 0.1);
+    // SAFETY: `st` is a state of this instance, handed back to be overwritten.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut st) }, OK);
+    assert_eq!(st, first, "the same state, overwritten");
+    run_to(&i, 0.5, 1.0, 0.1);
+    // SAFETY: state of this instance.
+    assert_eq!(unsafe { (f.fmi2SetFMUstate)(i.c, st) }, OK);
+    let (_, x) = i.get_reals(&[X]);
+    assert_eq!(
+        x[0].to_bits(),
+        later[later.len() - 2],
+        "back at t = 0.5 (x of the last step)"
+    );
+    let mut foreign: sys::fmi2FMUstate = (&mut 0u64 as *mut u64).cast();
+    // SAFETY: a pointer that is not a state of this instance, refused before it is read.
+    assert_eq!(unsafe { (f.fmi2GetFMUstate)(i.c, &mut foreign) }, ERROR);
+    assert!(
+        i.last_log()
+            .contains("neither null nor a state of this instance"),
+        "{:?}",
+        i.log()
+    );
+    // SAFETY: state of this instance, freed once.
+    assert_eq!(unsafe { (f.fmi2FreeFMUstate)(i.c, &mut st) }, OK);
+}
+
+/// Handles carry a tag in their high bits: the same number without its tag is not an instance.
+#[test]
+fn a_handle_without_its_tag_is_not_an_instance() {
+    let f = fmu();
+    let i = Inst::new(&f, "tagged");
+    i.init();
+    let untagged = ((i.c as usize) & ((1usize << (usize::BITS - 16)) - 1)) as sys::fmi2Component;
+    assert_ne!(untagged, i.c, "the handle has a tag");
+    // SAFETY: a number that is not a live handle: refused by the registry, never dereferenced.
+    assert_eq!(unsafe { (f.fmi2DoStep)(untagged, 0.0, 0.1, 1) }, ERROR);
+    assert_eq!(i.step(0.0, 0.1), OK);
 }
