@@ -822,6 +822,62 @@ mod tests {
             "only {checked} samples with a sizeable estimate"
         );
     }
+
+    /// The check of a restored state: a reachable state passes, one non-finite number or one
+    /// gain out of its domain does not.
+    #[test]
+    fn check_refuses_a_non_finite_number_and_a_gain_out_of_its_domain() {
+        let fresh = || Controller::new(Algorithm::Proposed, Gains::default(), Nominal::default());
+        assert_eq!(fresh().check(), Ok(()));
+        let mut c = fresh();
+        c.d_hat_p.y = f64::NAN;
+        assert_eq!(c.check(), Err(StateError::NonFinite));
+        let mut c = fresh();
+        c.w_hat.z = f64::INFINITY;
+        assert_eq!(c.check(), Err(StateError::NonFinite));
+        let mut c = fresh();
+        c.gains.gamma = 1.5;
+        assert!(
+            matches!(c.check(), Err(StateError::Gains(_))),
+            "{:?}",
+            c.check()
+        );
+    }
+
+    /// The baseline differentiates the desired quaternion: a yaw reference through ±π flips the
+    /// quaternion's sign in one step. The commands must be those of the same turn anywhere else
+    /// (the problem is symmetric about the vertical: body-frame torques are equal).
+    #[test]
+    fn a_desired_quaternion_that_changes_sign_commands_what_the_same_turn_does_elsewhere() {
+        let p = Vector3::new(0.0, 0.0, 5.0);
+        let turn = |before: f64, after: f64| {
+            let mut c = Controller::new(Algorithm::Baseline, Gains::default(), Nominal::default());
+            let m = |yaw: f64| Measurement {
+                p,
+                v: Vector3::zeros(),
+                q: euler2q(0.0, 0.0, yaw),
+                w: Vector3::zeros(),
+            };
+            c.step(&m(before), &Reference::hold(p, before), 0.0, 0.002);
+            c.step(&m(after), &Reference::hold(p, after), 0.002, 0.002)
+                .torque
+        };
+        let pi = std::f64::consts::PI;
+        assert!(
+            euler2q(0.0, 0.0, pi - 0.001).dot(&euler2q(0.0, 0.0, -pi + 0.001)) < 0.0,
+            "the test crosses the sign"
+        );
+        let across = turn(pi - 0.001, -pi + 0.001);
+        let elsewhere = turn(1.0 - 0.001, 1.0 + 0.001);
+        assert!(
+            elsewhere.z.abs() > 1e-6,
+            "the turn commands a yaw torque: {elsewhere:?}"
+        );
+        assert!(
+            (across - elsewhere).norm() < 1e-6 * elsewhere.norm(),
+            "{across:?} vs {elsewhere:?}"
+        );
+    }
 }
 
 /// Why a controller state (a restored FMU state) is not one the controller could have reached.

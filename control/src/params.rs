@@ -406,3 +406,31 @@ pub fn validate(g: &Gains) -> Result<(), InvalidParameter> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A positive gain must be above zero: zero, a negative value and NaN are refused by name.
+    #[test]
+    fn a_positive_gain_of_zero_is_refused_by_name() {
+        assert_eq!(validate(&Gains::default()), Ok(()));
+        for bad in [0.0, -1e-12, f64::NAN, f64::INFINITY] {
+            let g = Gains {
+                l1: bad,
+                ..Gains::default()
+            };
+            let e = validate(&g).expect_err("refused");
+            assert_eq!(
+                (e.name.as_str(), e.rule.as_str()),
+                ("l1", "must be positive"),
+                "{bad}"
+            );
+        }
+        let g = Gains {
+            tau_f: 1e-300,
+            ..Gains::default()
+        };
+        assert_eq!(validate(&g), Ok(()), "any positive value is accepted");
+    }
+}

@@ -126,3 +126,21 @@ fn an_external_spiral_with_feed_forward_tracks_as_trajectory_1_does() {
     );
     assert!(external.rms <= 1.05 * rms, "{} vs {rms}", external.rms);
 }
+
+/// The guided circles start on their path, at rest, so that the comparison of feed-forward
+/// against none is not one of two start-up transients; both circles are the same path.
+#[test]
+fn the_circles_start_on_their_path() {
+    let circles: Vec<&Spec> = SCENARIOS
+        .iter()
+        .filter(|s| matches!(s.reference, control::scenarios::Path::Circle { .. }))
+        .collect();
+    assert_eq!(circles.len(), 2);
+    for s in &circles {
+        let start = s.reference.at(0.0).p;
+        assert_eq!([start.x, start.y, start.z], s.p0, "{}", s.name);
+        assert!(s.p0[2] < -1.0, "{} is a path underwater", s.name);
+    }
+    let [a, b] = [circles[0], circles[1]];
+    assert_eq!((a.p0, a.stop, a.settle), (b.p0, b.stop, b.settle));
+}
