@@ -432,5 +432,21 @@ mod tests {
             ..Gains::default()
         };
         assert_eq!(validate(&g), Ok(()), "any positive value is accepted");
+        // Tilt limits lie in (0, 1.5) rad, both ends open.
+        for (bad, ok) in [(1.5, 1.499), (0.0, 1e-9)] {
+            let g = Gains {
+                tilt_max_water: bad,
+                ..Gains::default()
+            };
+            assert_eq!(
+                validate(&g).map_err(|e| e.name),
+                Err("tilt_max_water".to_owned())
+            );
+            let g = Gains {
+                tilt_max_water: ok,
+                ..Gains::default()
+            };
+            assert_eq!(validate(&g), Ok(()), "{ok}");
+        }
     }
 }

@@ -299,3 +299,93 @@ pub fn metrics(spec: &Spec, samples: &[Sample]) -> Metrics {
     m.rms = (sum / n.max(1) as f64).sqrt();
     m
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::Command;
+    use dynamics::State;
+
+    /// The metrics of a hand-made record, worked out by hand: samples every 0.5 s, the reference
+    /// a hold at the origin, errors counted from 2 s.
+    #[test]
+    fn metrics_add_up_durations_stretches_and_errors_as_written() {
+        let spec = Spec {
+            name: "hand-made",
+            p0: [0.0; 3],
+            reference: Path::Hold([0.0; 3]),
+            stop: 3.0,
+            settle: 2.0,
+        };
+        // (t, error along x, saturated, force limited, roll)
+        let rows = [
+            (0.0, 2.0, true, true, 0.0),
+            (0.5, 1.0, false, true, 0.0),
+            (1.0, 0.5, true, false, 0.0),
+            (1.5, 0.5, true, false, 30f64.to_radians()),
+            (2.0, 0.3, false, true, 0.0),
+            (2.5, 0.4, true, false, 0.0),
+            (3.0, 0.0, false, true, 0.0),
+        ];
+        let samples: Vec<Sample> = rows
+            .iter()
+            .map(|&(t, ex, saturated, force_limited, roll)| Sample {
+                t,
+                state: State::at_rest(Vector3::new(ex, 0.0, 0.0), Vector3::new(roll, 0.0, 0.0)),
+                cmd: Command {
+                    saturated,
+                    force_limited,
+                    ..Command::default()
+                },
+            })
+            .collect();
+        let m = metrics(&spec, &samples);
+        // After 1 s: saturated over [1, 2) and [2.5, 3): 1.5 s in all, 1.0 s the longest stretch.
+        assert_eq!(m.saturated_after_1s, 1.5);
+        assert_eq!(m.longest_saturation, 1.0);
+        // Force limited after 1 s: [2, 2.5) only (the last sample holds for no time).
+        assert_eq!(m.force_limited_after_1s, 0.5);
+        // Errors from 2 s: 0.3, 0.4, 0.0.
+        assert!(
+            (m.rms - ((0.09 + 0.16) / 3.0f64).sqrt()).abs() < 1e-15,
+            "{}",
+            m.rms
+        );
+        assert_eq!((m.max, m.end), (0.4, 0.0));
+        assert!(
+            (m.tilt_max - 30f64.to_radians()).abs() < 1e-12,
+            "{}",
+            m.tilt_max
+        );
+        assert!(m.finite);
+    }
+
+    #[test]
+    fn a_step_holds_its_first_point_until_its_time_and_the_second_from_it() {
+        let step = Path::Step {
+            from: [1.0, 2.0, 3.0],
+            to: [4.0, 5.0, 6.0],
+            at: 10.0,
+        };
+        assert_eq!(step.at(9.999).p, Vector3::new(1.0, 2.0, 3.0));
+        assert_eq!(step.at(10.0).p, Vector3::new(4.0, 5.0, 6.0));
+    }
+
+    /// A hold starts near its point, in the same medium (the scenario's name says which), so that
+    /// the hold measures station keeping, not a crossing.
+    #[test]
+    fn every_hold_starts_within_a_metre_of_its_point_on_the_same_side_of_the_surface() {
+        for s in SCENARIOS {
+            if let Path::Hold(p) = s.reference {
+                let d = (Vector3::from(s.p0) - Vector3::from(p)).norm();
+                assert!(d < 1.0, "{}: {d} m from its point", s.name);
+                assert_eq!(
+                    s.p0[2] > 0.0,
+                    p[2] > 0.0,
+                    "{} starts across the surface",
+                    s.name
+                );
+            }
+        }
+    }
+}

@@ -455,4 +455,47 @@ mod tests {
             o.rotate();
         }
     }
+
+    /// The closed form of one component's span load against a midpoint quadrature of the
+    /// Morison integrand (per unit length: ρ C_M πR² u̇ + ρ C_D R |u| u horizontally, the same
+    /// with C_Mz, C_Dz and w vertically; u = Aω e^{kz} cos θ, u̇ = Aω² e^{kz} sin θ,
+    /// w = Aω e^{kz} sin θ, ẇ = −Aω² e^{kz} cos θ), with every coefficient away from 1 so that
+    /// each enters visibly.
+    #[test]
+    fn the_span_load_is_the_integral_of_the_morison_integrand() {
+        let m = Morison {
+            rho: 1020.0,
+            c_m: 1.3,
+            c_d: 1.7,
+            c_mz: 0.4,
+            c_dz: 0.9,
+            radius: 0.11,
+            area: std::f64::consts::PI * 0.11 * 0.11,
+        };
+        let (a, omega, g) = (0.3, 1.9, 9.81);
+        let k = omega * omega / g;
+        let (z_bot, z_top) = (-1.4, -0.2);
+        for theta in [0.3, 2.0, -2.6] {
+            let (sn, cs) = f64::sin_cos(theta);
+            let (fh, fz) = m.span_load(a, omega, k, sn, cs, (k * z_bot).exp(), (k * z_top).exp());
+            let n = 20_000;
+            let dz = (z_top - z_bot) / n as f64;
+            let (mut qh, mut qz) = (0.0, 0.0);
+            for i in 0..n {
+                let e = (k * (z_bot + (i as f64 + 0.5) * dz)).exp();
+                let (u, du) = (a * omega * e * cs, a * omega * omega * e * sn);
+                let (w, dw) = (a * omega * e * sn, -a * omega * omega * e * cs);
+                qh += (m.rho * m.c_m * m.area * du + m.rho * m.c_d * m.radius * u.abs() * u) * dz;
+                qz += (m.rho * m.c_mz * m.area * dw + m.rho * m.c_dz * m.radius * w.abs() * w) * dz;
+            }
+            assert!(
+                (fh - qh).abs() < 1e-6 * qh.abs().max(1.0),
+                "θ = {theta}: {fh} vs {qh}"
+            );
+            assert!(
+                (fz - qz).abs() < 1e-6 * qz.abs().max(1.0),
+                "θ = {theta}: {fz} vs {qz}"
+            );
+        }
+    }
 }

@@ -530,3 +530,66 @@ pub const INITIAL_EULER: [f64; 3] = [
     5.0 * std::f64::consts::PI / 180.0,
     10.0 * std::f64::consts::PI / 180.0,
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn refused(f: impl FnOnce(&mut Params)) -> InvalidParameter {
+        let mut p = Params::default();
+        f(&mut p);
+        p.validate().expect_err("refused")
+    }
+
+    /// The defaults are valid, and each rule of `validate` refuses what it is about, by name, on
+    /// both sides of its bound.
+    #[test]
+    fn validate_refuses_each_kind_of_bad_value_by_name() {
+        assert_eq!(Params::default().validate(), Ok(()));
+        let e = refused(|p| p.vehicle.mass = 0.0);
+        assert_eq!(
+            (e.name.as_str(), e.rule.as_str()),
+            ("mass", "must be a positive finite number")
+        );
+        assert_eq!(refused(|p| p.env.noise_rate = f64::NAN).name, "noise_rate");
+        let e = refused(|p| p.env.c_d = -0.1);
+        assert_eq!(
+            (e.name.as_str(), e.rule.as_str()),
+            ("C_D", "must be a non-negative finite number")
+        );
+        let mut p = Params::default();
+        (p.env.c_d, p.vehicle.volume) = (0.0, 0.0);
+        assert_eq!(p.validate(), Ok(()), "zero is non-negative");
+        let e = refused(|p| p.vehicle.damping_water[3] = -1.0);
+        assert_eq!(e.name, "an entry of water damping");
+        assert_eq!(
+            refused(|p| p.env.k_current[0] = f64::INFINITY).name,
+            "an entry of K_current"
+        );
+        // Waves: a negative amplitude; a positive amplitude needs a positive frequency; a
+        // component switched off by a zero amplitude may have any frequency.
+        let e = refused(|p| p.env.waves_x[0].amplitude = -0.1);
+        assert_eq!(
+            (e.name.as_str(), e.rule.as_str()),
+            ("wave amplitude", "must be non-negative")
+        );
+        let e = refused(|p| p.env.waves_y[0].omega = 0.0);
+        assert_eq!(
+            (e.name.as_str(), e.rule.as_str()),
+            ("wave frequency", "must be positive")
+        );
+        let mut p = Params::default();
+        p.env.waves_x[0] = WaveComponent {
+            amplitude: 0.0,
+            omega: 0.0,
+            phase: 0.0,
+        };
+        assert_eq!(p.validate(), Ok(()), "a switched-off component");
+        // The centre of buoyancy within the hull, the bound included.
+        let mut p = Params::default();
+        p.vehicle.z_b0 = -p.vehicle.height;
+        assert_eq!(p.validate(), Ok(()));
+        let e = refused(|p| p.vehicle.z_b0 = 1.0001 * p.vehicle.height);
+        assert_eq!(e.name, "z_B0");
+    }
+}
