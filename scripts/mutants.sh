@@ -1,11 +1,34 @@
 #!/usr/bin/env bash
 # Mutation testing with cargo-mutants (issue 12): break the code one mutation at a time and see
 # that a test fails. Usage:
-#   scripts/mutants.sh            the full run over the crates that matter (hours on 2 cores)
-#   scripts/mutants.sh --slice    a bounded slice for CI: the FMI state table (minutes)
-# Results land in mutants.out/ (caught.txt, missed.txt, ...); the summary line says the score.
+#   scripts/mutants.sh [CRATE...]            every mutant of the crates (default: dynamics control
+#                                            fmi2 model-description cosim; hours on 2 cores)
+#   scripts/mutants.sh --sample N [CRATE...] one mutant in N of each crate (cargo-mutants' shard
+#                                            0/N, round robin over the crate's mutants)
+#   scripts/mutants.sh --slice               a bounded slice for CI: the FMI state table (minutes)
+#   scripts/mutants.sh --table               print the table of the runs in mutants.out/
+# Add --readme to place the table in README.md (the `mutants` block) after the runs. Results land
+# in mutants.out/CRATE/ (mutants.out/caught.txt, missed.txt, ...); mutants.out/CRATE/run.txt says
+# what ran. Equivalent mutants are excluded, each with its reason, in .cargo/mutants.toml.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+sample= slice= readme= table_only=
+crates=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --slice) slice=1 ;;
+    --readme) readme=1 ;;
+    --table) table_only=1 ;;
+    --sample)
+      [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || { echo "mutants.sh: --sample needs a positive whole number" >&2; exit 2; }
+      sample=$2; shift ;;
+    dynamics|control|fmi2|model-description|cosim) crates+=("$1") ;;
+    *) echo "mutants.sh: unknown argument '$1' (see the usage at the top of scripts/mutants.sh)" >&2; exit 2 ;;
+  esac
+  shift
+done
+table() { python3 examples/mutants_table.py ${readme:+--readme}; }
+if [ -n "$table_only" ]; then table; exit 0; fi
 scripts/setup.sh --tests
 version=27.1.0
 if ! cargo mutants --version 2>/dev/null | grep -q "$version"; then
@@ -16,22 +39,50 @@ fi
 cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean >/dev/null
 export RUST_BACKTRACE=0
 mkdir -p mutants.out
-common=(--no-shuffle --timeout-multiplier 3)
-if [ "${1:-}" = "--slice" ]; then
+# Two jobs: most of a mutant's time is linking and single-threaded tests, so the two cores help.
+common=(--no-shuffle --jobs 2)
+if [ -n "$slice" ]; then
   # The state table (which function may be called in which state) is checked by the C-ABI tests
   # of the test FMU against the standard's table: every mutant of it must be caught.
-  cargo mutants "${common[@]}" -p fmi2 --file fmi2/src/state.rs --re 'allowed|states_of|mask' \
+  cargo mutants "${common[@]}" --timeout-multiplier 3 -p fmi2 --file fmi2/src/state.rs --re 'allowed|states_of|mask' \
     --test-package fmi2,fmi2-test-fmu --output mutants.out/slice
   exit 0
 fi
-for pkg in dynamics control fmi2 model-description cosim; do
-  extra=()
+[ ${#crates[@]} -gt 0 ] || crates=(dynamics control fmi2 model-description cosim)
+for pkg in "${crates[@]}"; do
+  extra=(--timeout-multiplier 3)
   case $pkg in
-    fmi2) extra=(--test-package fmi2,fmi2-test-fmu) ;;
     # The plant's bit-identity against the code before its external inputs lives in control's tests.
-    dynamics) extra=(--test-package dynamics,control) ;;
-    cosim) extra=(--file cosim/src/execution.rs --file cosim/src/coupling.rs --file cosim/src/observer.rs) ;;
+    # cargo-mutants times its baseline on the mutated package's tests only, so the closed-loop tests
+    # of control get an explicit limit.
+    dynamics) extra=(--test-package dynamics,control --timeout 300) ;;
+    control) extra=(--timeout 300) ;;
+    fmi2) extra+=(--test-package fmi2,fmi2-test-fmu) ;;
+    cosim) extra+=(--file cosim/src/execution.rs --file cosim/src/coupling.rs --file cosim/src/observer.rs) ;;
   esac
-  echo "== cargo mutants -p $pkg"
+  what="every mutant"
+  [ "$pkg" = cosim ] && what="the coupling: execution.rs, coupling.rs, observer.rs"
+  if [ -n "$sample" ]; then
+    extra+=(--shard "0/$sample" --sharding round-robin)
+    what="$what, one in $sample (shard 0/$sample)"
+  fi
+  # cargo-mutants runs only the mutated package's tests on the unmutated tree: a failing test of
+  # another test package would make every mutant look caught. So all of them must pass first.
+  tested=(-p "$pkg")
+  case $pkg in
+    fmi2) tested+=(-p fmi2-test-fmu) ;;
+    dynamics) tested+=(-p control) ;;
+  esac
+  echo "== the unmutated tests of ${tested[*]}"
+  cargo test --quiet "${tested[@]}" >/dev/null || { echo "mutants.sh: the tests fail without any mutant; fix them first" >&2; exit 1; }
+  echo "== cargo mutants -p $pkg ($what)"
+  rm -rf "mutants.out/$pkg"
+  # cargo-mutants exits non-zero when a mutant survives; only a run without outcomes is an error.
   cargo mutants "${common[@]}" -p "$pkg" "${extra[@]}" --output "mutants.out/$pkg" || true
+  if [ ! -f "mutants.out/$pkg/mutants.out/outcomes.json" ]; then
+    echo "mutants.sh: cargo mutants gave no outcomes for $pkg (see its output above)" >&2
+    exit 1
+  fi
+  echo "$what" >"mutants.out/$pkg/run.txt"
 done
+table

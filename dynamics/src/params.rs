@@ -541,6 +541,76 @@ mod tests {
         p.validate().expect_err("refused")
     }
 
+    /// The FMU crates check their vehicle rows with this: a missing row is a problem unless it
+    /// is optional, and a present row needs the table's unit and start.
+    #[test]
+    fn vehicle_table_problems_name_missing_rows_and_wrong_units_and_starts() {
+        let (first, second) = (&VEHICLE_PARAMS[0], &VEHICLE_PARAMS[1]);
+        let exact = |n: &str| {
+            let p = VEHICLE_PARAMS.iter().find(|p| p.name == n)?;
+            Some((Some(p.unit), (p.get)(&VEHICLE)))
+        };
+        assert!(vehicle_table_problems(exact, |_| false).is_empty());
+        // The first row missing: optional or not.
+        let without_first = |n: &str| if n == first.name { None } else { exact(n) };
+        assert!(vehicle_table_problems(without_first, |n| n == first.name).is_empty());
+        assert_eq!(
+            vehicle_table_problems(without_first, |n| n == second.name),
+            vec![format!("{} is missing", first.name)]
+        );
+        // The second row with another unit and start.
+        let wrong = |n: &str| {
+            if n == second.name {
+                Some((Some("furlong"), -7.0))
+            } else {
+                exact(n)
+            }
+        };
+        assert_eq!(
+            vehicle_table_problems(wrong, |_| false),
+            vec![
+                format!(
+                    "{} has the unit Some(\"furlong\"), not {}",
+                    second.name, second.unit
+                ),
+                format!(
+                    "{} starts at -7, not {}",
+                    second.name,
+                    (second.get)(&VEHICLE)
+                ),
+            ]
+        );
+    }
+
+    /// Regular waves from an FMU's variables: the slots with a positive amplitude, in order.
+    #[test]
+    fn the_sea_from_a_lookup_keeps_the_components_of_positive_amplitude() {
+        let lookup = |n: &str| match n {
+            "wave_x_amplitude_1" => Some(0.0),
+            "wave_x_omega_1" => Some(1.0),
+            "wave_x_amplitude_2" => Some(0.25),
+            "wave_x_omega_2" => Some(2.0),
+            "wave_x_phase_2" => Some(0.5),
+            "C_D" => Some(1.4),
+            _ => None,
+        };
+        let e = Environment::sea_from_lookup(&Environment::default(), lookup);
+        assert_eq!(
+            e.waves_x,
+            vec![WaveComponent {
+                amplitude: 0.25,
+                omega: 2.0,
+                phase: 0.5
+            }]
+        );
+        assert_eq!(
+            e.waves_y,
+            Environment::default().waves_y,
+            "no y slot declared: kept"
+        );
+        assert_eq!(e.c_d, 1.4);
+    }
+
     /// The defaults are valid, and each rule of `validate` refuses what it is about, by name, on
     /// both sides of its bound.
     #[test]
