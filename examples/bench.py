@@ -14,6 +14,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import run  # noqa: E402
+from readme_block import place, stamp  # noqa: E402
 
 COSIM = ROOT / "target" / "release" / "cosim"
 SYSTEM = ROOT / "examples" / "systems" / "case1.toml"
@@ -102,12 +103,10 @@ def main():
         ("sweep, 64 runs of case 1 to 10 s, 1 thread", f"{s1:.2f} s", ""),
         ("sweep, 64 runs of case 1 to 10 s, 2 threads", f"{s2:.2f} s", f"{s1 / s2:.2f}x speed-up"),
     ]
-    md = "| run | wall time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
+    md = ("| run | wall time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
+          + "\n" + stamp("examples/bench.py") + "\n")
     print(md)
-    readme = ROOT / "README.md"
-    text = readme.read_text()
-    readme.write_text(re.sub(r"(<!-- perf:begin -->\n).*?(<!-- perf:end -->)", lambda x: x.group(1) + md + x.group(2),
-                             text, flags=re.S))
+    place("perf", md)
 
 
 if __name__ == "__main__":

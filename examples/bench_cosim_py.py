@@ -118,14 +118,7 @@ def main():
     ]
     text = "\n".join(table)
     print(text)
-    readme = ROOT / "README.md"
-    s = readme.read_text()
-    begin, end = "<!-- cosim-py-bench:begin -->", "<!-- cosim-py-bench:end -->"
-    if begin in s and end in s:
-        s = s[: s.index(begin) + len(begin)] + "\n" + text + "\n" + s[s.index(end):]
-        readme.write_text(s)
-    else:
-        print("README.md has no cosim-py-bench markers; table not written", file=sys.stderr)
+    place("cosim-py-bench", text)
 
 
 if __name__ == "__main__":
