@@ -27,7 +27,9 @@ export RUSTC_BOOTSTRAP=1
 cargo fuzz build -O
 for t in fmi_calls_plant fmi_calls_controller fmi_calls_ocean model_description archive; do
   case $t in
-    fmi_calls_*) what="random FMI call sequences into Hauv${t#fmi_calls_}" ;;
+    fmi_calls_plant) what="random FMI call sequences into HauvPlant" ;;
+    fmi_calls_controller) what="random FMI call sequences into HauvController" ;;
+    fmi_calls_ocean) what="random FMI call sequences into HauvOcean" ;;
     model_description) what="the modelDescription reader" ;;
     archive) what="the master's archive opener" ;;
   esac
