@@ -44,15 +44,8 @@ def outcomes(run):
             continue
         counts[o["summary"]] += 1
         if o["summary"] == "MissedMutant":
-            m = o["scenario"]["Mutant"]
-            missed.append(f"{m['file']}:{m['span']['start']['line']}: {m.get('name') or describe(m)}")
+            missed.append(o["scenario"]["Mutant"]["name"])
     return counts, missed
-
-
-def describe(m):
-    """A mutant's description when outcomes.json has no name field (older cargo-mutants)."""
-    fn = (m.get("function") or {}).get("function_name", "")
-    return f"{m.get('genre', '')} {m.get('replacement', '')} in {fn}".strip()
 
 
 def runs():

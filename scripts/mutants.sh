@@ -41,40 +41,52 @@ export RUST_BACKTRACE=0
 mkdir -p mutants.out
 # Two jobs: most of a mutant's time is linking and single-threaded tests, so the two cores help.
 common=(--no-shuffle --jobs 2)
+# The packages whose tests judge a crate's mutants (the C-ABI tests of the test FMU for fmi2; for
+# dynamics the plant's bit-identity against the code before its external inputs, in control).
+test_packages() {
+  case $1 in
+    fmi2) echo fmi2,fmi2-test-fmu ;;
+    dynamics) echo dynamics,control ;;
+    *) echo "$1" ;;
+  esac
+}
+# cargo-mutants runs only the mutated package's tests on the unmutated tree: a failing test of
+# another test package would make every mutant look caught. So all of them must pass first.
+unmutated_tests_pass() {
+  local p args=()
+  for p in ${1//,/ }; do args+=(-p "$p"); done
+  echo "== the unmutated tests of ${1//,/, }"
+  cargo test --quiet "${args[@]}" >/dev/null \
+    || { echo "mutants.sh: the tests of ${1//,/, } fail without any mutant; fix them first" >&2; exit 1; }
+}
 if [ -n "$slice" ]; then
+  unmutated_tests_pass "$(test_packages fmi2)"
   # The state table (which function may be called in which state) is checked by the C-ABI tests
   # of the test FMU against the standard's table: every mutant of it must be caught.
   cargo mutants "${common[@]}" --timeout-multiplier 3 -p fmi2 --file fmi2/src/state.rs --re 'allowed|states_of|mask' \
-    --test-package fmi2,fmi2-test-fmu --output mutants.out/slice
+    --test-package "$(test_packages fmi2)" --output mutants.out/slice
   exit 0
 fi
 [ ${#crates[@]} -gt 0 ] || crates=(dynamics control fmi2 model-description cosim)
 for pkg in "${crates[@]}"; do
-  extra=(--timeout-multiplier 3)
+  tested=$(test_packages "$pkg")
+  extra=(--test-package "$tested")
   case $pkg in
-    # The plant's bit-identity against the code before its external inputs lives in control's tests.
     # cargo-mutants times its baseline on the mutated package's tests only, so the closed-loop tests
     # of control get an explicit limit.
-    dynamics) extra=(--test-package dynamics,control --timeout 300) ;;
-    control) extra=(--timeout 300) ;;
-    fmi2) extra+=(--test-package fmi2,fmi2-test-fmu) ;;
-    cosim) extra+=(--file cosim/src/execution.rs --file cosim/src/coupling.rs --file cosim/src/observer.rs) ;;
+    dynamics|control) extra+=(--timeout 300) ;;
+    *) extra+=(--timeout-multiplier 3) ;;
   esac
   what="every mutant"
-  [ "$pkg" = cosim ] && what="the coupling: execution.rs, coupling.rs, observer.rs"
+  if [ "$pkg" = cosim ]; then
+    extra+=(--file cosim/src/execution.rs --file cosim/src/coupling.rs --file cosim/src/observer.rs)
+    what="the coupling: execution.rs, coupling.rs, observer.rs"
+  fi
   if [ -n "$sample" ]; then
     extra+=(--shard "0/$sample" --sharding round-robin)
     what="$what, one in $sample (shard 0/$sample)"
   fi
-  # cargo-mutants runs only the mutated package's tests on the unmutated tree: a failing test of
-  # another test package would make every mutant look caught. So all of them must pass first.
-  tested=(-p "$pkg")
-  case $pkg in
-    fmi2) tested+=(-p fmi2-test-fmu) ;;
-    dynamics) tested+=(-p control) ;;
-  esac
-  echo "== the unmutated tests of ${tested[*]}"
-  cargo test --quiet "${tested[@]}" >/dev/null || { echo "mutants.sh: the tests fail without any mutant; fix them first" >&2; exit 1; }
+  unmutated_tests_pass "$tested"
   echo "== cargo mutants -p $pkg ($what)"
   rm -rf "mutants.out/$pkg"
   # cargo-mutants exits non-zero when a mutant survives; only a run without outcomes is an error.

@@ -371,8 +371,8 @@ mod tests {
         assert_eq!(step.at(10.0).p, Vector3::new(4.0, 5.0, 6.0));
     }
 
-    /// A hold starts near its point, in the same medium (the scenario's name says which), so that
-    /// the hold measures station keeping, not a crossing.
+    /// A hold starts near its point and on the same side of the surface, so that it measures
+    /// station keeping, not a crossing.
     #[test]
     fn every_hold_starts_within_a_metre_of_its_point_on_the_same_side_of_the_surface() {
         for s in SCENARIOS {

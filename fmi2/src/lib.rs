@@ -177,7 +177,7 @@ mod tests {
         a.iter().map(|s| (*s).to_owned()).collect()
     }
 
-    /// A fresh folder under the target directory's temporary space, removed by the test.
+    /// A fresh folder in the system's temporary directory (the test removes it).
     fn scratch(name: &str) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("fmi2-describe-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);

@@ -292,22 +292,17 @@ mod tests {
 
     #[test]
     fn status_kinds_are_named_as_the_standard_names_them() {
-        assert_eq!(
-            status_kind_name(sys::fmi2StatusKind_fmi2DoStepStatus),
-            "fmi2DoStepStatus"
-        );
-        assert_eq!(
-            status_kind_name(sys::fmi2StatusKind_fmi2PendingStatus),
-            "fmi2PendingStatus"
-        );
-        assert_eq!(
-            status_kind_name(sys::fmi2StatusKind_fmi2LastSuccessfulTime),
-            "fmi2LastSuccessfulTime"
-        );
-        assert_eq!(
-            status_kind_name(sys::fmi2StatusKind_fmi2Terminated),
-            "fmi2Terminated"
-        );
-        assert_eq!(status_kind_name(99), "unknown status kind 99");
+        for (kind, name) in [
+            (sys::fmi2StatusKind_fmi2DoStepStatus, "fmi2DoStepStatus"),
+            (sys::fmi2StatusKind_fmi2PendingStatus, "fmi2PendingStatus"),
+            (
+                sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                "fmi2LastSuccessfulTime",
+            ),
+            (sys::fmi2StatusKind_fmi2Terminated, "fmi2Terminated"),
+            (99, "unknown status kind 99"),
+        ] {
+            assert_eq!(status_kind_name(kind), name);
+        }
     }
 }

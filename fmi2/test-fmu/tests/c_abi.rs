@@ -801,7 +801,6 @@ fn strings_are_copied_and_reset_restores_start_values() {
 /// on a fresh instance, since an fmi2Error leaves the instance in the error state).
 #[test]
 fn every_getter_and_setter_refuses_a_variable_of_another_type() {
-    const DAMPING_ON: u32 = 11;
     let f = fmu();
     // (variable, its name) of each type: Real, Integer, Boolean, String.
     let of_type = [
@@ -864,7 +863,6 @@ fn every_getter_and_setter_refuses_a_variable_of_another_type() {
 /// A bound is inclusive: a value on its minimum or maximum is accepted, one just beyond is not.
 #[test]
 fn values_on_their_bounds_are_accepted() {
-    const X0: u32 = 8;
     let f = fmu();
     let i = Inst::new(&f, "bounds");
     assert_eq!(

@@ -216,6 +216,7 @@ pub const MASS: u32 = 5;
 pub const C: u32 = 7;
 pub const X0: u32 = 8;
 pub const SUBSTEPS: u32 = 10;
+pub const DAMPING_ON: u32 = 11;
 pub const LABEL: u32 = 12;
 pub const FAULT: u32 = 13;
 
