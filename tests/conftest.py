@@ -28,6 +28,23 @@ def fmutool_check(path: pathlib.Path) -> str:
     return r.returncode, r.stdout + r.stderr
 
 
+_examples_built = False
+
+
+def example(name: str) -> pathlib.Path:
+    """The binary of the Rust example `name` of `control` or `dynamics`. The first call in a process
+    builds all their examples in one cargo invocation: one selection of packages, so one set of
+    features and one build of their dependencies (`cargo run -p control` and `cargo run -p dynamics`
+    each resolve the features anew and rebuild what differs). Under pytest-xdist each worker calls
+    it; cargo's lock makes the second call wait for the first and find everything built."""
+    global _examples_built
+    if not _examples_built:
+        subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "control", "-p", "dynamics", "--examples"],
+                       cwd=ROOT, check=True, timeout=900)
+        _examples_built = True
+    return ROOT / "target" / "release" / "examples" / name
+
+
 @pytest.fixture(scope="session")
 def plant_fmu() -> pathlib.Path:
     return fmu_path("HauvPlant")
@@ -37,8 +54,7 @@ def direct_run(thrust, tx, ty, tz, stop, step, max_step=1e-3):
     """The plant crate's own trajectory (no FMI), from the `direct_run` example."""
     import numpy as np
     r = subprocess.run(
-        ["cargo", "run", "--quiet", "--release", "-p", "dynamics", "--example", "direct_run", "--",
-         str(thrust), str(tx), str(ty), str(tz), str(stop), str(step), str(max_step)],
+        [example("direct_run"), str(thrust), str(tx), str(ty), str(tz), str(stop), str(step), str(max_step)],
         cwd=ROOT, capture_output=True, text=True, timeout=600, check=True)
     lines = r.stdout.strip().splitlines()
     names = lines[0].split(",")
@@ -60,8 +76,7 @@ def rust_closed_loop(case, algorithm, step=0.002):
     """The closed loop run by the Rust crates directly (no FMI), from the `closed_loop` example."""
     import numpy as np
     r = subprocess.run(
-        ["cargo", "run", "--quiet", "--release", "-p", "control", "--example", "closed_loop", "--",
-         str(case), str(algorithm), str(step)],
+        [example("closed_loop"), str(case), str(algorithm), str(step)],
         cwd=ROOT, capture_output=True, text=True, timeout=600, check=True)
     lines = r.stdout.strip().splitlines()
     names = lines[0].split(",")

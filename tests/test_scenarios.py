@@ -7,18 +7,19 @@ crate's bit for bit, and their own measures are checked here independently.
 """
 import json
 import math
+import pathlib
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, example
 
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import run  # noqa: E402
 
-EXAMPLE = ["cargo", "run", "--quiet", "--release", "-p", "control", "--example", "scenarios", "--"]
+EXAMPLE = [str(example("scenarios"))]
 
 
 def _scenarios():
@@ -94,22 +95,24 @@ def measures(spec, res):
     return float(np.sqrt(np.mean(err[m] ** 2))), float(np.max(err[m])), float(np.max(tilt)), sat_time
 
 
-def rust_run(name):
-    r = subprocess.run(EXAMPLE + ["--csv", name], cwd=ROOT / "out", capture_output=True, text=True,
+def rust_run(name, directory):
+    """The FMI-free run of `name`, written by the example as NAME.csv into `directory` (each test its
+    own: pytest runs on several workers)."""
+    r = subprocess.run(EXAMPLE + ["--csv", name], cwd=directory, capture_output=True, text=True,
                        timeout=600, check=True)
-    data = np.genfromtxt(ROOT / "out" / f"{name}.csv", delimiter=",", names=True)
+    data = np.genfromtxt(pathlib.Path(directory) / f"{name}.csv", delimiter=",", names=True)
     return data, r
 
 
 @pytest.mark.parametrize("name", list(SCENARIOS))
-def test_scenario_through_the_fmus_is_the_crates_run_and_never_tumbles(plant_fmu, controller_fmu, name):
+def test_scenario_through_the_fmus_is_the_crates_run_and_never_tumbles(plant_fmu, controller_fmu, name, tmp_path):
     spec = SCENARIOS[name]
     res = run_scenario(plant_fmu, controller_fmu, spec)
     rms, worst, tilt, sat = measures(spec, res)
     print(f"{name}: rms {rms:.4f} m, max {worst:.4f} m (from {spec['settle']} s), tilt {tilt:.1f} deg, "
           f"saturated {sat:.3f} s after 1 s")
     # The FMUs are the crates: the same positions, bit for bit, as the FMI-free loop.
-    ref, _ = rust_run(name)
+    ref, _ = rust_run(name, tmp_path)
     n = len(res["time"])
     assert len(ref) == n
     for k in "xyz":

@@ -448,6 +448,8 @@ fn run(cli: Cli) -> Result<()> {
         .iter()
         .map(|n| find_package(&meta, n))
         .collect::<Result<_>>()?;
+    // Before anything is built: a bad --platforms costs no build.
+    let chosen = platforms::chosen(cli.platforms.as_deref())?;
 
     let mut cmd = Command::new(cargo());
     cmd.arg("build");
@@ -464,7 +466,6 @@ fn run(cli: Cli) -> Result<()> {
     }
     let profile = if cli.debug { "debug" } else { "release" };
     let bin_dir = target_dir.join(profile);
-    let chosen = platforms::chosen(cli.platforms.as_deref())?;
     let names: Vec<String> = pkgs.iter().map(|p| p.name.clone()).collect();
     let mut builds = Vec::new();
     for p in chosen {
