@@ -14,14 +14,26 @@ cargo clippy -p cosim --no-default-features --all-targets --quiet -- -D warnings
 echo "== cargo doc (warnings denied: broken links, missing docs)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace --quiet
 echo "== cargo test: the build (with the packager, which runs next)"
+# The executable of a test build's target, from cargo's JSON messages in file $1: `artifact FILE
+# bin NAME` a binary, `artifact FILE test NAME` a test.
+artifact() {
+  .venv/bin/python - "$@" <<'PY'
+import json, sys
+path, kind, name = sys.argv[1:]
+with open(path) as f:
+    found = [m["executable"] for m in map(json.loads, f) if m.get("reason") == "compiler-artifact"
+             and m["target"]["name"] == name and kind in m["target"]["kind"] and m["executable"]
+             and m["profile"]["test"] == (kind == "test")]
+print(found[-1]) if found else sys.exit(f"test.sh: the build made no {kind} {name}")
+PY
+}
+built=$(mktemp)
+trap 'rm -f "$built"' EXIT
+RUST_BACKTRACE=0 cargo test --workspace --exclude cosim-py --no-run --message-format=json-render-diagnostics >"$built"
 # The packager is the test build's own binary (build-fmu's CLI tests need it): `cargo run -p
 # build-fmu` would resolve the features of that one package and build its dependencies again.
-packager=$(RUST_BACKTRACE=0 cargo test --workspace --exclude cosim-py --no-run --message-format=json-render-diagnostics \
-  | .venv/bin/python -c '
-import json, sys
-bins = [m["executable"] for m in map(json.loads, sys.stdin) if m.get("reason") == "compiler-artifact"
-        and m["target"]["name"] == "build-fmu" and m["target"]["kind"] == ["bin"] and not m["profile"]["test"]]
-print(bins[-1]) if bins else sys.exit("test.sh: the test build made no build-fmu binary")')
+packager=$(artifact "$built" bin build-fmu)
+linux_c_abi=$(artifact "$built" test c_abi)
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
 "$packager" --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean
 cargo build --quiet --release -p cosim
@@ -34,25 +46,24 @@ echo "== cargo test"
 # cosim-py is an extension module (no test harness without libpython): its tests are the Python
 # ones, through the wheel built above.
 RUST_BACKTRACE=0 cargo test --workspace --exclude cosim-py
-# The master's unit tests as the main job builds it, without Parquet output.
-cargo test --quiet -p cosim --no-default-features --lib
 echo "== win64: the export layer's C-ABI tests and the master's tests, cross-built, under wine"
 # shellcheck source=scripts/wine-env.sh
 source scripts/wine-env.sh
 wine_env
 win=x86_64-pc-windows-gnu
 # Without Parquet output: its writer is platform-independent Rust, tested on linux64 above, and
-# building it for win64 took a minute of the test command.
-RUST_BACKTRACE=0 cargo test --release --target "$win" -p fmi2-test-fmu -p cosim --no-default-features
-# A state serialized by the linux64 Oscillator continues in the win64 one (the Windows c_abi test
-# binary as the child process).
-# The same selection of packages and features as above, so that nothing is built again.
-child=$(cargo test --release --target "$win" -p fmi2-test-fmu -p cosim --no-default-features --test c_abi --no-run \
-  --message-format=json \
-  | .venv/bin/python -c 'import json, sys; print([json.loads(l)["executable"] for l in sys.stdin if "\"executable\":\"" in l][-1])')
-FMI2_WINE_CHILD="$child" FMI2_WINE="$WINE" cargo test --quiet --release -p fmi2-test-fmu --test c_abi -- \
+# building it for win64 lengthened the test command for nothing Windows-specific; the master's unit
+# tests without Parquet are these. The `wine` profile is the release optimisation without LTO: from
+# scratch on this 2-core machine, 113 s of build against 213 s with the release profile's.
+RUST_BACKTRACE=0 cargo test --profile wine --target "$win" -p fmi2-test-fmu -p cosim --no-default-features
+# A state serialized by the linux64 Oscillator continues in the win64 one: the linux64 c_abi test of
+# the test build above, the Windows one as the child process (the same selection of packages and
+# features as the line before, so that nothing is built again).
+cargo test --profile wine --target "$win" -p fmi2-test-fmu -p cosim --no-default-features --test c_abi --no-run \
+  --message-format=json-render-diagnostics >"$built"
+FMI2_WINE_CHILD="$(artifact "$built" test c_abi)" FMI2_WINE="$WINE" "$linux_c_abi" \
   --ignored --exact a_state_serialized_on_linux_continues_in_the_windows_binary
 echo "== pytest"
 # On every core (pytest-xdist), each test handed to the next free worker: the tests write only to
 # their own temporary directories, and the session fixtures (the packaged FMUs, the master) only read.
-.venv/bin/python -m pytest -q -n auto --dist worksteal tests
+.venv/bin/python -m pytest -q -n auto --dist worksteal --durations=5 tests

@@ -16,7 +16,8 @@ import pytest
 
 from conftest import OUT, ROOT
 
-COSIM_EXE = ROOT / "target" / "x86_64-pc-windows-gnu" / "release" / "cosim.exe"
+# Built by scripts/test.sh with the `wine` profile (the release optimisation without LTO).
+COSIM_EXE = ROOT / "target" / "x86_64-pc-windows-gnu" / "wine" / "cosim.exe"
 COSIM = ROOT / "target" / "release" / "cosim"
 PREFIX = ROOT / "target" / "wine-prefix"
 FMI2_FUNCTIONS = 34
@@ -68,7 +69,7 @@ def rms_errors(csv_path):
 
 @pytest.mark.parametrize("case", ["1", "2", "1_ocean"])
 def test_the_windows_master_runs_the_cases_with_the_win64_binaries_like_linux(case, tmp_path):
-    assert COSIM_EXE.exists(), "scripts/test.sh builds cosim.exe (cargo test --target x86_64-pc-windows-gnu)"
+    assert COSIM_EXE.exists(), "scripts/test.sh builds cosim.exe (cargo test --profile wine --target x86_64-pc-windows-gnu)"
     system = pathlib.Path("examples") / "systems" / f"case{case}.toml"
     win_csv, lin_csv = tmp_path / "win.csv", tmp_path / "linux.csv"
     # Paths relative to the repository: wine maps the working directory to drive Z:.
