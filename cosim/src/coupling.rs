@@ -122,9 +122,36 @@ pub enum Stepped {
 #[derive(Default)]
 struct StepLog {
     /// (instance index, time reached): indices, so that a step allocates no names.
-    reached: Vec<(usize, f64)>,
+    reached: Reached,
     ended: Option<(String, f64, String)>,
     behind: Vec<String>,
+}
+
+/// The times reached in one step: the first eight instances' in place, so that a step of a
+/// system of up to eight instances allocates nothing (a step of the HAUV system is a few
+/// microseconds, of which an allocation and its free were a noticeable part).
+#[derive(Default)]
+struct Reached {
+    first: [(usize, f64); 8],
+    n: usize,
+    more: Vec<(usize, f64)>,
+}
+
+impl Reached {
+    fn push(&mut self, e: (usize, f64)) {
+        match self.first.get_mut(self.n) {
+            Some(slot) => {
+                *slot = e;
+                self.n += 1;
+            }
+            None => self.more.push(e),
+        }
+    }
+
+    fn all(self) -> impl Iterator<Item = (usize, f64)> {
+        let Reached { first, n, more } = self;
+        first.into_iter().take(n).chain(more)
+    }
 }
 
 impl StepLog {
@@ -138,7 +165,7 @@ impl StepLog {
                 Stepped::Ended(Ended {
                     ahead: self
                         .reached
-                        .into_iter()
+                        .all()
                         .filter(|(_, r)| *r > time + tol)
                         .map(|(k, r)| (slaves[k].name().to_owned(), r))
                         .collect(),

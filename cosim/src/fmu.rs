@@ -6,6 +6,7 @@ use fmi_sys::fmi2 as sys;
 use model_description::ModelDescription;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// Every FMI 2.0 CS function of a loaded binary, resolved at open time from the one list in
@@ -242,6 +243,9 @@ impl std::fmt::Debug for LogSink {
 pub struct LogBook {
     /// (status, category, message).
     pub messages: Mutex<Vec<(i32, String, String)>>,
+    /// How many messages `messages` holds, readable without its lock (every fmi2DoStep notes it,
+    /// to tell the messages of that step from earlier ones).
+    pub count: AtomicUsize,
     /// Where messages with status warning and worse also go, as they are logged.
     pub sink: Option<LogSink>,
 }
@@ -294,6 +298,7 @@ unsafe extern "C" fn cosim_log_sink(
         && m.len() < 10_000
     {
         m.push((status, cat, msg));
+        book.count.store(m.len(), Ordering::Release);
     }
 }
 
@@ -345,6 +350,7 @@ impl Instance {
     pub fn new(fmu: Arc<Fmu>, name: &str, sink: Option<LogSink>) -> Result<Instance, Error> {
         let log = Arc::new(LogBook {
             messages: Mutex::new(Vec::new()),
+            count: AtomicUsize::new(0),
             sink,
         });
         let logger: sys::fmi2CallbackLogger = Some(cosim_logger);
@@ -412,7 +418,7 @@ impl Instance {
 
     /// How many messages the FMU has logged (to tell the ones of a call from earlier ones).
     fn logged(&self) -> usize {
-        self.log.messages.lock().map(|m| m.len()).unwrap_or(0)
+        self.log.count.load(Ordering::Acquire)
     }
 
     /// The messages logged since `from`, joined.

@@ -33,8 +33,25 @@ pub trait Observer {
 /// every number in the shortest form that reads back bit for bit (ryu).
 pub struct CsvWriter<W: Write> {
     out: W,
-    line: String,
-    fmt: ryu::Buffer,
+    line: Vec<u8>,
+    fmt: zmij::Buffer,
+}
+
+/// Append `x` in the shortest form that reads back bit for bit, as ryu writes it ("1e21", "NaN",
+/// "inf", "-inf"). The digits come from zmij, which finds the same shortest digits as ryu in less
+/// time (formatting is most of the cost of recording every output) but writes a positive exponent
+/// with a sign ("1e+21"): the sign is left out, so the CSV is byte for byte what it was. The sign
+/// can only be in the last five bytes ("e+308").
+fn push_number(text: &mut Vec<u8>, fmt: &mut zmij::Buffer, x: f64) {
+    let s = fmt.format(x).as_bytes();
+    let tail = s.len().saturating_sub(5);
+    match s[tail..].iter().position(|&b| b == b'+') {
+        Some(i) => {
+            text.extend_from_slice(&s[..tail + i]);
+            text.extend_from_slice(&s[tail + i + 1..]);
+        }
+        None => text.extend_from_slice(s),
+    }
 }
 
 impl<W: Write> CsvWriter<W> {
@@ -42,8 +59,8 @@ impl<W: Write> CsvWriter<W> {
     pub fn new(out: W) -> Self {
         CsvWriter {
             out,
-            line: String::new(),
-            fmt: ryu::Buffer::new(),
+            line: Vec::new(),
+            fmt: zmij::Buffer::new(),
         }
     }
 
@@ -70,13 +87,13 @@ impl<W: Write> Observer for CsvWriter<W> {
     }
     fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
         self.line.clear();
-        self.line.push_str(self.fmt.format(time));
+        push_number(&mut self.line, &mut self.fmt, time);
         for x in values {
-            self.line.push(',');
-            self.line.push_str(self.fmt.format(*x));
+            self.line.push(b',');
+            push_number(&mut self.line, &mut self.fmt, *x);
         }
-        self.line.push('\n');
-        self.out.write_all(self.line.as_bytes()).map_err(io)
+        self.line.push(b'\n');
+        self.out.write_all(&self.line).map_err(io)
     }
     fn finish(&mut self) -> Result<(), Error> {
         self.out.flush().map_err(io)
@@ -84,7 +101,9 @@ impl<W: Write> Observer for CsvWriter<W> {
 }
 
 /// CSV like [`CsvWriter`]'s, formatted and written off the stepping thread: rows are handed over
-/// in batches to formatter threads (as many as the machine has cores, at most 2), whose text a
+/// in batches to formatter threads (one core fewer than the machine has, at least 1 and at most 2:
+/// on two cores a second formatter took time from the stepping thread, and recording every output
+/// of case 1 took 78-82 ms instead of 72-73), whose text a
 /// writer thread writes in the order of the batches. Recording then costs the stepping thread
 /// little more than a copy of each row (formatting every number is most of the cost of a full
 /// recording). For files the CLI writes; the bytes are the same as [`CsvWriter`]'s.
@@ -120,6 +139,7 @@ impl BackgroundCsv {
         let n = std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1)
+            .saturating_sub(1)
             .clamp(1, 2);
         let mut from_formatters = Vec::new();
         for _ in 0..n {
@@ -129,14 +149,15 @@ impl BackgroundCsv {
             self.to_formatters.push(tx);
             from_formatters.push(rxt);
             self.threads.push(std::thread::spawn(move || {
-                let mut fmt = ryu::Buffer::new();
+                let mut fmt = zmij::Buffer::new();
                 for rows in rx {
-                    let mut text = Vec::with_capacity(rows.len() * 20);
+                    // 17 digits, a point, an exponent and a comma: mostly 21 to 25 bytes.
+                    let mut text = Vec::with_capacity(rows.len() * 25);
                     for r in rows.chunks_exact(width + 1) {
-                        text.extend_from_slice(fmt.format(r[0]).as_bytes());
+                        push_number(&mut text, &mut fmt, r[0]);
                         for x in &r[1..] {
                             text.push(b',');
-                            text.extend_from_slice(fmt.format(*x).as_bytes());
+                            push_number(&mut text, &mut fmt, *x);
                         }
                         text.push(b'\n');
                     }
@@ -358,6 +379,47 @@ pub(crate) mod testing {
 mod tests {
     use super::testing::*;
     use super::*;
+
+    /// `push_number` writes what ryu's checked formatter writes, for the special values and for
+    /// numbers spread over every exponent (a bit pattern walked by a multiplicative step), each
+    /// appended after text already in the buffer and at a capacity boundary.
+    #[test]
+    fn numbers_are_written_as_ryu_formats_them() {
+        let mut bits: u64 = 0x0123_4567_89ab_cdef;
+        let walked = (0..20_000).map(|_| {
+            bits = bits.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            f64::from_bits(bits)
+        });
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.5,
+            0.1,
+            1e21,
+            1e-7,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mut reference = ryu::Buffer::new();
+        for x in special.into_iter().chain(walked) {
+            let mut text = b"a,".to_vec();
+            text.shrink_to_fit();
+            push_number(&mut text, &mut zmij::Buffer::new(), x);
+            assert_eq!(
+                std::str::from_utf8(&text).expect("utf-8"),
+                format!("a,{}", reference.format(x)),
+                "{:#x}",
+                x.to_bits()
+            );
+        }
+    }
 
     #[test]
     fn csv_quotes_the_header_and_writes_round_trip_numbers() {

@@ -55,6 +55,35 @@ pub const MAX_VALUE_REFERENCES: usize = 1 << 20;
 /// [`time_tolerance`].
 pub const TIME_TOLERANCE: f64 = 1e-9;
 
+/// Every phase in which variables may be set.
+const PHASES: [SetPhase; 3] = [
+    SetPhase::Instantiated,
+    SetPhase::Initialization,
+    SetPhase::Stepping,
+];
+
+/// The bit of `p` in [`Instance`]'s table of settable phases.
+fn phase_bit(p: SetPhase) -> u8 {
+    match p {
+        SetPhase::Instantiated => 1,
+        SetPhase::Initialization => 2,
+        SetPhase::Stepping => 4,
+    }
+}
+
+/// Whether every number in `xs` is finite (see [`Instance::check_finite`]).
+pub(super) fn all_finite(xs: &[f64]) -> bool {
+    let mut sums = [0.0f64; 8];
+    let mut chunks = xs.chunks_exact(8);
+    for c in &mut chunks {
+        for (s, x) in sums.iter_mut().zip(c) {
+            *s += x * 0.0;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+    sums.iter().sum::<f64>() + rest == 0.0
+}
+
 /// The tolerance on a communication point near `t` for a step `h`: 1e-9 relative to max(1, |t|),
 /// but never more than a thousandth of the step (at t = 1e9 the relative bound alone would accept a
 /// point 450 steps of 2 ms away), and never less than four units in the last place of `t`, which a
@@ -103,6 +132,10 @@ pub struct Instance<M: Model> {
     defs: Vec<crate::VarDef>,
     /// Per value reference: whether the model computes it only when asked ([`Model::is_deferred`]).
     deferred: Vec<bool>,
+    /// Per value reference: the phases in which it may be set, one bit per [`SetPhase`] (the
+    /// setters check every value reference against it, and [`crate::VarDef::settable_in`] is a
+    /// dozen comparisons).
+    settable: Vec<u8>,
     /// Whether the model has any deferred variable.
     any_deferred: bool,
     /// Whether a deferred output depends directly on the inputs ([`crate::VarDef::feedthrough`]):
@@ -126,6 +159,16 @@ impl<M: Model> Instance<M> {
             magic: INSTANCE_MAGIC,
             defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
             deferred: M::Var::ALL.iter().map(|v| M::is_deferred(*v)).collect(),
+            settable: M::Var::ALL
+                .iter()
+                .map(|v| {
+                    let d = v.def();
+                    PHASES
+                        .iter()
+                        .filter(|&&p| d.settable_in(p))
+                        .fold(0, |bits, &p| bits | phase_bit(p))
+                })
+                .collect(),
             any_deferred: M::Var::ALL.iter().any(|v| M::is_deferred(*v)),
             deferred_feedthrough: M::Var::ALL
                 .iter()
@@ -189,16 +232,11 @@ impl<M: Model> Instance<M> {
     /// `when` (only called then, so the hot path formats nothing), what produced it.
     fn check_finite(&self, when: impl FnOnce() -> String) -> Result<(), Fail> {
         // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
-        // The pass is an OR over the exponent bits (all ones: inf or NaN), which the compiler
-        // vectorizes; the position is only searched when something is not finite.
-        const EXP: u64 = 0x7ff0_0000_0000_0000;
-        let any = self
-            .cur
-            .values
-            .reals
-            .iter()
-            .fold(false, |acc, x| acc | (x.to_bits() & EXP == EXP));
-        if !any {
+        // x·0 is ±0 for a finite x and NaN for an infinite or NaN one, and a NaN survives every
+        // sum: eight running sums of x·0, which the compiler keeps in vector registers (SSE2 has
+        // no 64-bit integer compare, so a test of the exponent bits took three times as long),
+        // are all zero exactly when every Real is finite. The position is only searched then.
+        if all_finite(&self.cur.values.reals) {
             return Ok(());
         }
         match self.cur.values.reals.iter().position(|x| !x.is_finite()) {
@@ -243,9 +281,10 @@ impl<M: Model> Instance<M> {
                 self.cur.state
             ));
         };
+        let bit = phase_bit(phase);
         for &vr in vrs {
-            let d = &self.defs[vr as usize];
-            if !d.settable_in(phase) {
+            if self.settable[vr as usize] & bit == 0 {
+                let d = &self.defs[vr as usize];
                 return err(format!(
                     "\"{}\" (causality {:?}, variability {:?}) cannot be set in state {:?}",
                     d.name, d.causality, d.variability, self.cur.state
@@ -326,6 +365,36 @@ mod tests {
             let e = check(&inst).expect_err("not finite");
             assert!(e.starts_with(&format!("the test gives {named}")), "{e}");
         }
+    }
+
+    /// Every position of a non-finite value, in the eight-wide part and in the remainder, for
+    /// lengths around the chunk size; and a table whose sum overflows is still finite.
+    #[test]
+    fn all_finite_finds_a_non_finite_value_wherever_it_is() {
+        assert!(all_finite(&[]));
+        assert!(all_finite(&[
+            f64::MAX,
+            f64::MAX,
+            -f64::MIN_POSITIVE,
+            0.0,
+            -0.0
+        ]));
+        for n in [1, 7, 8, 9, 16, 17, 170] {
+            let finite: Vec<f64> = (0..n).map(|i| (i as f64 - 3.5) * 1e300).collect();
+            assert!(all_finite(&finite), "{n}");
+            for at in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut v = finite.clone();
+                    v[at] = bad;
+                    assert!(!all_finite(&v), "{bad} at {at} of {n}");
+                }
+            }
+        }
+        // An infinity of each sign in the same running sum.
+        let mut v = vec![1.0; 16];
+        v[0] = f64::INFINITY;
+        v[8] = f64::NEG_INFINITY;
+        assert!(!all_finite(&v));
     }
 
     /// The three bounds of the tolerance, each where it is the one that holds; the expected values

@@ -3,7 +3,9 @@
 use super::Instance;
 use crate::Model;
 use std::any::TypeId;
+use std::cell::Cell;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The live instances of this library (issue 18): the handle given to the host, the instance's
 /// address and its model type. The handle is a token that is never reused (not the address, which
@@ -30,12 +32,41 @@ pub(super) fn register<M: Model>(p: usize) -> usize {
     handle
 }
 
+/// How many instances were ever removed from the registry: a lookup remembered under an older
+/// count may name a freed instance and is not used. Written under the registry's lock.
+static REMOVALS: AtomicU64 = AtomicU64::new(0);
+
+/// One thread's last successful lookup: (handle, model type, instance address, [`REMOVALS`] then).
+type Remembered = Option<(usize, TypeId, usize, u64)>;
+
+thread_local! {
+    /// A host steps an instance with a run of calls from one thread (get, set, step, get, ...);
+    /// remembering the last lookup spares each call the registry's lock (two atomic operations,
+    /// which cost more than the rest of an fmi2GetReal of a few values).
+    static LAST: Cell<Remembered> = const { Cell::new(None) };
+}
+
 /// The instance behind a handle, if it is a live instance of `M`.
+///
+/// The remembered lookup is as good as the registry: a handle is never reused, so while nothing
+/// was removed since it was remembered, the handle still stands for the same live instance (a
+/// concurrent removal of *this* instance would break FMI 2.0 section 2.1.1's rule that no instance
+/// is freed during another call on it, the rule the registry relies on as well).
 pub(super) fn lookup<M: Model>(handle: usize) -> Option<*mut Instance<M>> {
-    live_set()
-        .iter()
-        .find(|e| e.0 == handle && e.2 == TypeId::of::<M>())
-        .map(|e| e.1 as *mut Instance<M>)
+    let ty = TypeId::of::<M>();
+    let removals = REMOVALS.load(Ordering::Acquire);
+    if let Some((h, t, p, r)) = LAST.get()
+        && h == handle
+        && t == ty
+        && r == removals
+    {
+        return Some(p as *mut Instance<M>);
+    }
+    let set = live_set();
+    let p = set.iter().find(|e| e.0 == handle && e.2 == ty)?.1;
+    // Read under the lock: no removal can slip between the search and the count remembered.
+    LAST.set(Some((handle, ty, p, REMOVALS.load(Ordering::Acquire))));
+    Some(p as *mut Instance<M>)
 }
 
 /// Remove a handle from the registry; returns the instance it stood for.
@@ -45,6 +76,9 @@ pub(super) fn unregister<M: Model>(handle: usize) -> Option<*mut Instance<M>> {
         .iter()
         .position(|e| e.0 == handle && e.2 == TypeId::of::<M>())?;
     let (_, p, _) = set.swap_remove(at);
+    // Before the instance is freed (by the caller, after this returns): every thread's remembered
+    // lookup of it is stale from here on.
+    REMOVALS.fetch_add(1, Ordering::AcqRel);
     if set.is_empty() {
         set.shrink_to_fit();
     }
