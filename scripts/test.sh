@@ -61,9 +61,11 @@ RUST_BACKTRACE=0 cargo test --profile wine --target "$win" -p fmi2-test-fmu -p c
 # features as the line before, so that nothing is built again).
 cargo test --profile wine --target "$win" -p fmi2-test-fmu -p cosim --no-default-features --test c_abi --no-run \
   --message-format=json-render-diagnostics >"$built"
-FMI2_WINE_CHILD="$(artifact "$built" test c_abi)" FMI2_WINE="$WINE" "$linux_c_abi" \
+win_c_abi=$(artifact "$built" test c_abi)
+FMI2_WINE_CHILD="$win_c_abi" FMI2_WINE="$WINE" "$linux_c_abi" \
   --ignored --exact a_state_serialized_on_linux_continues_in_the_windows_binary
 echo "== pytest"
 # On every core (pytest-xdist), each test handed to the next free worker: the tests write only to
-# their own temporary directories, and the session fixtures (the packaged FMUs, the master) only read.
+# their own temporary directories; the builds a worker may start (the master, the Rust examples)
+# wait for each other on cargo's lock and find everything built by this script.
 .venv/bin/python -m pytest -q -n auto --dist worksteal --durations=5 tests
