@@ -11,7 +11,6 @@ Prints a markdown table and writes it into README.md between the cosim-py-bench 
 Run it on an otherwise idle machine (scripts/bench.sh runs it)."""
 import os
 import pathlib
-import platform
 import re
 import statistics
 import subprocess
@@ -23,6 +22,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "examples"))
 sys.path.insert(0, str(ROOT / "tests"))
 from hauv_fmpy import run as fmpy_run  # noqa: E402
+from readme_block import place, stamp  # noqa: E402
 from test_dask_sweep import Cluster  # noqa: E402
 
 import hauv_cosim  # noqa: E402
@@ -105,16 +105,15 @@ def main():
         ("… Parquet", f"{m['parquet']:.3f} s, {sizes['parquet'] / 1e6:.0f} MB",
          f"{m['parquet'] / m['csv']:.2f} in time, {sizes['csv'] / sizes['parquet']:.2f}x smaller"),
     ]
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               platform.processor())
     table = [
-        f"Measured by `examples/bench_cosim_py.py` on {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores ({cpu}), "
-        f"median of {ROUNDS} interleaved rounds; whole processes for the sweeps (in brackets: the time hauv-sweep "
+        f"Median of {ROUNDS} interleaved rounds; whole processes for the sweeps (in brackets: the time hauv-sweep "
         f"reports for its sweep, without the interpreter's start and imports), the master's own clock for runs.",
         "",
         "| what | time | ratio |",
         "|---|---|---|",
         *[f"| {a} | {b} | {c} |" for a, b, c in rows],
+        "",
+        stamp("examples/bench_cosim_py.py"),
     ]
     text = "\n".join(table)
     print(text)
