@@ -6,6 +6,7 @@ best of several repetitions (the Rust figures of 7 interleaved rounds). Prints a
 import os
 import pathlib
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -103,7 +104,15 @@ def main():
         ("sweep, 64 runs of case 1 to 10 s, 1 thread", f"{s1:.2f} s", ""),
         ("sweep, 64 runs of case 1 to 10 s, 2 threads", f"{s2:.2f} s", f"{s1 / s2:.2f}x speed-up"),
     ]
+    def per_round(num, den):
+        r = sorted(a / b for a, b in zip(times[num], times[den]))
+        return f"median {statistics.median(r):.2f}x (from {r[0]:.2f}x to {r[-1]:.2f}x)"
+
+    # The ratios of issue 13 also round by round: the two figures of a round are measured within a
+    # second of each other, so a drift of the machine's speed between rounds cancels.
     md = ("| run | wall time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
+          + f"\nRound by round ({len(times['d'])} rounds): the master without recording against the direct loop "
+          + per_round("m", "d") + "; recording every output against no recording " + per_round("ma", "m") + ".\n"
           + "\n" + stamp("examples/bench.py") + "\n")
     print(md)
     place("perf", md)
