@@ -234,7 +234,7 @@ impl<M: Model> Instance<M> {
         // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
         // x·0 is ±0 for a finite x and NaN for an infinite or NaN one, and a NaN survives every
         // sum: eight running sums of x·0, which the compiler keeps in vector registers (SSE2 has
-        // no 64-bit integer compare, so a test of the exponent bits took three times as long),
+        // no 64-bit integer compare, so a test of the exponent bits took 2.4 times as long),
         // are all zero exactly when every Real is finite. The position is only searched then.
         if all_finite(&self.cur.values.reals) {
             return Ok(());
