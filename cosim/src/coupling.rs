@@ -551,6 +551,19 @@ pub(crate) mod mock {
 mod tests {
     use super::mock::{Mock, wire};
     use super::*;
+
+    /// The times reached come back in the order they were pushed, past the eight kept in place.
+    #[test]
+    fn the_times_reached_keep_their_order_beyond_the_first_eight() {
+        for n in [0, 1, 8, 9, 20] {
+            let mut r = Reached::default();
+            let pushed: Vec<(usize, f64)> = (0..n).map(|k| (k, k as f64 * 0.5)).collect();
+            for &e in &pushed {
+                r.push(e);
+            }
+            assert_eq!(r.all().collect::<Vec<_>>(), pushed, "{n} pushed");
+        }
+    }
     use std::cell::RefCell;
     use std::rc::Rc;
 

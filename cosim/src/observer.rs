@@ -42,6 +42,32 @@ pub struct CsvWriter<W: Write> {
 /// time (formatting is most of the cost of recording every output) but writes a positive exponent
 /// with a sign ("1e+21"): the sign is left out, so the CSV is byte for byte what it was. The sign
 /// can only be in the last five bytes ("e+308").
+/// A CSV field in quotes, a quote inside it doubled.
+pub(crate) fn quote(s: &str) -> String {
+    format!("\"{}\"", s.replace('"', "\"\""))
+}
+
+/// The CSV header line, newline included: `"time"` and every column, quoted.
+fn header_line(columns: &[String]) -> String {
+    let mut header = String::from("\"time\"");
+    for c in columns {
+        header.push(',');
+        header.push_str(&quote(c));
+    }
+    header.push('\n');
+    header
+}
+
+/// Append one CSV line: `time`, then every value, comma-separated, and the newline.
+fn push_row(text: &mut Vec<u8>, fmt: &mut zmij::Buffer, time: f64, values: &[f64]) {
+    push_number(text, fmt, time);
+    for x in values {
+        text.push(b',');
+        push_number(text, fmt, *x);
+    }
+    text.push(b'\n');
+}
+
 fn push_number(text: &mut Vec<u8>, fmt: &mut zmij::Buffer, x: f64) {
     let s = fmt.format(x).as_bytes();
     let tail = s.len().saturating_sub(5);
@@ -79,20 +105,13 @@ fn io(source: std::io::Error) -> Error {
 
 impl<W: Write> Observer for CsvWriter<W> {
     fn start(&mut self, columns: &[String]) -> Result<(), Error> {
-        let mut header = String::from("\"time\"");
-        for c in columns {
-            header.push_str(&format!(",\"{}\"", c.replace('"', "\"\"")));
-        }
-        writeln!(self.out, "{header}").map_err(io)
+        self.out
+            .write_all(header_line(columns).as_bytes())
+            .map_err(io)
     }
     fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
         self.line.clear();
-        push_number(&mut self.line, &mut self.fmt, time);
-        for x in values {
-            self.line.push(b',');
-            push_number(&mut self.line, &mut self.fmt, *x);
-        }
-        self.line.push(b'\n');
+        push_row(&mut self.line, &mut self.fmt, time, values);
         self.out.write_all(&self.line).map_err(io)
     }
     fn finish(&mut self) -> Result<(), Error> {
@@ -154,12 +173,7 @@ impl BackgroundCsv {
                     // 17 digits, a point, an exponent and a comma: mostly 21 to 25 bytes.
                     let mut text = Vec::with_capacity(rows.len() * 25);
                     for r in rows.chunks_exact(width + 1) {
-                        push_number(&mut text, &mut fmt, r[0]);
-                        for x in &r[1..] {
-                            text.push(b',');
-                            push_number(&mut text, &mut fmt, *x);
-                        }
-                        text.push(b'\n');
+                        push_row(&mut text, &mut fmt, r[0], &r[1..]);
                     }
                     if txt.send(text).is_err() {
                         break;
@@ -221,11 +235,7 @@ impl Observer for BackgroundCsv {
         self.width = columns.len();
         self.batch = Vec::with_capacity(BATCH_ROWS * (self.width + 1));
         self.spawn(self.width);
-        let mut header = String::from("\"time\"");
-        for c in columns {
-            header.push_str(&format!(",\"{}\"", c.replace('"', "\"\"")));
-        }
-        header.push('\n');
+        let header = header_line(columns);
         let sent = self.header.take().map(|h| h.send(header.into_bytes()));
         match sent {
             Some(Ok(())) => Ok(()),

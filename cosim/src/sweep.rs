@@ -3,6 +3,7 @@
 use crate::Error;
 use crate::execution::RunOptions;
 use crate::fmu::Fmu;
+use crate::observer::quote;
 use crate::plan::{open_fmus, plan};
 use crate::system::{System, Value};
 use rayon::prelude::*;
@@ -206,7 +207,6 @@ pub fn varied(results: &[RunResult]) -> Vec<String> {
 /// final value of each recorded column (`final inst.var`). A run that could not start has empty
 /// final values.
 pub fn summary_csv(columns: &[String], results: &[RunResult]) -> String {
-    let quote = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
     let params = varied(results);
     let mut text = String::from("\"run\",\"assignments\",\"time\",\"wall_s\",\"status\"");
     for p in &params {
