@@ -1,6 +1,13 @@
 """The paper's claims (spec section 15, C1-C9) as assertions on the packaged FMUs run through fmpy
 (issue 6). Each check prints the measured numbers, so that a failure says by how much. The spec's
-[PROTO] magnitudes are allowed +-30 %."""
+[PROTO] magnitudes are allowed +-30 %.
+
+The spec computed its [PROTO] numbers with its own gains. The controller's defaults differ from them
+in the position observer L1, L2, the vertical reaching gain K_z and the attitude filter's rate law
+(README, deviations 4 and 8, issue 11), which make the proposed controller more accurate than
+[PROTO]: with the defaults the claims' inequalities are checked and, for the magnitudes that moved,
+only the bound that says "no worse"; with the spec's values (SPEC_GAINS) every [PROTO] magnitude is
+checked within +-30 % as before."""
 import sys
 
 import numpy as np
@@ -20,6 +27,10 @@ RECORD = {
 }
 
 
+# The spec's values of what issue 11 retuned (the baseline uses none of them).
+SPEC_GAINS = {"L1": 8.0, "L2": 40.0, "k_z": 2.0, "att_braking": False}
+
+
 @pytest.fixture(scope="module")
 def runs(plant_fmu, controller_fmu):
     out = {}
@@ -34,48 +45,77 @@ def m(runs):
     return {k: metrics(res, k[0]) for k, res in runs.items()}
 
 
-def test_c1_ranking_proposed_do_removed_baseline(m):
-    for case, algs in [(1, (1, 2, 3)), (2, (1, 2))]:
-        rms = [m[(case, a)]["rms_norm"] for a in algs]
-        print(f"case {case}: RMS |e| after 5 s, algorithms {algs}: " + ", ".join(f"{x * 1e3:.2f} mm" for x in rms))
-        assert all(a < b for a, b in zip(rms, rms[1:])), rms
-    # During the surface crossing of case 1.
-    p, b = m[(1, 1)]["cross_max_h"], m[(1, 3)]["cross_max_h"]
-    print(f"case 1 crossing, max horizontal error: proposed {p * 1e3:.1f} mm, baseline {b * 1e3:.1f} mm")
-    assert p < 0.015 * 1.3 and b > 0.25 * 0.7 and p < m[(1, 2)]["cross_max_h"] < b
-    # The spec's [PROTO] RMS magnitudes, +-30 % on both sides, every case and algorithm.
-    for (case, alg), proto in {(1, 1): (0.004, 0.003, 0.002), (1, 3): (0.11, 0.09, 0.06),
-                               (1, 2): (0.024, 0.017, 0.009), (2, 1): (0.004, 0.003, 0.010),
-                               (2, 2): (0.024, 0.016, 0.013), (2, 3): (0.07, 0.07, 0.05)}.items():
-        got = m[(case, alg)]["rms"]
-        print(f"case {case} algorithm {alg}: RMS {[round(g, 4) for g in got]} vs [PROTO] {proto}")
-        for g, p_ in zip(got, proto):
-            assert 0.7 * p_ < g < 1.3 * p_, (case, alg, got, proto)
-
-
-def test_c2_observer_converges_and_tracks_the_disturbance(m):
+@pytest.fixture(scope="module")
+def spec_m(runs, m, plant_fmu, controller_fmu):
+    """The metrics with the spec's gains (the baseline's runs are the same as with the defaults)."""
+    out = {}
     for case in (1, 2):
-        err, true = m[(case, 1)]["do_err_rms"], m[(case, 1)]["do_true_rms"]
-        print(f"case {case}: position-DO RMS error after 2 s {[round(e, 4) for e in err]} m/s², "
-              f"true disturbance RMS {[round(t, 3) for t in true]} m/s²")
-        # [PROTO] after 2 s: DO error 0.03-0.04 m/s² against a true RMS of 0.1-0.23 m/s², +-30 %.
-        # The lower bound is the claim's "not exactly zero-error in steady state".
-        for e, t in zip(err, true):
-            assert 0.03 * 0.7 < e < 0.04 * 1.3 and e < 0.5 * t
-            assert 0.1 * 0.7 < t < 0.23 * 1.3
+        for alg in (1, 2):
+            res, _ = run(plant_fmu, controller_fmu, case=case, algorithm=alg, record=RECORD,
+                         controller_start=SPEC_GAINS)
+            out[(case, alg)] = metrics(res, case)
+        out[(case, 3)] = m[(case, 3)]
+    return out
 
 
-def test_c3_adaptive_gains_bounded_and_larger_without_observer(m):
-    for case in (1, 2):
-        with_do, without = m[(case, 1)]["rho_final"], m[(case, 2)]["rho_final"]
-        print(f"case {case}: final rho_hat with DO {[round(x, 3) for x in with_do]}, without {[round(x, 3) for x in without]}")
-        assert all(a < b for a, b in zip(with_do, without))
-        assert m[(case, 1)]["rho_max"] < 1.0 and m[(case, 2)]["rho_max"] < 1.0
-        # [PROTO] final rho_hat, +-30 %: case 1 about 0.02 with the DO against 0.10-0.25 without;
-        # case 2 0.03-0.05 against 0.11-0.40.
-        (lo_do, hi_do), (lo, hi) = {1: ((0.02, 0.02), (0.10, 0.25)), 2: ((0.03, 0.05), (0.11, 0.40))}[case]
-        assert all(0.7 * lo_do < x < 1.3 * hi_do for x in with_do), (case, with_do)
-        assert all(0.7 * lo < x < 1.3 * hi for x in without), (case, without)
+PROTO_RMS = {(1, 1): (0.004, 0.003, 0.002), (1, 3): (0.11, 0.09, 0.06),
+             (1, 2): (0.024, 0.017, 0.009), (2, 1): (0.004, 0.003, 0.010),
+             (2, 2): (0.024, 0.016, 0.013), (2, 3): (0.07, 0.07, 0.05)}
+
+
+def test_c1_ranking_proposed_do_removed_baseline(m, spec_m):
+    for gains, mm in [("defaults", m), ("spec gains", spec_m)]:
+        for case, algs in [(1, (1, 2, 3)), (2, (1, 2))]:
+            rms = [mm[(case, a)]["rms_norm"] for a in algs]
+            print(f"{gains}, case {case}: RMS |e| after 5 s, algorithms {algs}: "
+                  + ", ".join(f"{x * 1e3:.2f} mm" for x in rms))
+            assert all(a < b for a, b in zip(rms, rms[1:])), rms
+        # During the surface crossing of case 1.
+        p, b = mm[(1, 1)]["cross_max_h"], mm[(1, 3)]["cross_max_h"]
+        print(f"{gains}, case 1 crossing, max horizontal error: proposed {p * 1e3:.1f} mm, baseline {b * 1e3:.1f} mm")
+        assert p < 0.015 * 1.3 and b > 0.25 * 0.7 and p < mm[(1, 2)]["cross_max_h"] < b
+    # The spec's [PROTO] RMS magnitudes: +-30 % on both sides with the spec's gains, every case and
+    # algorithm; with the defaults no worse than that (the baseline, which none of the retuned gains
+    # touches, still within +-30 %).
+    for (case, alg), proto in PROTO_RMS.items():
+        spec, got = spec_m[(case, alg)]["rms"], m[(case, alg)]["rms"]
+        print(f"case {case} algorithm {alg}: RMS {[round(g, 4) for g in got]} (spec gains "
+              f"{[round(g, 4) for g in spec]}) vs [PROTO] {proto}")
+        for s, g, p_ in zip(spec, got, proto):
+            assert 0.7 * p_ < s < 1.3 * p_, (case, alg, spec, proto)
+            assert g < 1.3 * p_ and (alg != 3 or g > 0.7 * p_), (case, alg, got, proto)
+
+
+def test_c2_observer_converges_and_tracks_the_disturbance(m, spec_m):
+    for gains, mm in [("defaults", m), ("spec gains", spec_m)]:
+        for case in (1, 2):
+            err, true = mm[(case, 1)]["do_err_rms"], mm[(case, 1)]["do_true_rms"]
+            print(f"{gains}, case {case}: position-DO RMS error after 2 s {[round(e, 4) for e in err]} m/s², "
+                  f"true disturbance RMS {[round(t, 3) for t in true]} m/s²")
+            # [PROTO] after 2 s: DO error 0.03-0.04 m/s² against a true RMS of 0.1-0.23 m/s², +-30 %
+            # (with the defaults' faster observer: at most that). The lower bound is the claim's "not
+            # exactly zero-error in steady state".
+            low = 0.03 * 0.7 if mm is spec_m else 0.003
+            for e, t in zip(err, true):
+                assert low < e < 0.04 * 1.3 and e < 0.5 * t, (gains, case, err)
+                assert 0.1 * 0.7 < t < 0.23 * 1.3
+
+
+def test_c3_adaptive_gains_bounded_and_larger_without_observer(m, spec_m):
+    for gains, mm in [("defaults", m), ("spec gains", spec_m)]:
+        for case in (1, 2):
+            with_do, without = mm[(case, 1)]["rho_final"], mm[(case, 2)]["rho_final"]
+            print(f"{gains}, case {case}: final rho_hat with DO {[round(x, 3) for x in with_do]}, "
+                  f"without {[round(x, 3) for x in without]}")
+            assert all(a < b for a, b in zip(with_do, without))
+            assert mm[(case, 1)]["rho_max"] < 1.0 and mm[(case, 2)]["rho_max"] < 1.0
+            # [PROTO] final rho_hat, +-30 %: case 1 about 0.02 with the DO against 0.10-0.25
+            # without; case 2 0.03-0.05 against 0.11-0.40. With the defaults' faster observer the
+            # gain with it is at most that.
+            (lo_do, hi_do), (lo, hi) = {1: ((0.02, 0.02), (0.10, 0.25)), 2: ((0.03, 0.05), (0.11, 0.40))}[case]
+            low_do = 0.7 * lo_do if mm is spec_m else 0.0
+            assert all(low_do < x < 1.3 * hi_do for x in with_do), (gains, case, with_do)
+            assert all(0.7 * lo < x < 1.3 * hi for x in without), (gains, case, without)
 
 
 def test_c4_learning_rates_peak_early_and_settle(m):

@@ -37,10 +37,17 @@ fn main() {
                 "att_rate_a" => g.attitude_filter.rate_max[1] = x,
                 "att_acc_a" => g.attitude_filter.accel_max[1] = x,
                 "att_on" => g.attitude_filter.enabled = x != 0.0,
+                "att_braking" => g.attitude_filter.braking = x != 0.0,
                 "tilt" => g.tilt_max = x.to_radians(),
                 "tilt_w" => g.tilt_max_water = x.to_radians(),
                 "kp_w" => g.water_attitude_gain[0] = x,
                 "kd_w" => g.water_attitude_gain[1] = x,
+                "l1q" => g.l1q = x,
+                "capture" => g.shaper.capture = x,
+                "kz" => g.k[2] = x,
+                "lamz" => g.lambda[2] = x,
+                "eta_z" => g.beta0[2] = x,
+                "l2q" => g.l2q = x,
                 "uz_min" => g.uz_min = x,
                 "ref_bw" => g.shaper.bandwidth = x,
                 "ref_v_w" => g.shaper.speed_max[0] = x,
@@ -131,10 +138,10 @@ fn main() {
                     })
                     .fold(0.0, f64::max);
                 println!(
-                    "{case:?} {alg:?}: RMS after 5 s {:.4} {:.4} {:.4} m, saturated after 1 s {sat:.3} s, tilt max {tilt:.1} deg",
-                    rms(0),
-                    rms(1),
-                    rms(2)
+                    "{case:?} {alg:?}: RMS after 5 s {:.2} {:.2} {:.2} mm, saturated after 1 s {sat:.3} s, tilt max {tilt:.1} deg",
+                    1e3 * rms(0),
+                    1e3 * rms(1),
+                    1e3 * rms(2)
                 );
             }
         }
@@ -146,14 +153,14 @@ fn main() {
             let spec = control::scenarios::find(&name)
                 .unwrap_or_else(|| fail(&format!("no scenario named `{name}`")));
             let mut out = String::from(
-                "t,x,y,z,xr,yr,zr,xd,yd,zd,tilt,thrust,tx,ty,tz,roll_d,pitch_d,sat,lim,wx,wy,ux,uy,uz,dpx,dpy,dpz\n",
+                "t,x,y,z,xr,yr,zr,xd,yd,zd,tilt,thrust,tx,ty,tz,roll_d,pitch_d,sat,lim,wx,wy,ux,uy,uz,dpx,dpy,dpz,rx,ry,rz\n",
             );
             for s in run_in(spec, Algorithm::Proposed, &gains, plant.clone()) {
                 let r = spec.reference.at(s.t).p;
                 let q = s.state.q;
                 let ct = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
                 out += &format!(
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                     s.t,
                     s.state.p.x,
                     s.state.p.y,
@@ -180,7 +187,10 @@ fn main() {
                     s.cmd.u_virtual.z,
                     s.cmd.d_hat_p.x,
                     s.cmd.d_hat_p.y,
-                    s.cmd.d_hat_p.z
+                    s.cmd.d_hat_p.z,
+                    s.cmd.rho_hat.x,
+                    s.cmd.rho_hat.y,
+                    s.cmd.rho_hat.z
                 );
             }
             if let Err(e) = std::fs::write(format!("{name}.csv"), out) {

@@ -696,6 +696,39 @@ mod tests {
     }
 
     #[test]
+    fn attitude_filter_brakes_in_time_and_does_not_overshoot_a_large_swing() {
+        // A 60° swing of the desired tilt, underwater and in air: the filtered attitude arrives
+        // without passing the target (the linear rate command overshot such a swing by about 10°)
+        // and at full rate for most of the way (it is not merely slow).
+        let f = crate::params::AttitudeFilter::default();
+        let target_angle = 60f64.to_radians();
+        let target = euler2q(0.0, target_angle, 0.0);
+        for (lambda, m) in [(1.0, 0), (0.0, 1)] {
+            let (mut q, mut w) = (Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros());
+            let (mut peak, mut arrived) = (0.0f64, None);
+            for k in 0..1500 {
+                let (_, (q1, w1)) = f.advance(&q, &w, &target, lambda, 0.002);
+                (q, w) = (q1, w1);
+                let pitch = 2.0 * q[2].atan2(q[0]);
+                peak = peak.max(pitch);
+                if arrived.is_none() && (target_angle - pitch).abs() < 0.5f64.to_radians() {
+                    arrived = Some(k as f64 * 0.002);
+                }
+            }
+            let overshoot = (peak - target_angle).to_degrees();
+            assert!(overshoot < 0.2, "λ {lambda}: overshoot {overshoot:.2}°");
+            // The fastest arrival with rate ω_max and acceleration α_max, plus a third.
+            let (rate, acc) = (f.rate_max[m], f.accel_max[m]);
+            let fastest = target_angle / rate + rate / acc;
+            let t = arrived.expect("never arrived");
+            assert!(
+                t < 1.35 * fastest,
+                "λ {lambda}: arrived at {t:.3} s, fastest {fastest:.3} s"
+            );
+        }
+    }
+
+    #[test]
     fn quaternion_product_is_hamiltons_and_composes_rotations() {
         // 90° about z after 90° about x: Hamilton's product gives [½, ½, ½, ½] (JPL's would give
         // [½, ½, −½, ½]); and R(a ⊗ b) = R(a) R(b) for body-to-inertial rotations.

@@ -2,14 +2,17 @@
 //! both cases with all three controllers, and a free flight across the surface with every one of
 //! the 16 combinations of the environment switches, hashed sample by sample (FNV-1a over the bits
 //! of every state and command value), against the hashes printed by the code before the inputs
-//! existed (commit fc01a87, `Input { thrust, torque }`; x86_64 Linux).
+//! existed (commit fc01a87, `Input { thrust, torque }`; x86_64 Linux). The closed loops run the
+//! controller with the gains of that code (`gains_before`: issue 11 later retuned the observer, K_z
+//! and the attitude filter's rate law), so that what is compared is the plant.
 //!
 //! The hashes hold for the C library they were printed with (glibc's exp, sin, pow on x86_64
 //! Linux); another platform's libm differs in the last bits, so the test is built there only.
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
+use control::Gains;
 use control::params::Algorithm;
-use control::sim::{Case, run};
+use control::sim::{Case, Scenario, simulate};
 use dynamics::{Input, Params, State, Switches, advance};
 use nalgebra::Vector3;
 
@@ -31,6 +34,19 @@ fn hash_state(h: &mut u64, s: &State) {
     {
         fnv(h, *x);
     }
+}
+
+/// The controller's defaults before issue 11's retuning.
+fn gains_before() -> Gains {
+    let defaults = Gains::default();
+    let mut g = Gains {
+        l1: 8.0,
+        l2: 40.0,
+        k: [defaults.k[0], defaults.k[1], 2.0],
+        ..defaults
+    };
+    g.attitude_filter.braking = false;
+    g
 }
 
 #[test]
@@ -69,7 +85,9 @@ fn both_cases_with_every_controller_are_bit_identical_to_the_code_before_the_ext
         ),
     ];
     for (case, algorithm, n, want) in before {
-        let samples = run(case, algorithm, 0.002, 0.001);
+        let mut scenario = Scenario::case(case, algorithm);
+        scenario.gains = gains_before();
+        let samples = simulate(&scenario, 0.002, 0.001);
         let mut h = FNV_START;
         for s in &samples {
             hash_state(&mut h, &s.state);

@@ -78,17 +78,19 @@ fn scenarios_never_tumble_and_meet_their_tolerances() {
         }
     }
     let p = |name: &str| get(name, Algorithm::Proposed);
-    // (scenario, RMS bound, max bound) for the proposed controller, from `settle` on.
+    // (scenario, RMS bound, max bound) for the proposed controller, from `settle` on. The hold at
+    // 3 m depth has issue 11's bounds (1 cm RMS, 3 cm max after 10 s); the others about 1.5–2 times
+    // what the defaults give (README, scenario table).
     for (name, rms, max) in [
-        ("hold_underwater", 0.04, 0.15),
-        ("hold_below_waves", 0.20, 0.40),
-        ("hold_shallow", 0.07, 0.20),
-        ("hold_deep", 0.03, 0.06),
-        ("hold_air", 0.005, 0.01),
-        ("step_underwater", 0.03, 0.08),
-        ("step_air", 0.005, 0.01),
-        ("dive", 0.025, 0.06),
-        ("climb_to_hover", 0.01, 0.04),
+        ("hold_underwater", 0.010, 0.030),
+        ("hold_below_waves", 0.15, 0.40),
+        ("hold_shallow", 0.045, 0.17),
+        ("hold_deep", 0.012, 0.035),
+        ("hold_air", 0.004, 0.008),
+        ("step_underwater", 0.010, 0.030),
+        ("step_air", 0.005, 0.012),
+        ("dive", 0.010, 0.045),
+        ("climb_to_hover", 0.010, 0.045),
         ("circle_feed_forward", 0.06, 0.2),
     ] {
         let x = p(name);
@@ -103,8 +105,13 @@ fn scenarios_never_tumble_and_meet_their_tolerances() {
     for name in ["step_underwater", "step_air", "dive", "climb_to_hover"] {
         assert!(p(name).end < 0.05, "{name} ends {:.3} m off", p(name).end);
     }
-    // The ranking of the paper holds for the underwater hold and in air.
-    for name in ["hold_underwater", "hold_air", "step_underwater", "step_air"] {
+    // The ranking of the paper holds for every scenario but the hold just below the wave troughs
+    // (where the wave loads exceed what 60° of tilt can give and the vehicle rides the orbits).
+    for name in SCENARIOS
+        .iter()
+        .map(|s| s.name)
+        .filter(|&n| n != "hold_below_waves")
+    {
         let [a, b, c] = ALGORITHMS.map(|alg| get(name, alg).rms);
         assert!(a < b && b < c, "{name}: ranking {a:.4} {b:.4} {c:.4}");
     }

@@ -98,7 +98,7 @@ fmi2::variable_table! {
         E0 = VarDef::real("e0", 0.01).parameter().unit("m").min(1e-09).doc("singularity guard e0 [RECON]"),
         KX = VarDef::real("k_x", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, x [RECON]"),
         KY = VarDef::real("k_y", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, y [RECON]"),
-        KZ = VarDef::real("k_z", 2.0).parameter().unit("1/s").min(0.0).doc("reaching gain K, z [RECON]"),
+        KZ = VarDef::real("k_z", 2.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, z [RECON]"),
         EpsB = VarDef::real("eps_b", 0.05).parameter().unit("m/s").min(1e-09).doc("boundary layer of tanh(s/eps_b) [RECON]"),
         GammaRho = VarDef::real("gamma_rho", 2.0).parameter().unit("1").min(1e-09).doc("adaptation rate gamma_rho [RECON]"),
         Sigma = VarDef::real("sigma", 0.2).parameter().unit("1/s").min(0.0).doc("sigma-modification [RECON]"),
@@ -106,8 +106,8 @@ fmi2::variable_table! {
         EtaMax = VarDef::real("eta_max", 1.0).parameter().unit("1").min(0.0).doc("largest learning rate [RECON]"),
         AE = VarDef::real("a_e", 2.0).parameter().unit("1/m").min(1e-09).doc("learning-rate weight of |e| [RECON]"),
         AEdot = VarDef::real("a_edot", 2.0).parameter().unit("s/m").min(1e-09).doc("learning-rate weight of |de/dt| [RECON]"),
-        L1 = VarDef::real("L1", 8.0).parameter().unit("1/s").min(1e-09).doc("position disturbance-observer gain L1 [RECON]"),
-        L2 = VarDef::real("L2", 40.0).parameter().unit("1/s2").min(1e-09).doc("position disturbance-observer gain L2 [RECON]"),
+        L1 = VarDef::real("L1", 20.0).parameter().unit("1/s").min(1e-09).doc("position disturbance-observer gain L1 [RECON]"),
+        L2 = VarDef::real("L2", 300.0).parameter().unit("1/s2").min(1e-09).doc("position disturbance-observer gain L2 [RECON]"),
         Kp0X = VarDef::real("Kp0_x", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body x [RECON]"),
         Kp0Y = VarDef::real("Kp0_y", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body y [RECON]"),
         Kp0Z = VarDef::real("Kp0_z", 0.2).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body z [RECON]"),
@@ -190,6 +190,7 @@ fmi2::variable_table! {
         TiltMaxWater = VarDef::real("tilt_max_water", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.4).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion [RECON 60 deg]"),
         KpWaterFactor = VarDef::real("kp_water_factor", 3.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn) [RECON]"),
         KdWaterFactor = VarDef::real("kd_water_factor", 2.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion [RECON]"),
+        AttBraking = VarDef::boolean("att_braking", true).parameter().doc("attitude filter rate command by the square-root law, which brakes in time at att_accel_max and does not overshoot (false: att_k_q times the attitude error, linear, as before issue 11) [RECON]"),
     }
 }
 
@@ -262,6 +263,7 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
             k_w: r(v, V::AttKw),
             rate_max: [r(v, V::AttRateMaxWater), r(v, V::AttRateMaxAir)],
             accel_max: [r(v, V::AttAccelMaxWater), r(v, V::AttAccelMaxAir)],
+            braking: v.boolean(V::AttBraking),
         },
     };
     control::validate(&gains).map_err(|e| e.to_string())?;
