@@ -3,8 +3,8 @@
 [PROTO] magnitudes are allowed +-30 %.
 
 The spec computed its [PROTO] numbers with its own gains. The controller's defaults differ from them
-in the position observer L1, L2, the vertical reaching gain K_z and the attitude filter's rate law
-(README, deviations 4 and 8, issue 11), which make the proposed controller more accurate than
+in the position observer L1, L2, the vertical reaching gain K_z, the attitude filter's rate law and
+the leak of the adaptive gain while the attitude lags (README, deviations 4, 8 and 9, issue 11), which make the proposed controller more accurate than
 [PROTO]: with the defaults the claims' inequalities are checked and, for the magnitudes that moved,
 only the bound that says "no worse"; with the spec's values (SPEC_GAINS) every [PROTO] magnitude is
 checked within +-30 % as before."""
@@ -28,7 +28,7 @@ RECORD = {
 
 
 # The spec's values of what issue 11 retuned (the baseline uses none of them).
-SPEC_GAINS = {"L1": 8.0, "L2": 40.0, "k_z": 2.0, "att_braking": False}
+SPEC_GAINS = {"L1": 8.0, "L2": 40.0, "k_z": 2.0, "att_braking": False, "rho_leak_lag": 4.0}
 
 
 @pytest.fixture(scope="module")

@@ -107,7 +107,7 @@ def test_issue_11_external_reference_mode_holds_a_point_underwater(plant_fmu, co
                  controller_start={"trajectory": 0, "x_ref": 1.0, "y_ref": -1.0, "z_ref": -3.0},
                  plant_start={"x0": 0.5, "y0": -0.5, "z0": -3.5})
     tilt = np.degrees(np.arccos(np.clip(1 - 2 * (res["q1"] ** 2 + res["q2"] ** 2), -1, 1)))
-    assert err[0] > 0.5 and np.max(err[res["time"] >= 10.0]) < 0.15 and err[-1] < 0.05
+    assert err[0] > 0.5 and np.max(err[res["time"] >= 10.0]) < 0.03 and err[-1] < 0.01
     assert np.max(tilt) < 75.0 and np.all(res["z"] < -1.0), "tumbled or left the water"
 
 

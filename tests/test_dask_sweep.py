@@ -314,3 +314,22 @@ def test_a_lost_scheduler_gives_error_rows_and_the_summary(cluster, tmp_path):
     assert lost and all(r[4].startswith("lost the Dask scheduler: ") for r in lost), sorted({r[4][:80] for r in lost})
     ok = [int(r[0]) for r in rows[1:] if r[4] == "ok"]
     assert sorted(int(p.name[4:-4]) for p in out.glob("run_*.csv")) == ok, "a CSV for each run that came back"
+
+
+def test_a_result_that_cannot_reach_the_killed_scheduler_counts_as_the_scheduler_lost():
+    """When the scheduler dies, a result still being fetched can fail with distributed's own
+    connection timeout (an OSError naming the scheduler's address) instead of a closed comm; those
+    runs were lost with the scheduler, not failed. An OSError of the task itself stays a failure."""
+    from distributed.comm.core import CommClosedError
+
+    from hauv_cosim import sweep as S
+
+    addr = "tcp://127.0.0.1:55777"
+    timeout = OSError(f"Timed out trying to connect to {addr} after 30 s")
+    assert S._task_error(timeout, addr, CommClosedError).startswith("lost the Dask scheduler: OSError: Timed out")
+    assert S._task_error(CommClosedError("in <TCP (closed)>"), addr, CommClosedError).startswith("lost the Dask scheduler")
+    # Another address (a worker's), or the task's own I/O error: the task failed.
+    other = OSError("Timed out trying to connect to tcp://127.0.0.1:4000 after 30 s")
+    assert S._task_error(other, addr, CommClosedError).startswith("task failed: OSError")
+    assert S._task_error(OSError(28, "No space left on device"), addr, CommClosedError).startswith("task failed")
+    assert S._task_error(ValueError("bad"), None, CommClosedError) == "task failed: ValueError: bad"

@@ -129,7 +129,8 @@ def test_underwater_hold_and_ranking_through_fmpy(plant_fmu, controller_fmu):
         out[alg] = measures(spec, run_scenario(plant_fmu, controller_fmu, spec, alg))
         print(f"algorithm {alg}: rms {out[alg][0]:.4f} m, max {out[alg][1]:.4f} m, tilt {out[alg][2]:.1f} deg")
         assert out[alg][2] < 75.0, "tumbled"
-    assert out[1][0] <= 0.04 and out[1][1] <= 0.15
+    # Issue 11: RMS of |e| over 10-60 s at most 1 cm, its max after 10 s at most 3 cm.
+    assert out[1][0] <= 0.010 and out[1][1] <= 0.030
     assert out[1][0] < out[2][0] < out[3][0]
 
 
@@ -157,4 +158,4 @@ def test_underwater_hold_through_the_rust_master(plant_fmu, controller_fmu, tmp_
               **{k: m[f"controller.{k}"] for k in ["thrust", "torque_x", "torque_y", "torque_z"]}}
     rms, worst, tilt, sat = measures(spec, master)
     print(f"master: rms {rms:.4f} m, max {worst:.4f} m, tilt {tilt:.1f} deg, saturated {sat:.3f} s")
-    assert rms <= 0.04 and worst <= 0.15 and tilt < 75.0 and sat <= 1.5
+    assert rms <= 0.010 and worst <= 0.030 and tilt < 75.0 and sat <= 1.5

@@ -55,6 +55,8 @@ fn main() {
                 "l1" => g.l1 = x,
                 "eta_max" => g.eta_max = x,
                 "rho0" => g.rho0 = x,
+                "leak_lag" => g.rho_leak_lag = x.to_radians(),
+                "sigma" => g.sigma = x,
                 "gamma_rho" => g.gamma_rho = x,
                 "eps_b" => g.eps_b = x,
                 "k" => g.k = [x, x, g.k[2]],

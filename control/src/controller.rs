@@ -364,6 +364,7 @@ impl Controller {
         let mut w_d = self.w_d;
         let mut dw_d = self.dw_d;
         let mut att_next = None;
+        let mut lag = 0.0;
         // The baseline keeps the spec's desired rates and its constant attitude gains (§12); it
         // shares only the decomposition and the saturations.
         if g.attitude_filter.enabled && !baseline {
@@ -372,6 +373,7 @@ impl Controller {
             let (qf, wf) = self.att.unwrap_or((q_d, Vector3::zeros()));
             let (dwf, next) = g.attitude_filter.advance(&qf, &wf, &q_d, lambda, dt);
             att_next = Some(next);
+            lag = 2.0 * quat_mul(&quat_conj(&qf), &q_d)[0].abs().min(1.0).acos();
             q_d = qf;
             w_d = wf;
             dw_d = dwf;
@@ -395,6 +397,7 @@ impl Controller {
             w: w_d,
             dw: dw_d,
             att_next,
+            lag,
         }
     }
 
@@ -458,9 +461,20 @@ impl Controller {
         self.w_hat += dt * (cmd.dw_nominal + self.d_hat_w + g.l1q * ew);
         self.d_hat_w += dt * g.l2q * ew;
         // Anti-windup (§10): ρ̂ does not integrate while the force is limited or T clamped.
-        if self.algorithm != Algorithm::Baseline && !cmd.force_limited {
-            for i in 0..3 {
-                self.rho_hat[i] += dt * g.gamma_rho * (cmd.s[i].abs() - g.sigma * self.rho_hat[i]);
+        // [RECON, issue 11] While the filtered attitude is more than `rho_leak_lag` behind the
+        // demanded one, the force asked for is not being delivered either; ρ̂ then only leaks
+        // (the σ term), so that a gain grown in a transient cannot keep feeding an oscillation
+        // through the attitude's rate limit (README, deviation 9).
+        if self.algorithm != Algorithm::Baseline {
+            if des.lag > g.rho_leak_lag {
+                for i in 0..3 {
+                    self.rho_hat[i] -= dt * g.gamma_rho * g.sigma * self.rho_hat[i];
+                }
+            } else if !cmd.force_limited {
+                for i in 0..3 {
+                    self.rho_hat[i] +=
+                        dt * g.gamma_rho * (cmd.s[i].abs() - g.sigma * self.rho_hat[i]);
+                }
             }
         }
         self.int_e += dt * cmd.e;
@@ -502,6 +516,8 @@ struct Desired {
     w: Vector3<f64>,
     dw: Vector3<f64>,
     att_next: Option<(Vector4<f64>, Vector3<f64>)>,
+    /// Angle from the filtered attitude to the demanded one, rad (0 without the filter).
+    lag: f64,
 }
 
 /// What the attitude loop gives: the torque before saturation and its learning rates.
@@ -693,6 +709,40 @@ mod tests {
             assert!(w.norm() <= f.rate_max[0] + 1e-9);
         }
         assert!(quat_mul(&quat_conj(&q), &target)[0].abs() > 1.0 - 1e-6);
+    }
+
+    #[test]
+    fn adaptive_gains_only_leak_while_the_attitude_lags_the_demand() {
+        // Two samples whose velocities differ, so that the demanded attitude moves and the filtered
+        // one is behind it at the second: with a zero lag allowance ρ̂ only leaks there; with the
+        // default (20°) it adapts as usual.
+        let rf = Reference::hold(Vector3::new(0.02, 0.0, -3.0), 0.0);
+        let m0 = hover_measurement(-3.0);
+        let m1 = Measurement {
+            v: Vector3::new(0.004, -0.002, 0.0),
+            ..m0
+        };
+        let run = |lag: f64| {
+            let g = Gains {
+                rho_leak_lag: lag,
+                ..Gains::default()
+            };
+            let mut c = Controller::new(Algorithm::Proposed, g, Nominal::default());
+            c.step(&m0, &rf, 0.0, 0.002);
+            let before = c.step(&m1, &rf, 0.002, 0.002);
+            assert!(!before.force_limited);
+            let after = c.step(&m1, &rf, 0.004, 0.002);
+            assert!(!after.force_limited);
+            (before.rho_hat, after.rho_hat, before.s)
+        };
+        let g = Gains::default();
+        let (before, after, _) = run(0.0);
+        let leak = before * (1.0 - 0.002 * g.gamma_rho * g.sigma);
+        assert!((after - leak).norm() < 1e-15, "{after:?} vs {leak:?}");
+        let (before, after, s) = run(g.rho_leak_lag);
+        let adapt = before + 0.002 * g.gamma_rho * (s.abs() - g.sigma * before);
+        assert!((after - adapt).norm() < 1e-15, "{after:?} vs {adapt:?}");
+        assert!((adapt - leak).norm() > 1e-6);
     }
 
     #[test]

@@ -85,6 +85,9 @@ pub struct Gains {
     pub sigma: f64,
     /// Initial adaptive gain ρ0, m/s².
     pub rho0: f64,
+    /// Lag of the filtered attitude behind the demanded one beyond which ρ̂ does not adapt but
+    /// only leaks, rad (≥ π: never) \[RECON, issue 11\].
+    pub rho_leak_lag: f64,
     /// Largest learning rate η_max.
     pub eta_max: f64,
     /// Learning-rate weight of |e|, 1/m.
@@ -270,6 +273,10 @@ impl Default for Gains {
             gamma_rho: 2.0,
             sigma: 0.2,
             rho0: 0.01,
+            // 20°: holding a point in calm water, a transient grew ρ̂ to 0.6 m/s² and the loop then
+            // kept a 1.4 cm oscillation (tilt swinging 0–60°, the filter at its rate limit, |s|
+            // sustaining ρ̂ ≈ 0.2); with the leak the hold is exact (README, deviation 9).
+            rho_leak_lag: std::f64::consts::PI / 9.0,
             eta_max: 1.0,
             a_e: 2.0,
             a_edot: 2.0,
@@ -417,6 +424,7 @@ pub fn validate(g: &Gains) -> Result<(), InvalidParameter> {
     let non_negative = [
         ("sigma", g.sigma),
         ("rho0", g.rho0),
+        ("rho_leak_lag", g.rho_leak_lag),
         ("eta_max", g.eta_max),
         ("b_w", g.b_w),
         ("ref_capture", sh.capture),

@@ -3,8 +3,8 @@
 //! the 16 combinations of the environment switches, hashed sample by sample (FNV-1a over the bits
 //! of every state and command value), against the hashes printed by the code before the inputs
 //! existed (commit fc01a87, `Input { thrust, torque }`; x86_64 Linux). The closed loops run the
-//! controller with the gains of that code (`gains_before`: issue 11 later retuned the observer, K_z
-//! and the attitude filter's rate law), so that what is compared is the plant.
+//! controller with the gains of that code (`gains_before`: issue 11 later retuned the observer, K_z,
+//! the attitude filter's rate law and the adaptation's leak), so that what is compared is the plant.
 //!
 //! The hashes hold for the C library they were printed with (glibc's exp, sin, pow on x86_64
 //! Linux); another platform's libm differs in the last bits, so the test is built there only.
@@ -43,6 +43,7 @@ fn gains_before() -> Gains {
         l1: 8.0,
         l2: 40.0,
         k: [defaults.k[0], defaults.k[1], 2.0],
+        rho_leak_lag: std::f64::consts::PI,
         ..defaults
     };
     g.attitude_filter.braking = false;

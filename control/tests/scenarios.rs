@@ -4,7 +4,7 @@
 //! `tests/test_scenarios.py`.
 #![allow(missing_docs)]
 
-use control::scenarios::{Metrics, SCENARIOS, Spec, find, metrics, run};
+use control::scenarios::{Metrics, SCENARIOS, Spec, find, metrics, run, run_in};
 use control::sim::{Case, run as run_case};
 use control::{Algorithm, Gains};
 use std::collections::HashMap;
@@ -132,6 +132,37 @@ fn an_external_spiral_with_feed_forward_tracks_as_trajectory_1_does() {
         external.rms
     );
     assert!(external.rms <= 1.05 * rms, "{} vs {rms}", external.rms);
+}
+
+/// In calm water (no current, waves, uncertainty or wind) the proposed controller comes to rest on
+/// the points underwater and after the step: the transient from the start must not leave a limit
+/// cycle behind (before the adaptive gain's leak, issue 11, it left one of 1.4 cm RMS at 3 and
+/// 20 m depth and after the step).
+#[test]
+fn in_calm_water_the_holds_come_to_rest() {
+    let mut calm = dynamics::Params::default();
+    calm.switches.current = false;
+    calm.switches.waves = false;
+    calm.switches.uncertainty = false;
+    calm.switches.wind = false;
+    for name in [
+        "hold_underwater",
+        "hold_shallow",
+        "hold_deep",
+        "step_underwater",
+    ] {
+        let spec = find(name).expect("scenario");
+        let samples = run_in(spec, Algorithm::Proposed, &Gains::default(), calm.clone());
+        let x = metrics(spec, &samples);
+        println!(
+            "calm {name}: rms {:.5} m, max {:.5} m, end {:.5} m",
+            x.rms, x.max, x.end
+        );
+        assert!(
+            x.rms < 0.001 && x.max < 0.005 && x.end < 0.001,
+            "{name}: {x:?}"
+        );
+    }
 }
 
 /// The guided circles start on their path, at rest, so that the comparison of feed-forward

@@ -191,6 +191,7 @@ fmi2::variable_table! {
         KpWaterFactor = VarDef::real("kp_water_factor", 3.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn) [RECON]"),
         KdWaterFactor = VarDef::real("kd_water_factor", 2.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion [RECON]"),
         AttBraking = VarDef::boolean("att_braking", true).parameter().doc("attitude filter rate command by the square-root law, which brakes in time at att_accel_max and does not overshoot (false: att_k_q times the attitude error, linear, as before issue 11) [RECON]"),
+        RhoLeakLag = VarDef::real("rho_leak_lag", std::f64::consts::PI / 9.0).parameter().unit("rad").display("deg").min(0.0).max(4.0).doc("while the filtered desired attitude lags the demanded one by more than this, rho_hat does not adapt but only leaks (the sigma term); pi or more: never [RECON 20 deg, issue 11]"),
     }
 }
 
@@ -229,6 +230,7 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
         gamma_rho: r(v, V::GammaRho),
         sigma: r(v, V::Sigma),
         rho0: r(v, V::Rho0),
+        rho_leak_lag: r(v, V::RhoLeakLag),
         eta_max: r(v, V::EtaMax),
         a_e: r(v, V::AE),
         a_edot: r(v, V::AEdot),

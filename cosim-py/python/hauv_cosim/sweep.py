@@ -400,6 +400,8 @@ def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir
             failed += r["error"] is not None
         bar.update(done, failed)
 
+    # The scheduler's address as distributed names it in its connection errors.
+    scheduler = getattr(getattr(client, "scheduler", None), "address", None)
     try:
         threads = sum(client.nthreads().values()) or max(1, threads_hint)
         size = chunk or max(1, min(16, len(runs) // (16 * threads)))
@@ -418,11 +420,7 @@ def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir
             except Exception as e:  # noqa: BLE001 - any failure of a task is that task's runs' error
                 # A task that failed as a whole (its workers died again and again, the worker
                 # could not unpack the system, a worker without this package): error rows.
-                why = f"task failed: {type(e).__name__}: {e}"
-                if isinstance(e, CommClosedError) or "scheduler-connection-lost" in str(e):
-                    # The connection to the scheduler went (the client cancels what it was
-                    # waiting for).
-                    why = f"lost the Dask scheduler: {type(e).__name__}: {e}"
+                why = _task_error(e, scheduler, CommClosedError)
                 rows = [(i, b"", _error_row(i, a, start, why)) for i, a in parts[fut.key]]
             collect(rows)
             fut.release()
@@ -434,6 +432,20 @@ def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir
             parts = {"all": list(enumerate(runs))}
             pending = {"all"}
         collect([(i, b"", _error_row(i, a, start, why)) for key in sorted(pending) for i, a in parts[key]])
+
+
+def _task_error(e: BaseException, scheduler, comm_closed=()) -> str:
+    """The summary's error of the runs of a task whose result raised `e`: "lost the Dask
+    scheduler: ..." when the connection to the scheduler at `scheduler` went (the client cancels
+    what it was waiting for, its comm closed, or fetching the result timed out reconnecting to it),
+    else "task failed: ..."."""
+    text = f"{type(e).__name__}: {e}"
+    lost = (
+        isinstance(e, comm_closed)
+        or "scheduler-connection-lost" in str(e)
+        or (isinstance(e, OSError) and bool(scheduler) and f"connect to {scheduler} " in str(e))
+    )
+    return f"lost the Dask scheduler: {text}" if lost else f"task failed: {text}"
 
 
 def _error_row(index: int, assignments: list, start: float, error: str) -> dict:
