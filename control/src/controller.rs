@@ -373,7 +373,8 @@ impl Controller {
             let (qf, wf) = self.att.unwrap_or((q_d, Vector3::zeros()));
             let (dwf, next) = g.attitude_filter.advance(&qf, &wf, &q_d, lambda, dt);
             att_next = Some(next);
-            lag = 2.0 * quat_mul(&quat_conj(&qf), &q_d)[0].abs().min(1.0).acos();
+            let axis = |q: &Vector4<f64>| rquat(q).column(2).into_owned();
+            lag = axis(&qf).dot(&axis(&q_d)).clamp(-1.0, 1.0).acos();
             q_d = qf;
             w_d = wf;
             dw_d = dwf;
@@ -461,10 +462,11 @@ impl Controller {
         self.w_hat += dt * (cmd.dw_nominal + self.d_hat_w + g.l1q * ew);
         self.d_hat_w += dt * g.l2q * ew;
         // Anti-windup (§10): ρ̂ does not integrate while the force is limited or T clamped.
-        // [RECON, issue 11] While the filtered attitude is more than `rho_leak_lag` behind the
-        // demanded one, the force asked for is not being delivered either; ρ̂ then only leaks
-        // (the σ term), so that a gain grown in a transient cannot keep feeding an oscillation
-        // through the attitude's rate limit (README, deviation 9).
+        // [RECON, issue 11] While the filtered thrust direction is more than `rho_leak_lag` from
+        // the demanded one, the force asked for is not being delivered either; ρ̂ then only leaks
+        // (the σ term), also while the force is limited, so that a gain grown in a transient
+        // cannot keep feeding an oscillation through the attitude's rate limit (README,
+        // deviation 9). Without the attitude filter the lag is 0 and this never acts.
         if self.algorithm != Algorithm::Baseline {
             if des.lag > g.rho_leak_lag {
                 for i in 0..3 {
@@ -516,7 +518,8 @@ struct Desired {
     w: Vector3<f64>,
     dw: Vector3<f64>,
     att_next: Option<(Vector4<f64>, Vector3<f64>)>,
-    /// Angle from the filtered attitude to the demanded one, rad (0 without the filter).
+    /// Angle between the body axes e₃ of the filtered attitude and of the demanded one (the
+    /// thrust directions; yaw does not count), rad; 0 without the filter.
     lag: f64,
 }
 
@@ -743,6 +746,66 @@ mod tests {
         let adapt = before + 0.002 * g.gamma_rho * (s.abs() - g.sigma * before);
         assert!((after - adapt).norm() < 1e-15, "{after:?} vs {adapt:?}");
         assert!((adapt - leak).norm() > 1e-6);
+        // On the very first sample the filter starts on the demand (lag exactly 0): even a zero
+        // allowance adapts there.
+        let mut c = Controller::new(
+            Algorithm::Proposed,
+            Gains {
+                rho_leak_lag: 0.0,
+                ..Gains::default()
+            },
+            Nominal::default(),
+        );
+        let first = c.step(&m0, &rf, 0.0, 0.002);
+        let second = c.step(&m0, &rf, 0.002, 0.002);
+        let adapt = first.rho_hat + 0.002 * g.gamma_rho * (first.s.abs() - g.sigma * first.rho_hat);
+        assert!((second.rho_hat - adapt).norm() < 1e-15);
+    }
+
+    #[test]
+    fn the_lag_is_the_angle_between_thrust_directions_and_the_leak_beats_the_freeze() {
+        let mut c = Controller::new(Algorithm::Proposed, Gains::default(), Nominal::default());
+        let dec = |roll: f64, pitch: f64| Decomposition {
+            thrust: 1.0,
+            roll,
+            pitch,
+            force: Vector3::z(),
+            limited: true,
+        };
+        // The filter upright, the demand 30° (25° + 5° about the other axis: 25.5°) or 10° away.
+        c.att = Some((Vector4::new(1.0, 0.0, 0.0, 0.0), Vector3::zeros()));
+        for (roll, pitch) in [(0.0f64, 30f64), (10.0, 0.0), (5.0, 25.0)] {
+            let (r, p) = (roll.to_radians(), pitch.to_radians());
+            let des = c.desired_attitude(&dec(r, p), 0.7, 1.0, 0.0, 0.002, false);
+            let want = (r.cos() * p.cos()).acos();
+            assert!((des.lag - want).abs() < 1e-9, "{} vs {}", des.lag, want);
+        }
+        // A yaw of the demand alone moves no thrust direction.
+        let des = c.desired_attitude(&dec(0.0, 0.0), 1.2, 1.0, 0.0, 0.002, false);
+        assert!(des.lag < 1e-9, "{}", des.lag);
+        // 30° behind while the force is limited: ρ̂ leaks (a freeze would keep it); 10° behind
+        // and limited: it holds still (spec §10).
+        let g = Gains::default();
+        let m = hover_measurement(-3.0);
+        c.rho_hat = Vector3::new(0.3, 0.2, 0.1);
+        let cmd = Command {
+            force_limited: true,
+            s: Vector3::new(0.5, -0.5, 0.5),
+            ..Command::default()
+        };
+        for (pitch, leaks) in [(30f64, true), (10.0, false)] {
+            let mut k = c.clone();
+            let des =
+                k.desired_attitude(&dec(0.0, pitch.to_radians()), 0.0, 1.0, 0.0, 0.002, false);
+            let before = k.rho_hat;
+            k.advance(&m, &cmd, &des, 0.0, 0.002);
+            let want = if leaks {
+                before * (1.0 - 0.002 * g.gamma_rho * g.sigma)
+            } else {
+                before
+            };
+            assert_eq!(k.rho_hat, want, "pitch {pitch}");
+        }
     }
 
     #[test]

@@ -85,8 +85,9 @@ pub struct Gains {
     pub sigma: f64,
     /// Initial adaptive gain ρ0, m/s².
     pub rho0: f64,
-    /// Lag of the filtered attitude behind the demanded one beyond which ρ̂ does not adapt but
-    /// only leaks, rad (≥ π: never) \[RECON, issue 11\].
+    /// Angle between the filtered and the demanded thrust direction beyond which ρ̂ does not adapt
+    /// but only leaks, also while the force is limited, rad (≥ π: never; without the attitude
+    /// filter: never) \[RECON, issue 11\].
     pub rho_leak_lag: f64,
     /// Largest learning rate η_max.
     pub eta_max: f64,

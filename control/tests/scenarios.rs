@@ -85,12 +85,12 @@ fn scenarios_never_tumble_and_meet_their_tolerances() {
         ("hold_underwater", 0.010, 0.030),
         ("hold_below_waves", 0.15, 0.40),
         ("hold_shallow", 0.045, 0.17),
-        ("hold_deep", 0.012, 0.035),
+        ("hold_deep", 0.008, 0.020),
         ("hold_air", 0.004, 0.008),
         ("step_underwater", 0.010, 0.030),
-        ("step_air", 0.005, 0.012),
+        ("step_air", 0.005, 0.010),
         ("dive", 0.010, 0.045),
-        ("climb_to_hover", 0.010, 0.045),
+        ("climb_to_hover", 0.010, 0.040),
         ("circle_feed_forward", 0.06, 0.2),
     ] {
         let x = p(name);

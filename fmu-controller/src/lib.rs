@@ -98,7 +98,7 @@ fmi2::variable_table! {
         E0 = VarDef::real("e0", 0.01).parameter().unit("m").min(1e-09).doc("singularity guard e0 [RECON]"),
         KX = VarDef::real("k_x", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, x [RECON]"),
         KY = VarDef::real("k_y", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, y [RECON]"),
-        KZ = VarDef::real("k_z", 2.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, z [RECON]"),
+        KZ = VarDef::real("k_z", 2.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, z [RECON; the spec's 2.0, retuned for issue 11]"),
         EpsB = VarDef::real("eps_b", 0.05).parameter().unit("m/s").min(1e-09).doc("boundary layer of tanh(s/eps_b) [RECON]"),
         GammaRho = VarDef::real("gamma_rho", 2.0).parameter().unit("1").min(1e-09).doc("adaptation rate gamma_rho [RECON]"),
         Sigma = VarDef::real("sigma", 0.2).parameter().unit("1/s").min(0.0).doc("sigma-modification [RECON]"),
@@ -106,8 +106,8 @@ fmi2::variable_table! {
         EtaMax = VarDef::real("eta_max", 1.0).parameter().unit("1").min(0.0).doc("largest learning rate [RECON]"),
         AE = VarDef::real("a_e", 2.0).parameter().unit("1/m").min(1e-09).doc("learning-rate weight of |e| [RECON]"),
         AEdot = VarDef::real("a_edot", 2.0).parameter().unit("s/m").min(1e-09).doc("learning-rate weight of |de/dt| [RECON]"),
-        L1 = VarDef::real("L1", 20.0).parameter().unit("1/s").min(1e-09).doc("position disturbance-observer gain L1 [RECON]"),
-        L2 = VarDef::real("L2", 300.0).parameter().unit("1/s2").min(1e-09).doc("position disturbance-observer gain L2 [RECON]"),
+        L1 = VarDef::real("L1", 20.0).parameter().unit("1/s").min(1e-09).doc("position disturbance-observer gain L1 [RECON; the spec's 8, retuned for the wave frequencies, issue 11]"),
+        L2 = VarDef::real("L2", 300.0).parameter().unit("1/s2").min(1e-09).doc("position disturbance-observer gain L2 [RECON; the spec's 40, retuned for the wave frequencies, issue 11]"),
         Kp0X = VarDef::real("Kp0_x", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body x [RECON]"),
         Kp0Y = VarDef::real("Kp0_y", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body y [RECON]"),
         Kp0Z = VarDef::real("Kp0_z", 0.2).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body z [RECON]"),
@@ -171,7 +171,7 @@ fmi2::variable_table! {
         RefAX = VarDef::real("ax_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial x (trajectory = 0)"),
         RefAY = VarDef::real("ay_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial y (trajectory = 0)"),
         RefAZ = VarDef::real("az_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial z (trajectory = 0)"),
-        ForceLimited = VarDef::boolean("force_limited", false).output().doc("true when the virtual force was limited (vertical floor uz_min or total tilt tilt_max) or the thrust clamped; the adaptive gains hold still then"),
+        ForceLimited = VarDef::boolean("force_limited", false).output().doc("true when the virtual force was limited (vertical floor uz_min or total tilt tilt_max) or the thrust clamped; the adaptive gains hold still then (they leak instead while the attitude lags by more than rho_leak_lag)"),
         UzMin = VarDef::real("uz_min", 0.2).parameter().unit("N").min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg [RECON, spec 10 revised]"),
         RefShaping = VarDef::boolean("ref_shaping", true).parameter().doc("shape the external reference (trajectory = 0): start at the vehicle, approach far points and steps at a bounded speed and acceleration, pass a consistent feed-forward reference through unchanged [RECON, not in the paper]"),
         RefBandwidth = VarDef::real("ref_bandwidth", 0.6).parameter().unit("1/s").min(0.01).max(10.0).doc("bandwidth of the reference shaper's position correction [RECON]"),
@@ -191,7 +191,7 @@ fmi2::variable_table! {
         KpWaterFactor = VarDef::real("kp_water_factor", 3.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn) [RECON]"),
         KdWaterFactor = VarDef::real("kd_water_factor", 2.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion [RECON]"),
         AttBraking = VarDef::boolean("att_braking", true).parameter().doc("attitude filter rate command by the square-root law, which brakes in time at att_accel_max and does not overshoot (false: att_k_q times the attitude error, linear, as before issue 11) [RECON]"),
-        RhoLeakLag = VarDef::real("rho_leak_lag", std::f64::consts::PI / 9.0).parameter().unit("rad").display("deg").min(0.0).max(4.0).doc("while the filtered desired attitude lags the demanded one by more than this, rho_hat does not adapt but only leaks (the sigma term); pi or more: never [RECON 20 deg, issue 11]"),
+        RhoLeakLag = VarDef::real("rho_leak_lag", std::f64::consts::PI / 9.0).parameter().unit("rad").display("deg").min(0.0).max(4.0).doc("while the filtered desired thrust direction is more than this from the demanded one, rho_hat does not adapt but only leaks (the sigma term), also while the force is limited; pi or more: never; without attitude_filter: never [RECON 20 deg, issue 11]"),
     }
 }
 
