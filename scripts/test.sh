@@ -36,7 +36,8 @@ packager=$(artifact "$built" bin build-fmu)
 linux_c_abi=$(artifact "$built" test c_abi)
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
 "$packager" --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean
-cargo build --quiet --release -p cosim
+# (The Python tests run the master and the Rust examples of the test build above: no release build
+# of them, which took 108 s and 70 s from a clean clone; see tests/conftest.py.)
 echo "== the master's Python package (hauv_cosim: PyO3 + maturin) into .venv"
 scripts/python-package.sh
 echo "== test-fmus (C FMUs that behave like other tools' exports, for the master's Python tests)"

@@ -28,21 +28,36 @@ def fmutool_check(path: pathlib.Path) -> str:
     return r.returncode, r.stdout + r.stderr
 
 
-_examples_built = False
+_test_build_done = False
+
+
+def rust_test_build() -> pathlib.Path:
+    """The directory of the workspace's test build (`cargo test --workspace --exclude cosim-py
+    --no-run`, the build scripts/test.sh makes before pytest, so that here it finds everything
+    built), after making sure it is up to date. It holds the master (`cosim`) and the examples the
+    tests run: one selection of packages, so one set of features (`cargo run -p control` or `cargo
+    build --release -p cosim` would resolve the features anew and build again what differs). Under
+    pytest-xdist each worker calls it once; cargo's lock makes the second call wait for the first."""
+    global _test_build_done
+    if not _test_build_done:
+        subprocess.run(["cargo", "test", "--quiet", "--workspace", "--exclude", "cosim-py", "--no-run"],
+                       cwd=ROOT, check=True, timeout=900)
+        _test_build_done = True
+    return ROOT / "target" / "debug"
+
+
+# The master of the test build. The main job (scripts/run.sh) runs a release build of it; the tests
+# compare what it writes bit for bit, which does not depend on the optimisation, and its stepping is
+# not what takes their time (the whole pytest run took as long with it as with the release build).
+MASTER = ROOT / "target" / "debug" / "cosim"
 
 
 def example(name: str) -> pathlib.Path:
-    """The binary of the Rust example `name` of `control` or `dynamics`. The first call in a process
-    builds all their examples in one cargo invocation: one selection of packages, so one set of
-    features and one build of their dependencies (`cargo run -p control` and `cargo run -p dynamics`
-    each resolve the features anew and rebuild what differs). Under pytest-xdist each worker calls
-    it; cargo's lock makes the second call wait for the first and find everything built."""
-    global _examples_built
-    if not _examples_built:
-        subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "control", "-p", "dynamics", "--examples"],
-                       cwd=ROOT, check=True, timeout=900)
-        _examples_built = True
-    return ROOT / "target" / "release" / "examples" / name
+    """The binary of the Rust example `name` of `control` or `dynamics`, from the test build. The
+    dev profile optimises `dynamics`, `control` and `nalgebra` (Cargo.toml), so the examples
+    simulate as fast as a release build, and Rust's floating point does not depend on the
+    optimisation: their runs are bit-identical to the release FMUs' (which the tests check)."""
+    return rust_test_build() / "examples" / name
 
 
 @pytest.fixture(scope="session")

@@ -7,12 +7,12 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import MASTER, ROOT, rust_test_build
 
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import CASES, COMMANDS, MEASURED, run  # noqa: E402
 
-COSIM = ROOT / "target" / "release" / "cosim"
+COSIM = MASTER
 
 
 def cosim(*args, check=True):
@@ -32,7 +32,7 @@ def read_csv(path):
 
 @pytest.fixture(scope="session", autouse=True)
 def built_master():
-    subprocess.run(["cargo", "build", "--quiet", "--release", "-p", "cosim"], cwd=ROOT, check=True, timeout=900)
+    rust_test_build()
 
 
 @pytest.mark.parametrize("case", [1, 2])
