@@ -39,7 +39,9 @@ echo "== build-fmu (the master's Rust tests and the Python tests use the package
 # (The Python tests run the master and the Rust examples of the test build above: no release build
 # of them, which took 108 s and 70 s from a clean clone; see tests/conftest.py.)
 echo "== the master's Python package (hauv_cosim: PyO3 + maturin) into .venv"
-scripts/python-package.sh
+# The dev build (scripts/python-package.sh says why); run scripts/python-package.sh afterwards for the
+# release build in .venv.
+scripts/python-package.sh --dev
 echo "== test-fmus (C FMUs that behave like other tools' exports, for the master's Python tests)"
 cargo run --quiet --release -p test-fmus -- out/test-fmus --win64 >/dev/null
 echo "== cargo test"

@@ -1,4 +1,5 @@
 """The master as a Python package (hauv_cosim, issue 17) against the cosim CLI, and Parquet output."""
+import gc
 import inspect
 import pathlib
 import re
@@ -95,14 +96,22 @@ def test_the_gil_is_released_while_a_run_steps():
             ticks.append(time.perf_counter())
             time.sleep(0.001)
 
-    t = threading.Thread(target=tick)
-    t.start()
-    time.sleep(0.05)
-    t0 = time.perf_counter()
-    r = s.run(stop=1000)
-    t1 = time.perf_counter()
-    stop.set()
-    t.join()
+    # Without the cyclic garbage collector while it measures: a full collection in a long-lived
+    # pytest worker holds the GIL for as long as it takes, which is not what this test is about (a
+    # gap of 1.0 s in a run of 3.6 s was seen once in the whole suite, with the dev build of the
+    # package; the test alone passed every time).
+    gc.disable()
+    try:
+        t = threading.Thread(target=tick)
+        t.start()
+        time.sleep(0.05)
+        t0 = time.perf_counter()
+        r = s.run(stop=1000)
+        t1 = time.perf_counter()
+        stop.set()
+        t.join()
+    finally:
+        gc.enable()
     during = [x for x in ticks if t0 <= x <= t1]
     gaps = np.diff([t0, *during, t1])
     assert r.end_time == 1000.0 and t1 - t0 > 0.2, "a run long enough to tell"
