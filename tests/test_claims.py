@@ -58,13 +58,19 @@ def spec_m(runs, m, plant_fmu, controller_fmu):
     return out
 
 
+@pytest.fixture(scope="module")
+def both(m, spec_m):
+    """The metrics with the defaults and with the spec's gains, each with its name."""
+    return [("defaults", m), ("spec gains", spec_m)]
+
+
 PROTO_RMS = {(1, 1): (0.004, 0.003, 0.002), (1, 3): (0.11, 0.09, 0.06),
              (1, 2): (0.024, 0.017, 0.009), (2, 1): (0.004, 0.003, 0.010),
              (2, 2): (0.024, 0.016, 0.013), (2, 3): (0.07, 0.07, 0.05)}
 
 
-def test_c1_ranking_proposed_do_removed_baseline(m, spec_m):
-    for gains, mm in [("defaults", m), ("spec gains", spec_m)]:
+def test_c1_ranking_proposed_do_removed_baseline(m, spec_m, both):
+    for gains, mm in both:
         for case, algs in [(1, (1, 2, 3)), (2, (1, 2))]:
             rms = [mm[(case, a)]["rms_norm"] for a in algs]
             print(f"{gains}, case {case}: RMS |e| after 5 s, algorithms {algs}: "
@@ -86,8 +92,8 @@ def test_c1_ranking_proposed_do_removed_baseline(m, spec_m):
             assert g < 1.3 * p_ and (alg != 3 or g > 0.7 * p_), (case, alg, got, proto)
 
 
-def test_c2_observer_converges_and_tracks_the_disturbance(m, spec_m):
-    for gains, mm in [("defaults", m), ("spec gains", spec_m)]:
+def test_c2_observer_converges_and_tracks_the_disturbance(spec_m, both):
+    for gains, mm in both:
         for case in (1, 2):
             err, true = mm[(case, 1)]["do_err_rms"], mm[(case, 1)]["do_true_rms"]
             print(f"{gains}, case {case}: position-DO RMS error after 2 s {[round(e, 4) for e in err]} m/s², "
@@ -101,8 +107,8 @@ def test_c2_observer_converges_and_tracks_the_disturbance(m, spec_m):
                 assert 0.1 * 0.7 < t < 0.23 * 1.3
 
 
-def test_c3_adaptive_gains_bounded_and_larger_without_observer(m, spec_m):
-    for gains, mm in [("defaults", m), ("spec gains", spec_m)]:
+def test_c3_adaptive_gains_bounded_and_larger_without_observer(spec_m, both):
+    for gains, mm in both:
         for case in (1, 2):
             with_do, without = mm[(case, 1)]["rho_final"], mm[(case, 2)]["rho_final"]
             print(f"{gains}, case {case}: final rho_hat with DO {[round(x, 3) for x in with_do]}, "

@@ -7,16 +7,14 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import MASTER, ROOT, rust_test_build
+from conftest import ROOT, master_binary
 
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import CASES, COMMANDS, MEASURED, run  # noqa: E402
 
-COSIM = MASTER
-
 
 def cosim(*args, check=True):
-    r = subprocess.run([str(COSIM), *map(str, args)], capture_output=True, text=True, cwd=ROOT, timeout=600)
+    r = subprocess.run([str(master_binary()), *map(str, args)], capture_output=True, text=True, cwd=ROOT, timeout=600)
     if check and r.returncode != 0:
         raise AssertionError(f"cosim {' '.join(map(str, args))} exited {r.returncode}:\n{r.stdout}\n{r.stderr}")
     return r
@@ -28,11 +26,6 @@ def read_csv(path):
     header = rows[0]
     data = np.array([[float(x) for x in r] for r in rows[1:]])
     return {h: data[:, i] for i, h in enumerate(header)}
-
-
-@pytest.fixture(scope="session", autouse=True)
-def built_master():
-    rust_test_build()
 
 
 @pytest.mark.parametrize("case", [1, 2])

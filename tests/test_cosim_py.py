@@ -1,5 +1,4 @@
 """The master as a Python package (hauv_cosim, issue 17) against the cosim CLI, and Parquet output."""
-import gc
 import inspect
 import pathlib
 import re
@@ -86,8 +85,10 @@ def test_a_system_runs_again_and_concurrently_with_the_same_numbers():
 
 
 def test_the_gil_is_released_while_a_run_steps():
-    """Another Python thread keeps running during a run: the largest gap between its ticks is a
-    small part of the run (with the GIL held, one gap would be the whole run)."""
+    """Another Python thread keeps running while a run steps: the largest gap between its ticks is
+    a small part of the run (with the GIL held, one gap would be the whole run). What is timed is
+    the native run (`run_raw`); turning its recording into arrays (`Run`) copies it with the GIL
+    held, 92 MB here, which under a loaded suite took up to 0.8 s and is not the stepping."""
     s = System(SYSTEMS / "case1.toml")
     ticks, stop = [], threading.Event()
 
@@ -96,22 +97,15 @@ def test_the_gil_is_released_while_a_run_steps():
             ticks.append(time.perf_counter())
             time.sleep(0.001)
 
-    # Without the cyclic garbage collector while it measures: a full collection in a long-lived
-    # pytest worker holds the GIL for as long as it takes, which is not what this test is about (a
-    # gap of 1.0 s in a run of 3.6 s was seen once in the whole suite, with the dev build of the
-    # package; the test alone passed every time).
-    gc.disable()
-    try:
-        t = threading.Thread(target=tick)
-        t.start()
-        time.sleep(0.05)
-        t0 = time.perf_counter()
-        r = s.run(stop=1000)
-        t1 = time.perf_counter()
-        stop.set()
-        t.join()
-    finally:
-        gc.enable()
+    t = threading.Thread(target=tick)
+    t.start()
+    time.sleep(0.05)
+    t0 = time.perf_counter()
+    raw = s.run_raw(stop=1000)
+    t1 = time.perf_counter()
+    stop.set()
+    t.join()
+    r = hauv_cosim.Run(raw)
     during = [x for x in ticks if t0 <= x <= t1]
     gaps = np.diff([t0, *during, t1])
     assert r.end_time == 1000.0 and t1 - t0 > 0.2, "a run long enough to tell"

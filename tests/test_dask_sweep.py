@@ -326,10 +326,10 @@ def test_a_result_that_cannot_reach_the_killed_scheduler_counts_as_the_scheduler
 
     addr = "tcp://127.0.0.1:55777"
     timeout = OSError(f"Timed out trying to connect to {addr} after 30 s")
-    assert S._task_error(timeout, addr, CommClosedError).startswith("lost the Dask scheduler: OSError: Timed out")
-    assert S._task_error(CommClosedError("in <TCP (closed)>"), addr, CommClosedError).startswith("lost the Dask scheduler")
+    assert S._task_error(timeout, addr).startswith("lost the Dask scheduler: OSError: Timed out")
+    assert S._task_error(CommClosedError("in <TCP (closed)>"), addr).startswith("lost the Dask scheduler")
     # Another address (a worker's), or the task's own I/O error: the task failed.
     other = OSError("Timed out trying to connect to tcp://127.0.0.1:4000 after 30 s")
-    assert S._task_error(other, addr, CommClosedError).startswith("task failed: OSError")
-    assert S._task_error(OSError(28, "No space left on device"), addr, CommClosedError).startswith("task failed")
-    assert S._task_error(ValueError("bad"), None, CommClosedError) == "task failed: ValueError: bad"
+    assert S._task_error(other, addr).startswith("task failed: OSError")
+    assert S._task_error(OSError(28, "No space left on device"), addr).startswith("task failed")
+    assert S._task_error(ValueError("bad"), None) == "task failed: ValueError: bad"

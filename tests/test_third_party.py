@@ -14,9 +14,8 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import MASTER, OUT, ROOT, rust_test_build
+from conftest import OUT, ROOT, master_binary
 
-COSIM = MASTER
 TEST_FMUS = OUT / "test-fmus"
 
 
@@ -33,8 +32,7 @@ def master(tmp_path, name, text, *args):
     system = tmp_path / "system.toml"
     system.write_text(f'{text}\n[[instance]]\nname = "m"\nfmu = "{c_fmu(name)}"\n')
     out = tmp_path / "out.csv"
-    rust_test_build()
-    r = subprocess.run([str(COSIM), "run", str(system), "--output", str(out), *map(str, args)],
+    r = subprocess.run([str(master_binary()), "run", str(system), "--output", str(out), *map(str, args)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
     with open(out) as f:

@@ -14,11 +14,10 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import MASTER, OUT, ROOT, rust_test_build
+from conftest import OUT, ROOT, master_binary
 
 # Built by scripts/test.sh with the `wine` profile (the release optimisation without LTO).
 COSIM_EXE = ROOT / "target" / "x86_64-pc-windows-gnu" / "wine" / "cosim.exe"
-COSIM = MASTER
 PREFIX = ROOT / "target" / "wine-prefix"
 FMI2_FUNCTIONS = 34
 SYSTEM_DLLS = {"kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll",
@@ -76,8 +75,7 @@ def test_the_windows_master_runs_the_cases_with_the_win64_binaries_like_linux(ca
     r = subprocess.run([wine(), str(COSIM_EXE), "run", str(system), "--output", os.path.relpath(win_csv, ROOT)],
                        cwd=ROOT, env=wine_env(), capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
-    rust_test_build()
-    subprocess.run([str(COSIM), "run", str(system), "--output", str(lin_csv)], cwd=ROOT, check=True,
+    subprocess.run([str(master_binary()), "run", str(system), "--output", str(lin_csv)], cwd=ROOT, check=True,
                    capture_output=True, timeout=600)
     win, wcol = rms_errors(win_csv)
     lin, lcol = rms_errors(lin_csv)

@@ -46,7 +46,7 @@ fn main() {
                 "capture" => g.shaper.capture = x,
                 "kz" => g.k[2] = x,
                 "lamz" => g.lambda[2] = x,
-                "eta_z" => g.beta0[2] = x,
+                "beta0_z" => g.beta0[2] = x,
                 "l2q" => g.l2q = x,
                 "uz_min" => g.uz_min = x,
                 "ref_bw" => g.shaper.bandwidth = x,

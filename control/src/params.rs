@@ -198,7 +198,7 @@ const SQRT_MARGIN: f64 = 0.8;
 /// large swing of the desired tilt overshot by about 10° (to 71° against the 60° limit, holding a
 /// point at 3 m depth), and the overshoot excited the position loop. The square-root law is the
 /// classic time-optimal approach with bounded deceleration; measured on that hold: RMS error
-/// 28.6 → 17.7 mm, peak tilt 71.1° → 64.7°, the paper's cases within 0.05 mm.
+/// 28.6 → 17.7 mm, peak tilt 71.1° → 64.7°, the paper's cases within 0.06 mm.
 fn sqrt_gain(a: f64, k_q: f64, alpha: f64) -> f64 {
     let a_lin = alpha / (k_q * k_q);
     if a <= a_lin {
@@ -284,8 +284,9 @@ impl Default for Gains {
             // L1, L2 = 20, 300 (ω_n 17 rad/s, ζ 0.58), not the spec's 8, 40 (ω_n 6.3 rad/s)
             // (deviation, issue 11): the waves load the vehicle at 1.5 and 1.8 rad/s, where the
             // spec's observer lags by 18° and leaves about 31 % of the load (|1 − L2/(L2 − ω² +
-            // jωL1)|); with 20, 300 it leaves 10 %. Holding (1, −1, −3): 17.7 → 5.3 mm RMS and
-            // 63 → 17 mm max; the paper's case 1 from 3.5/3.3/2.0 to 2.1/2.2/0.7 mm.
+            // jωL1)|); with 20, 300 it leaves 10 %. Holding (1, −1, −3), with K_z = 2.5 (above):
+            // 17.7 → 5.3 mm RMS and 63 → 17 mm max (with the spec's K_z: 8.3 and 38 mm); the
+            // paper's case 1 from 3.5/3.3/2.0 to 2.1/2.2/0.7 mm.
             l1: 20.0,
             l2: 300.0,
             kp0: [4.0, 4.0, 0.2],

@@ -11,7 +11,7 @@
 #![cfg(all(target_os = "linux", target_arch = "x86_64"))]
 
 use control::Gains;
-use control::params::Algorithm;
+use control::params::{Algorithm, AttitudeFilter};
 use control::sim::{Case, Scenario, simulate};
 use dynamics::{Input, Params, State, Switches, advance};
 use nalgebra::Vector3;
@@ -39,15 +39,17 @@ fn hash_state(h: &mut u64, s: &State) {
 /// The controller's defaults before issue 11's retuning.
 fn gains_before() -> Gains {
     let defaults = Gains::default();
-    let mut g = Gains {
+    Gains {
         l1: 8.0,
         l2: 40.0,
         k: [defaults.k[0], defaults.k[1], 2.0],
         rho_leak_lag: std::f64::consts::PI,
+        attitude_filter: AttitudeFilter {
+            braking: false,
+            ..defaults.attitude_filter
+        },
         ..defaults
-    };
-    g.attitude_filter.braking = false;
-    g
+    }
 }
 
 #[test]

@@ -551,6 +551,8 @@ pub(crate) mod mock {
 mod tests {
     use super::mock::{Mock, wire};
     use super::*;
+    use std::cell::RefCell;
+    use std::rc::Rc;
 
     /// The times reached come back in the order they were pushed, past the eight kept in place.
     #[test]
@@ -564,8 +566,6 @@ mod tests {
             assert_eq!(r.all().collect::<Vec<_>>(), pushed, "{n} pushed");
         }
     }
-    use std::cell::RefCell;
-    use std::rc::Rc;
 
     fn calls() -> Rc<RefCell<Vec<String>>> {
         Rc::new(RefCell::new(Vec::new()))

@@ -37,11 +37,6 @@ pub struct CsvWriter<W: Write> {
     fmt: zmij::Buffer,
 }
 
-/// Append `x` in the shortest form that reads back bit for bit, as ryu writes it ("1e21", "NaN",
-/// "inf", "-inf"). The digits come from zmij, which finds the same shortest digits as ryu in less
-/// time (formatting is most of the cost of recording every output) but writes a positive exponent
-/// with a sign ("1e+21"): the sign is left out, so the CSV is byte for byte what it was. The sign
-/// can only be in the last five bytes ("e+308").
 /// A CSV field in quotes, a quote inside it doubled.
 pub(crate) fn quote(s: &str) -> String {
     format!("\"{}\"", s.replace('"', "\"\""))
@@ -68,6 +63,11 @@ fn push_row(text: &mut Vec<u8>, fmt: &mut zmij::Buffer, time: f64, values: &[f64
     text.push(b'\n');
 }
 
+/// Append `x` in the shortest form that reads back bit for bit, as ryu writes it ("1e21", "NaN",
+/// "inf", "-inf"). The digits come from zmij, which finds the same shortest digits as ryu in less
+/// time (formatting is most of the cost of recording every output) but writes a positive exponent
+/// with a sign ("1e+21"): the sign is left out, so the CSV is byte for byte what it was. The sign
+/// can only be in the last five bytes ("e+308").
 fn push_number(text: &mut Vec<u8>, fmt: &mut zmij::Buffer, x: f64) {
     let s = fmt.format(x).as_bytes();
     let tail = s.len().saturating_sub(5);

@@ -378,7 +378,6 @@ def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir
     """Run the variants on the client's cluster, collecting the rows into `result`. Runs that did
     not come back (a task that failed, the scheduler lost) become error rows."""
     from distributed import as_completed
-    from distributed.comm.core import CommClosedError
 
     if shared_dir is None:
         shared_dir = local
@@ -420,7 +419,7 @@ def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir
             except Exception as e:  # noqa: BLE001 - any failure of a task is that task's runs' error
                 # A task that failed as a whole (its workers died again and again, the worker
                 # could not unpack the system, a worker without this package): error rows.
-                why = _task_error(e, scheduler, CommClosedError)
+                why = _task_error(e, scheduler)
                 rows = [(i, b"", _error_row(i, a, start, why)) for i, a in parts[fut.key]]
             collect(rows)
             fut.release()
@@ -434,14 +433,16 @@ def _run_on(client, local: bool, bundle: dict, runs: list, start: float, out_dir
         collect([(i, b"", _error_row(i, a, start, why)) for key in sorted(pending) for i, a in parts[key]])
 
 
-def _task_error(e: BaseException, scheduler, comm_closed=()) -> str:
+def _task_error(e: BaseException, scheduler) -> str:
     """The summary's error of the runs of a task whose result raised `e`: "lost the Dask
     scheduler: ..." when the connection to the scheduler at `scheduler` went (the client cancels
     what it was waiting for, its comm closed, or fetching the result timed out reconnecting to it),
     else "task failed: ..."."""
+    from distributed.comm.core import CommClosedError
+
     text = f"{type(e).__name__}: {e}"
     lost = (
-        isinstance(e, comm_closed)
+        isinstance(e, CommClosedError)
         or "scheduler-connection-lost" in str(e)
         or (isinstance(e, OSError) and bool(scheduler) and f"connect to {scheduler} " in str(e))
     )
