@@ -2,7 +2,7 @@
 (a) by the Rust crates directly (no FMI), (b) through the Rust master with the packaged FMUs,
 (and with HauvOcean as a third FMU, issue 15), (c) through a plain fmpy loop; and a sweep of 64
 runs on 1 and on 2 threads. Each figure is the
-best of several repetitions (the Rust figures of 7 interleaved rounds). Prints a markdown table and writes it into README.md."""
+best of several repetitions (the Rust figures of ROUNDS interleaved rounds). Prints a markdown table and writes it into README.md."""
 import os
 import pathlib
 import re
@@ -19,6 +19,11 @@ from readme_block import place, stamp  # noqa: E402
 
 COSIM = ROOT / "target" / "release" / "cosim"
 SYSTEM = ROOT / "examples" / "systems" / "case1.toml"
+
+
+# Interleaved rounds of the Rust figures: this virtual machine's speed varies by tens of percent from
+# second to second, so the best of many short runs is what the code costs.
+ROUNDS = 15
 
 
 def best(f, n):
@@ -40,7 +45,9 @@ OCEAN_SYSTEM = ROOT / "examples" / "systems" / "case1_ocean.toml"
 
 
 def master(record=True, all_outputs=False, system_file=SYSTEM, sets=()):
-    """The stepping time of the master; without `record`, the same system with no CSV at all (the
+    """The stepping time of the master (the CLI's "s of it stepping": from the first communication
+    step to the end of the recording, without opening, instantiating and initializing the FMUs,
+    which the FMI-free loop has no counterpart of); without `record`, the same system with no CSV at all (the
     FMI-free loop formats nothing either); with `all_outputs`, every output of both FMUs recorded;
     `sets` are `--set` arguments."""
     with tempfile.TemporaryDirectory() as d:
@@ -54,7 +61,7 @@ def master(record=True, all_outputs=False, system_file=SYSTEM, sets=()):
         for x in sets:
             args += ["--set", x]
         out = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    return float(re.search(r"in ([0-9.]+) s wall", out).group(1))
+    return float(re.search(r"\(([0-9.]+) s of it stepping", out).group(1))
 
 
 def fmpy_loop():
@@ -81,7 +88,7 @@ def main():
             "oj": lambda: master(False, system_file=OCEAN_SYSTEM, sets=["ocean.wave_model=2"]),
             "ojk": lambda: master(False, system_file=OCEAN_SYSTEM, sets=["ocean.wave_model=2", "ocean.gust_model=2"])}
     times = {k: [] for k in runs}
-    for _ in range(7):
+    for _ in range(ROUNDS):
         for k, f in runs.items():
             times[k].append(f())
     d, m, mr, ma, o, oj, ojk = (min(times[k]) for k in ("d", "m", "mr", "ma", "o", "oj", "ojk"))

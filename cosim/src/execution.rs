@@ -26,6 +26,9 @@ struct RecordGroup {
     ty: BaseType,
     vrs: Vec<u32>,
     columns: Vec<usize>,
+    /// The first column when `columns` are consecutive: the values are then read straight into
+    /// the row (recording every output, they are).
+    run_from: Option<usize>,
     reals: Vec<f64>,
     ints: Vec<i32>,
 }
@@ -52,12 +55,16 @@ impl Recorder {
                     ty,
                     vrs: vec![vr],
                     columns: vec![col],
+                    run_from: None,
                     reals: Vec::new(),
                     ints: Vec::new(),
                 }),
             }
         }
         for g in &mut groups {
+            let first = g.columns[0];
+            g.run_from =
+                (g.columns.iter().enumerate().all(|(i, &c)| c == first + i)).then_some(first);
             g.reals = vec![0.0; g.vrs.len()];
             g.ints = vec![0; g.vrs.len()];
         }
@@ -74,12 +81,15 @@ impl Recorder {
         for g in self.groups.iter_mut() {
             let s = &mut slaves[g.instance];
             match g.ty {
-                BaseType::Real => {
-                    s.get_real(&g.vrs, &mut g.reals)?;
-                    for (p, x) in g.columns.iter().zip(&g.reals) {
-                        row[*p] = *x;
+                BaseType::Real => match g.run_from {
+                    Some(at) => s.get_real(&g.vrs, &mut row[at..at + g.vrs.len()])?,
+                    None => {
+                        s.get_real(&g.vrs, &mut g.reals)?;
+                        for (p, x) in g.columns.iter().zip(&g.reals) {
+                            row[*p] = *x;
+                        }
                     }
-                }
+                },
                 ty => {
                     if ty == BaseType::Boolean {
                         s.get_boolean(&g.vrs, &mut g.ints)?;
@@ -150,8 +160,13 @@ pub struct Outcome {
     pub rows: u64,
     /// Simulated time reached, s.
     pub time: f64,
-    /// Wall time.
+    /// Wall time, from the instantiation of the first FMU to the end of the recording.
     pub wall: Duration,
+    /// The part of `wall` from the first communication step on: the steps, their rows, and the
+    /// end of the run (terminating the instances, finishing the recording). Without the
+    /// instantiation and initialization of the instances (about 1 ms per HAUV FMU, most of it
+    /// each FMU checking the GUID it is given against its own).
+    pub stepping: Duration,
     /// Call counts per instance.
     pub counts: Vec<(String, Counts)>,
     /// Final values of the recorded variables.
@@ -170,6 +185,8 @@ pub struct Driven {
     pub rows: u64,
     /// Simulated time reached, s.
     pub time: f64,
+    /// Wall time from the first communication step to the end (see [`Outcome::stepping`]).
+    pub stepping: Duration,
     /// The recorded values at `time`.
     pub last_row: Vec<f64>,
     /// Set when an instance ended the simulation (the run then ends normally at its time).
@@ -224,6 +241,7 @@ pub fn drive<S: Slave>(
     if outcome.is_ok() && rows_wanted {
         outcome = report(now, slaves, &mut row, observers);
     }
+    let t_steps = Instant::now();
     while outcome.is_ok() && n < grid.steps {
         let t = grid.time(n);
         // The step is the difference of the two grid times, as libcosim passes it, so the FMU's
@@ -298,6 +316,7 @@ pub fn drive<S: Slave>(
     Driven {
         rows,
         time,
+        stepping: t_steps.elapsed(),
         last_row: row,
         ended,
         error: outcome.err(),
@@ -353,6 +372,7 @@ impl Plan {
             rows: d.rows,
             time: d.time,
             wall: t_wall.elapsed(),
+            stepping: d.stepping,
             counts: insts.iter().map(|i| (i.name.clone(), i.counts)).collect(),
             last_row: d.last_row,
             ended: d.ended,
@@ -539,6 +559,31 @@ mod tests {
         // The store adds 1 to its Integers per step.
         let rows: Vec<Vec<f64>> = seen.rows.into_iter().map(|r| r.1).collect();
         assert_eq!(rows, [[0.5, 5.0, 1.0], [0.5, 6.0, 1.0], [0.5, 7.0, 1.0]]);
+    }
+
+    /// An instance's columns apart (scattered into the row) and together (read straight into it)
+    /// land in their own places.
+    #[test]
+    fn columns_apart_and_together_are_read_into_their_places() {
+        use crate::coupling::mock::Store;
+        let mut a = Store::default();
+        a.reals.extend([(1, 1.5), (2, 2.5)]);
+        let mut b = Store::default();
+        b.reals.extend([(0, -3.0), (4, 4.0)]);
+        let mut slaves = vec![a, b];
+        // Columns a.1, b.0, b.4, a.2: a's apart, b's together.
+        let mut r = Recorder::new(&[
+            (0, 1, BaseType::Real),
+            (1, 0, BaseType::Real),
+            (1, 4, BaseType::Real),
+            (0, 2, BaseType::Real),
+        ]);
+        let mut row = vec![9.0; 7];
+        r.sample(&mut slaves, &mut row).unwrap();
+        assert_eq!(row, [1.5, -3.0, 4.0, 2.5]);
+        slaves[1].reals.insert(4, 5.0);
+        r.sample(&mut slaves, &mut row).unwrap();
+        assert_eq!(row, [1.5, -3.0, 5.0, 2.5]);
     }
 
     #[test]

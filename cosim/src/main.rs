@@ -246,10 +246,12 @@ fn run_system(
     let o = p.run_with(&mut observers, &opts)?;
     let sim = o.time - sys.start;
     println!(
-        "{}: t = {} s in {:.3} s wall ({:.0}x real time; opening the FMUs took {:.3} s more), {}",
+        "{}: t = {} s in {:.3} s wall ({:.4} s of it stepping; {:.0}x real time; opening the FMUs \
+         took {:.3} s more), {}",
         common.system.display(),
         o.time,
         o.wall.as_secs_f64(),
+        o.stepping.as_secs_f64(),
         sim / o.wall.as_secs_f64().max(1e-12),
         open_s,
         match &out {

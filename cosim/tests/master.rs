@@ -421,6 +421,13 @@ fn jacobi_has_a_one_step_delay_and_gauss_seidel_none_on_the_values() {
         let mut buf = Vec::new();
         let o = p.run(Some(&mut buf), &RunOptions::default()).unwrap();
         assert!(o.error.is_none());
+        // The stepping time is the part of the wall time from the first step on.
+        assert!(
+            o.stepping > std::time::Duration::ZERO && o.stepping < o.wall,
+            "{:?} of {:?}",
+            o.stepping,
+            o.wall
+        );
         String::from_utf8(buf)
             .unwrap()
             .lines()

@@ -46,12 +46,14 @@ impl State {
 
     /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
-        self.p
-            .iter()
-            .chain(self.q.iter())
-            .chain(self.v.iter())
-            .chain(self.w.iter())
-            .all(|x| x.is_finite())
+        // x·0 is ±0 for a finite x and NaN otherwise, and a NaN survives the sum: no branch per
+        // component (the plant FMU asks after every step).
+        let zero = |x: f64| x * 0.0;
+        self.p.map(zero).sum()
+            + self.q.map(zero).sum()
+            + self.v.map(zero).sum()
+            + self.w.map(zero).sum()
+            == 0.0
     }
 
     /// Inertial velocity ṗ = R(q) v.

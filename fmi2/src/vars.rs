@@ -264,8 +264,27 @@ pub struct Values<V: Variables> {
     pub(crate) integers: Vec<i32>,
     pub(crate) booleans: Vec<bool>,
     pub(crate) strings: Vec<CString>,
+    /// Whether [`Values::set_real`] wrote a non-finite number since the export layer last looked
+    /// ([`Values::take_non_finite_written`]). The model writes its Reals only through
+    /// `set_real`, and the layer's own writes are checked where they are made, so after a step the
+    /// layer scans the whole table only when this is set. Not part of the values: equal in every
+    /// comparison; an FMU state keeps it, a serialized one does not (deserializing refuses any
+    /// non-finite Real).
+    #[serde(skip)]
+    non_finite_written: WriteMark,
     #[serde(skip)]
     _vars: PhantomData<V>,
+}
+
+/// The mark of [`Values`] that a non-finite Real was written; it takes no part in comparisons of
+/// the values.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct WriteMark(bool);
+
+impl PartialEq for WriteMark {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl<V: Variables> Values<V> {
@@ -277,6 +296,7 @@ impl<V: Variables> Values<V> {
             integers: vec![0; n],
             booleans: vec![false; n],
             strings: vec![CString::default(); n],
+            non_finite_written: WriteMark(false),
             _vars: PhantomData,
         };
         for (i, var) in V::ALL.iter().enumerate() {
@@ -316,6 +336,11 @@ impl<V: Variables> Values<V> {
     pub fn set_real(&mut self, v: V, x: f64) {
         debug_assert!(matches!(v.def().start, Start::Real(_)), "{v:?} is not Real");
         self.reals[v.vr() as usize] = x;
+        self.non_finite_written.0 |= !x.is_finite();
+    }
+    /// Whether [`Values::set_real`] wrote a non-finite number since the last call; clears the mark.
+    pub(crate) fn take_non_finite_written(&mut self) -> bool {
+        std::mem::take(&mut self.non_finite_written.0)
     }
     /// An Integer value.
     #[inline]

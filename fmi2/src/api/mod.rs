@@ -71,6 +71,40 @@ fn phase_bit(p: SetPhase) -> u8 {
     }
 }
 
+/// The base types as [`Instance`]'s table of kinds holds them.
+pub(super) const REAL: u8 = 0;
+/// See [`REAL`].
+pub(super) const INTEGER: u8 = 1;
+/// See [`REAL`].
+pub(super) const BOOLEAN: u8 = 2;
+/// See [`REAL`].
+pub(super) const STRING: u8 = 3;
+
+/// The base type of a variable with this start value.
+pub(super) fn kind_of(s: &Start) -> u8 {
+    match s {
+        Start::Real(_) => REAL,
+        Start::Integer(_) => INTEGER,
+        Start::Boolean(_) => BOOLEAN,
+        Start::String(_) => STRING,
+    }
+}
+
+/// The bits of the base type in [`Instance`]'s table of kinds.
+const KIND_BITS: u8 = 3;
+/// The bit of a deferred variable ([`Model::is_deferred`]) in [`Instance`]'s table of kinds.
+pub(super) const DEFERRED: u8 = 4;
+
+/// The name of a base type of [`kind_of`].
+fn kind_name(k: u8) -> &'static str {
+    match k {
+        REAL => "Real",
+        INTEGER => "Integer",
+        BOOLEAN => "Boolean",
+        _ => "String",
+    }
+}
+
 /// Whether every number in `xs` is finite (see [`Instance::check_finite`]).
 pub(super) fn all_finite(xs: &[f64]) -> bool {
     let mut sums = [0.0f64; 8];
@@ -130,12 +164,17 @@ pub struct Instance<M: Model> {
     magic: u64,
     /// The table's declarations, evaluated once per instance (the hot paths look them up by vr).
     defs: Vec<crate::VarDef>,
-    /// Per value reference: whether the model computes it only when asked ([`Model::is_deferred`]).
-    deferred: Vec<bool>,
     /// Per value reference: the phases in which it may be set, one bit per [`SetPhase`] (the
     /// setters check every value reference against it, and [`crate::VarDef::settable_in`] is a
     /// dozen comparisons).
     settable: Vec<u8>,
+    /// Per value reference: its base type ([`kind_of`]), plus [`DEFERRED`] when the model computes
+    /// it only when asked; a getter or setter checks this byte per value instead of matching the
+    /// declaration's start value.
+    kind: Vec<u8>,
+    /// Per value reference: its minimum and maximum, -inf and +inf where the table declares none
+    /// (what every setter compares each value with).
+    bounds: Vec<(f64, f64)>,
     /// Whether the model has any deferred variable.
     any_deferred: bool,
     /// Whether a deferred output depends directly on the inputs ([`crate::VarDef::feedthrough`]):
@@ -158,7 +197,6 @@ impl<M: Model> Instance<M> {
         Instance {
             magic: INSTANCE_MAGIC,
             defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
-            deferred: M::Var::ALL.iter().map(|v| M::is_deferred(*v)).collect(),
             settable: M::Var::ALL
                 .iter()
                 .map(|v| {
@@ -167,6 +205,20 @@ impl<M: Model> Instance<M> {
                         .iter()
                         .filter(|&&p| d.settable_in(p))
                         .fold(0, |bits, &p| bits | phase_bit(p))
+                })
+                .collect(),
+            kind: M::Var::ALL
+                .iter()
+                .map(|v| kind_of(&v.def().start) | if M::is_deferred(*v) { DEFERRED } else { 0 })
+                .collect(),
+            bounds: M::Var::ALL
+                .iter()
+                .map(|v| {
+                    let d = v.def();
+                    (
+                        d.min.unwrap_or(f64::NEG_INFINITY),
+                        d.max.unwrap_or(f64::INFINITY),
+                    )
                 })
                 .collect(),
             any_deferred: M::Var::ALL.iter().any(|v| M::is_deferred(*v)),
@@ -213,6 +265,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Recompute the initial values when something changed during initialization mode.
+    #[inline]
     fn refresh_initial(&mut self) -> Result<(), Fail> {
         if self.cur.state == State::InitializationMode && self.cur.dirty {
             let start = self.cur.start_time;
@@ -250,30 +303,57 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Check value references for a get/set of the given base type; return them as indices.
-    fn check_vrs(
-        &self,
-        vrs: &[sys::fmi2ValueReference],
-        ty: fn(&Start) -> bool,
-        ty_name: &str,
-    ) -> Result<(), Fail> {
+    /// Check value references for a get/set of the base type `kind` ([`kind_of`]); whether any of
+    /// them is deferred.
+    #[inline]
+    fn check_vrs(&self, vrs: &[sys::fmi2ValueReference], kind: u8) -> Result<bool, Fail> {
+        let mut deferred = 0;
         for &vr in vrs {
-            let Some(d) = self.defs.get(vr as usize) else {
+            let Some(&k) = self.kind.get(vr as usize) else {
                 return err(format!(
                     "unknown value reference {vr} (this FMU has 0..{})",
                     self.defs.len()
                 ));
             };
-            if !ty(&d.start) {
+            deferred |= k;
+            if k & KIND_BITS != kind {
                 return err(format!(
-                    "value reference {vr} (\"{}\") is not of type {ty_name}",
-                    d.name
+                    "value reference {vr} (\"{}\") is not of type {}",
+                    self.defs[vr as usize].name,
+                    kind_name(kind)
                 ));
             }
         }
-        Ok(())
+        Ok(deferred & DEFERRED != 0)
     }
 
+    /// Whether the Reals `vals` may be set into `vrs` now: every check of fmi2SetReal (value
+    /// reference, type, settable in this state, finite, within its range) in one pass, without
+    /// saying which failed.
+    #[inline]
+    fn reals_settable(&self, vrs: &[sys::fmi2ValueReference], vals: &[f64]) -> bool {
+        let Some(phase) = self.phase() else {
+            return false;
+        };
+        let bit = phase_bit(phase);
+        let mut ok = true;
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let i = vr as usize;
+            match (self.kind.get(i), self.settable.get(i), self.bounds.get(i)) {
+                (Some(&k), Some(&s), Some(&(lo, hi))) => {
+                    ok &= (k & KIND_BITS == REAL)
+                        & (s & bit != 0)
+                        & x.is_finite()
+                        & (x >= lo)
+                        & (x <= hi);
+                }
+                _ => return false,
+            }
+        }
+        ok
+    }
+
+    #[inline]
     fn check_settable(&self, vrs: &[sys::fmi2ValueReference]) -> Result<(), Fail> {
         let Some(phase) = self.phase() else {
             return err(format!(
@@ -294,27 +374,33 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Refuse `x` outside the minimum and maximum of `vr` (a NaN is refused before this).
+    #[inline]
     fn check_range(&self, vr: u32, x: f64) -> Result<(), Fail> {
-        let d = &self.defs[vr as usize];
-        if let Some(m) = d.min.filter(|m| x < *m) {
-            return err(format!("\"{}\" = {x} is below its minimum {m}", d.name));
+        let (lo, hi) = self.bounds[vr as usize];
+        if x < lo {
+            let d = &self.defs[vr as usize];
+            return err(format!("\"{}\" = {x} is below its minimum {lo}", d.name));
         }
-        if let Some(m) = d.max.filter(|m| x > *m) {
-            return err(format!("\"{}\" = {x} is above its maximum {m}", d.name));
+        if x > hi {
+            let d = &self.defs[vr as usize];
+            return err(format!("\"{}\" = {x} is above its maximum {hi}", d.name));
         }
         Ok(())
     }
 
-    /// Before a getter reads `vrs`: complete the deferred outputs if one of them is asked for and
-    /// they are not yet computed for the current time.
-    fn complete_deferred(&mut self, vrs: &[sys::fmi2ValueReference]) {
-        if self.cur.outputs_pending && vrs.iter().any(|&r| self.deferred[r as usize]) {
+    /// Before a getter reads a deferred output: complete the deferred outputs if they are not yet
+    /// computed for the current time.
+    #[inline]
+    fn complete_deferred(&mut self) {
+        if self.cur.outputs_pending {
             let t = self.cur.time;
             self.cur.model.complete_outputs(&mut self.cur.values, t);
             self.cur.outputs_pending = false;
         }
     }
 
+    #[inline]
     fn after_set(&mut self) {
         self.cur.dirty = true;
         if self.deferred_feedthrough {
@@ -337,6 +423,70 @@ mod tests {
         assert_eq!(
             Instance::<Unitless>::fresh(log(), String::new(), None).resource_dir(),
             None
+        );
+    }
+
+    /// fmi2SetReal's one-pass check accepts exactly what its checks one after another accept: in
+    /// every state, for every value reference (and one past the table), for values inside, on and
+    /// outside the bounds and non-finite; and a pair of values only when it accepts each.
+    #[test]
+    fn set_reals_one_pass_check_agrees_with_the_checks_one_by_one() {
+        use crate::description::tests::{PVar, Probe};
+        let log = Logger::new(None, std::ptr::null_mut(), "set", false);
+        let mut inst = Instance::<Probe>::fresh(log, String::new(), None);
+        let n = inst.defs.len() as u32;
+        let values = [
+            f64::NEG_INFINITY,
+            -0.5,
+            0.0,
+            4.0,
+            10.0,
+            10.5,
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        let one_by_one = |inst: &Instance<Probe>, vr: u32, x: f64| {
+            inst.check_vrs(&[vr], REAL).is_ok()
+                && inst.check_settable(&[vr]).is_ok()
+                && x.is_finite()
+                && inst.check_range(vr, x).is_ok()
+        };
+        let (mut accepted, mut refused) = (0, 0);
+        for state in [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::StepFailed,
+            State::Terminated,
+            State::Error,
+        ] {
+            inst.cur.state = state;
+            for vr in 0..=n {
+                for &x in &values {
+                    let want = one_by_one(&inst, vr, x);
+                    assert_eq!(
+                        inst.reals_settable(&[vr], &[x]),
+                        want,
+                        "{state:?}, value reference {vr}, {x}"
+                    );
+                    if want { accepted += 1 } else { refused += 1 }
+                }
+            }
+            let (k, u) = (PVar::K.vr(), PVar::U.vr());
+            for &x in &values {
+                for &y in &values {
+                    assert_eq!(
+                        inst.reals_settable(&[k, u], &[x, y]),
+                        one_by_one(&inst, k, x) && one_by_one(&inst, u, y),
+                        "{state:?}, k = {x}, u = {y}"
+                    );
+                }
+            }
+        }
+        assert!(
+            accepted > 20 && refused > 20,
+            "{accepted} accepted, {refused} refused"
         );
     }
 

@@ -135,7 +135,11 @@ pub unsafe fn do_step<M: Model>(
         // The model has advanced: its deferred outputs are those of an earlier time from here on,
         // also if the check below refuses the step (getters remain allowed in the error state).
         inst.cur.outputs_pending = inst.any_deferred;
-        inst.check_finite(|| format!("the step from {t} to {end}"))?;
+        // The model writes Reals only through `Values::set_real`, which marks a non-finite one:
+        // the whole table is scanned only then (it was a sixth of the layer's cost of a step).
+        if inst.cur.values.take_non_finite_written() {
+            inst.check_finite(|| format!("the step from {t} to {end}"))?;
+        }
         let cur = &mut inst.cur;
         cur.time = end;
         cur.last_successful_time = end;

@@ -2,52 +2,41 @@
 //! ranges and finiteness checked before anything is read or written.
 
 use super::boundary::{host_str, slice, slice_mut, with_instance};
-use super::{Fail, Instance, err};
+use super::{BOOLEAN, Fail, INTEGER, Instance, REAL, STRING, all_finite, err};
 use crate::logger::Status;
 use crate::state::Func;
-use crate::vars::{Start, to_cstring};
+use crate::vars::to_cstring;
 use crate::{Model, sys};
 
-pub(super) fn is_real(s: &Start) -> bool {
-    matches!(s, Start::Real(_))
-}
-pub(super) fn is_integer(s: &Start) -> bool {
-    matches!(s, Start::Integer(_))
-}
-pub(super) fn is_boolean(s: &Start) -> bool {
-    matches!(s, Start::Boolean(_))
-}
-pub(super) fn is_string(s: &Start) -> bool {
-    matches!(s, Start::String(_))
-}
-
 /// No getter returns fmi2OK with a non-finite Real (issue 18), from any state (fmi2GetReal is also
-/// allowed after an error, for diagnosis).
+/// allowed after an error, for diagnosis): `out` holds the values of `vrs` just read.
 pub(super) fn reals_finite<M: Model>(
     inst: &Instance<M>,
     vrs: &[sys::fmi2ValueReference],
+    out: &[f64],
 ) -> Result<(), Fail> {
-    match vrs
-        .iter()
-        .find(|&&r| !inst.cur.values.reals[r as usize].is_finite())
-    {
-        Some(&r) => err(format!(
-            "\"{}\" is {}: no finite value to return (state {:?})",
-            inst.defs[r as usize].name, inst.cur.values.reals[r as usize], inst.cur.state
+    if all_finite(out) {
+        return Ok(());
+    }
+    match vrs.iter().zip(out).find(|(_, x)| !x.is_finite()) {
+        Some((&r, x)) => err(format!(
+            "\"{}\" is {x}: no finite value to return (state {:?})",
+            inst.defs[r as usize].name, inst.cur.state
         )),
         None => Ok(()),
     }
 }
 
-pub(super) fn nothing_to_check<M: Model>(
+pub(super) fn nothing_to_check<M: Model, T>(
     _: &Instance<M>,
     _: &[sys::fmi2ValueReference],
+    _: &[T],
 ) -> Result<(), Fail> {
     Ok(())
 }
 
 macro_rules! getter {
-    ($(#[$doc:meta])* $name:ident, $func:expr, $cty:ty, $check:ident, $check_out:ident, $tyname:literal, |$inst:ident, $i:ident| $read:expr) => {
+    ($(#[$doc:meta])* $name:ident, $func:expr, $cty:ty, $kind:ident, $check_out:ident, |$vals:ident, $i:ident| $read:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -60,19 +49,22 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $cty,
         ) -> sys::fmi2Status {
-            with_instance::<M>(c, $func, |$inst| {
+            with_instance::<M>(c, $func, |inst| {
                 // SAFETY: `vr` and `value` are null or hold `nvr` elements (the contract above).
                 let vrs = unsafe { slice(vr, nvr) }?;
                 // SAFETY: as above, and `value` does not overlap `vr` (the contract above).
                 let out = unsafe { slice_mut(value, nvr) }?;
-                $inst.check_vrs(vrs, $check, $tyname)?;
-                $inst.refresh_initial()?;
-                $inst.complete_deferred(vrs);
+                let deferred = inst.check_vrs(vrs, $kind)?;
+                inst.refresh_initial()?;
+                if deferred {
+                    inst.complete_deferred();
+                }
+                let $vals = &inst.cur.values;
                 for (o, &r) in out.iter_mut().zip(vrs) {
                     let $i = r as usize;
                     *o = $read;
                 }
-                $check_out(&$inst, vrs)?;
+                $check_out(&inst, vrs, out)?;
                 Ok(Status::Ok)
             })
         }
@@ -81,19 +73,19 @@ macro_rules! getter {
 
 getter!(
     /// fmi2GetReal.
-    get_real, Func::GetReal, f64, is_real, reals_finite, "Real", |inst, i| inst.cur.values.reals[i]
+    get_real, Func::GetReal, f64, REAL, reals_finite, |v, i| v.reals[i]
 );
 getter!(
     /// fmi2GetInteger.
-    get_integer, Func::GetInteger, sys::fmi2Integer, is_integer, nothing_to_check, "Integer", |inst, i| inst.cur.values.integers[i]
+    get_integer, Func::GetInteger, sys::fmi2Integer, INTEGER, nothing_to_check, |v, i| v.integers[i]
 );
 getter!(
     /// fmi2GetBoolean.
-    get_boolean, Func::GetBoolean, sys::fmi2Boolean, is_boolean, nothing_to_check, "Boolean", |inst, i| sys::fmi2Boolean::from(inst.cur.values.booleans[i])
+    get_boolean, Func::GetBoolean, sys::fmi2Boolean, BOOLEAN, nothing_to_check, |v, i| sys::fmi2Boolean::from(v.booleans[i])
 );
 getter!(
     /// fmi2GetString: the pointers stay valid until the next call that sets a string or frees the instance.
-    get_string, Func::GetString, sys::fmi2String, is_string, nothing_to_check, "String", |inst, i| inst.cur.values.strings[i].as_ptr()
+    get_string, Func::GetString, sys::fmi2String, STRING, nothing_to_check, |v, i| v.strings[i].as_ptr()
 );
 
 /// fmi2SetReal: refuses non-finite values, values outside [min, max] and variables that cannot be set
@@ -114,14 +106,18 @@ pub unsafe fn set_real<M: Model>(
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
         let vals = unsafe { slice(value, nvr) }?;
-        inst.check_vrs(vrs, is_real, "Real")?;
-        inst.check_settable(vrs)?;
-        for (&r, &x) in vrs.iter().zip(vals) {
-            if !x.is_finite() {
-                let name = inst.defs[r as usize].name;
-                return err(format!("\"{name}\" = {x}: non-finite values are refused"));
+        // Every check in one pass first; only when one fails, the checks one after another for
+        // the message (the first failing check of the first failing value, as always).
+        if !inst.reals_settable(vrs, vals) {
+            inst.check_vrs(vrs, REAL)?;
+            inst.check_settable(vrs)?;
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if !x.is_finite() {
+                    let name = inst.defs[r as usize].name;
+                    return err(format!("\"{name}\" = {x}: non-finite values are refused"));
+                }
+                inst.check_range(r, x)?;
             }
-            inst.check_range(r, x)?;
         }
         for (&r, &x) in vrs.iter().zip(vals) {
             inst.cur.values.reals[r as usize] = x;
@@ -148,7 +144,7 @@ pub unsafe fn set_integer<M: Model>(
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
         let vals = unsafe { slice(value, nvr) }?;
-        inst.check_vrs(vrs, is_integer, "Integer")?;
+        inst.check_vrs(vrs, INTEGER)?;
         inst.check_settable(vrs)?;
         for (&r, &x) in vrs.iter().zip(vals) {
             inst.check_range(r, f64::from(x))?;
@@ -178,7 +174,7 @@ pub unsafe fn set_boolean<M: Model>(
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
         let vals = unsafe { slice(value, nvr) }?;
-        inst.check_vrs(vrs, is_boolean, "Boolean")?;
+        inst.check_vrs(vrs, BOOLEAN)?;
         inst.check_settable(vrs)?;
         for (&r, &x) in vrs.iter().zip(vals) {
             inst.cur.values.booleans[r as usize] = x != 0;
@@ -206,7 +202,7 @@ pub unsafe fn set_string<M: Model>(
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
         let vals = unsafe { slice(value, nvr) }?;
-        inst.check_vrs(vrs, is_string, "String")?;
+        inst.check_vrs(vrs, STRING)?;
         inst.check_settable(vrs)?;
         let mut copies = Vec::with_capacity(nvr);
         for (i, &p) in vals.iter().enumerate() {
