@@ -96,7 +96,8 @@ def main():
     s1, s2 = best(lambda: sweep(1), 2), best(lambda: sweep(2), 2)
     rows = [
         ("case 1, 50 s: Rust crates directly, no FMI", f"{d * 1e3:.1f} ms", "1.00x"),
-        ("case 1, 50 s: Rust master with the FMUs, no recording (stepping, without opening the FMUs)",
+        ("case 1, 50 s: Rust master with the FMUs, no recording (its stepping time: from the first step "
+         "on, without opening, instantiating and initializing the FMUs)",
          f"{m * 1e3:.1f} ms", f"{m / d:.2f}x direct"),
         ("case 1, 50 s: the same, recording 22 variables to CSV", f"{mr * 1e3:.1f} ms", f"{mr / d:.2f}x direct"),
         ("case 1, 50 s: the same, recording every output (80 columns, `--all-outputs`) to CSV",
@@ -117,7 +118,7 @@ def main():
 
     # The ratios of issue 13 also round by round: the two figures of a round are measured within a
     # second of each other, so a drift of the machine's speed between rounds cancels.
-    md = ("| run | wall time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
+    md = ("| run | time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
           + f"\nRound by round ({len(times['d'])} rounds): the master without recording against the direct loop "
           + per_round("m", "d") + "; recording every output against no recording " + per_round("ma", "m") + ".\n"
           + "\n" + stamp("examples/bench.py") + "\n")
