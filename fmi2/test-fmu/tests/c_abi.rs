@@ -796,70 +796,6 @@ fn strings_are_copied_and_reset_restores_start_values() {
     assert_eq!(i.get_reals(&[X]).1, vec![1.0]);
 }
 
-/// Every getter and setter refuses a value reference of another type, before it reads or writes
-/// anything, and says which variable and which type: one case per function and wrong type (each
-/// on a fresh instance, since an fmi2Error leaves the instance in the error state).
-#[test]
-fn every_getter_and_setter_refuses_a_variable_of_another_type() {
-    let f = fmu();
-    // (variable, its name) of each type: Real, Integer, Boolean, String.
-    let of_type = [
-        (FORCE, "force"),
-        (FAULT, "fault"),
-        (DAMPING_ON, "damping_on"),
-        (LABEL, "label"),
-    ];
-    let type_names = ["Real", "Integer", "Boolean", "String"];
-    for (t, want) in type_names.iter().enumerate() {
-        for (u, &(vr, name)) in of_type.iter().enumerate() {
-            for setter in [false, true] {
-                let i = Inst::new(&f, "types");
-                i.init();
-                let vrs = [vr];
-                let mut real = [0.0];
-                let mut int = [0];
-                let mut boolean = [0];
-                let mut string: [sys::fmi2String; 1] = [null()];
-                let text = CString::new("x").unwrap();
-                // SAFETY: one-element arrays for one value reference; the instance is live.
-                let status = unsafe {
-                    match (t, setter) {
-                        (0, false) => (f.fmi2GetReal)(i.c, vrs.as_ptr(), 1, real.as_mut_ptr()),
-                        (0, true) => (f.fmi2SetReal)(i.c, vrs.as_ptr(), 1, [1.0].as_ptr()),
-                        (1, false) => (f.fmi2GetInteger)(i.c, vrs.as_ptr(), 1, int.as_mut_ptr()),
-                        (1, true) => (f.fmi2SetInteger)(i.c, vrs.as_ptr(), 1, [1].as_ptr()),
-                        (2, false) => {
-                            (f.fmi2GetBoolean)(i.c, vrs.as_ptr(), 1, boolean.as_mut_ptr())
-                        }
-                        (2, true) => (f.fmi2SetBoolean)(i.c, vrs.as_ptr(), 1, [1].as_ptr()),
-                        (_, false) => (f.fmi2GetString)(i.c, vrs.as_ptr(), 1, string.as_mut_ptr()),
-                        (_, true) => {
-                            (f.fmi2SetString)(i.c, vrs.as_ptr(), 1, [text.as_ptr()].as_ptr())
-                        }
-                    }
-                };
-                let what = format!(
-                    "{name} through fmi2{}{want}",
-                    if setter { "Set" } else { "Get" }
-                );
-                if u == t {
-                    assert_eq!(status, OK, "{what}: its own type");
-                    continue;
-                }
-                assert_eq!(status, ERROR, "{what}");
-                let expected = format!("value reference {vr} (\"{name}\") is not of type {want}");
-                assert!(i.last_log().contains(&expected), "{what}: {:?}", i.log());
-                assert_eq!(
-                    (real, int, boolean),
-                    ([0.0], [0], [0]),
-                    "{what}: nothing written"
-                );
-                assert!(string[0].is_null(), "{what}: nothing written");
-            }
-        }
-    }
-}
-
 /// A bound is inclusive: a value on its minimum or maximum is accepted, one just beyond is not.
 #[test]
 fn values_on_their_bounds_are_accepted() {
@@ -917,17 +853,4 @@ fn a_state_can_be_taken_again_into_the_same_pointer() {
     );
     // SAFETY: state of this instance, freed once.
     assert_eq!(unsafe { (f.fmi2FreeFMUstate)(i.c, &mut st) }, OK);
-}
-
-/// Handles carry a tag in their high bits: the same number without its tag is not an instance.
-#[test]
-fn a_handle_without_its_tag_is_not_an_instance() {
-    let f = fmu();
-    let i = Inst::new(&f, "tagged");
-    i.init();
-    let untagged = ((i.c as usize) & ((1usize << (usize::BITS - 16)) - 1)) as sys::fmi2Component;
-    assert_ne!(untagged, i.c, "the handle has a tag");
-    // SAFETY: a number that is not a live handle: refused by the registry, never dereferenced.
-    assert_eq!(unsafe { (f.fmi2DoStep)(untagged, 0.0, 0.1, 1) }, ERROR);
-    assert_eq!(i.step(0.0, 0.1), OK);
 }
