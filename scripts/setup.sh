@@ -2,12 +2,30 @@
 # Shared set-up for the project's commands: system packages (libclang for bindgen, a C compiler,
 # Python's venv, MinGW-w64 and wine for the win64 binaries), the Rust toolchain and its win64
 # target, and the pinned Python virtual environment in .venv.
-# With --tests, also the Python packages of the test suite and the examples.
+# With --tests, also the Python packages of the test suite and the examples. With --system only the
+# first part (packages and Rust target: what the build needs), with --python only the second (the
+# virtual environment; scripts/run.sh makes it while cargo builds).
 # Safe to run repeatedly. Every check below tests the very thing that is used later, so that it
 # cannot pass on a machine where the build would then fail (issue 10: a check that matched
 # libclang-cpp.so.14, which bindgen cannot load, hid a missing libclang-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+reqs=requirements.txt
+system=1
+python=1
+for a in "$@"; do
+  case "$a" in
+    --tests) reqs=tests/requirements.txt ;;
+    --system) python=0 ;;
+    --python) system=0 ;;
+    *) echo "setup: unknown argument \"$a\" (--tests, --system, --python)" >&2; exit 2 ;;
+  esac
+done
+if [ "$system" = 0 ] && [ "$python" = 0 ]; then
+  echo "setup: --system and --python exclude each other" >&2
+  exit 2
+fi
 
 # bindgen (through clang-sys) loads the C library libclang itself: libclang.so, libclang-N.so* or
 # libclang.so.N. libclang-cpp.so.N is the C++ library and does not count. LIBCLANG_PATH, when a
@@ -25,6 +43,8 @@ have_libclang() {
   return 1
 }
 
+# The system part: Debian packages and the Rust target.
+system_setup() {
 # Each missing prerequisite: a Debian package and why it is needed, one line each when installed.
 need_pkgs=()
 need_why=()
@@ -78,14 +98,13 @@ if [ ! -d "$(rustc --print sysroot)/lib/rustlib/$win_target/lib" ]; then
   fi
 fi
 
+}
+[ "$system" = 0 ] || system_setup
+
+[ "$python" = 1 ] || exit 0
 # The pinned Python environment .venv: the main job's packages (requirements.txt), and with
 # --tests those of the test suite and the examples (tests/requirements.txt, which includes the
 # first). Each file is installed again when it changed since it was last installed.
-case "${1:-}" in
-  "") reqs=requirements.txt ;;
-  --tests) reqs=tests/requirements.txt ;;
-  *) echo "setup: unknown argument \"$1\" (none, or --tests)" >&2; exit 2 ;;
-esac
 if [ ! -x .venv/bin/python ]; then
   echo "setup: creating the Python environment .venv"
   python3 -m venv .venv
