@@ -3,18 +3,32 @@
 # with them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# What the build needs (system packages, the Rust target for win64), then the Python environment
-# in the background while cargo builds (only the last step uses it).
-scripts/setup.sh --system
-scripts/setup.sh --python &
-python_setup=$!
-trap 'kill "$python_setup" 2>/dev/null || true' EXIT
-# The packager and the master in one build of the dev profile: 48 s from scratch here against 86 s
-# in release (its optimisation is what costs, not LTO), and their dependencies are built once. The
+# The packager and the master are one build of the dev profile: 48 s from scratch here against 86 s
+# in release (its optimisation is what costs, not LTO), with their dependencies built once. The
 # FMUs the packager builds are release builds; the master's runs give the same numbers bit for bit
 # in either profile (the tests run the dev build too); for timing use `cargo run --release -p
 # cosim` (scripts/bench.sh does).
-cargo build --quiet -p build-fmu -p cosim --no-default-features
+tools=(-p build-fmu -p cosim --no-default-features)
+pids=()
+prebuild=
+trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT
+# A first pass of that build while the system packages install (on a fresh machine about 40 s):
+# what needs them (fmi-sys runs bindgen, which loads libclang) fails in this pass when they are not
+# there yet, and the second pass below builds it. Its messages are in target/prebuild.log.
+if command -v cargo >/dev/null 2>&1; then
+  mkdir -p target
+  cargo build --quiet --keep-going "${tools[@]}" >target/prebuild.log 2>&1 &
+  prebuild=$!
+  pids+=("$prebuild")
+fi
+# What the build needs (system packages, the Rust target for win64).
+scripts/setup.sh --system
+# The Python environment, in the background: only the last step uses it.
+scripts/setup.sh --python &
+python_setup=$!
+pids+=("$python_setup")
+[ -z "$prebuild" ] || wait "$prebuild" || true
+cargo build --quiet "${tools[@]}"
 target/debug/build-fmu --out out fmu-plant fmu-controller fmu-ocean
 # Case 1 (spiral climb through the surface) through the Rust master: writes out/case1_proposed.csv.
 target/debug/cosim run examples/systems/case1.toml
