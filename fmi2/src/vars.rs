@@ -602,6 +602,28 @@ mod tests {
         assert_eq!(v.real_named("speed"), Some(-3.0));
     }
 
+    /// The mark of a non-finite write: set by a non-finite Real only (finite ones, however many,
+    /// leave it clear, so that a step scans nothing), kept until it is taken, and not a part of the
+    /// values in comparisons.
+    #[test]
+    fn only_a_non_finite_real_marks_the_values_until_the_mark_is_taken() {
+        let mut v = Values::<Good>::from_start();
+        for x in [0.0, -3.0, f64::MAX, f64::MIN_POSITIVE] {
+            v.set_real(Good::Speed, x);
+        }
+        assert!(!v.take_non_finite_written(), "finite values");
+        let clean = v.clone();
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            v.set_real(Good::Speed, bad);
+            v.set_real(Good::Speed, 1.0);
+            let mut want = clean.clone();
+            want.set_real(Good::Speed, 1.0);
+            assert_eq!(v, want, "the mark is not a part of the values");
+            assert!(v.take_non_finite_written(), "{bad}, then a finite value");
+            assert!(!v.take_non_finite_written(), "taken");
+        }
+    }
+
     #[test]
     fn declared_real_gives_unit_and_start_of_reals_only() {
         assert_eq!(declared_real::<Good>("speed"), Some((Some("m/s"), 2.5)));
