@@ -45,9 +45,9 @@ OCEAN_SYSTEM = ROOT / "examples" / "systems" / "case1_ocean.toml"
 
 
 def master(record=True, all_outputs=False, system_file=SYSTEM, sets=()):
-    """The stepping time of the master (the CLI's "s of it stepping": from the first communication
-    step to the end of the recording, without opening, instantiating and initializing the FMUs,
-    which the FMI-free loop has no counterpart of); without `record`, the same system with no CSV at all (the
+    """The master's wall time (instantiation to the end of the recording, without opening the
+    archives) and its stepping time (the CLI's "s of it stepping": from the first communication step
+    on, without instantiating and initializing the FMUs); without `record`, the same system with no CSV at all (the
     FMI-free loop formats nothing either); with `all_outputs`, every output of both FMUs recorded;
     `sets` are `--set` arguments."""
     with tempfile.TemporaryDirectory() as d:
@@ -61,7 +61,8 @@ def master(record=True, all_outputs=False, system_file=SYSTEM, sets=()):
         for x in sets:
             args += ["--set", x]
         out = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    return float(re.search(r"\(([0-9.]+) s of it stepping", out).group(1))
+    t = re.search(r"in ([0-9.]+) s wall \(([0-9.]+) s of it stepping", out)
+    return float(t.group(1)), float(t.group(2))
 
 
 def fmpy_loop():
@@ -88,16 +89,19 @@ def main():
             "oj": lambda: master(False, system_file=OCEAN_SYSTEM, sets=["ocean.wave_model=2"]),
             "ojk": lambda: master(False, system_file=OCEAN_SYSTEM, sets=["ocean.wave_model=2", "ocean.gust_model=2"])}
     times = {k: [] for k in runs}
+    stepping = {k: [] for k in runs}
     for _ in range(ROUNDS):
         for k, f in runs.items():
-            times[k].append(f())
+            t = f()
+            wall, steps = t if isinstance(t, tuple) else (t, t)
+            times[k].append(wall)
+            stepping[k].append(steps)
     d, m, mr, ma, o, oj, ojk = (min(times[k]) for k in ("d", "m", "mr", "ma", "o", "oj", "ojk"))
     f = best(fmpy_loop, 2)
     s1, s2 = best(lambda: sweep(1), 2), best(lambda: sweep(2), 2)
     rows = [
         ("case 1, 50 s: Rust crates directly, no FMI", f"{d * 1e3:.1f} ms", "1.00x"),
-        ("case 1, 50 s: Rust master with the FMUs, no recording (its stepping time: from the first step "
-         "on, without opening, instantiating and initializing the FMUs)",
+        ("case 1, 50 s: Rust master with the FMUs, no recording (without opening the FMUs)",
          f"{m * 1e3:.1f} ms", f"{m / d:.2f}x direct"),
         ("case 1, 50 s: the same, recording 22 variables to CSV", f"{mr * 1e3:.1f} ms", f"{mr / d:.2f}x direct"),
         ("case 1, 50 s: the same, recording every output (80 columns, `--all-outputs`) to CSV",
@@ -112,8 +116,8 @@ def main():
         ("sweep, 64 runs of case 1 to 10 s, 1 thread", f"{s1:.2f} s", ""),
         ("sweep, 64 runs of case 1 to 10 s, 2 threads", f"{s2:.2f} s", f"{s1 / s2:.2f}x speed-up"),
     ]
-    def per_round(num, den):
-        r = sorted(a / b for a, b in zip(times[num], times[den]))
+    def per_round(num, den, t=times):
+        r = sorted(a / b for a, b in zip(t[num], t[den]))
         return f"median {statistics.median(r):.2f}x (from {r[0]:.2f}x to {r[-1]:.2f}x)"
 
     # The ratios of issue 13 also round by round: the two figures of a round are measured within a
@@ -121,6 +125,11 @@ def main():
     md = ("| run | time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
           + f"\nRound by round ({len(times['d'])} rounds): the master without recording against the direct loop "
           + per_round("m", "d") + "; recording every output against no recording " + per_round("ma", "m") + ".\n"
+          + "\nThe master's stepping time instead (the CLI's \"s of it stepping\": from the first step on, without "
+          + "instantiating and initializing the FMUs): without recording "
+          + f"{min(stepping['m']) * 1e3:.1f} ms, {min(stepping['m']) / d:.2f}x direct, round by round "
+          + per_round("m", "d", stepping) + f"; recording every output {min(stepping['ma']) / min(stepping['m']):.2f}x, "
+          + "round by round " + per_round("ma", "m", stepping) + ".\n"
           + "\n" + stamp("examples/bench.py") + "\n")
     print(md)
     place("perf", md)

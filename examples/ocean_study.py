@@ -9,7 +9,8 @@ a fixed point (30 min at 0.1 s, through fmpy) and plots its Welch spectrum again
 target in docs/figures/ocean_spectrum.png. The table also goes into README.md between its
 `ocean:begin` and `ocean:end` markers.
 
-Usage: .venv/bin/python examples/ocean_study.py   (after build-fmu has packaged the three FMUs)
+Usage: .venv/bin/python examples/ocean_study.py   (after build-fmu has packaged the three FMUs and
+`cargo build --release -p cosim` has built the master; scripts/reproduce.sh does both)
 """
 import csv
 import pathlib
@@ -102,6 +103,8 @@ def spectrum_figure(path, hs=1.0, tp=6.0, gamma=3.3):
 
 
 def main():
+    if not COSIM.exists():
+        sys.exit(f"{COSIM} is missing: run `cargo build --release -p cosim` (scripts/reproduce.sh does)")
     t = table()
     print(t)
     h, fp = spectrum_figure(ROOT / "docs" / "figures" / "ocean_spectrum.png")

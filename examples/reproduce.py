@@ -171,6 +171,8 @@ def figures(runs, results):
 
 
 def main():
+    if not COSIM.exists():
+        sys.exit(f"{COSIM} is missing: run `cargo build --release -p cosim` (scripts/reproduce.sh does)")
     runs = run_all()
     results = {k: metrics(r, k[0]) for k, r in runs.items()}
     md = table(results)

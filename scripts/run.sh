@@ -9,9 +9,9 @@ cd "$(dirname "$0")/.."
 # in either profile (the tests run the dev build too); for timing use `cargo run --release -p
 # cosim` (scripts/bench.sh does).
 tools=(-p build-fmu -p cosim --no-default-features)
-pids=()
 prebuild=
-trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT
+# On an early exit, end what still runs in the background (jobs -p lists only live jobs).
+trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
 # A first pass of that build while the system packages install (on a fresh machine about 40 s):
 # what needs them (fmi-sys runs bindgen, which loads libclang) fails in this pass when they are not
 # there yet, and the second pass below builds it. Its messages are in target/prebuild.log.
@@ -19,14 +19,12 @@ if command -v cargo >/dev/null 2>&1; then
   mkdir -p target
   cargo build --quiet --keep-going "${tools[@]}" >target/prebuild.log 2>&1 &
   prebuild=$!
-  pids+=("$prebuild")
 fi
 # What the build needs (system packages, the Rust target for win64).
 scripts/setup.sh --system
 # The Python environment, in the background: only the last step uses it.
 scripts/setup.sh --python &
 python_setup=$!
-pids+=("$python_setup")
 [ -z "$prebuild" ] || wait "$prebuild" || true
 cargo build --quiet "${tools[@]}"
 target/debug/build-fmu --out out fmu-plant fmu-controller fmu-ocean

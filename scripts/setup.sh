@@ -105,8 +105,10 @@ fi
 # The pinned Python environment .venv: the main job's packages (requirements.txt), and with
 # --tests those of the test suite and the examples (tests/requirements.txt, which includes the
 # first). Each file is installed again when it changed since it was last installed.
-if [ ! -x .venv/bin/python ]; then
+# A .venv without a working pip (an interrupted creation) is made again.
+if ! .venv/bin/python -m pip --version >/dev/null 2>&1; then
   echo "setup: creating the Python environment .venv"
+  rm -rf .venv
   python3 -m venv .venv
   .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 fi

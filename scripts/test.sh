@@ -65,6 +65,10 @@ RUST_BACKTRACE=0 cargo test --profile wine --target "$win" -p fmi2-test-fmu -p c
 cargo test --profile wine --target "$win" -p fmi2-test-fmu -p cosim --no-default-features --test c_abi --no-run \
   --message-format=json-render-diagnostics >"$built"
 win_c_abi=$(artifact "$built" test c_abi)
+# The wine server of the runs above lingers for a few seconds after its last program; a program
+# started while it shuts down failed once with "wine client error: recvmsg: Connection reset by
+# peer". Wait until it is gone.
+if command -v wineserver >/dev/null 2>&1; then wineserver -w || true; fi
 FMI2_WINE_CHILD="$win_c_abi" FMI2_WINE="$WINE" "$linux_c_abi" \
   --ignored --exact a_state_serialized_on_linux_continues_in_the_windows_binary
 echo "== pytest"

@@ -47,8 +47,8 @@ def rust_test_build() -> pathlib.Path:
 
 
 def master_binary() -> pathlib.Path:
-    """The master (`cosim`) of the test build. The main job (scripts/run.sh) runs a release build
-    of it; the tests compare what it writes bit for bit, which does not depend on the optimisation,
+    """The master (`cosim`) of the test build. The main job (scripts/run.sh) runs a dev build of
+    it too (without Parquet), the benchmarks a release build; the tests compare what it writes bit for bit, which does not depend on the optimisation,
     and its stepping is not what takes their time (the whole pytest run took as long with it as
     with the release build)."""
     return rust_test_build() / "cosim"

@@ -1,6 +1,7 @@
 """The Rust master (cosim) against a plain fmpy loop and against libcosim (issue 5)."""
 import csv
 import pathlib
+import re
 import subprocess
 import sys
 
@@ -33,6 +34,11 @@ def test_master_equals_a_plain_fmpy_loop(plant_fmu, controller_fmu, tmp_path, ca
     out = tmp_path / f"case{case}.csv"
     r = cosim("run", ROOT / "examples" / "systems" / f"case{case}.toml", "--output", out)
     print(r.stdout.strip())
+    # The summary gives the wall time and the part of it from the first step on (what
+    # examples/bench.py reads).
+    timing = re.search(r"in ([0-9.]+) s wall \(([0-9.]+) s of it stepping; ", r.stdout)
+    assert timing, r.stdout
+    assert 0 < float(timing.group(2)) <= float(timing.group(1)) + 5e-4, r.stdout  # wall to 1 ms
     m = read_csv(out)
     cols = [c for c in m if c != "time"]
     record = {"plant": [c.split(".", 1)[1] for c in cols if c.startswith("plant.")],

@@ -440,9 +440,11 @@ pub(crate) mod mock {
     }
 
     /// A slave of every type: what is set is stored by value reference, what is read comes from
-    /// the store (0, false or "" when never set); a step adds 1 to every Integer.
+    /// the store (0, false or "" when never set); a step adds 1 to every Integer. With
+    /// `failing_get`, fmi2GetReal writes NaN into its output and fails.
     #[derive(Default)]
     pub struct Store {
+        pub failing_get: bool,
         pub reals: std::collections::BTreeMap<u32, f64>,
         pub ints: std::collections::BTreeMap<u32, i32>,
         pub bools: std::collections::BTreeMap<u32, i32>,
@@ -515,6 +517,10 @@ pub(crate) mod mock {
             Ok(())
         }
         fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
+            if self.failing_get {
+                out.fill(f64::NAN);
+                return Err(Error::System("store: a failing getter".into()));
+            }
             get(&self.reals, vr, out)
         }
         fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {

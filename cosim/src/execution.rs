@@ -82,7 +82,15 @@ impl Recorder {
             let s = &mut slaves[g.instance];
             match g.ty {
                 BaseType::Real => match g.run_from {
-                    Some(at) => s.get_real(&g.vrs, &mut row[at..at + g.vrs.len()])?,
+                    Some(at) => {
+                        let cells = &mut row[at..at + g.vrs.len()];
+                        if let Err(e) = s.get_real(&g.vrs, cells) {
+                            // What a failed getter left there is not a value: zeros, as before a
+                            // successful read.
+                            cells.fill(0.0);
+                            return Err(e);
+                        }
+                    }
                     None => {
                         s.get_real(&g.vrs, &mut g.reals)?;
                         for (p, x) in g.columns.iter().zip(&g.reals) {
@@ -584,6 +592,10 @@ mod tests {
         slaves[1].reals.insert(4, 5.0);
         r.sample(&mut slaves, &mut row).unwrap();
         assert_eq!(row, [1.5, -3.0, 5.0, 2.5]);
+        // A getter that fails leaves no value of its own in the row (it wrote NaN before failing).
+        slaves[1].failing_get = true;
+        assert!(r.sample(&mut slaves, &mut row).is_err());
+        assert_eq!(row[1..3], [0.0, 0.0]);
     }
 
     #[test]

@@ -246,7 +246,7 @@ fn run_system(
     let o = p.run_with(&mut observers, &opts)?;
     let sim = o.time - sys.start;
     println!(
-        "{}: t = {} s in {:.3} s wall ({:.4} s of it stepping; {:.0}x real time; opening the FMUs \
+        "{}: t = {} s in {:.4} s wall ({:.4} s of it stepping; {:.0}x real time; opening the FMUs \
          took {:.3} s more), {}",
         common.system.display(),
         o.time,

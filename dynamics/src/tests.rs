@@ -179,3 +179,27 @@ fn advance_does_not_depend_on_how_the_step_is_split() {
         b.p
     );
 }
+
+/// A state is finite unless one of its 13 numbers is NaN or infinite, whichever it is; huge finite
+/// numbers (whose sum would overflow) are finite.
+#[test]
+fn a_state_is_finite_unless_one_of_its_numbers_is_not() {
+    let s = State::at_rest(Vector3::new(1.0, -2.0, -3.0), Vector3::new(0.1, 0.2, 0.3));
+    assert!(s.is_finite());
+    let mut huge = s;
+    huge.p = Vector3::new(f64::MAX, f64::MAX, -f64::MAX);
+    huge.v = Vector3::new(f64::MAX, f64::MAX, f64::MAX);
+    assert!(huge.is_finite());
+    for k in 0..13 {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut t = s;
+            match k {
+                0..3 => t.p[k] = bad,
+                3..7 => t.q[k - 3] = bad,
+                7..10 => t.v[k - 7] = bad,
+                _ => t.w[k - 10] = bad,
+            }
+            assert!(!t.is_finite(), "{bad} at {k}");
+        }
+    }
+}

@@ -79,6 +79,9 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     ) -> Result<(), String>;
 
     /// Advance from `time` to `time + step` with the inputs in `values`, and write the outputs.
+    /// Write Reals with [`Values::set_real`] (or replace `values` by a table of
+    /// [`Values::from_start`]): the layer refuses the step when one of them is not finite, and it
+    /// learns of one from `set_real` (it does not scan the whole table after every step).
     fn do_step(
         &mut self,
         values: &mut Values<Self::Var>,

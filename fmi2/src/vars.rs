@@ -265,12 +265,12 @@ pub struct Values<V: Variables> {
     pub(crate) booleans: Vec<bool>,
     pub(crate) strings: Vec<CString>,
     /// Whether [`Values::set_real`] wrote a non-finite number since the export layer last looked
-    /// ([`Values::take_non_finite_written`]). The model writes its Reals only through
-    /// `set_real`, and the layer's own writes are checked where they are made, so after a step the
-    /// layer scans the whole table only when this is set. Not part of the values: equal in every
-    /// comparison; an FMU state keeps it, a serialized one does not (deserializing refuses any
-    /// non-finite Real).
-    #[serde(skip)]
+    /// ([`Values::take_non_finite_written`]), or the layer has not looked at this table yet (a new
+    /// or deserialized one). The model writes its Reals only through `set_real` (the rule of
+    /// [`crate::Model::do_step`]), and the layer's own writes are checked where they are made, so
+    /// after a step the layer scans the whole table only when this is set. Not part of the values:
+    /// equal in every comparison; an FMU state keeps it.
+    #[serde(skip, default = "WriteMark::unchecked")]
     non_finite_written: WriteMark,
     #[serde(skip)]
     _vars: PhantomData<V>,
@@ -278,8 +278,15 @@ pub struct Values<V: Variables> {
 
 /// The mark of [`Values`] that a non-finite Real was written; it takes no part in comparisons of
 /// the values.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct WriteMark(bool);
+
+impl WriteMark {
+    /// The mark of a table the layer has not looked at.
+    fn unchecked() -> Self {
+        WriteMark(true)
+    }
+}
 
 impl PartialEq for WriteMark {
     fn eq(&self, _: &Self) -> bool {
@@ -296,7 +303,7 @@ impl<V: Variables> Values<V> {
             integers: vec![0; n],
             booleans: vec![false; n],
             strings: vec![CString::default(); n],
-            non_finite_written: WriteMark(false),
+            non_finite_written: WriteMark::unchecked(),
             _vars: PhantomData,
         };
         for (i, var) in V::ALL.iter().enumerate() {
@@ -602,12 +609,16 @@ mod tests {
         assert_eq!(v.real_named("speed"), Some(-3.0));
     }
 
-    /// The mark of a non-finite write: set by a non-finite Real only (finite ones, however many,
-    /// leave it clear, so that a step scans nothing), kept until it is taken, and not a part of the
-    /// values in comparisons.
+    /// The mark of a non-finite write: set in a new table and by a non-finite Real only (finite
+    /// ones, however many, leave it clear, so that a step scans nothing), kept until it is taken,
+    /// and not a part of the values in comparisons.
     #[test]
     fn only_a_non_finite_real_marks_the_values_until_the_mark_is_taken() {
         let mut v = Values::<Good>::from_start();
+        assert!(
+            v.take_non_finite_written(),
+            "a new table is not checked yet"
+        );
         for x in [0.0, -3.0, f64::MAX, f64::MIN_POSITIVE] {
             v.set_real(Good::Speed, x);
         }

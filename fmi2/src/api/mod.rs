@@ -95,6 +95,11 @@ const KIND_BITS: u8 = 3;
 /// The bit of a deferred variable ([`Model::is_deferred`]) in [`Instance`]'s table of kinds.
 pub(super) const DEFERRED: u8 = 4;
 
+/// Whether the kind bits `k` (of one variable, or several joined with `|`) hold the deferred bit.
+fn has_deferred_bit(k: u8) -> bool {
+    k & DEFERRED != 0
+}
+
 /// The name of a base type of [`kind_of`].
 fn kind_name(k: u8) -> &'static str {
     match k {
@@ -324,7 +329,7 @@ impl<M: Model> Instance<M> {
                 ));
             }
         }
-        Ok(deferred & DEFERRED != 0)
+        Ok(has_deferred_bit(deferred))
     }
 
     /// Whether the Reals `vals` may be set into `vrs` now: every check of fmi2SetReal (value
@@ -488,6 +493,17 @@ mod tests {
             accepted > 20 && refused > 20,
             "{accepted} accepted, {refused} refused"
         );
+    }
+
+    /// The deferred bit is found alone and among the other kind bits, and not in any base type.
+    #[test]
+    fn the_deferred_bit_is_told_apart_from_the_base_types() {
+        for k in [REAL, INTEGER, BOOLEAN, STRING] {
+            assert!(!has_deferred_bit(k), "{k}");
+            assert!(has_deferred_bit(k | DEFERRED), "{k}");
+        }
+        assert!(has_deferred_bit(DEFERRED));
+        assert!(!has_deferred_bit(REAL | INTEGER | BOOLEAN | STRING));
     }
 
     /// The finiteness check on a table of Reals only (no 0.0 slots of other types to lean on):
