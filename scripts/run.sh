@@ -3,11 +3,12 @@
 # with them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# The packager and the master are one build of the dev profile: 48 s from scratch here against 86 s
-# in release (its optimisation is what costs, not LTO), with their dependencies built once. The
-# FMUs the packager builds are release builds; the master's runs give the same numbers bit for bit
-# in either profile (the tests run the dev build too); for timing use `cargo run --release -p
-# cosim` (scripts/bench.sh does).
+# The packager and the master are one build of the dev profile, with their dependencies built
+# once: 48 s from scratch here against 86 s in release (its optimisation is what costs, not LTO;
+# both measured before zmij and zlib-rs were optimised in dev builds). The FMUs the packager builds
+# are release builds; the master's runs give the same numbers bit for bit in either profile (the
+# tests run the dev build too); for timing use `cargo run --release -p cosim` (scripts/bench.sh
+# does).
 tools=(-p build-fmu -p cosim --no-default-features)
 prebuild=
 # On an early exit, end what still runs in the background (jobs -p lists only live jobs).

@@ -45,58 +45,58 @@ have_libclang() {
 
 # The system part: Debian packages and the Rust target.
 system_setup() {
-# Each missing prerequisite: a Debian package and why it is needed, one line each when installed.
-need_pkgs=()
-need_why=()
-need() { need_pkgs+=("$1"); need_why+=("setup: installing $1 ($2)"); }
+  # Each missing prerequisite: a Debian package and why it is needed, one line each when installed.
+  need_pkgs=()
+  need_why=()
+  need() { need_pkgs+=("$1"); need_why+=("setup: installing $1 ($2)"); }
 
-have_libclang || need libclang-dev "bindgen needs libclang.so to read the FMI 2.0 headers"
-# The cc crate (the master's logger shim) and rustc's linker call cc.
-command -v cc >/dev/null 2>&1 || need build-essential "cc links the crates and builds the C shim"
-# .venv is made with `python3 -m venv`, which needs both venv and ensurepip (pip in the venv).
-python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need python3-venv "python3 -m venv makes .venv"
-# Every FMU also holds a win64 binary (issue 16): MinGW-w64 links it, wine runs the Windows tests.
-command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 \
-  || need gcc-mingw-w64-x86-64 "links the win64 binaries of the FMUs and the master"
-have_wine() { [ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null 2>&1 || command -v wine >/dev/null 2>&1; }
-have_wine || need wine64 "runs the Windows builds of the tests"
+  have_libclang || need libclang-dev "bindgen needs libclang.so to read the FMI 2.0 headers"
+  # The cc crate (the master's logger shim) and rustc's linker call cc.
+  command -v cc >/dev/null 2>&1 || need build-essential "cc links the crates and builds the C shim"
+  # .venv is made with `python3 -m venv`, which needs both venv and ensurepip (pip in the venv).
+  python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need python3-venv "python3 -m venv makes .venv"
+  # Every FMU also holds a win64 binary (issue 16): MinGW-w64 links it, wine runs the Windows tests.
+  command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 \
+    || need gcc-mingw-w64-x86-64 "links the win64 binaries of the FMUs and the master"
+  have_wine() { [ -x /usr/lib/wine/wine64 ] || command -v wine64 >/dev/null 2>&1 || command -v wine >/dev/null 2>&1; }
+  have_wine || need wine64 "runs the Windows builds of the tests"
 
-if [ ${#need_pkgs[@]} -gt 0 ]; then
-  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-    printf '%s\n' "${need_why[@]}"
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_pkgs[@]}" >/dev/null
-    # Check again what was asked for, so a package that does not provide it is caught here.
-    if ! have_libclang; then
-      echo "setup: libclang.so is still missing after installing libclang-dev" >&2
+  if [ ${#need_pkgs[@]} -gt 0 ]; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+      printf '%s\n' "${need_why[@]}"
+      apt-get update -qq
+      DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_pkgs[@]}" >/dev/null
+      # Check again what was asked for, so a package that does not provide it is caught here.
+      if ! have_libclang; then
+        echo "setup: libclang.so is still missing after installing libclang-dev" >&2
+        exit 1
+      fi
+      if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || ! have_wine; then
+        echo "setup: x86_64-w64-mingw32-gcc or wine is still missing after installing them" >&2
+        exit 1
+      fi
+    else
+      echo "setup: please install these Debian packages first: ${need_pkgs[*]} (sudo apt-get install ${need_pkgs[*]})" >&2
       exit 1
     fi
-    if ! command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || ! have_wine; then
-      echo "setup: x86_64-w64-mingw32-gcc or wine is still missing after installing them" >&2
+  fi
+
+  if ! command -v cargo >/dev/null 2>&1; then
+    echo "setup: cargo not found; install Rust (rustup) first" >&2
+    exit 1
+  fi
+
+  # The Rust standard library for win64 (the target the FMUs' Windows binaries are built for).
+  win_target=x86_64-pc-windows-gnu
+  if [ ! -d "$(rustc --print sysroot)/lib/rustlib/$win_target/lib" ]; then
+    if command -v rustup >/dev/null 2>&1; then
+      echo "setup: installing the Rust target $win_target (the win64 binaries of the FMUs)"
+      rustup target add "$win_target" >/dev/null
+    else
+      echo "setup: the Rust target $win_target is missing and there is no rustup to add it" >&2
       exit 1
     fi
-  else
-    echo "setup: please install these Debian packages first: ${need_pkgs[*]} (sudo apt-get install ${need_pkgs[*]})" >&2
-    exit 1
   fi
-fi
-
-if ! command -v cargo >/dev/null 2>&1; then
-  echo "setup: cargo not found; install Rust (rustup) first" >&2
-  exit 1
-fi
-
-# The Rust standard library for win64 (the target the FMUs' Windows binaries are built for).
-win_target=x86_64-pc-windows-gnu
-if [ ! -d "$(rustc --print sysroot)/lib/rustlib/$win_target/lib" ]; then
-  if command -v rustup >/dev/null 2>&1; then
-    echo "setup: installing the Rust target $win_target (the win64 binaries of the FMUs)"
-    rustup target add "$win_target" >/dev/null
-  else
-    echo "setup: the Rust target $win_target is missing and there is no rustup to add it" >&2
-    exit 1
-  fi
-fi
 
 }
 [ "$system" = 0 ] || system_setup

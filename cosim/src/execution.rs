@@ -172,7 +172,7 @@ pub struct Outcome {
     pub wall: Duration,
     /// The part of `wall` from the first communication step on: the steps, their rows, and the
     /// end of the run (terminating the instances, finishing the recording). Without the
-    /// instantiation and initialization of the instances (about 1 ms per HAUV FMU, most of it
+    /// instantiation and initialization of the instances (1–1.5 ms per HAUV FMU, most of it
     /// each FMU checking the GUID it is given against its own).
     pub stepping: Duration,
     /// Call counts per instance.

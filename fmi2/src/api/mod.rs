@@ -164,22 +164,28 @@ pub(super) struct SnapshotBox<M: Model> {
     snap: Snapshot<M>,
 }
 
+/// What the getters and setters check a value reference against, derived once per instance from
+/// its declaration (matching the declaration's start value and re-deriving the settable phases
+/// took a few dozen instructions per value).
+#[derive(Clone, Copy)]
+struct Slot {
+    /// The base type ([`kind_of`]), plus [`DEFERRED`] when the model computes it only when asked.
+    kind: u8,
+    /// The phases in which it may be set, one bit per [`SetPhase`].
+    settable: u8,
+    /// The minimum, -inf where the table declares none.
+    lo: f64,
+    /// The maximum, +inf where the table declares none.
+    hi: f64,
+}
+
 /// One FMU instance; `fmi2Component` points to it.
 pub struct Instance<M: Model> {
     magic: u64,
     /// The table's declarations, evaluated once per instance (the hot paths look them up by vr).
     defs: Vec<crate::VarDef>,
-    /// Per value reference: the phases in which it may be set, one bit per [`SetPhase`] (the
-    /// setters check every value reference against it, and [`crate::VarDef::settable_in`] is a
-    /// dozen comparisons).
-    settable: Vec<u8>,
-    /// Per value reference: its base type ([`kind_of`]), plus [`DEFERRED`] when the model computes
-    /// it only when asked; a getter or setter checks this byte per value instead of matching the
-    /// declaration's start value.
-    kind: Vec<u8>,
-    /// Per value reference: its minimum and maximum, -inf and +inf where the table declares none
-    /// (what every setter compares each value with).
-    bounds: Vec<(f64, f64)>,
+    /// Per value reference: what the getters and setters check each value against.
+    slots: Vec<Slot>,
     /// Whether the model has any deferred variable.
     any_deferred: bool,
     /// Whether a deferred output depends directly on the inputs ([`crate::VarDef::feedthrough`]):
@@ -202,28 +208,19 @@ impl<M: Model> Instance<M> {
         Instance {
             magic: INSTANCE_MAGIC,
             defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
-            settable: M::Var::ALL
+            slots: M::Var::ALL
                 .iter()
                 .map(|v| {
                     let d = v.def();
-                    PHASES
-                        .iter()
-                        .filter(|&&p| d.settable_in(p))
-                        .fold(0, |bits, &p| bits | phase_bit(p))
-                })
-                .collect(),
-            kind: M::Var::ALL
-                .iter()
-                .map(|v| kind_of(&v.def().start) | if M::is_deferred(*v) { DEFERRED } else { 0 })
-                .collect(),
-            bounds: M::Var::ALL
-                .iter()
-                .map(|v| {
-                    let d = v.def();
-                    (
-                        d.min.unwrap_or(f64::NEG_INFINITY),
-                        d.max.unwrap_or(f64::INFINITY),
-                    )
+                    Slot {
+                        kind: kind_of(&d.start) | if M::is_deferred(*v) { DEFERRED } else { 0 },
+                        settable: PHASES
+                            .iter()
+                            .filter(|&&p| d.settable_in(p))
+                            .fold(0, |bits, &p| bits | phase_bit(p)),
+                        lo: d.min.unwrap_or(f64::NEG_INFINITY),
+                        hi: d.max.unwrap_or(f64::INFINITY),
+                    }
                 })
                 .collect(),
             any_deferred: M::Var::ALL.iter().any(|v| M::is_deferred(*v)),
@@ -314,7 +311,7 @@ impl<M: Model> Instance<M> {
     fn check_vrs(&self, vrs: &[sys::fmi2ValueReference], kind: u8) -> Result<bool, Fail> {
         let mut deferred = 0;
         for &vr in vrs {
-            let Some(&k) = self.kind.get(vr as usize) else {
+            let Some(&Slot { kind: k, .. }) = self.slots.get(vr as usize) else {
                 return err(format!(
                     "unknown value reference {vr} (this FMU has 0..{})",
                     self.defs.len()
@@ -343,17 +340,14 @@ impl<M: Model> Instance<M> {
         let bit = phase_bit(phase);
         let mut ok = true;
         for (&vr, &x) in vrs.iter().zip(vals) {
-            let i = vr as usize;
-            match (self.kind.get(i), self.settable.get(i), self.bounds.get(i)) {
-                (Some(&k), Some(&s), Some(&(lo, hi))) => {
-                    ok &= (k & KIND_BITS == REAL)
-                        & (s & bit != 0)
-                        & x.is_finite()
-                        & (x >= lo)
-                        & (x <= hi);
-                }
-                _ => return false,
-            }
+            let Some(s) = self.slots.get(vr as usize) else {
+                return false;
+            };
+            ok &= (s.kind & KIND_BITS == REAL)
+                & (s.settable & bit != 0)
+                & x.is_finite()
+                & (x >= s.lo)
+                & (x <= s.hi);
         }
         ok
     }
@@ -368,7 +362,7 @@ impl<M: Model> Instance<M> {
         };
         let bit = phase_bit(phase);
         for &vr in vrs {
-            if self.settable[vr as usize] & bit == 0 {
+            if self.slots[vr as usize].settable & bit == 0 {
                 let d = &self.defs[vr as usize];
                 return err(format!(
                     "\"{}\" (causality {:?}, variability {:?}) cannot be set in state {:?}",
@@ -382,7 +376,7 @@ impl<M: Model> Instance<M> {
     /// Refuse `x` outside the minimum and maximum of `vr` (a NaN is refused before this).
     #[inline]
     fn check_range(&self, vr: u32, x: f64) -> Result<(), Fail> {
-        let (lo, hi) = self.bounds[vr as usize];
+        let Slot { lo, hi, .. } = self.slots[vr as usize];
         if x < lo {
             let d = &self.defs[vr as usize];
             return err(format!("\"{}\" = {x} is below its minimum {lo}", d.name));
