@@ -101,5 +101,5 @@ def test_invalid_parameters_are_refused(plant_fmu):
     fmu, log = fresh("buoyancy_centre_outside_hull")
     fmu.setReal([vr["z_b0"]], [5.0])
     fmu.enterInitializationMode()
-    refused(log, "z_B0 = 5 must lie within the hull", fmu.exitInitializationMode)
+    refused(log, "z_b0 = 5 must lie within the hull", fmu.exitInitializationMode)
     fmu.freeInstance()

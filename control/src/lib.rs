@@ -22,5 +22,7 @@ pub use controller::{
     Command, Controller, Decomposition, Measurement, decompose, learning_rate, quat_conj, quat_mul,
     sig_gamma,
 };
-pub use params::{Algorithm, AttitudeFilter, Gains, Mismatch, Nominal, validate};
-pub use trajectory::{Reference, Shaper, ShaperGains, Trajectory};
+pub use params::{
+    ATTITUDE_FILTER, Algorithm, AttitudeFilter, GAINS, Gains, MISMATCH, Mismatch, Nominal, validate,
+};
+pub use trajectory::{Reference, SHAPER, Shaper, ShaperGains, Trajectory};

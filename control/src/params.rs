@@ -3,9 +3,9 @@
 
 use crate::controller::{quat_conj, quat_mul};
 use crate::trajectory::ShaperGains;
-use dynamics::InvalidParameter;
-use dynamics::{Environment, Vehicle};
+use dynamics::{Environment, InvalidParameter, VEHICLE_LIMITS, Vehicle};
 use nalgebra::{Vector3, Vector4};
+use parameters::{Param, apply_defaults, check, default_of};
 use serde::{Deserialize, Serialize};
 
 /// Which control law runs (interface.md: Integer `algorithm`).
@@ -87,7 +87,7 @@ pub struct Gains {
     pub rho0: f64,
     /// Angle between the filtered and the demanded thrust direction beyond which ρ̂ does not adapt
     /// but only leaks, also while the force is limited, rad (≥ π: never; without the attitude
-    /// filter: never) \[RECON, issue 11\].
+    /// filter: never).
     pub rho_leak_lag: f64,
     /// Largest learning rate η_max.
     pub eta_max: f64,
@@ -137,6 +137,70 @@ pub struct Gains {
     pub attitude_filter: AttitudeFilter,
 }
 
+/// A row of a [`Gains`] parameter.
+pub type GainRow = Param<Gains>;
+/// A row of an [`AttitudeFilter`] parameter.
+pub type FilterRow = Param<AttitudeFilter>;
+/// A row of a [`Mismatch`] parameter.
+pub type MismatchRow = Param<Mismatch>;
+
+/// The gains and limits of both loops and of the baseline (spec §12 "Controller defaults"; the
+/// reference shaper's and the attitude filter's are [`crate::trajectory::SHAPER`] and
+/// [`ATTITUDE_FILTER`]).
+#[rustfmt::skip]
+pub const GAINS: &[GainRow] = &[
+    GainRow::real("lambda_x", "1/s", 0.8, |x| &mut x.lambda[0]).min(0.0).doc("sliding-surface gain Lambda, x").recon(),
+    GainRow::real("lambda_y", "1/s", 0.8, |x| &mut x.lambda[1]).min(0.0).doc("sliding-surface gain Lambda, y").recon(),
+    GainRow::real("lambda_z", "1/s", 1.0, |x| &mut x.lambda[2]).min(0.0).doc("sliding-surface gain Lambda, z").recon(),
+    GainRow::real("beta0_x", "1", 0.3, |x| &mut x.beta0[0]).min(0.0).doc("base learning-rate gain beta0 of the terminal term, x").recon(),
+    GainRow::real("beta0_y", "1", 0.3, |x| &mut x.beta0[1]).min(0.0).doc("base learning-rate gain beta0 of the terminal term, y").recon(),
+    GainRow::real("beta0_z", "1", 0.3, |x| &mut x.beta0[2]).min(0.0).doc("base learning-rate gain beta0 of the terminal term, z").recon(),
+    GainRow::real("gamma", "1", 0.6, |x| &mut x.gamma).min(1e-06).max(0.999999).doc("terminal exponent gamma, 0 < gamma < 1").recon(),
+    GainRow::real("e0", "m", 0.01, |x| &mut x.e0).min(1e-09).doc("singularity guard e0").recon(),
+    GainRow::real("k_x", "1/s", 1.5, |x| &mut x.k[0]).min(0.0).doc("reaching gain K, x").recon(),
+    GainRow::real("k_y", "1/s", 1.5, |x| &mut x.k[1]).min(0.0).doc("reaching gain K, y").recon(),
+    GainRow::real("k_z", "1/s", 2.5, |x| &mut x.k[2]).min(0.0).doc("reaching gain K, z").source("RECON; the spec's 2.0, retuned with L1 and L2"),
+    GainRow::real("eps_b", "m/s", 0.05, |x| &mut x.eps_b).min(1e-09).doc("boundary layer of tanh(s/eps_b)").recon(),
+    GainRow::real("gamma_rho", "1", 2.0, |x| &mut x.gamma_rho).min(1e-09).doc("adaptation rate gamma_rho").recon(),
+    GainRow::real("sigma", "1/s", 0.2, |x| &mut x.sigma).min(0.0).doc("sigma-modification").recon(),
+    GainRow::real("rho0", "m/s2", 0.01, |x| &mut x.rho0).min(0.0).doc("initial adaptive gain rho0").recon(),
+    GainRow::real("eta_max", "1", 1.0, |x| &mut x.eta_max).min(0.0).doc("largest learning rate").recon(),
+    GainRow::real("a_e", "1/m", 2.0, |x| &mut x.a_e).min(1e-09).doc("learning-rate weight of |e|").recon(),
+    GainRow::real("a_edot", "s/m", 2.0, |x| &mut x.a_edot).min(1e-09).doc("learning-rate weight of |de/dt|").recon(),
+    GainRow::real("L1", "1/s", 20.0, |x| &mut x.l1).min(1e-09).doc("position disturbance-observer gain L1").source("RECON; the spec's 8, retuned for the wave frequencies"),
+    GainRow::real("L2", "1/s2", 300.0, |x| &mut x.l2).min(1e-09).doc("position disturbance-observer gain L2").source("RECON; the spec's 40, retuned for the wave frequencies"),
+    GainRow::real("Kp0_x", "N.m", 4.0, |x| &mut x.kp0[0]).min(0.0).doc("base attitude P gain, body x").recon(),
+    GainRow::real("Kp0_y", "N.m", 4.0, |x| &mut x.kp0[1]).min(0.0).doc("base attitude P gain, body y").recon(),
+    GainRow::real("Kp0_z", "N.m", 0.2, |x| &mut x.kp0[2]).min(0.0).doc("base attitude P gain, body z").recon(),
+    GainRow::real("Kd_x", "N.m.s", 0.6, |x| &mut x.kd[0]).min(0.0).doc("attitude D gain, body x").recon(),
+    GainRow::real("Kd_y", "N.m.s", 0.6, |x| &mut x.kd[1]).min(0.0).doc("attitude D gain, body y").recon(),
+    GainRow::real("Kd_z", "N.m.s", 0.03, |x| &mut x.kd[2]).min(0.0).doc("attitude D gain, body z").recon(),
+    GainRow::real("b_e", "1", 5.0, |x| &mut x.b_e).min(1e-09).doc("attitude learning-rate weight of |q_ev|").recon(),
+    GainRow::real("b_w", "s", 1.0, |x| &mut x.b_w).min(0.0).doc("attitude learning-rate weight of |omega_e|").recon(),
+    GainRow::real("L1q", "1/s", 15.0, |x| &mut x.l1q).min(1e-09).doc("attitude disturbance-observer gain L1q").recon(),
+    GainRow::real("L2q", "1/s2", 80.0, |x| &mut x.l2q).min(1e-09).doc("attitude disturbance-observer gain L2q").recon(),
+    GainRow::real("tau_f", "s", 0.05, |x| &mut x.tau_f).min(1e-09).doc("time constant of the desired-rate filters of spec 10, used when attitude_filter is false").recon(),
+    GainRow::real("thrust_max", "N", default_of(VEHICLE_LIMITS, "thrust_max"), |x| &mut x.thrust_max).min(1e-09).doc("thrust limit T_max").recon(),
+    GainRow::real("torque_max_x", "N.m", default_of(VEHICLE_LIMITS, "torque_max_xy"), |x| &mut x.torque_max[0]).min(0.0).doc("torque limit, body x").recon(),
+    GainRow::real("torque_max_y", "N.m", default_of(VEHICLE_LIMITS, "torque_max_xy"), |x| &mut x.torque_max[1]).min(0.0).doc("torque limit, body y").recon(),
+    GainRow::real("torque_max_z", "N.m", default_of(VEHICLE_LIMITS, "torque_max_z"), |x| &mut x.torque_max[2]).min(0.0).doc("torque limit, body z").recon(),
+    GainRow::real("tilt_max", "rad", std::f64::consts::FRAC_PI_3, |x| &mut x.tilt_max).display("deg").min(1e-06).max(1.4).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction").source("RECON 60 deg, spec 10 revised"),
+    GainRow::real("pid_kp_x", "1/s2", 1.2, |x| &mut x.pid_kp[0]).min(0.0).doc("baseline PID proportional gain, x").recon(),
+    GainRow::real("pid_kp_y", "1/s2", 1.2, |x| &mut x.pid_kp[1]).min(0.0).doc("baseline PID proportional gain, y").recon(),
+    GainRow::real("pid_kp_z", "1/s2", 2.0, |x| &mut x.pid_kp[2]).min(0.0).doc("baseline PID proportional gain, z").recon(),
+    GainRow::real("pid_kd_x", "1/s", 2.0, |x| &mut x.pid_kd[0]).min(0.0).doc("baseline PID derivative gain, x").recon(),
+    GainRow::real("pid_kd_y", "1/s", 2.0, |x| &mut x.pid_kd[1]).min(0.0).doc("baseline PID derivative gain, y").recon(),
+    GainRow::real("pid_kd_z", "1/s", 2.5, |x| &mut x.pid_kd[2]).min(0.0).doc("baseline PID derivative gain, z").recon(),
+    GainRow::real("pid_ki_x", "1/s3", 0.1, |x| &mut x.pid_ki[0]).min(0.0).doc("baseline PID integral gain, x").recon(),
+    GainRow::real("pid_ki_y", "1/s3", 0.1, |x| &mut x.pid_ki[1]).min(0.0).doc("baseline PID integral gain, y").recon(),
+    GainRow::real("pid_ki_z", "1/s3", 0.2, |x| &mut x.pid_ki[2]).min(0.0).doc("baseline PID integral gain, z").recon(),
+    GainRow::real("uz_min", "N", 0.2, |x| &mut x.uz_min).min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg").source("RECON, spec 10 revised"),
+    GainRow::real("tilt_max_water", "rad", std::f64::consts::FRAC_PI_3, |x| &mut x.tilt_max_water).display("deg").min(1e-06).max(1.4).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion").source("RECON 60 deg"),
+    GainRow::real("kp_water_factor", "1", 3.0, |x| &mut x.water_attitude_gain[0]).min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn)").recon(),
+    GainRow::real("kd_water_factor", "1", 2.0, |x| &mut x.water_attitude_gain[1]).min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion").recon(),
+    GainRow::real("rho_leak_lag", "rad", std::f64::consts::PI / 9.0, |x| &mut x.rho_leak_lag).display("deg").min(0.0).max(4.0).doc("while the filtered desired thrust direction is more than this from the demanded one, rho_hat does not adapt but only leaks (the sigma term), also while the force is limited; pi or more: never; without attitude_filter: never").source("RECON 20 deg"),
+];
+
 /// Attitude command filter [RECON, a deviation from §10, which estimates ω_d by a low-passed finite
 /// difference of q_d]: a second-order filter on the unit sphere whose output q_f follows q_d,
 /// ```text
@@ -162,20 +226,37 @@ pub struct AttitudeFilter {
     /// Largest filtered angular acceleration α_max underwater and in air, rad/s².
     pub accel_max: [f64; 2],
     /// Whether the rate command follows the square-root law g(|φ|) (brakes in time, no overshoot;
-    /// default) or is k_q φ, linear (the filter as it was before issue 11's retuning).
+    /// default) or is k_q φ, linear (the filter's first form).
     pub braking: bool,
 }
 
+/// The attitude command filter's parameters.
+#[rustfmt::skip]
+pub const ATTITUDE_FILTER: &[FilterRow] = &[
+    FilterRow::flag("attitude_filter", true, |x| &mut x.enabled).doc("track a second-order filtered desired attitude with bounded rate and angular acceleration (its exact derivatives as feed-forward) instead of the spec's low-passed finite difference of q_d").source("RECON, deviation from spec 10"),
+    FilterRow::real("att_k_q", "1/s", 40.0, |x| &mut x.k_q).min(0.01).max(200.0).doc("attitude filter gain on the attitude error").recon(),
+    FilterRow::real("att_k_w", "1/s", 100.0, |x| &mut x.k_w).min(0.01).max(400.0).doc("attitude filter gain on the rate error (keep att_k_w * step below 1)").recon(),
+    FilterRow::real("att_rate_max_water", "rad/s", 3.0, |x| &mut x.rate_max[0]).min(0.01).max(50.0).doc("largest filtered desired rate underwater").recon(),
+    FilterRow::real("att_rate_max_air", "rad/s", 4.0, |x| &mut x.rate_max[1]).min(0.01).max(50.0).doc("largest filtered desired rate in air").recon(),
+    FilterRow::real("att_accel_max_water", "rad/s2", 20.0, |x| &mut x.accel_max[0]).min(0.01).max(1000.0).doc("largest filtered desired angular acceleration underwater (x inertia = feed-forward torque)").recon(),
+    FilterRow::real("att_accel_max_air", "rad/s2", 30.0, |x| &mut x.accel_max[1]).min(0.01).max(1000.0).doc("largest filtered desired angular acceleration in air").recon(),
+    FilterRow::flag("att_braking", true, |x| &mut x.braking).doc("attitude filter rate command by the square-root law, which brakes in time at att_accel_max and does not overshoot (false: att_k_q times the attitude error, linear)").recon(),
+];
+
 impl Default for AttitudeFilter {
+    /// The filter of [`ATTITUDE_FILTER`].
     fn default() -> Self {
-        AttitudeFilter {
-            enabled: true,
-            k_q: 40.0,
-            k_w: 100.0,
-            rate_max: [3.0, 4.0],
-            accel_max: [20.0, 30.0],
-            braking: true,
-        }
+        let nan = f64::NAN;
+        let mut f = AttitudeFilter {
+            enabled: false,
+            k_q: nan,
+            k_w: nan,
+            rate_max: [nan; 2],
+            accel_max: [nan; 2],
+            braking: false,
+        };
+        apply_defaults(ATTITUDE_FILTER, &mut f);
+        f
     }
 }
 
@@ -260,54 +341,46 @@ impl AttitudeFilter {
 }
 
 impl Default for Gains {
+    /// The gains of [`GAINS`], with the default shaper and attitude filter.
     fn default() -> Self {
-        Gains {
-            lambda: [0.8, 0.8, 1.0],
-            beta0: [0.3, 0.3, 0.3],
-            gamma: 0.6,
-            e0: 0.01,
-            // K_z 2.5, not the spec's 2.0 (deviation, issue 11): with the faster observer below the
-            // overshoot where case 2's reference stops dead at 5 m grew (z RMS 9.7 → 9.9 mm); a
-            // stiffer vertical reaching gain takes it to 8.7 mm (DO removed: 12.8 → 11.4 mm).
-            k: [1.5, 1.5, 2.5],
-            eps_b: 0.05,
-            gamma_rho: 2.0,
-            sigma: 0.2,
-            rho0: 0.01,
-            // 20°: holding a point in calm water, a transient grew ρ̂ to 0.6 m/s² and the loop then
-            // kept a 1.4 cm oscillation (tilt swinging 0–60°, the filter at its rate limit, |s|
-            // sustaining ρ̂ ≈ 0.2); with the leak the hold is exact (README, deviation 9).
-            rho_leak_lag: std::f64::consts::PI / 9.0,
-            eta_max: 1.0,
-            a_e: 2.0,
-            a_edot: 2.0,
-            // L1, L2 = 20, 300 (ω_n 17 rad/s, ζ 0.58), not the spec's 8, 40 (ω_n 6.3 rad/s)
-            // (deviation, issue 11): the waves load the vehicle at 1.5 and 1.8 rad/s, where the
-            // spec's observer lags by 18° and leaves about 31 % of the load (|1 − L2/(L2 − ω² +
-            // jωL1)|); with 20, 300 it leaves 10 %. Holding (1, −1, −3), with K_z = 2.5 (above):
-            // 17.7 → 5.3 mm RMS and 63 → 17 mm max (with the spec's K_z: 8.3 and 38 mm); the
-            // paper's case 1 from 3.5/3.3/2.0 to 2.1/2.2/0.7 mm.
-            l1: 20.0,
-            l2: 300.0,
-            kp0: [4.0, 4.0, 0.2],
-            kd: [0.6, 0.6, 0.03],
-            b_e: 5.0,
-            b_w: 1.0,
-            l1q: 15.0,
-            l2q: 80.0,
-            tau_f: 0.05,
-            thrust_max: 54.0,
-            torque_max: [3.0, 3.0, 0.3],
-            tilt_max: std::f64::consts::FRAC_PI_3,
-            uz_min: 0.2,
-            tilt_max_water: std::f64::consts::FRAC_PI_3,
-            water_attitude_gain: [3.0, 2.0],
-            pid_kp: [1.2, 1.2, 2.0],
-            pid_kd: [2.0, 2.0, 2.5],
-            pid_ki: [0.1, 0.1, 0.2],
+        let nan = f64::NAN;
+        let mut g = Gains {
+            lambda: [nan; 3],
+            beta0: [nan; 3],
+            gamma: nan,
+            e0: nan,
+            k: [nan; 3],
+            eps_b: nan,
+            gamma_rho: nan,
+            sigma: nan,
+            rho0: nan,
+            rho_leak_lag: nan,
+            eta_max: nan,
+            a_e: nan,
+            a_edot: nan,
+            l1: nan,
+            l2: nan,
+            kp0: [nan; 3],
+            kd: [nan; 3],
+            b_e: nan,
+            b_w: nan,
+            l1q: nan,
+            l2q: nan,
+            tau_f: nan,
+            thrust_max: nan,
+            torque_max: [nan; 3],
+            tilt_max: nan,
+            tilt_max_water: nan,
+            water_attitude_gain: [nan; 2],
+            uz_min: nan,
+            pid_kp: [nan; 3],
+            pid_kd: [nan; 3],
+            pid_ki: [nan; 3],
             shaper: ShaperGains::default(),
             attitude_filter: AttitudeFilter::default(),
-        }
+        };
+        apply_defaults(GAINS, &mut g);
+        g
     }
 }
 
@@ -332,13 +405,21 @@ pub struct Mismatch {
     pub volume: f64,
 }
 
+/// The factors of the spec's model mismatch (§8).
+#[rustfmt::skip]
+pub const MISMATCH: &[MismatchRow] = &[
+    MismatchRow::real("mismatch_added_mass", "1", 1.2, |x| &mut x.added_mass).min(0.0).max(100.0).doc("factor on the added masses when model_mismatch is true").recon(),
+    MismatchRow::real("mismatch_damping", "1", 0.8, |x| &mut x.damping).min(0.0).max(100.0).doc("factor on the damping when model_mismatch is true").recon(),
+    MismatchRow::real("mismatch_volume", "1", 0.98, |x| &mut x.volume).min(0.0).max(100.0).doc("factor on the volume when model_mismatch is true").recon(),
+];
+
 impl Mismatch {
-    /// The spec's mismatch.
-    pub const SPEC: Mismatch = Mismatch {
-        added_mass: 1.2,
-        damping: 0.8,
-        volume: 0.98,
-    };
+    /// The spec's mismatch ([`MISMATCH`]).
+    pub fn spec() -> Mismatch {
+        let mut m = Mismatch::NONE;
+        apply_defaults(MISMATCH, &mut m);
+        m
+    }
     /// No mismatch: the controller knows the plant exactly.
     pub const NONE: Mismatch = Mismatch {
         added_mass: 1.0,
@@ -367,106 +448,44 @@ impl Nominal {
 
 impl Default for Nominal {
     fn default() -> Self {
-        Nominal::of(&Vehicle::default(), &Environment::default(), Mismatch::SPEC)
+        Nominal::of(
+            &Vehicle::default(),
+            &Environment::default(),
+            Mismatch::spec(),
+        )
     }
 }
 
-/// Check the gains; the error names the first bad one.
+/// Check the gains; the error names the first that lies outside the bounds of its row.
 pub fn validate(g: &Gains) -> Result<(), InvalidParameter> {
-    let (sh, af) = (&g.shaper, &g.attitude_filter);
-    let positive = [
-        ("uz_min", g.uz_min),
-        ("gamma", g.gamma),
-        ("e0", g.e0),
-        ("eps_b", g.eps_b),
-        ("gamma_rho", g.gamma_rho),
-        ("l1", g.l1),
-        ("l2", g.l2),
-        ("l1q", g.l1q),
-        ("l2q", g.l2q),
-        ("tau_f", g.tau_f),
-        ("thrust_max", g.thrust_max),
-        ("a_e", g.a_e),
-        ("a_edot", g.a_edot),
-        ("b_e", g.b_e),
-        ("kp_water_factor", g.water_attitude_gain[0]),
-        ("kd_water_factor", g.water_attitude_gain[1]),
-        ("ref_bandwidth", sh.bandwidth),
-        ("ref_speed_max_water", sh.speed_max[0]),
-        ("ref_speed_max_air", sh.speed_max[1]),
-        ("ref_accel_max_water", sh.accel_max[0]),
-        ("ref_accel_max_air", sh.accel_max[1]),
-        ("att_k_q", af.k_q),
-        ("att_k_w", af.k_w),
-        ("att_rate_max_water", af.rate_max[0]),
-        ("att_rate_max_air", af.rate_max[1]),
-        ("att_accel_max_water", af.accel_max[0]),
-        ("att_accel_max_air", af.accel_max[1]),
-    ];
-    for (n, x) in positive {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(InvalidParameter::new(n, x, "must be positive"));
-        }
-    }
-    if g.gamma >= 1.0 {
-        return Err(InvalidParameter::new(
-            "gamma",
-            g.gamma,
-            "must lie in (0, 1)",
-        ));
-    }
-    for (n, x) in [
-        ("tilt_max", g.tilt_max),
-        ("tilt_max_water", g.tilt_max_water),
-    ] {
-        if !(x.is_finite() && x > 0.0 && x < 1.5) {
-            return Err(InvalidParameter::new(n, x, "must lie in (0, 1.5) rad"));
-        }
-    }
-    let non_negative = [
-        ("sigma", g.sigma),
-        ("rho0", g.rho0),
-        ("rho_leak_lag", g.rho_leak_lag),
-        ("eta_max", g.eta_max),
-        ("b_w", g.b_w),
-        ("ref_capture", sh.capture),
-    ];
-    for (n, x) in non_negative {
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(InvalidParameter::new(n, x, "must be non-negative"));
-        }
-    }
-    let arrays: [(&str, &[f64; 3]); 9] = [
-        ("lambda", &g.lambda),
-        ("beta0", &g.beta0),
-        ("k", &g.k),
-        ("kp0", &g.kp0),
-        ("kd", &g.kd),
-        ("torque_max", &g.torque_max),
-        ("pid_kp", &g.pid_kp),
-        ("pid_kd", &g.pid_kd),
-        ("pid_ki", &g.pid_ki),
-    ];
-    for (n, xs) in arrays {
-        if let Some(x) = xs.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
-            return Err(InvalidParameter::new(
-                format!("an entry of {n}"),
-                *x,
-                "must be non-negative (gains are)",
-            ));
-        }
-    }
-    Ok(())
+    check(GAINS, g)?;
+    check(crate::trajectory::SHAPER, &g.shaper)?;
+    check(ATTITUDE_FILTER, &g.attitude_filter)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// A positive gain must be above zero: zero, a negative value and NaN are refused by name.
+    /// Every number of the defaults comes from a row (the structs start from NaN).
     #[test]
-    fn a_positive_gain_of_zero_is_refused_by_name() {
+    fn every_gain_of_the_defaults_comes_from_a_row() {
+        let text = format!("{:?} {:?}", Gains::default(), Mismatch::spec());
+        assert!(!text.contains("NaN"), "a field without a row: {text}");
         assert_eq!(validate(&Gains::default()), Ok(()));
+        // The actuator limits default to the vehicle's.
+        let (g, v) = (Gains::default(), Vehicle::default());
+        assert_eq!(g.thrust_max, v.thrust_max);
+        assert_eq!(
+            g.torque_max,
+            [v.torque_max_xy, v.torque_max_xy, v.torque_max_z]
+        );
+    }
+
+    /// A gain outside its row's bounds is refused by name: zero and below, NaN and infinity
+    /// under a lower bound, and both ends of a closed interval.
+    #[test]
+    fn a_gain_outside_its_bounds_is_refused_by_name() {
         for bad in [0.0, -1e-12, f64::NAN, f64::INFINITY] {
             let g = Gains {
                 l1: bad,
@@ -475,17 +494,16 @@ mod tests {
             let e = validate(&g).expect_err("refused");
             assert_eq!(
                 (e.name.as_str(), e.rule.as_str()),
-                ("l1", "must be positive"),
+                ("L1", "must be at least 0.000000001"),
                 "{bad}"
             );
         }
         let g = Gains {
-            tau_f: 1e-300,
+            tau_f: 1e-9,
             ..Gains::default()
         };
-        assert_eq!(validate(&g), Ok(()), "any positive value is accepted");
-        // Tilt limits lie in (0, 1.5) rad, both ends open.
-        for (bad, ok) in [(1.5, 1.499), (0.0, 1e-9)] {
+        assert_eq!(validate(&g), Ok(()), "the bound itself is accepted");
+        for (bad, ok) in [(1.41, 1.4), (0.0, 1e-6)] {
             let g = Gains {
                 tilt_max_water: bad,
                 ..Gains::default()
@@ -500,5 +518,14 @@ mod tests {
             };
             assert_eq!(validate(&g), Ok(()), "{ok}");
         }
+        let mut g = Gains::default();
+        g.shaper.capture = -1.0;
+        assert_eq!(
+            validate(&g).map_err(|e| e.name),
+            Err("ref_capture".to_owned())
+        );
+        let mut g = Gains::default();
+        g.attitude_filter.k_w = 401.0;
+        assert_eq!(validate(&g).map_err(|e| e.name), Err("att_k_w".to_owned()));
     }
 }

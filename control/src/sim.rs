@@ -92,7 +92,7 @@ pub fn run(case: Case, algorithm: Algorithm, dt: f64, max_step: f64) -> Vec<Samp
 /// Run a scenario at communication step `dt` (plant sub-steps of at most `max_step`).
 pub fn simulate(sc: &Scenario, dt: f64, max_step: f64) -> Vec<Sample> {
     let prm = &sc.plant;
-    let nominal = Nominal::of(&prm.vehicle, &prm.env, Mismatch::SPEC);
+    let nominal = Nominal::of(&prm.vehicle, &prm.env, Mismatch::spec());
     let mut ctl = Controller::new(sc.algorithm, sc.gains.clone(), nominal);
     let mut s = State::at_rest(sc.p0, sc.euler0);
     let n = (sc.stop / dt).round() as usize;

@@ -1,6 +1,7 @@
 //! Reference trajectories with analytic derivatives (spec §13).
 
 use nalgebra::Vector3;
+use parameters::Param;
 use serde::{Deserialize, Serialize};
 
 /// A desired position with its first and second time derivatives, and the desired yaw.
@@ -46,15 +47,34 @@ pub struct ShaperGains {
     pub capture: f64,
 }
 
+/// A row of a [`ShaperGains`] parameter.
+pub type ShaperRow = Param<ShaperGains>;
+
+/// The reference shaper's parameters.
+#[rustfmt::skip]
+pub const SHAPER: &[ShaperRow] = &[
+    ShaperRow::flag("ref_shaping", true, |x| &mut x.enabled).doc("shape the external reference (trajectory = 0): start at the vehicle, approach far points and steps at a bounded speed and acceleration, pass a consistent feed-forward reference through unchanged").source("RECON, not in the paper"),
+    ShaperRow::real("ref_bandwidth", "1/s", 0.6, |x| &mut x.bandwidth).min(0.01).max(10.0).doc("bandwidth of the reference shaper's position correction").recon(),
+    ShaperRow::real("ref_speed_max_water", "m/s", 0.25, |x| &mut x.speed_max[0]).min(0.001).max(20.0).doc("largest speed of the reference shaper's correction underwater").recon(),
+    ShaperRow::real("ref_speed_max_air", "m/s", 1.0, |x| &mut x.speed_max[1]).min(0.001).max(20.0).doc("largest speed of the reference shaper's correction in air").recon(),
+    ShaperRow::real("ref_accel_max_water", "m/s2", 0.1, |x| &mut x.accel_max[0]).min(0.001).max(20.0).doc("largest acceleration of the reference shaper's correction underwater").recon(),
+    ShaperRow::real("ref_accel_max_air", "m/s2", 1.0, |x| &mut x.accel_max[1]).min(0.001).max(20.0).doc("largest acceleration of the reference shaper's correction in air").recon(),
+    ShaperRow::real("ref_capture", "m", 1.0, |x| &mut x.capture).min(0.0).max(1000.0).doc("a vehicle starting within this distance of the external reference starts the shaper on the reference (a guidance path is followed from its first sample), one farther away starts it at the vehicle").recon(),
+];
+
 impl Default for ShaperGains {
+    /// The shaper of [`SHAPER`].
     fn default() -> Self {
-        ShaperGains {
-            enabled: true,
-            bandwidth: 0.6,
-            speed_max: [0.25, 1.0],
-            accel_max: [0.1, 1.0],
-            capture: 1.0,
-        }
+        let nan = f64::NAN;
+        let mut g = ShaperGains {
+            enabled: false,
+            bandwidth: nan,
+            speed_max: [nan; 2],
+            accel_max: [nan; 2],
+            capture: nan,
+        };
+        parameters::apply_defaults(SHAPER, &mut g);
+        g
     }
 }
 

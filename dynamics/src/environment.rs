@@ -74,17 +74,21 @@ pub fn particle(c: &WaveComponent, g: f64, s: f64, z: f64, t: f64) -> Particle {
     }
 }
 
-/// Surface elevation at (x, y): the sum of the x- and y-travelling components.
+/// Surface elevation at (x, y): the sum of the x- and y-travelling components (those of zero
+/// amplitude left out).
 pub fn elevation(env: &Environment, x: f64, y: f64, t: f64) -> f64 {
     let g = env.gravity;
+    let on = |c: &&WaveComponent| c.amplitude != 0.0;
     let ex: f64 = env
         .waves_x
         .iter()
+        .filter(on)
         .map(|c| c.amplitude * phase(c, g, x, t).cos())
         .sum();
     let ey: f64 = env
         .waves_y
         .iter()
+        .filter(on)
         .map(|c| c.amplitude * phase(c, g, y, t).cos())
         .sum();
     ex + ey

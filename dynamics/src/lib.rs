@@ -19,9 +19,9 @@ pub mod plant;
 pub mod rigid_body;
 
 pub use params::{
-    CASE_1, CASE_2, Environment, Flight, INITIAL_EULER, InvalidParameter, Params, Switches,
-    SwitchingForm, VEHICLE, VEHICLE_PARAMS, Vehicle, VehicleParam, WAVE_SLOTS, WaveComponent,
-    vehicle_table_problems,
+    BUILT_IN_LOADS, CASE_1, CASE_2, DEFAULT_SEED, ENVIRONMENT_ROWS, Environment, Flight, GUSTS,
+    INITIAL_EULER, InvalidParameter, MEDIUM, MORISON, Params, SWITCHES, Switches, SwitchingForm,
+    VEHICLE_BODY, VEHICLE_LIMITS, Vehicle, WAVE_SLOTS, WAVES, WaveAxis, WaveComponent,
 };
 pub use plant::{
     Derivative, EXTERNAL_INPUTS, External, Input, Loads, State, TimeLoads, advance, derivative,

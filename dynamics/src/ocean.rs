@@ -20,11 +20,13 @@ use crate::environment::{
     Morison, uniform, wave_exp_kh, wave_force_with, wave_number, wetted_span,
 };
 use crate::kinematics::rquat;
-use crate::params::{Environment, InvalidParameter, VEHICLE, Vehicle};
+use crate::params::{Environment, GUSTS, InvalidParameter, MEDIUM, MORISON, VEHICLE_BODY, Vehicle};
 use crate::plant::External;
 use nalgebra::{Vector3, Vector4};
+use parameters::{Param, apply_defaults, check, default_of};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
+use std::sync::LazyLock;
 
 /// Which sea the ocean makes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -107,36 +109,68 @@ pub struct OceanParams {
     pub current_exponent: f64,
 }
 
+/// A row of an [`OceanParams`] parameter.
+pub type OceanRow = Param<OceanParams>;
+
+/// The ocean's own parameters (beside its sea, [`OceanParams::env`], whose rows are the plant's
+/// [`MEDIUM`], [`GUSTS`], [`crate::WAVES`] and [`MORISON`]). The mean wind and current default to
+/// the plant's built-in ones, [4, 3, 0] and [0.3, 0.2, 0] m/s, as speed and direction (to the last
+/// bit of `hypot` and `atan2` of those, checked in the tests); the hull to the vehicle's.
+#[rustfmt::skip]
+pub const OCEAN: &[Param<OceanParams>] = &[
+    OceanRow::real("hs", "m", 1.0, |x| &mut x.hs).min(0.0).max(30.0).doc("JONSWAP significant wave height H_s = 4 sqrt(m0) (wave_model 2)"),
+    OceanRow::real("tp", "s", 6.0, |x| &mut x.tp).min(0.5).max(30.0).doc("JONSWAP peak period (wave_model 2)"),
+    OceanRow::real("gamma", "1", 3.3, |x| &mut x.gamma).min(1.0).max(20.0).doc("JONSWAP peak-enhancement factor; 1 is Pierson-Moskowitz, 3.3 the North Sea mean (DNV-RP-C205 3.5.5)"),
+    OceanRow::real("wave_direction", "rad", 0.0, |x| &mut x.wave_direction).display("deg").min(-100.0).max(100.0).doc("direction of travel of the irregular sea, from inertial x towards y"),
+    OceanRow::real("wind_speed", "m/s", 5.0, |x| &mut x.wind_speed).min(0.0).max(100.0).doc("mean wind speed (default: the spec's [4, 3, 0] m/s)"),
+    OceanRow::real("wind_direction", "rad", 0.643_501_108_793_284_4, |x| &mut x.wind_direction).display("deg").min(-100.0).max(100.0).doc("direction the mean wind blows towards, from inertial x towards y (default atan2(3, 4))"),
+    OceanRow::real("turbulence_intensity", "1", 0.1, |x| &mut x.turbulence_intensity).min(0.0).max(1.0).doc("longitudinal turbulence intensity sigma_u / wind_speed; across the wind sigma_v = 0.8 sigma_u (IEC 61400-1) (gust_model 2)"),
+    OceanRow::real("turbulence_length", "m", KAIMAL_LENGTH_10M, |x| &mut x.turbulence_length).min(0.1).max(10000.0).doc("longitudinal Kaimal integral length L_u = 8.1 Lambda_1, Lambda_1 = 0.7 z at z = 10 m (IEC 61400-1 ed. 3); across the wind L_u / 3 (gust_model 2)"),
+    OceanRow::real("current_speed", "m/s", 0.360_555_127_546_398_9, |x| &mut x.current_speed).min(0.0).max(100.0).doc("surface current speed (default: the spec's [0.3, 0.2, 0] m/s)"),
+    OceanRow::real("current_direction", "rad", 0.588_002_603_547_567_6, |x| &mut x.current_direction).display("deg").min(-100.0).max(100.0).doc("direction the current flows towards, from inertial x towards y (default atan2(0.2, 0.3))"),
+    OceanRow::real("water_depth", "m", 50.0, |x| &mut x.water_depth).min(0.1).max(12000.0).doc("water depth d of the power-law current profile (current_profile 1)"),
+    OceanRow::real("current_exponent", "1", 1.0 / 7.0, |x| &mut x.current_exponent).min(0.0).max(2.0).doc("exponent of the power-law current profile (1/7 in DNV-RP-C205)"),
+    OceanRow::real("hull_radius", "m", default_of(VEHICLE_BODY, "radius"), |x| &mut x.hull_radius).min(0.001).max(10.0).doc("hull radius R of the upright cylinder the wave loads act on (the plant's radius)"),
+    OceanRow::real("hull_length", "m", default_of(VEHICLE_BODY, "height"), |x| &mut x.hull_length).min(0.01).max(100.0).doc("hull length H, the wetted span's extent (the plant's height)"),
+];
+
+/// The default number of harmonics of the irregular sea and of the Kaimal gusts per axis.
+pub const DEFAULT_COMPONENTS: usize = 64;
+
+/// The default seed of the irregular sea and of the Kaimal gusts.
+pub const DEFAULT_REALISATION_SEED: u64 = 1;
+
 impl Default for OceanParams {
-    /// The spec's §7.5 environment: what the plant's built-in wind, current and waves are.
+    /// The spec's §7.5 environment: what the plant's built-in wind, current and waves are
+    /// ([`OCEAN`] and the sea's rows).
     fn default() -> Self {
-        let env = Environment::default();
-        let [wx, wy, _] = env.wind_mean;
-        let [cx, cy, _] = env.current;
-        OceanParams {
-            hull_radius: VEHICLE.radius,
-            hull_length: VEHICLE.height,
+        let nan = f64::NAN;
+        let mut p = OceanParams {
+            env: Environment::default(),
+            hull_radius: nan,
+            hull_length: nan,
             wave_model: WaveModel::Regular,
-            hs: 1.0,
-            tp: 6.0,
-            gamma: 3.3,
-            wave_direction: 0.0,
-            wave_components: 64,
-            wave_seed: 1,
-            wind_speed: wx.hypot(wy),
-            wind_direction: wy.atan2(wx),
+            hs: nan,
+            tp: nan,
+            gamma: nan,
+            wave_direction: nan,
+            wave_components: DEFAULT_COMPONENTS,
+            wave_seed: DEFAULT_REALISATION_SEED,
+            wind_speed: nan,
+            wind_direction: nan,
             gust_model: GustModel::Sinusoids,
-            gust_seed: 1,
-            gust_components: 64,
-            turbulence_intensity: 0.1,
-            turbulence_length: KAIMAL_LENGTH_10M,
-            current_speed: cx.hypot(cy),
-            current_direction: cy.atan2(cx),
+            gust_seed: DEFAULT_REALISATION_SEED,
+            gust_components: DEFAULT_COMPONENTS,
+            turbulence_intensity: nan,
+            turbulence_length: nan,
+            current_speed: nan,
+            current_direction: nan,
             current_profile: CurrentProfile::Uniform,
-            water_depth: 50.0,
-            current_exponent: 1.0 / 7.0,
-            env,
-        }
+            water_depth: nan,
+            current_exponent: nan,
+        };
+        apply_defaults(OCEAN, &mut p);
+        p
     }
 }
 
@@ -373,6 +407,10 @@ pub struct OceanSample {
     pub elevation: f64,
 }
 
+/// The vehicle whose radius and height the ocean replaces by its hull's (the wave loads use only
+/// those two).
+static HULL_BASE: LazyLock<Vehicle> = LazyLock::new(Vehicle::default);
+
 /// The ocean: its parameters and the realisation they make (fixed at construction).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Ocean {
@@ -405,7 +443,7 @@ impl Ocean {
         let hull = Vehicle {
             radius: params.hull_radius,
             height: params.hull_length,
-            ..VEHICLE
+            ..HULL_BASE.clone()
         };
         let regular_exp_kh = match params.wave_model {
             WaveModel::Regular => wave_exp_kh(&params.env, &hull).collect(),
@@ -468,7 +506,7 @@ impl Ocean {
         Vehicle {
             radius: self.params.hull_radius,
             height: self.params.hull_length,
-            ..VEHICLE
+            ..HULL_BASE.clone()
         }
     }
 
@@ -638,39 +676,15 @@ impl Ocean {
     }
 }
 
-/// Check the parameters beyond their declared ranges: what would make the sea or its loads
-/// meaningless or non-finite.
+/// Check the parameters: each number within the bounds of its row ([`OCEAN`] and the sea's), then
+/// what would make the sea or its loads meaningless: the harmonics of a realisation that is used,
+/// and a mean wind for Kaimal gusts.
 pub fn validate(p: &OceanParams) -> Result<(), InvalidParameter> {
+    check(OCEAN, p)?;
+    for rows in [MEDIUM, GUSTS, MORISON] {
+        check(rows, &p.env)?;
+    }
     let bad = |name: &str, value: f64, rule: &str| Err(InvalidParameter::new(name, value, rule));
-    let positive = [
-        ("hull_radius", p.hull_radius),
-        ("hull_length", p.hull_length),
-        ("tp", p.tp),
-        ("water_depth", p.water_depth),
-        ("turbulence_length", p.turbulence_length),
-        ("rho_water", p.env.rho_water),
-        ("g", p.env.gravity),
-    ];
-    for (name, x) in positive {
-        if !(x.is_finite() && x > 0.0) {
-            return bad(name, x, "must be positive");
-        }
-    }
-    let non_negative = [
-        ("hs", p.hs),
-        ("wind_speed", p.wind_speed),
-        ("current_speed", p.current_speed),
-        ("turbulence_intensity", p.turbulence_intensity),
-        ("current_exponent", p.current_exponent),
-    ];
-    for (name, x) in non_negative {
-        if !(x.is_finite() && x >= 0.0) {
-            return bad(name, x, "must be zero or positive");
-        }
-    }
-    if !(p.gamma.is_finite() && (1.0..=20.0).contains(&p.gamma)) {
-        return bad("gamma", p.gamma, "must lie in [1, 20]");
-    }
     if p.wave_model == WaveModel::Jonswap && !(1..=4096).contains(&p.wave_components) {
         return bad(
             "wave_components",
@@ -692,15 +706,6 @@ pub fn validate(p: &OceanParams) -> Result<(), InvalidParameter> {
                 p.wind_speed,
                 "must be positive for Kaimal gusts (gust_model 2)",
             );
-        }
-    }
-    for (name, x) in [
-        ("wave_direction", p.wave_direction),
-        ("wind_direction", p.wind_direction),
-        ("current_direction", p.current_direction),
-    ] {
-        if !x.is_finite() {
-            return bad(name, x, "must be a number");
         }
     }
     Ok(())
@@ -744,5 +749,25 @@ mod tests {
                 "{x}"
             );
         }
+    }
+
+    /// The ocean's wind and current default to the plant's built-in ones, as speed and direction,
+    /// to the last bit; the hull to the vehicle's.
+    #[test]
+    fn the_default_wind_current_and_hull_are_the_plants() {
+        let (p, env, veh) = (
+            OceanParams::default(),
+            Environment::default(),
+            Vehicle::default(),
+        );
+        let [wx, wy, _] = env.wind_mean;
+        let [cx, cy, _] = env.current;
+        assert_eq!(p.wind_speed, wx.hypot(wy));
+        assert_eq!(p.wind_direction, wy.atan2(wx));
+        assert_eq!(p.current_speed, cx.hypot(cy));
+        assert_eq!(p.current_direction, cy.atan2(cx));
+        assert_eq!((p.hull_radius, p.hull_length), (veh.radius, veh.height));
+        assert!(!format!("{p:?}").contains("NaN"), "a field without a row");
+        assert_eq!(validate(&p), Ok(()));
     }
 }

@@ -116,7 +116,7 @@ fn scalar_variable(v: crate::VarDef, vr: u32) -> md::ScalarVariable {
     md::ScalarVariable {
         name: v.name.to_owned(),
         value_reference: vr,
-        description: (!v.description.is_empty()).then(|| v.description.to_owned()),
+        description: Some(v.full_description()).filter(|d| !d.is_empty()),
         causality: v.causality,
         variability: v.variability,
         initial: v.initial,
@@ -397,7 +397,7 @@ pub(crate) mod tests {
         ($model:ident, $var:ident, $name:literal, { $($variant:ident = $def:expr),* $(,)? }, { $($doc:tt)* }) => {
             crate::variable_table! {
                 /// The probe's variables.
-                pub(crate) enum $var { $($variant = $def),* }
+                pub(crate) struct $var { $($variant = $def),* }
             }
             /// A model that only describes itself.
             #[derive(Clone, serde::Serialize, serde::Deserialize)]

@@ -32,7 +32,9 @@ pub use fmi_sys::fmi2 as sys;
 pub use fmi2_abi as abi;
 pub use logger::{Category, LOG_CATEGORIES, Logger, Status};
 pub use uri::resource_path;
-pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table, declared_real};
+pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table};
+#[doc(hidden)]
+pub use vars::{boolean_named, distinct_parameters, real_named};
 
 pub use model_description::{Causality, Initial, Variability};
 
@@ -57,7 +59,7 @@ pub enum StepError {
 /// writes its outputs into them. The model's own state (integrator state, observers) lives in `Self`,
 /// which must be serializable so that FMU states can be saved and restored in another process.
 pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
-    /// The enum of variables, declared with [`variable_table!`].
+    /// The type that names the variables, declared with [`variable_table!`].
     type Var: Variables;
 
     /// Static facts: identifier, name, description, default experiment.

@@ -5,6 +5,7 @@
 //! the whole `ModelVariables`/`ModelStructure` part of modelDescription.xml.
 
 use model_description::{Causality, Initial, Variability};
+use parameters::{Kind, Param};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 use std::marker::PhantomData;
@@ -45,8 +46,13 @@ pub struct VarDef {
     pub min: Option<f64>,
     /// Maximum (Real and Integer).
     pub max: Option<f64>,
-    /// Free text shown by tools.
+    /// Free text shown by tools (without the source tag and the note).
     pub description: &'static str,
+    /// Where the value comes from, written after the description in brackets (a parameter row's
+    /// source, such as `RECON`).
+    pub source: Option<&'static str>,
+    /// Text appended to the description (the note of a `params(ROWS, "note")` entry).
+    pub note: Option<&'static str>,
     /// Output that depends directly (algebraically) on the inputs.
     pub feedthrough: bool,
     /// Output whose value at initialization depends on parameters only, not on the inputs (the
@@ -68,9 +74,52 @@ impl VarDef {
             min: None,
             max: None,
             description: "",
+            source: None,
+            note: None,
             feedthrough: false,
             initial_from_parameters: false,
         }
+    }
+    /// A filler for a table under construction (never left in a table).
+    pub const PLACEHOLDER: VarDef = VarDef::base("", Start::Boolean(false), Variability::Fixed);
+
+    /// The parameter of a row declared beside its struct (see the `parameters` crate), with
+    /// `note` appended to its description.
+    pub const fn param<S>(row: &Param<S>, note: Option<&'static str>) -> VarDef {
+        let mut d = match row.kind {
+            Kind::Real {
+                default,
+                unit,
+                display,
+                min,
+                max,
+                ..
+            } => {
+                let mut d = VarDef::real(row.name, default).parameter().unit(unit);
+                d.display_unit = display;
+                d.min = min;
+                d.max = max;
+                d
+            }
+            Kind::Flag { default, .. } => VarDef::boolean(row.name, default).parameter(),
+        };
+        d.description = row.doc;
+        d.source = row.source;
+        d.note = note;
+        d
+    }
+
+    /// The description as tools show it: the text, the source tag in brackets and the note.
+    pub fn full_description(&self) -> String {
+        let mut s = self.description.to_owned();
+        for (open, part, close) in [(" [", self.source, "]"), (" ", self.note, "")] {
+            if let Some(p) = part {
+                s.push_str(open);
+                s.push_str(p);
+                s.push_str(close);
+            }
+        }
+        s
     }
     /// A Real variable (local, continuous until a modifier says otherwise).
     pub const fn real(name: &'static str, start: f64) -> Self {
@@ -207,7 +256,8 @@ pub enum SetPhase {
     Stepping,
 }
 
-/// Implemented (by [`variable_table!`](crate::variable_table)) for the enum that names an FMU's variables.
+/// Implemented (by [`variable_table!`](crate::variable_table)) for the type that names an FMU's
+/// variables.
 pub trait Variables: Copy + Eq + std::fmt::Debug + Send + Sync + 'static {
     /// Every variable, in value-reference order.
     const ALL: &'static [Self];
@@ -217,39 +267,126 @@ pub trait Variables: Copy + Eq + std::fmt::Debug + Send + Sync + 'static {
     fn vr(self) -> u32;
 }
 
-/// Declare an FMU's variables once: an enum whose variants name the variables and whose
-/// discriminants are the value references, each with its [`VarDef`].
+/// Declare an FMU's variables once, in value-reference order: the FMU's own variables, each a
+/// name with its [`VarDef`], and the parameter rows of a struct, `params(ROWS)` (or
+/// `params(ROWS, "note")`, which appends the note to each description), each row becoming one
+/// parameter. The result is a type whose associated constants name the FMU's own variables.
 ///
 /// ```
+/// use fmi2::{VarDef, Variables};
+/// #[derive(Default)]
+/// struct Gain {
+///     k: f64,
+/// }
+/// const GAIN: &[parameters::Param<Gain>] =
+///     &[parameters::Param::<Gain>::real("k", "1", 2.0, |g| &mut g.k).doc("gain")];
+///
 /// fmi2::variable_table! {
-///     /// Variables of a unit delay.
-///     pub enum Var {
-///         U = fmi2::VarDef::real("u", 0.0).input().doc("input"),
-///         Y = fmi2::VarDef::real("y", 0.0).output().doc("output"),
+///     /// Variables of a gain.
+///     pub struct Var {
+///         U = VarDef::real("u", 0.0).input().doc("input"),
+///         params(GAIN),
+///         Y = VarDef::real("y", 0.0).output().doc("output"),
 ///     }
 /// }
-/// use fmi2::Variables;
-/// assert_eq!(Var::Y.vr(), 1);
-/// assert_eq!(Var::ALL.len(), 2);
+/// assert_eq!((Var::U.vr(), Var::Y.vr()), (0, 2));
+/// assert_eq!(Var::ALL.len(), 3);
+/// assert_eq!(Var::ALL[1].def().name, "k");
 /// ```
 #[macro_export]
 macro_rules! variable_table {
-    ($(#[$meta:meta])* $vis:vis enum $name:ident { $($variant:ident = $def:expr),* $(,)? }) => {
-        $(#[$meta])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-        #[repr(u32)]
-        #[allow(missing_docs)]
-        $vis enum $name { $($variant),* }
+    ($(#[$meta:meta])* $vis:vis struct $name:ident { $($body:tt)* }) => {
+        $crate::__variable_rows! { (table i) [$(#[$meta])*] $vis $name [0usize] [] []; $($body)* }
+    };
+}
+
+/// The rows of [`variable_table!`], one at a time: the next value reference, the statements
+/// that fill the table and the constants of the own variables.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __variable_rows {
+    (($t:ident $i:ident) [$($meta:tt)*] $vis:vis $name:ident [$($at:tt)*] [$($fill:tt)*] [$($consts:tt)*];
+        params($rows:path $(, $note:literal)?) $(, $($rest:tt)*)?) => {
+        $crate::__variable_rows! {
+            ($t $i) [$($meta)*] $vis $name [$($at)* + $rows.len()]
+            [$($fill)* {
+                let rows: &[_] = $rows;
+                let mut k = 0;
+                while k < rows.len() {
+                    $t[$i] = $crate::VarDef::param(&rows[k], $crate::__note!($($note)?));
+                    $i += 1;
+                    k += 1;
+                }
+            }]
+            [$($consts)*];
+            $($($rest)*)?
+        }
+    };
+    (($t:ident $i:ident) [$($meta:tt)*] $vis:vis $name:ident [$($at:tt)*] [$($fill:tt)*] [$($consts:tt)*];
+        $variant:ident = $def:expr $(, $($rest:tt)*)?) => {
+        $crate::__variable_rows! {
+            ($t $i) [$($meta)*] $vis $name [$($at)* + 1]
+            [$($fill)* $t[$i] = $def; $i += 1;]
+            [$($consts)* pub const $variant: $name = $name(($($at)*) as u32);];
+            $($($rest)*)?
+        }
+    };
+    (($t:ident $i:ident) [$($meta:tt)*] $vis:vis $name:ident [$($at:tt)*] [$($fill:tt)*] [$($consts:tt)*];) => {
+        $($meta)*
+        #[derive(Clone, Copy, PartialEq, Eq, Hash)]
+        $vis struct $name(u32);
+
+        #[allow(non_upper_case_globals, missing_docs, dead_code)]
+        impl $name {
+            $($consts)*
+        }
+
+        impl $name {
+            /// The declarations, in value-reference order.
+            const TABLE: &'static [$crate::VarDef] = &{
+                let mut $t = [$crate::VarDef::PLACEHOLDER; $($at)*];
+                let mut $i = 0usize;
+                $($fill)*
+                assert!($i == $t.len());
+                $t
+            };
+        }
 
         impl $crate::Variables for $name {
-            const ALL: &'static [Self] = &[$($name::$variant),*];
+            const ALL: &'static [Self] = &{
+                let mut all = [$name(0); $($at)*];
+                let mut k = 0;
+                while k < all.len() {
+                    all[k] = $name(k as u32);
+                    k += 1;
+                }
+                all
+            };
             fn def(self) -> $crate::VarDef {
-                match self { $($name::$variant => $def),* }
+                Self::TABLE[self.0 as usize]
             }
             fn vr(self) -> u32 {
-                self as u32
+                self.0
             }
         }
+
+        impl ::std::fmt::Debug for $name {
+            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
+                f.write_str(Self::TABLE[self.0 as usize].name)
+            }
+        }
+    };
+}
+
+/// The note of a `params(...)` entry of [`variable_table!`].
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __note {
+    () => {
+        None
+    };
+    ($note:literal) => {
+        Some($note)
     };
 }
 
@@ -330,13 +467,31 @@ impl<V: Variables> Values<V> {
         debug_assert!(matches!(v.def().start, Start::Real(_)), "{v:?} is not Real");
         self.reals[v.vr() as usize]
     }
-    /// The Real variable of that name, if the table has one (for tables shared by name across
-    /// FMUs; a linear search, meant for initialization).
-    pub fn real_named(&self, name: &str) -> Option<f64> {
-        V::ALL
+    /// Set the fields of `target` that `rows` declare from this table's values of those rows (the
+    /// rows a `params(ROWS)` entry of the table put there). An error names a row the table does
+    /// not hold where the entry put it.
+    pub fn apply<S>(&self, rows: &[Param<S>], target: &mut S) -> Result<(), String> {
+        let first = rows.first().map(|r| r.name);
+        let at = V::ALL
             .iter()
-            .find(|v| v.def().name == name && matches!(v.def().start, Start::Real(_)))
-            .map(|v| self.reals[v.vr() as usize])
+            .position(|v| Some(v.def().name) == first)
+            .unwrap_or(V::ALL.len());
+        for (k, row) in rows.iter().enumerate() {
+            let i = at + k;
+            let held = V::ALL.get(i).map(|v| v.def());
+            if held.map(|d| d.name) != Some(row.name) {
+                return Err(format!(
+                    "the variable table does not hold the parameter rows of {} from {} on",
+                    first.unwrap_or(""),
+                    row.name
+                ));
+            }
+            match row.kind {
+                Kind::Real { field, .. } => *field(target) = self.reals[i],
+                Kind::Flag { field, .. } => *field(target) = self.booleans[i],
+            }
+        }
+        Ok(())
     }
     /// Set a Real value.
     #[inline]
@@ -392,17 +547,52 @@ pub(crate) fn to_cstring(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{fffd}")).unwrap_or_default()
 }
 
-/// The unit and start value of the table's Real variable `name`, if it has one (to check a table
-/// against a shared list of names, such as `dynamics::VEHICLE_PARAMS`).
-pub fn declared_real<V: Variables>(name: &str) -> Option<(Option<&'static str>, f64)> {
-    V::ALL
-        .iter()
-        .map(|v| v.def())
-        .find(|d| d.name == name)
-        .and_then(|d| match d.start {
-            Start::Real(x) => Some((d.unit, x)),
-            _ => None,
-        })
+/// For the mapping tests of FMU crates: every Real parameter of a table's values set to a value
+/// of its own near its start (start · (1 + 1e-4·k) + 1e-4·k for the k-th parameter, k from 1,
+/// clamped to the variable's bounds) and every Boolean parameter flipped, as fmi2SetReal and
+/// fmi2SetBoolean would set them. Each Real so set is distinct from every other (checked), so a
+/// field that took another parameter's value shows in a comparison.
+pub fn distinct_parameters<V: Variables>() -> Values<V> {
+    let mut v = Values::<V>::from_start();
+    let mut taken: Vec<f64> = Vec::new();
+    let mut k = 0.0;
+    for var in V::ALL {
+        let d = var.def();
+        if d.causality != Causality::Parameter {
+            continue;
+        }
+        let i = var.vr() as usize;
+        match d.start {
+            Start::Real(x) => {
+                k += 1.0;
+                let mut y = x * (1.0 + 1e-4 * k) + 1e-4 * k;
+                y = y.clamp(d.min.unwrap_or(f64::MIN), d.max.unwrap_or(f64::MAX));
+                assert!(!taken.contains(&y), "{}: {y} is not distinct", d.name);
+                taken.push(y);
+                v.reals[i] = y;
+            }
+            Start::Boolean(b) => v.booleans[i] = !b,
+            _ => {}
+        }
+    }
+    v
+}
+
+/// The value of the Real variable `name` of a table's values (for the mapping tests; panics on
+/// a name that the table does not hold as a Real).
+pub fn real_named<V: Variables>(values: &Values<V>, name: &str) -> f64 {
+    match V::ALL.iter().find(|v| v.def().name == name) {
+        Some(v) if matches!(v.def().start, Start::Real(_)) => values.reals[v.vr() as usize],
+        _ => panic!("no Real variable {name}"),
+    }
+}
+
+/// The value of the Boolean variable `name` (as [`real_named`]).
+pub fn boolean_named<V: Variables>(values: &Values<V>, name: &str) -> bool {
+    match V::ALL.iter().find(|v| v.def().name == name) {
+        Some(v) if matches!(v.def().start, Start::Boolean(_)) => values.booleans[v.vr() as usize],
+        _ => panic!("no Boolean variable {name}"),
+    }
 }
 
 /// Check a table for the mistakes the type system cannot catch: duplicate names, start outside
@@ -456,7 +646,7 @@ mod tests {
 
     crate::variable_table! {
         /// One mistake of every kind `check_table` knows, and a clean variable between them.
-        enum Bad {
+        struct Bad {
             AboveMax = VarDef::real("above", 1.5).parameter().min(0.0).max(1.0).doc("start above max"),
             BelowMin = VarDef::real("below", -0.5).parameter().min(0.0).max(1.0).doc("start below min"),
             Twice = VarDef::real("above", 0.0).input().doc("a name declared twice"),
@@ -471,7 +661,7 @@ mod tests {
 
     crate::variable_table! {
         /// Starts on the bounds, and every type once: nothing to complain about.
-        enum Good {
+        struct Good {
             AtMin = VarDef::real("at_min", 0.0).parameter().min(0.0).max(1.0).doc("start on min"),
             AtMax = VarDef::real("at_max", 1.0).parameter().min(0.0).max(1.0).doc("start on max"),
             IntAtMax = VarDef::integer("n", 5).parameter().min(0.0).max(5.0).doc("Integer on max"),
@@ -590,13 +780,6 @@ mod tests {
         assert!(v.boolean(Good::Flag));
         // The interior NUL is replaced, not a truncation point.
         assert_eq!(v.string(Good::Label), "a\u{fffd}b");
-        assert_eq!(v.real_named("speed"), Some(2.5));
-        assert_eq!(
-            v.real_named("n"),
-            None,
-            "an Integer is not a Real of that name"
-        );
-        assert_eq!(v.real_named("nothing"), None);
         v.set_real(Good::Speed, -3.0);
         v.set_integer(Good::IntAtMax, -4);
         v.set_boolean(Good::Flag, false);
@@ -606,7 +789,6 @@ mod tests {
         assert_eq!(v.integer(Good::IntAtMax), -4);
         assert!(!v.boolean(Good::Flag));
         assert_eq!(v.string(Good::Label), "x");
-        assert_eq!(v.real_named("speed"), Some(-3.0));
     }
 
     /// The mark of a non-finite write: set in a new table and by a non-finite Real only (finite
@@ -635,11 +817,95 @@ mod tests {
         }
     }
 
+    #[derive(Debug, Clone, Default, PartialEq)]
+    struct Spring {
+        k: f64,
+        c: [f64; 2],
+        damped: bool,
+    }
+
+    type Row = Param<Spring>;
+
+    const SPRING: &[Row] = &[
+        Row::real("k", "N/m", 40.0, |s| &mut s.k)
+            .min(0.0)
+            .doc("stiffness")
+            .recon(),
+        Row::real("c_1", "N.s/m", 0.5, |s| &mut s.c[0])
+            .max(9.0)
+            .display("deg")
+            .doc("damping 1"),
+        Row::real("c_2", "N.s/m", 0.7, |s| &mut s.c[1])
+            .doc("damping 2")
+            .source("RECON 0.7"),
+        Row::flag("damped", true, |s| &mut s.damped).doc("with damping"),
+    ];
+
+    const OTHER: &[Row] = &[Row::real("absent", "1", 1.0, |s| &mut s.k).doc("not in a table")];
+
+    crate::variable_table! {
+        /// Own variables around a group of parameter rows.
+        struct Mixed {
+            U = VarDef::real("u", 0.0).input().doc("input"),
+            params(SPRING, "(of the spring)"),
+            Y = VarDef::real("y", 0.0).output().doc("output"),
+            params(SPRING),
+        }
+    }
+
+    /// The rows of a `params` entry become parameters at their place in the table, the own
+    /// variables after them are numbered on, and the values of the rows land in their fields.
     #[test]
-    fn declared_real_gives_unit_and_start_of_reals_only() {
-        assert_eq!(declared_real::<Good>("speed"), Some((Some("m/s"), 2.5)));
-        assert_eq!(declared_real::<Good>("at_min"), Some((None, 0.0)));
-        assert_eq!(declared_real::<Good>("n"), None);
-        assert_eq!(declared_real::<Good>("missing"), None);
+    fn parameter_rows_take_their_place_in_the_table_and_map_onto_their_fields() {
+        assert_eq!((Mixed::U.vr(), Mixed::Y.vr()), (0, 5));
+        assert_eq!(Mixed::ALL.len(), 10);
+        let defs: Vec<VarDef> = Mixed::ALL.iter().map(|v| v.def()).collect();
+        let k = defs[1];
+        assert_eq!(
+            (k.name, k.start, k.causality),
+            ("k", Start::Real(40.0), Causality::Parameter)
+        );
+        assert_eq!((k.unit, k.min, k.max), (Some("N/m"), Some(0.0), None));
+        assert_eq!(k.full_description(), "stiffness [RECON] (of the spring)");
+        assert_eq!(
+            (defs[2].max, defs[2].display_unit),
+            (Some(9.0), Some("deg"))
+        );
+        assert_eq!(
+            defs[3].full_description(),
+            "damping 2 [RECON 0.7] (of the spring)"
+        );
+        assert_eq!(
+            (defs[4].name, defs[4].start),
+            ("damped", Start::Boolean(true))
+        );
+        assert_eq!(
+            defs[7].full_description(),
+            "damping 1",
+            "no source, no note"
+        );
+        assert_eq!(format!("{:?}", Mixed::Y), "y");
+        // The first group (the search finds the first row of the name), set from the values.
+        let mut v = Values::<Mixed>::from_start();
+        v.reals[1] = 3.0;
+        v.reals[3] = -2.0;
+        v.booleans[4] = false;
+        let mut s = Spring::default();
+        v.apply(SPRING, &mut s).expect("rows in the table");
+        assert_eq!(
+            s,
+            Spring {
+                k: 3.0,
+                c: [0.5, -2.0],
+                damped: false
+            }
+        );
+        let e = v.apply(OTHER, &mut s).expect_err("not in the table");
+        assert!(e.contains("absent"), "{e}");
+        // Rows that are not where a table put them.
+        let e = Values::<Good>::from_start()
+            .apply(SPRING, &mut s)
+            .expect_err("missing");
+        assert!(e.contains("from k on"), "{e}");
     }
 }

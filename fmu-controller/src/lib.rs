@@ -11,8 +11,7 @@
 //! adds one step).
 
 use control::{
-    Algorithm, AttitudeFilter, Command, Controller, Gains, Measurement, Mismatch, Nominal,
-    Reference, ShaperGains, Trajectory,
+    Algorithm, Command, Controller, Gains, Measurement, Mismatch, Nominal, Reference, Trajectory,
 };
 use dynamics::{Environment, Vehicle};
 use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef};
@@ -20,8 +19,9 @@ use nalgebra::{Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
 fmi2::variable_table! {
-    /// HauvController's variables; the discriminant is the value reference.
-    pub enum Var {
+    /// HauvController's variables, in value-reference order: the contract's inputs and outputs,
+    /// the choices of law and trajectory, and the parameter rows of `control` and `dynamics`.
+    pub struct Var {
         X = VarDef::real("x", 0.0).input().unit("m").min(-1e6).max(1e6).doc("measured position x, inertial (plant output x)"),
         Y = VarDef::real("y", 0.0).input().unit("m").min(-1e6).max(1e6).doc("measured position y, inertial (plant output y)"),
         Z = VarDef::real("z", 0.0).input().unit("m").min(-1e6).max(1e6).doc("measured position z, inertial (plant output z)"),
@@ -88,83 +88,12 @@ fmi2::variable_table! {
         Algorithm = VarDef::integer("algorithm", 1).parameter().min(1.0).max(3.0).doc("control law: 1 proposed (DO-enhanced adaptive terminal SMC and feed-forward PD), 2 DO removed (the same laws without the disturbance observers), 3 PID-PD baseline"),
         TrajectoryP = VarDef::integer("trajectory", 1).parameter().min(0.0).max(2.0).doc("0 external reference inputs, 1 spiral climb (case 1), 2 vertical climb (case 2)"),
         ModelMismatch = VarDef::boolean("model_mismatch", true).parameter().doc("use the spec's model mismatch in the nominal model (added mass x1.2, damping x0.8, volume x0.98)"),
-        LambdaX = VarDef::real("lambda_x", 0.8).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, x [RECON]"),
-        LambdaY = VarDef::real("lambda_y", 0.8).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, y [RECON]"),
-        LambdaZ = VarDef::real("lambda_z", 1.0).parameter().unit("1/s").min(0.0).doc("sliding-surface gain Lambda, z [RECON]"),
-        Beta0X = VarDef::real("beta0_x", 0.3).parameter().unit("1").min(0.0).doc("base learning-rate gain beta0 of the terminal term, x [RECON]"),
-        Beta0Y = VarDef::real("beta0_y", 0.3).parameter().unit("1").min(0.0).doc("base learning-rate gain beta0 of the terminal term, y [RECON]"),
-        Beta0Z = VarDef::real("beta0_z", 0.3).parameter().unit("1").min(0.0).doc("base learning-rate gain beta0 of the terminal term, z [RECON]"),
-        Gamma = VarDef::real("gamma", 0.6).parameter().unit("1").min(1e-06).max(0.999999).doc("terminal exponent gamma, 0 < gamma < 1 [RECON]"),
-        E0 = VarDef::real("e0", 0.01).parameter().unit("m").min(1e-09).doc("singularity guard e0 [RECON]"),
-        KX = VarDef::real("k_x", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, x [RECON]"),
-        KY = VarDef::real("k_y", 1.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, y [RECON]"),
-        KZ = VarDef::real("k_z", 2.5).parameter().unit("1/s").min(0.0).doc("reaching gain K, z [RECON; the spec's 2.0, retuned for issue 11]"),
-        EpsB = VarDef::real("eps_b", 0.05).parameter().unit("m/s").min(1e-09).doc("boundary layer of tanh(s/eps_b) [RECON]"),
-        GammaRho = VarDef::real("gamma_rho", 2.0).parameter().unit("1").min(1e-09).doc("adaptation rate gamma_rho [RECON]"),
-        Sigma = VarDef::real("sigma", 0.2).parameter().unit("1/s").min(0.0).doc("sigma-modification [RECON]"),
-        Rho0 = VarDef::real("rho0", 0.01).parameter().unit("m/s2").min(0.0).doc("initial adaptive gain rho0 [RECON]"),
-        EtaMax = VarDef::real("eta_max", 1.0).parameter().unit("1").min(0.0).doc("largest learning rate [RECON]"),
-        AE = VarDef::real("a_e", 2.0).parameter().unit("1/m").min(1e-09).doc("learning-rate weight of |e| [RECON]"),
-        AEdot = VarDef::real("a_edot", 2.0).parameter().unit("s/m").min(1e-09).doc("learning-rate weight of |de/dt| [RECON]"),
-        L1 = VarDef::real("L1", 20.0).parameter().unit("1/s").min(1e-09).doc("position disturbance-observer gain L1 [RECON; the spec's 8, retuned for the wave frequencies, issue 11]"),
-        L2 = VarDef::real("L2", 300.0).parameter().unit("1/s2").min(1e-09).doc("position disturbance-observer gain L2 [RECON; the spec's 40, retuned for the wave frequencies, issue 11]"),
-        Kp0X = VarDef::real("Kp0_x", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body x [RECON]"),
-        Kp0Y = VarDef::real("Kp0_y", 4.0).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body y [RECON]"),
-        Kp0Z = VarDef::real("Kp0_z", 0.2).parameter().unit("N.m").min(0.0).doc("base attitude P gain, body z [RECON]"),
-        KdX = VarDef::real("Kd_x", 0.6).parameter().unit("N.m.s").min(0.0).doc("attitude D gain, body x [RECON]"),
-        KdY = VarDef::real("Kd_y", 0.6).parameter().unit("N.m.s").min(0.0).doc("attitude D gain, body y [RECON]"),
-        KdZ = VarDef::real("Kd_z", 0.03).parameter().unit("N.m.s").min(0.0).doc("attitude D gain, body z [RECON]"),
-        BE = VarDef::real("b_e", 5.0).parameter().unit("1").min(1e-09).doc("attitude learning-rate weight of |q_ev| [RECON]"),
-        BW = VarDef::real("b_w", 1.0).parameter().unit("s").min(0.0).doc("attitude learning-rate weight of |omega_e| [RECON]"),
-        L1q = VarDef::real("L1q", 15.0).parameter().unit("1/s").min(1e-09).doc("attitude disturbance-observer gain L1q [RECON]"),
-        L2q = VarDef::real("L2q", 80.0).parameter().unit("1/s2").min(1e-09).doc("attitude disturbance-observer gain L2q [RECON]"),
-        TauF = VarDef::real("tau_f", 0.05).parameter().unit("s").min(1e-09).doc("time constant of the desired-rate filters of spec 10, used when attitude_filter is false [RECON]"),
-        ThrustMax = VarDef::real("thrust_max", dynamics::VEHICLE.thrust_max).parameter().unit("N").min(1e-09).doc("thrust limit T_max [RECON]"),
-        TorqueMaxX = VarDef::real("torque_max_x", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body x [RECON]"),
-        TorqueMaxY = VarDef::real("torque_max_y", 3.0).parameter().unit("N.m").min(0.0).doc("torque limit, body y [RECON]"),
-        TorqueMaxZ = VarDef::real("torque_max_z", dynamics::VEHICLE.torque_max_z).parameter().unit("N.m").min(0.0).doc("torque limit, body z [RECON]"),
-        TiltMax = VarDef::real("tilt_max", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.4).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction [RECON 60 deg, spec 10 revised]"),
-        PidKpX = VarDef::real("pid_kp_x", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, x [RECON]"),
-        PidKpY = VarDef::real("pid_kp_y", 1.2).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, y [RECON]"),
-        PidKpZ = VarDef::real("pid_kp_z", 2.0).parameter().unit("1/s2").min(0.0).doc("baseline PID proportional gain, z [RECON]"),
-        PidKdX = VarDef::real("pid_kd_x", 2.0).parameter().unit("1/s").min(0.0).doc("baseline PID derivative gain, x [RECON]"),
-        PidKdY = VarDef::real("pid_kd_y", 2.0).parameter().unit("1/s").min(0.0).doc("baseline PID derivative gain, y [RECON]"),
-        PidKdZ = VarDef::real("pid_kd_z", 2.5).parameter().unit("1/s").min(0.0).doc("baseline PID derivative gain, z [RECON]"),
-        PidKiX = VarDef::real("pid_ki_x", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, x [RECON]"),
-        PidKiY = VarDef::real("pid_ki_y", 0.1).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, y [RECON]"),
-        PidKiZ = VarDef::real("pid_ki_z", 0.2).parameter().unit("1/s3").min(0.0).doc("baseline PID integral gain, z [RECON]"),
-        Mass = VarDef::real("mass", dynamics::VEHICLE.mass).parameter().unit("kg").min(0.01).max(10000.0).doc("vehicle mass of the nominal model"),
-        Height = VarDef::real("height", dynamics::VEHICLE.height).parameter().unit("m").min(0.01).max(100.0).doc("body height H of the nominal model"),
-        Radius = VarDef::real("radius", dynamics::VEHICLE.radius).parameter().unit("m").min(0.001).max(10.0).doc("hull radius of the nominal model"),
-        Volume = VarDef::real("volume", dynamics::VEHICLE.volume).parameter().unit("m3").min(0.0).doc("chamber volume of the nominal model (before the mismatch factor)"),
-        IX = VarDef::real("Ix", dynamics::VEHICLE.inertia[0]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x of the nominal model"),
-        IY = VarDef::real("Iy", dynamics::VEHICLE.inertia[1]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y of the nominal model"),
-        IZ = VarDef::real("Iz", dynamics::VEHICLE.inertia[2]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z of the nominal model"),
-        AmXudot = VarDef::real("X_udot", dynamics::VEHICLE.added_mass[0]).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot of the nominal model (before the mismatch factor)"),
-        AmYvdot = VarDef::real("Y_vdot", dynamics::VEHICLE.added_mass[1]).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot of the nominal model (before the mismatch factor)"),
-        AmZwdot = VarDef::real("Z_wdot", dynamics::VEHICLE.added_mass[2]).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot of the nominal model (before the mismatch factor)"),
-        AmKpdot = VarDef::real("K_pdot", dynamics::VEHICLE.added_mass[3]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot of the nominal model (before the mismatch factor)"),
-        AmMqdot = VarDef::real("M_qdot", dynamics::VEHICLE.added_mass[4]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot of the nominal model (before the mismatch factor)"),
-        AmNrdot = VarDef::real("N_rdot", dynamics::VEHICLE.added_mass[5]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot of the nominal model (before the mismatch factor)"),
-        DwU = VarDef::real("d_w_u", dynamics::VEHICLE.damping_water[0]).parameter().unit("N.s2/m2").min(0.0).doc("water damping on u of the nominal model (before the mismatch factor)"),
-        DwV = VarDef::real("d_w_v", dynamics::VEHICLE.damping_water[1]).parameter().unit("N.s2/m2").min(0.0).doc("water damping on v of the nominal model (before the mismatch factor)"),
-        DwW = VarDef::real("d_w_w", dynamics::VEHICLE.damping_water[2]).parameter().unit("N.s2/m2").min(0.0).doc("water damping on w of the nominal model (before the mismatch factor)"),
-        DwP = VarDef::real("d_w_p", dynamics::VEHICLE.damping_water[3]).parameter().unit("N.m.s2").min(0.0).doc("water damping on p of the nominal model (before the mismatch factor)"),
-        DwQ = VarDef::real("d_w_q", dynamics::VEHICLE.damping_water[4]).parameter().unit("N.m.s2").min(0.0).doc("water damping on q of the nominal model (before the mismatch factor)"),
-        DwR = VarDef::real("d_w_r", dynamics::VEHICLE.damping_water[5]).parameter().unit("N.m.s2").min(0.0).doc("water damping on r of the nominal model (before the mismatch factor)"),
-        DaU = VarDef::real("d_a_u", dynamics::VEHICLE.damping_air[0]).parameter().unit("N.s2/m2").min(0.0).doc("air damping on u of the nominal model (before the mismatch factor)"),
-        DaV = VarDef::real("d_a_v", dynamics::VEHICLE.damping_air[1]).parameter().unit("N.s2/m2").min(0.0).doc("air damping on v of the nominal model (before the mismatch factor)"),
-        DaW = VarDef::real("d_a_w", dynamics::VEHICLE.damping_air[2]).parameter().unit("N.s2/m2").min(0.0).doc("air damping on w of the nominal model (before the mismatch factor)"),
-        DaP = VarDef::real("d_a_p", dynamics::VEHICLE.damping_air[3]).parameter().unit("N.m.s2").min(0.0).doc("air damping on p of the nominal model (before the mismatch factor)"),
-        DaQ = VarDef::real("d_a_q", dynamics::VEHICLE.damping_air[4]).parameter().unit("N.m.s2").min(0.0).doc("air damping on q of the nominal model (before the mismatch factor)"),
-        DaR = VarDef::real("d_a_r", dynamics::VEHICLE.damping_air[5]).parameter().unit("N.m.s2").min(0.0).doc("air damping on r of the nominal model (before the mismatch factor)"),
-        ZB0 = VarDef::real("z_b0", dynamics::VEHICLE.z_b0).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height of the nominal model"),
-        Kappa = VarDef::real("kappa", dynamics::VEHICLE.kappa).parameter().unit("1").min(1e-06).doc("switching sharpness of the nominal model"),
-        RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density of the nominal model"),
-        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1.0).max(30.0).doc("gravity of the nominal model"),
-        MismatchAddedMass = VarDef::real("mismatch_added_mass", 1.2).parameter().unit("1").min(0.0).max(100.0).doc("factor on the added masses when model_mismatch is true [RECON]"),
-        MismatchDamping = VarDef::real("mismatch_damping", 0.8).parameter().unit("1").min(0.0).max(100.0).doc("factor on the damping when model_mismatch is true [RECON]"),
-        MismatchVolume = VarDef::real("mismatch_volume", 0.98).parameter().unit("1").min(0.0).max(100.0).doc("factor on the volume when model_mismatch is true [RECON]"),
+        params(control::GAINS),
+        params(control::SHAPER),
+        params(control::ATTITUDE_FILTER),
+        params(dynamics::VEHICLE_BODY, "(of the nominal model)"),
+        params(dynamics::MEDIUM, "(of the nominal model)"),
+        params(control::MISMATCH),
         RefVX = VarDef::real("vx_ref", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("feed-forward velocity of the external reference, inertial x (trajectory = 0; 0 for a fixed point)"),
         RefVY = VarDef::real("vy_ref", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("feed-forward velocity of the external reference, inertial y (trajectory = 0)"),
         RefVZ = VarDef::real("vz_ref", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("feed-forward velocity of the external reference, inertial z (trajectory = 0)"),
@@ -172,26 +101,6 @@ fmi2::variable_table! {
         RefAY = VarDef::real("ay_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial y (trajectory = 0)"),
         RefAZ = VarDef::real("az_ref", 0.0).input().unit("m/s2").min(-1000.0).max(1000.0).doc("feed-forward acceleration of the external reference, inertial z (trajectory = 0)"),
         ForceLimited = VarDef::boolean("force_limited", false).output().doc("true when the virtual force was limited (vertical floor uz_min or total tilt tilt_max) or the thrust clamped; the adaptive gains hold still then (they leak instead while the attitude lags by more than rho_leak_lag)"),
-        UzMin = VarDef::real("uz_min", 0.2).parameter().unit("N").min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg [RECON, spec 10 revised]"),
-        RefShaping = VarDef::boolean("ref_shaping", true).parameter().doc("shape the external reference (trajectory = 0): start at the vehicle, approach far points and steps at a bounded speed and acceleration, pass a consistent feed-forward reference through unchanged [RECON, not in the paper]"),
-        RefBandwidth = VarDef::real("ref_bandwidth", 0.6).parameter().unit("1/s").min(0.01).max(10.0).doc("bandwidth of the reference shaper's position correction [RECON]"),
-        RefSpeedMaxWater = VarDef::real("ref_speed_max_water", 0.25).parameter().unit("m/s").min(0.001).max(20.0).doc("largest speed of the reference shaper's correction underwater [RECON]"),
-        RefSpeedMaxAir = VarDef::real("ref_speed_max_air", 1.0).parameter().unit("m/s").min(0.001).max(20.0).doc("largest speed of the reference shaper's correction in air [RECON]"),
-        RefAccelMaxWater = VarDef::real("ref_accel_max_water", 0.1).parameter().unit("m/s2").min(0.001).max(20.0).doc("largest acceleration of the reference shaper's correction underwater [RECON]"),
-        RefAccelMaxAir = VarDef::real("ref_accel_max_air", 1.0).parameter().unit("m/s2").min(0.001).max(20.0).doc("largest acceleration of the reference shaper's correction in air [RECON]"),
-        RefCapture = VarDef::real("ref_capture", 1.0).parameter().unit("m").min(0.0).max(1000.0).doc("a vehicle starting within this distance of the external reference starts the shaper on the reference (a guidance path is followed from its first sample), one farther away starts it at the vehicle [RECON]"),
-        AttFilter = VarDef::boolean("attitude_filter", true).parameter().doc("track a second-order filtered desired attitude with bounded rate and angular acceleration (its exact derivatives as feed-forward) instead of the spec's low-passed finite difference of q_d [RECON, deviation from spec 10]"),
-        AttKq = VarDef::real("att_k_q", 40.0).parameter().unit("1/s").min(0.01).max(200.0).doc("attitude filter gain on the attitude error [RECON]"),
-        AttKw = VarDef::real("att_k_w", 100.0).parameter().unit("1/s").min(0.01).max(400.0).doc("attitude filter gain on the rate error (keep att_k_w * step below 1) [RECON]"),
-        AttRateMaxWater = VarDef::real("att_rate_max_water", 3.0).parameter().unit("rad/s").min(0.01).max(50.0).doc("largest filtered desired rate underwater [RECON]"),
-        AttRateMaxAir = VarDef::real("att_rate_max_air", 4.0).parameter().unit("rad/s").min(0.01).max(50.0).doc("largest filtered desired rate in air [RECON]"),
-        AttAccelMaxWater = VarDef::real("att_accel_max_water", 20.0).parameter().unit("rad/s2").min(0.01).max(1000.0).doc("largest filtered desired angular acceleration underwater (x inertia = feed-forward torque) [RECON]"),
-        AttAccelMaxAir = VarDef::real("att_accel_max_air", 30.0).parameter().unit("rad/s2").min(0.01).max(1000.0).doc("largest filtered desired angular acceleration in air [RECON]"),
-        TiltMaxWater = VarDef::real("tilt_max_water", std::f64::consts::FRAC_PI_3).parameter().unit("rad").display("deg").min(1e-06).max(1.4).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion [RECON 60 deg]"),
-        KpWaterFactor = VarDef::real("kp_water_factor", 3.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn) [RECON]"),
-        KdWaterFactor = VarDef::real("kd_water_factor", 2.0).parameter().unit("1").min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion [RECON]"),
-        AttBraking = VarDef::boolean("att_braking", true).parameter().doc("attitude filter rate command by the square-root law, which brakes in time at att_accel_max and does not overshoot (false: att_k_q times the attitude error, linear, as before issue 11) [RECON]"),
-        RhoLeakLag = VarDef::real("rho_leak_lag", std::f64::consts::PI / 9.0).parameter().unit("rad").display("deg").min(0.0).max(4.0).doc("while the filtered desired thrust direction is more than this from the demanded one, rho_hat does not adapt but only leaks (the sigma term), also while the force is limited; pi or more: never; without attitude_filter: never [RECON 20 deg, issue 11]"),
     }
 }
 
@@ -199,10 +108,6 @@ use Var as V;
 
 fn r(v: &Values<Var>, x: Var) -> f64 {
     v.real(x)
-}
-
-fn r3(v: &Values<Var>, xs: [Var; 3]) -> [f64; 3] {
-    [r(v, xs[0]), r(v, xs[1]), r(v, xs[2])]
 }
 
 /// Gains, nominal model, algorithm and trajectory from the parameter values.
@@ -220,66 +125,17 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
             v.integer(V::TrajectoryP)
         )
     })?;
-    let gains = Gains {
-        lambda: r3(v, [V::LambdaX, V::LambdaY, V::LambdaZ]),
-        beta0: r3(v, [V::Beta0X, V::Beta0Y, V::Beta0Z]),
-        gamma: r(v, V::Gamma),
-        e0: r(v, V::E0),
-        k: r3(v, [V::KX, V::KY, V::KZ]),
-        eps_b: r(v, V::EpsB),
-        gamma_rho: r(v, V::GammaRho),
-        sigma: r(v, V::Sigma),
-        rho0: r(v, V::Rho0),
-        rho_leak_lag: r(v, V::RhoLeakLag),
-        eta_max: r(v, V::EtaMax),
-        a_e: r(v, V::AE),
-        a_edot: r(v, V::AEdot),
-        l1: r(v, V::L1),
-        l2: r(v, V::L2),
-        kp0: r3(v, [V::Kp0X, V::Kp0Y, V::Kp0Z]),
-        kd: r3(v, [V::KdX, V::KdY, V::KdZ]),
-        b_e: r(v, V::BE),
-        b_w: r(v, V::BW),
-        l1q: r(v, V::L1q),
-        l2q: r(v, V::L2q),
-        tau_f: r(v, V::TauF),
-        thrust_max: r(v, V::ThrustMax),
-        torque_max: r3(v, [V::TorqueMaxX, V::TorqueMaxY, V::TorqueMaxZ]),
-        tilt_max: r(v, V::TiltMax),
-        pid_kp: r3(v, [V::PidKpX, V::PidKpY, V::PidKpZ]),
-        pid_kd: r3(v, [V::PidKdX, V::PidKdY, V::PidKdZ]),
-        pid_ki: r3(v, [V::PidKiX, V::PidKiY, V::PidKiZ]),
-        uz_min: r(v, V::UzMin),
-        shaper: ShaperGains {
-            enabled: v.boolean(V::RefShaping),
-            bandwidth: r(v, V::RefBandwidth),
-            speed_max: [r(v, V::RefSpeedMaxWater), r(v, V::RefSpeedMaxAir)],
-            accel_max: [r(v, V::RefAccelMaxWater), r(v, V::RefAccelMaxAir)],
-            capture: r(v, V::RefCapture),
-        },
-        tilt_max_water: r(v, V::TiltMaxWater),
-        water_attitude_gain: [r(v, V::KpWaterFactor), r(v, V::KdWaterFactor)],
-        attitude_filter: AttitudeFilter {
-            enabled: v.boolean(V::AttFilter),
-            k_q: r(v, V::AttKq),
-            k_w: r(v, V::AttKw),
-            rate_max: [r(v, V::AttRateMaxWater), r(v, V::AttRateMaxAir)],
-            accel_max: [r(v, V::AttAccelMaxWater), r(v, V::AttAccelMaxAir)],
-            braking: v.boolean(V::AttBraking),
-        },
-    };
+    let mut gains = Gains::default();
+    v.apply(control::GAINS, &mut gains)?;
+    v.apply(control::SHAPER, &mut gains.shaper)?;
+    v.apply(control::ATTITUDE_FILTER, &mut gains.attitude_filter)?;
     control::validate(&gains).map_err(|e| e.to_string())?;
-    // The nominal vehicle from the spec's table with this FMU's vehicle variables (the names of
-    // dynamics::VEHICLE_PARAMS). Its `thrust_max` is the controller's own limit (a gain), not a
-    // property of the nominal model, which keeps the table's.
-    let truth = Vehicle::from_lookup(&dynamics::VEHICLE, |name| {
-        (name != "thrust_max").then(|| v.real_named(name)).flatten()
-    });
-    let env = Environment {
-        rho_water: r(v, V::RhoWater),
-        gravity: r(v, V::Gravity),
-        ..Environment::default()
-    };
+    // The nominal vehicle: the body of this FMU's rows with the vehicle's actuator limits (the
+    // controller's own limits are gains).
+    let mut truth = Vehicle::default();
+    v.apply(dynamics::VEHICLE_BODY, &mut truth)?;
+    let mut env = Environment::default();
+    v.apply(dynamics::MEDIUM, &mut env)?;
     let check = dynamics::Params {
         vehicle: truth.clone(),
         env: env.clone(),
@@ -289,11 +145,9 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
         .validate()
         .map_err(|e| format!("nominal model: {e}"))?;
     let mismatch = if v.boolean(V::ModelMismatch) {
-        Mismatch {
-            added_mass: r(v, V::MismatchAddedMass),
-            damping: r(v, V::MismatchDamping),
-            volume: r(v, V::MismatchVolume),
-        }
+        let mut m = Mismatch::NONE;
+        v.apply(control::MISMATCH, &mut m)?;
+        m
     } else {
         Mismatch::NONE
     };
@@ -505,14 +359,6 @@ mod tests {
     }
 
     #[test]
-    fn the_vehicle_variables_are_the_table_of_dynamics() {
-        let problems = dynamics::vehicle_table_problems(fmi2::declared_real::<Var>, |name| {
-            name.starts_with("torque_max")
-        });
-        assert!(problems.is_empty(), "{problems:?}");
-    }
-
-    #[test]
     fn the_contract_names_exist() {
         let names: Vec<&str> = <Var as fmi2::Variables>::ALL
             .iter()
@@ -552,5 +398,90 @@ mod tests {
         {
             assert!(names.contains(&n), "{n} is missing");
         }
+    }
+
+    /// Every parameter set to a value of its own (as fmi2SetReal and fmi2SetBoolean set them)
+    /// lands in its own field: the expectation is written out here from the variable names, apart
+    /// from the rows, so a row that reaches the wrong field fails it.
+    #[test]
+    fn every_parameter_lands_in_its_own_field() {
+        let mut v = fmi2::distinct_parameters::<Var>();
+        v.set_boolean(V::ModelMismatch, true);
+        let r = |n: &str| fmi2::real_named(&v, n);
+        let b = |n: &str| fmi2::boolean_named(&v, n);
+        let xyz = |p: &str| {
+            [
+                r(&format!("{p}_x")),
+                r(&format!("{p}_y")),
+                r(&format!("{p}_z")),
+            ]
+        };
+        let mut g = Gains::default();
+        (g.lambda, g.beta0, g.k) = (xyz("lambda"), xyz("beta0"), xyz("k"));
+        (g.gamma, g.e0, g.eps_b, g.gamma_rho) = (r("gamma"), r("e0"), r("eps_b"), r("gamma_rho"));
+        (g.sigma, g.rho0, g.rho_leak_lag, g.eta_max) =
+            (r("sigma"), r("rho0"), r("rho_leak_lag"), r("eta_max"));
+        (g.a_e, g.a_edot, g.l1, g.l2) = (r("a_e"), r("a_edot"), r("L1"), r("L2"));
+        (g.kp0, g.kd) = (xyz("Kp0"), xyz("Kd"));
+        (g.b_e, g.b_w, g.l1q, g.l2q, g.tau_f) =
+            (r("b_e"), r("b_w"), r("L1q"), r("L2q"), r("tau_f"));
+        (g.thrust_max, g.torque_max) = (r("thrust_max"), xyz("torque_max"));
+        (g.tilt_max, g.tilt_max_water, g.uz_min) =
+            (r("tilt_max"), r("tilt_max_water"), r("uz_min"));
+        g.water_attitude_gain = [r("kp_water_factor"), r("kd_water_factor")];
+        (g.pid_kp, g.pid_kd, g.pid_ki) = (xyz("pid_kp"), xyz("pid_kd"), xyz("pid_ki"));
+        let sh = &mut g.shaper;
+        (sh.enabled, sh.bandwidth, sh.capture) =
+            (b("ref_shaping"), r("ref_bandwidth"), r("ref_capture"));
+        sh.speed_max = [r("ref_speed_max_water"), r("ref_speed_max_air")];
+        sh.accel_max = [r("ref_accel_max_water"), r("ref_accel_max_air")];
+        let f = &mut g.attitude_filter;
+        (f.enabled, f.k_q, f.k_w, f.braking) = (
+            b("attitude_filter"),
+            r("att_k_q"),
+            r("att_k_w"),
+            b("att_braking"),
+        );
+        f.rate_max = [r("att_rate_max_water"), r("att_rate_max_air")];
+        f.accel_max = [r("att_accel_max_water"), r("att_accel_max_air")];
+        let mut truth = Vehicle::default();
+        (truth.mass, truth.height, truth.radius, truth.volume) =
+            (r("mass"), r("height"), r("radius"), r("volume"));
+        truth.inertia = [r("Ix"), r("Iy"), r("Iz")];
+        truth.added_mass = [
+            r("X_udot"),
+            r("Y_vdot"),
+            r("Z_wdot"),
+            r("K_pdot"),
+            r("M_qdot"),
+            r("N_rdot"),
+        ];
+        truth.damping_water = [
+            r("d_w_u"),
+            r("d_w_v"),
+            r("d_w_w"),
+            r("d_w_p"),
+            r("d_w_q"),
+            r("d_w_r"),
+        ];
+        truth.damping_air = [
+            r("d_a_u"),
+            r("d_a_v"),
+            r("d_a_w"),
+            r("d_a_p"),
+            r("d_a_q"),
+            r("d_a_r"),
+        ];
+        (truth.z_b0, truth.kappa) = (r("z_b0"), r("kappa"));
+        let mut env = Environment::default();
+        (env.rho_water, env.gravity) = (r("rho_water"), r("g"));
+        let mismatch = Mismatch {
+            added_mass: r("mismatch_added_mass"),
+            damping: r("mismatch_damping"),
+            volume: r("mismatch_volume"),
+        };
+        let (ctl, _) = configure(&v).unwrap();
+        assert_eq!(ctl.gains, g);
+        assert_eq!(ctl.nominal, Nominal::of(&truth, &env, mismatch));
     }
 }

@@ -5,14 +5,15 @@
 //! whole RK4 sub-steps of at most `max_step` with the inputs held; the physics, frames and equations
 //! are documented in the `dynamics` crate and in the FMU's `documentation/index.html`.
 
-use dynamics::{Environment, External, Input, Params, State, Switches, SwitchingForm, Vehicle};
+use dynamics::{External, Input, Params, State, SwitchingForm};
 use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 fmi2::variable_table! {
-    /// HauvPlant's variables; the discriminant is the value reference.
-    pub enum Var {
+    /// HauvPlant's variables, in value-reference order: the contract's inputs and outputs, the
+    /// initial state, and the parameter rows of `dynamics`.
+    pub struct Var {
         Thrust = VarDef::real("thrust", 0.0).input().unit("N").doc("total rotor thrust along body +z (clamped to [0, thrust_max])"),
         TorqueX = VarDef::real("torque_x", 0.0).input().unit("N.m").doc("control torque about body x (clamped to +-torque_max_xy)"),
         TorqueY = VarDef::real("torque_y", 0.0).input().unit("N.m").doc("control torque about body y (clamped to +-torque_max_xy)"),
@@ -56,104 +57,17 @@ fmi2::variable_table! {
         Roll0 = VarDef::real("roll0", dynamics::INITIAL_EULER[0]).parameter().unit("rad").display("deg").doc("initial roll angle [RECON 5 deg]"),
         Pitch0 = VarDef::real("pitch0", dynamics::INITIAL_EULER[1]).parameter().unit("rad").display("deg").doc("initial pitch angle [RECON 5 deg]"),
         Yaw0 = VarDef::real("yaw0", dynamics::INITIAL_EULER[2]).parameter().unit("rad").display("deg").doc("initial yaw angle [RECON 10 deg]"),
-        EnableWind = VarDef::boolean("enable_wind", true).parameter().doc("apply sea wind on the dry part"),
-        EnableCurrent = VarDef::boolean("enable_current", true).parameter().doc("apply the ocean current on the wetted part"),
-        EnableWaves = VarDef::boolean("enable_waves", true).parameter().doc("apply Airy waves (Morison loads) on the wetted part"),
-        EnableUncertainty = VarDef::boolean("enable_uncertainty", true).parameter().doc("apply the lumped uncertainty Delta(t)"),
-        Seed = VarDef::integer("seed", 42).parameter().min(0.0).doc("seed of the lumped-uncertainty random function"),
-        Mass = VarDef::real("mass", dynamics::VEHICLE.mass).parameter().unit("kg").min(0.01).max(10000.0).doc("dry mass m [RECON]"),
+        params(dynamics::SWITCHES),
+        Seed = VarDef::integer("seed", dynamics::DEFAULT_SEED).parameter().min(0.0).doc("seed of the lumped-uncertainty random function"),
         MaxStep = VarDef::real("max_step", 0.001).parameter().unit("s").min(1e-09).max(1.0).doc("largest internal RK4 step; a communication step may take at most 1,000,000 sub-steps (about 0.6 s of computing), a longer one is refused"),
-        Height = VarDef::real("height", dynamics::VEHICLE.height).parameter().unit("m").min(0.01).max(100.0).doc("body height H (switching length) [RECON]"),
-        Radius = VarDef::real("radius", dynamics::VEHICLE.radius).parameter().unit("m").min(0.001).max(10.0).doc("hull radius R [RECON]"),
-        Volume = VarDef::real("volume", dynamics::VEHICLE.volume).parameter().unit("m3").min(0.0).doc("watertight-chamber volume V [RECON]"),
-        IX = VarDef::real("Ix", dynamics::VEHICLE.inertia[0]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body x [RECON]"),
-        IY = VarDef::real("Iy", dynamics::VEHICLE.inertia[1]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body y [RECON]"),
-        IZ = VarDef::real("Iz", dynamics::VEHICLE.inertia[2]).parameter().unit("kg.m2").min(1e-09).doc("moment of inertia about body z [RECON]"),
-        AmXudot = VarDef::real("X_udot", dynamics::VEHICLE.added_mass[0]).parameter().unit("kg").min(0.0).doc("added mass/inertia X_udot (positive) [RECON]"),
-        AmYvdot = VarDef::real("Y_vdot", dynamics::VEHICLE.added_mass[1]).parameter().unit("kg").min(0.0).doc("added mass/inertia Y_vdot (positive) [RECON]"),
-        AmZwdot = VarDef::real("Z_wdot", dynamics::VEHICLE.added_mass[2]).parameter().unit("kg").min(0.0).doc("added mass/inertia Z_wdot (positive) [RECON]"),
-        AmKpdot = VarDef::real("K_pdot", dynamics::VEHICLE.added_mass[3]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia K_pdot (positive) [RECON]"),
-        AmMqdot = VarDef::real("M_qdot", dynamics::VEHICLE.added_mass[4]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia M_qdot (positive) [RECON]"),
-        AmNrdot = VarDef::real("N_rdot", dynamics::VEHICLE.added_mass[5]).parameter().unit("kg.m2").min(0.0).doc("added mass/inertia N_rdot (positive) [RECON]"),
-        DwU = VarDef::real("d_w_u", dynamics::VEHICLE.damping_water[0]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on u [RECON]"),
-        DwV = VarDef::real("d_w_v", dynamics::VEHICLE.damping_water[1]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on v [RECON]"),
-        DwW = VarDef::real("d_w_w", dynamics::VEHICLE.damping_water[2]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic water damping on w [RECON]"),
-        DwP = VarDef::real("d_w_p", dynamics::VEHICLE.damping_water[3]).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on p [RECON]"),
-        DwQ = VarDef::real("d_w_q", dynamics::VEHICLE.damping_water[4]).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on q [RECON]"),
-        DwR = VarDef::real("d_w_r", dynamics::VEHICLE.damping_water[5]).parameter().unit("N.m.s2").min(0.0).doc("quadratic water damping on r [RECON]"),
-        DaU = VarDef::real("d_a_u", dynamics::VEHICLE.damping_air[0]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on u [RECON]"),
-        DaV = VarDef::real("d_a_v", dynamics::VEHICLE.damping_air[1]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on v [RECON]"),
-        DaW = VarDef::real("d_a_w", dynamics::VEHICLE.damping_air[2]).parameter().unit("N.s2/m2").min(0.0).doc("quadratic air damping on w [RECON]"),
-        DaP = VarDef::real("d_a_p", dynamics::VEHICLE.damping_air[3]).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on p [RECON]"),
-        DaQ = VarDef::real("d_a_q", dynamics::VEHICLE.damping_air[4]).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on q [RECON]"),
-        DaR = VarDef::real("d_a_r", dynamics::VEHICLE.damping_air[5]).parameter().unit("N.m.s2").min(0.0).doc("quadratic air damping on r [RECON]"),
-        ZB0 = VarDef::real("z_b0", dynamics::VEHICLE.z_b0).parameter().unit("m").min(-10.0).max(10.0).doc("buoyancy-centre height above the CG when fully submerged [RECON]"),
-        Kappa = VarDef::real("kappa", dynamics::VEHICLE.kappa).parameter().unit("1").min(1e-06).doc("sharpness of the tanh switching function [RECON]"),
         SwitchingForm = VarDef::integer("switching_form", 1).parameter().min(1.0).max(3.0).doc("switching function: 1 tanh (paper), 2 step, 3 linear"),
-        ThrustMax = VarDef::real("thrust_max", dynamics::VEHICLE.thrust_max).parameter().unit("N").min(0.0).doc("largest rotor thrust [RECON]"),
-        TorqueMaxXy = VarDef::real("torque_max_xy", dynamics::VEHICLE.torque_max_xy).parameter().unit("N.m").min(0.0).doc("largest |torque_x|, |torque_y| [RECON]"),
-        TorqueMaxZ = VarDef::real("torque_max_z", dynamics::VEHICLE.torque_max_z).parameter().unit("N.m").min(0.0).doc("largest |torque_z| [RECON]"),
-        RhoWater = VarDef::real("rho_water", 1025.0).parameter().unit("kg/m3").min(1e-06).doc("water density"),
-        RhoAir = VarDef::real("rho_air", 1.225).parameter().unit("kg/m3").min(1e-09).doc("air density"),
-        Gravity = VarDef::real("g", 9.81).parameter().unit("m/s2").min(1.0).max(30.0).doc("gravitational acceleration"),
-        WindMeanX = VarDef::real("wind_mean_x", 4.0).parameter().unit("m/s").doc("mean wind along inertial x [RECON]"),
-        WindMeanY = VarDef::real("wind_mean_y", 3.0).parameter().unit("m/s").doc("mean wind along inertial y [RECON]"),
-        WindMeanZ = VarDef::real("wind_mean_z", 0.0).parameter().unit("m/s").doc("mean wind along inertial z [RECON]"),
-        GustAmp1 = VarDef::real("gust_amplitude_1", 0.8).parameter().unit("m/s").min(0.0).doc("gust component 1 amplitude [RECON]"),
-        GustOmega1 = VarDef::real("gust_omega_1", 0.3).parameter().unit("rad/s").doc("gust component 1 frequency [RECON]"),
-        GustPhaseX1 = VarDef::real("gust_phase_x_1", 0.0).parameter().unit("rad").doc("gust component 1 phase along x [RECON]"),
-        GustPhaseY1 = VarDef::real("gust_phase_y_1", 0.5).parameter().unit("rad").doc("gust component 1 phase along y [RECON]"),
-        GustAmp2 = VarDef::real("gust_amplitude_2", 0.5).parameter().unit("m/s").min(0.0).doc("gust component 2 amplitude [RECON]"),
-        GustOmega2 = VarDef::real("gust_omega_2", 0.9).parameter().unit("rad/s").doc("gust component 2 frequency [RECON]"),
-        GustPhaseX2 = VarDef::real("gust_phase_x_2", 1.1).parameter().unit("rad").doc("gust component 2 phase along x [RECON]"),
-        GustPhaseY2 = VarDef::real("gust_phase_y_2", 1.7).parameter().unit("rad").doc("gust component 2 phase along y [RECON]"),
-        GustAmp3 = VarDef::real("gust_amplitude_3", 0.3).parameter().unit("m/s").min(0.0).doc("gust component 3 amplitude [RECON]"),
-        GustOmega3 = VarDef::real("gust_omega_3", 2.1).parameter().unit("rad/s").doc("gust component 3 frequency [RECON]"),
-        GustPhaseX3 = VarDef::real("gust_phase_x_3", 2.3).parameter().unit("rad").doc("gust component 3 phase along x [RECON]"),
-        GustPhaseY3 = VarDef::real("gust_phase_y_3", 2.9).parameter().unit("rad").doc("gust component 3 phase along y [RECON]"),
-        KWindX = VarDef::real("K_wind_x", 0.0294).parameter().unit("N.s2/m2").min(0.0).doc("wind damping coefficient along body x [RECON]"),
-        KWindY = VarDef::real("K_wind_y", 0.0294).parameter().unit("N.s2/m2").min(0.0).doc("wind damping coefficient along body y [RECON]"),
-        KWindZ = VarDef::real("K_wind_z", 0.0025).parameter().unit("N.s2/m2").min(0.0).doc("wind damping coefficient along body z [RECON]"),
-        CurrentX = VarDef::real("current_mean_x", 0.3).parameter().unit("m/s").min(-100.0).max(100.0).doc("built-in ocean current along inertial x [RECON] (named current_x before the external input of that name)"),
-        CurrentY = VarDef::real("current_mean_y", 0.2).parameter().unit("m/s").min(-100.0).max(100.0).doc("built-in ocean current along inertial y [RECON]"),
-        CurrentZ = VarDef::real("current_mean_z", 0.0).parameter().unit("m/s").min(-100.0).max(100.0).doc("built-in ocean current along inertial z [RECON]"),
-        KCurrentX = VarDef::real("K_current_x", 10.0).parameter().unit("N.s2/m2").min(0.0).doc("current load coefficient along body x [RECON]"),
-        KCurrentY = VarDef::real("K_current_y", 10.0).parameter().unit("N.s2/m2").min(0.0).doc("current load coefficient along body y [RECON]"),
-        KCurrentZ = VarDef::real("K_current_z", 1.0).parameter().unit("N.s2/m2").min(0.0).doc("current load coefficient along body z [RECON]"),
-        WaveXAmp1 = VarDef::real("wave_x_amplitude_1", 0.15).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 1 travelling along x [RECON]"),
-        WaveXOmega1 = VarDef::real("wave_x_omega_1", 1.5).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 1 along x (k = omega^2/g) [RECON]"),
-        WaveXPhase1 = VarDef::real("wave_x_phase_1", 0.0).parameter().unit("rad").doc("phase of wave component 1 along x [RECON]"),
-        WaveXAmp2 = VarDef::real("wave_x_amplitude_2", 0.0).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 2 travelling along x [RECON]"),
-        WaveXOmega2 = VarDef::real("wave_x_omega_2", 2.0).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 2 along x (k = omega^2/g) [RECON]"),
-        WaveXPhase2 = VarDef::real("wave_x_phase_2", 0.0).parameter().unit("rad").doc("phase of wave component 2 along x [RECON]"),
-        WaveYAmp1 = VarDef::real("wave_y_amplitude_1", 0.1).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 1 travelling along y [RECON]"),
-        WaveYOmega1 = VarDef::real("wave_y_omega_1", 1.8).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 1 along y (k = omega^2/g) [RECON]"),
-        WaveYPhase1 = VarDef::real("wave_y_phase_1", std::f64::consts::FRAC_PI_4).parameter().unit("rad").doc("phase of wave component 1 along y [RECON]"),
-        WaveYAmp2 = VarDef::real("wave_y_amplitude_2", 0.0).parameter().unit("m").min(0.0).max(100.0).doc("amplitude of wave component 2 travelling along y [RECON]"),
-        WaveYOmega2 = VarDef::real("wave_y_omega_2", 2.2).parameter().unit("rad/s").min(1e-06).max(100.0).doc("frequency of wave component 2 along y (k = omega^2/g) [RECON]"),
-        WaveYPhase2 = VarDef::real("wave_y_phase_2", 0.0).parameter().unit("rad").doc("phase of wave component 2 along y [RECON]"),
-        CM = VarDef::real("C_M", 2.0).parameter().unit("1").min(0.0).doc("Morison inertia coefficient, horizontal [RECON]"),
-        CD = VarDef::real("C_D", 1.0).parameter().unit("1").min(0.0).doc("Morison drag coefficient, horizontal [RECON]"),
-        CMz = VarDef::real("C_Mz", 0.2).parameter().unit("1").min(0.0).doc("reduced Morison inertia coefficient, vertical [RECON]"),
-        CDz = VarDef::real("C_Dz", 0.2).parameter().unit("1").min(0.0).doc("reduced Morison drag coefficient, vertical [RECON]"),
-        UncAmp1 = VarDef::real("uncertainty_amplitude_1", 0.3).parameter().unit("N").min(0.0).doc("lumped uncertainty sine amplitude, body force x [RECON]"),
-        UncOmega1 = VarDef::real("uncertainty_omega_1", 0.5).parameter().unit("rad/s").doc("lumped uncertainty sine frequency, body force x [RECON]"),
-        UncNoise1 = VarDef::real("uncertainty_noise_1", 0.1).parameter().unit("N").min(0.0).doc("lumped uncertainty noise amplitude, body force x [RECON]"),
-        UncAmp2 = VarDef::real("uncertainty_amplitude_2", 0.3).parameter().unit("N").min(0.0).doc("lumped uncertainty sine amplitude, body force y [RECON]"),
-        UncOmega2 = VarDef::real("uncertainty_omega_2", 0.4).parameter().unit("rad/s").doc("lumped uncertainty sine frequency, body force y [RECON]"),
-        UncNoise2 = VarDef::real("uncertainty_noise_2", 0.1).parameter().unit("N").min(0.0).doc("lumped uncertainty noise amplitude, body force y [RECON]"),
-        UncAmp3 = VarDef::real("uncertainty_amplitude_3", 0.3).parameter().unit("N").min(0.0).doc("lumped uncertainty sine amplitude, body force z [RECON]"),
-        UncOmega3 = VarDef::real("uncertainty_omega_3", 0.6).parameter().unit("rad/s").doc("lumped uncertainty sine frequency, body force z [RECON]"),
-        UncNoise3 = VarDef::real("uncertainty_noise_3", 0.1).parameter().unit("N").min(0.0).doc("lumped uncertainty noise amplitude, body force z [RECON]"),
-        UncAmp4 = VarDef::real("uncertainty_amplitude_4", 0.02).parameter().unit("N.m").min(0.0).doc("lumped uncertainty sine amplitude, body torque x [RECON]"),
-        UncOmega4 = VarDef::real("uncertainty_omega_4", 0.8).parameter().unit("rad/s").doc("lumped uncertainty sine frequency, body torque x [RECON]"),
-        UncNoise4 = VarDef::real("uncertainty_noise_4", 0.005).parameter().unit("N.m").min(0.0).doc("lumped uncertainty noise amplitude, body torque x [RECON]"),
-        UncAmp5 = VarDef::real("uncertainty_amplitude_5", 0.02).parameter().unit("N.m").min(0.0).doc("lumped uncertainty sine amplitude, body torque y [RECON]"),
-        UncOmega5 = VarDef::real("uncertainty_omega_5", 0.7).parameter().unit("rad/s").doc("lumped uncertainty sine frequency, body torque y [RECON]"),
-        UncNoise5 = VarDef::real("uncertainty_noise_5", 0.005).parameter().unit("N.m").min(0.0).doc("lumped uncertainty noise amplitude, body torque y [RECON]"),
-        UncAmp6 = VarDef::real("uncertainty_amplitude_6", 0.005).parameter().unit("N.m").min(0.0).doc("lumped uncertainty sine amplitude, body torque z [RECON]"),
-        UncOmega6 = VarDef::real("uncertainty_omega_6", 0.5).parameter().unit("rad/s").doc("lumped uncertainty sine frequency, body torque z [RECON]"),
-        UncNoise6 = VarDef::real("uncertainty_noise_6", 0.001).parameter().unit("N.m").min(0.0).doc("lumped uncertainty noise amplitude, body torque z [RECON]"),
+        params(dynamics::VEHICLE_BODY),
+        params(dynamics::VEHICLE_LIMITS),
+        params(dynamics::MEDIUM),
+        params(dynamics::GUSTS),
+        params(dynamics::WAVES),
+        params(dynamics::MORISON),
+        params(dynamics::BUILT_IN_LOADS),
         WindXIn = VarDef::real("wind_x", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("external wind velocity at the vehicle along inertial x, added to the built-in wind (enable_wind); turned into a load on the dry part with K_wind and 1 - submersion"),
         WindYIn = VarDef::real("wind_y", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("external wind velocity at the vehicle along inertial y, added to the built-in wind (enable_wind); turned into a load on the dry part with K_wind and 1 - submersion"),
         WindZIn = VarDef::real("wind_z", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("external wind velocity at the vehicle along inertial z, added to the built-in wind (enable_wind); turned into a load on the dry part with K_wind and 1 - submersion"),
@@ -166,22 +80,17 @@ fmi2::variable_table! {
         TauExtXIn = VarDef::real("tau_ext_x", 0.0).input().unit("N.m").min(-1e6).max(1e6).doc("external torque about the centre of gravity, body x; added"),
         TauExtYIn = VarDef::real("tau_ext_y", 0.0).input().unit("N.m").min(-1e6).max(1e6).doc("external torque about the centre of gravity, body y; added"),
         TauExtZIn = VarDef::real("tau_ext_z", 0.0).input().unit("N.m").min(-1e6).max(1e6).doc("external torque about the centre of gravity, body z; added"),
-        NoiseRate = VarDef::real("noise_rate", 10.0).parameter().unit("Hz").min(1e-06).doc("rate of the uncertainty noise draws (linearly interpolated) [RECON]"),
     }
 }
 
 use Var as V;
 
-fn b(v: &Values<Var>, x: Var) -> bool {
-    v.boolean(x)
-}
-
 fn r(v: &Values<Var>, x: Var) -> f64 {
     v.real(x)
 }
 
-/// The plant parameters from the FMU's parameter values.
-pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
+/// The plant parameters from the FMU's values: the rows of `dynamics` and the plant's own codes.
+pub fn plant_params(v: &Values<Var>) -> Result<Params, String> {
     let switching = match v.integer(V::SwitchingForm) {
         1 => SwitchingForm::Tanh,
         2 => SwitchingForm::Step,
@@ -193,55 +102,18 @@ pub fn params_from(v: &Values<Var>) -> Result<Params, String> {
         }
     };
     let seed = v.integer(V::Seed);
-    if seed < 0 {
+    let Ok(seed) = u64::try_from(seed) else {
         return Err(format!("seed = {seed} must be non-negative"));
-    }
-    let prm = Params {
-        vehicle: Vehicle {
-            switching,
-            ..Vehicle::from_lookup(&dynamics::VEHICLE, |name| v.real_named(name))
-        },
-        env: Environment {
-            rho_air: r(v, V::RhoAir),
-            wind_mean: [r(v, V::WindMeanX), r(v, V::WindMeanY), r(v, V::WindMeanZ)],
-            k_wind: [r(v, V::KWindX), r(v, V::KWindY), r(v, V::KWindZ)],
-            current: [r(v, V::CurrentX), r(v, V::CurrentY), r(v, V::CurrentZ)],
-            k_current: [r(v, V::KCurrentX), r(v, V::KCurrentY), r(v, V::KCurrentZ)],
-            uncertainty_amplitude: [
-                r(v, V::UncAmp1),
-                r(v, V::UncAmp2),
-                r(v, V::UncAmp3),
-                r(v, V::UncAmp4),
-                r(v, V::UncAmp5),
-                r(v, V::UncAmp6),
-            ],
-            uncertainty_omega: [
-                r(v, V::UncOmega1),
-                r(v, V::UncOmega2),
-                r(v, V::UncOmega3),
-                r(v, V::UncOmega4),
-                r(v, V::UncOmega5),
-                r(v, V::UncOmega6),
-            ],
-            uncertainty_noise: [
-                r(v, V::UncNoise1),
-                r(v, V::UncNoise2),
-                r(v, V::UncNoise3),
-                r(v, V::UncNoise4),
-                r(v, V::UncNoise5),
-                r(v, V::UncNoise6),
-            ],
-            noise_rate: r(v, V::NoiseRate),
-            seed: seed as u64,
-            ..Environment::sea_from_lookup(&Environment::default(), |name| v.real_named(name))
-        },
-        switches: Switches {
-            wind: b(v, V::EnableWind),
-            current: b(v, V::EnableCurrent),
-            waves: b(v, V::EnableWaves),
-            uncertainty: b(v, V::EnableUncertainty),
-        },
     };
+    let mut prm = Params::default();
+    prm.vehicle.switching = switching;
+    prm.env.seed = seed;
+    v.apply(dynamics::VEHICLE_BODY, &mut prm.vehicle)?;
+    v.apply(dynamics::VEHICLE_LIMITS, &mut prm.vehicle)?;
+    for rows in dynamics::ENVIRONMENT_ROWS {
+        v.apply(rows, &mut prm.env)?;
+    }
+    v.apply(dynamics::SWITCHES, &mut prm.switches)?;
     prm.validate().map_err(|e| e.to_string())?;
     Ok(prm)
 }
@@ -381,7 +253,7 @@ impl Model for HauvPlant {
     }
 
     fn initialize(&mut self, v: &mut Values<Var>, t0: f64, _log: &Logger) -> Result<(), String> {
-        self.params = params_from(v)?;
+        self.params = plant_params(v)?;
         self.max_step = r(v, V::MaxStep);
         if !(self.max_step.is_finite() && self.max_step > 0.0) {
             return Err(format!("max_step = {} must be positive", self.max_step));
@@ -479,16 +351,10 @@ mod tests {
             fmi2::check_table::<Var>()
         );
         let v = Values::<Var>::from_start();
-        let p = params_from(&v).unwrap();
+        let p = plant_params(&v).unwrap();
         assert_eq!(p, Params::default());
         let md = fmi2::model_description::<HauvPlant>(None).unwrap();
         assert!(md.validate().is_empty(), "{:?}", md.validate());
-    }
-
-    #[test]
-    fn the_vehicle_variables_are_the_table_of_dynamics() {
-        let problems = dynamics::vehicle_table_problems(fmi2::declared_real::<Var>, |_| false);
-        assert!(problems.is_empty(), "{problems:?}");
     }
 
     #[test]
@@ -531,5 +397,88 @@ mod tests {
         {
             assert!(names.contains(&n), "{n} is missing");
         }
+    }
+
+    /// Every parameter set to a value of its own (as fmi2SetReal and fmi2SetBoolean set them)
+    /// lands in its own field: the expectation is written out here from the variable names, apart
+    /// from the rows, so a row that reaches the wrong field (K_wind_x and K_wind_y swapped, say)
+    /// fails it.
+    #[test]
+    fn every_parameter_lands_in_its_own_field() {
+        let v = fmi2::distinct_parameters::<Var>();
+        let r = |n: &str| fmi2::real_named(&v, n);
+        let b = |n: &str| fmi2::boolean_named(&v, n);
+        let mut want = Params::default();
+        let w = &mut want.vehicle;
+        (w.mass, w.height, w.radius, w.volume) = (r("mass"), r("height"), r("radius"), r("volume"));
+        w.inertia = [r("Ix"), r("Iy"), r("Iz")];
+        w.added_mass = [
+            r("X_udot"),
+            r("Y_vdot"),
+            r("Z_wdot"),
+            r("K_pdot"),
+            r("M_qdot"),
+            r("N_rdot"),
+        ];
+        w.damping_water = [
+            r("d_w_u"),
+            r("d_w_v"),
+            r("d_w_w"),
+            r("d_w_p"),
+            r("d_w_q"),
+            r("d_w_r"),
+        ];
+        w.damping_air = [
+            r("d_a_u"),
+            r("d_a_v"),
+            r("d_a_w"),
+            r("d_a_p"),
+            r("d_a_q"),
+            r("d_a_r"),
+        ];
+        (w.z_b0, w.kappa) = (r("z_b0"), r("kappa"));
+        (w.thrust_max, w.torque_max_xy, w.torque_max_z) =
+            (r("thrust_max"), r("torque_max_xy"), r("torque_max_z"));
+        let e = &mut want.env;
+        (e.rho_water, e.rho_air, e.gravity) = (r("rho_water"), r("rho_air"), r("g"));
+        e.wind_mean = [r("wind_mean_x"), r("wind_mean_y"), r("wind_mean_z")];
+        for j in 0..3 {
+            let n = j + 1;
+            e.gust_amplitude[j] = r(&format!("gust_amplitude_{n}"));
+            e.gust_omega[j] = r(&format!("gust_omega_{n}"));
+            e.gust_phase_x[j] = r(&format!("gust_phase_x_{n}"));
+            e.gust_phase_y[j] = r(&format!("gust_phase_y_{n}"));
+        }
+        e.k_wind = [r("K_wind_x"), r("K_wind_y"), r("K_wind_z")];
+        e.current = [
+            r("current_mean_x"),
+            r("current_mean_y"),
+            r("current_mean_z"),
+        ];
+        e.k_current = [r("K_current_x"), r("K_current_y"), r("K_current_z")];
+        for (axis, waves) in [("x", &mut e.waves_x), ("y", &mut e.waves_y)] {
+            for (j, c) in waves.iter_mut().enumerate() {
+                let n = j + 1;
+                c.amplitude = r(&format!("wave_{axis}_amplitude_{n}"));
+                c.omega = r(&format!("wave_{axis}_omega_{n}"));
+                c.phase = r(&format!("wave_{axis}_phase_{n}"));
+            }
+        }
+        (e.c_m, e.c_d, e.c_mz, e.c_dz) = (r("C_M"), r("C_D"), r("C_Mz"), r("C_Dz"));
+        for i in 0..6 {
+            let n = i + 1;
+            e.uncertainty_amplitude[i] = r(&format!("uncertainty_amplitude_{n}"));
+            e.uncertainty_omega[i] = r(&format!("uncertainty_omega_{n}"));
+            e.uncertainty_noise[i] = r(&format!("uncertainty_noise_{n}"));
+        }
+        e.noise_rate = r("noise_rate");
+        let s = &mut want.switches;
+        (s.wind, s.current, s.waves, s.uncertainty) = (
+            b("enable_wind"),
+            b("enable_current"),
+            b("enable_waves"),
+            b("enable_uncertainty"),
+        );
+        assert_eq!(plant_params(&v), Ok(want));
     }
 }

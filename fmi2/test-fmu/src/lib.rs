@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 fmi2::variable_table! {
     /// The Oscillator's variables; the discriminant is the value reference.
-    pub enum Var {
+    pub struct Var {
         Force = VarDef::real("force", 0.0).input().unit("N").doc("external force on the mass"),
         X = VarDef::real("x", 0.0).output().initial_from_parameters().unit("m").doc("position"),
         V = VarDef::real("v", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity"),
