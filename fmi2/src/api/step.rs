@@ -292,7 +292,129 @@ pub unsafe fn get_string_status<M: Model>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::registry::{lookup, register};
+    use super::super::{Instance, enter_initialization_mode, exit_initialization_mode};
+    use super::super::{free_instance, setup_experiment};
     use super::*;
+    use crate::Logger;
+    use crate::description::tests::Probe;
+    use std::sync::Mutex;
+
+    /// What the instances of these tests logged through the fmi-sys C shim: (instance, message).
+    static LOGGED: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
+
+    struct Capture;
+    impl log::Log for Capture {
+        fn enabled(&self, _: &log::Metadata) -> bool {
+            true
+        }
+        fn log(&self, r: &log::Record) {
+            if let Ok(mut l) = LOGGED.lock() {
+                l.push((r.target().to_owned(), r.args().to_string()));
+            }
+        }
+        fn flush(&self) {}
+    }
+
+    fn logged(instance: &str) -> Vec<String> {
+        LOGGED
+            .lock()
+            .map(|l| {
+                l.iter()
+                    .filter(|m| m.0 == instance)
+                    .map(|m| m.1.clone())
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// A Probe instance named `name` in the layer's registry, initialized through the layer's own
+    /// functions and stepping from `start`; it logs (errors only) to [`LOGGED`] through the
+    /// fmi-sys C shim. Made as fmi2Instantiate makes it but without calling it: that installs the
+    /// layer's panic hook, which prints nothing, and every failing test of this binary would then
+    /// fail without its message.
+    fn stepping(name: &str, start: f64) -> sys::fmi2Component {
+        static ONCE: std::sync::Once = std::sync::Once::new();
+        ONCE.call_once(|| {
+            let _ = log::set_logger(&Capture);
+            log::set_max_level(log::LevelFilter::Trace);
+        });
+        let callback: sys::fmi2CallbackLogger = Some(sys::logger::callback_logger_handler);
+        let log = Logger::new(callback, std::ptr::null_mut(), name, false);
+        let inst = Box::new(Instance::<Probe>::fresh(log, String::new(), None));
+        let c = register::<Probe>(Box::into_raw(inst) as usize) as sys::fmi2Component;
+        // SAFETY: a live instance, called from one thread.
+        unsafe {
+            assert_eq!(setup_experiment::<Probe>(c, 0, 0.0, start, 0, 0.0), OK);
+            assert_eq!(enter_initialization_mode::<Probe>(c), OK);
+            assert_eq!(exit_initialization_mode::<Probe>(c), OK);
+            c
+        }
+    }
+
+    const OK: sys::fmi2Status = sys::fmi2Status_fmi2OK;
+    const ERROR: sys::fmi2Status = sys::fmi2Status_fmi2Error;
+
+    /// The instance's time and state.
+    fn now(c: sys::fmi2Component) -> (f64, State) {
+        let p = lookup::<Probe>(c as usize).expect("live");
+        // SAFETY: a live instance, used by this test's thread only, between calls.
+        let inst = unsafe { &*p };
+        (inst.cur.time, inst.cur.state)
+    }
+
+    fn step(c: sys::fmi2Component, t: f64, h: f64) -> sys::fmi2Status {
+        // SAFETY: a live instance, called from one thread.
+        unsafe { do_step::<Probe>(c, t, h, 0) }
+    }
+
+    /// fmi2DoStep takes a step from the instance's own time (to within the tolerance of
+    /// `time_tolerance`: 1e-9 s here) and refuses with fmi2Error, a logged reason and the time
+    /// unchanged a step from any other point: ahead of it, behind it (the previous point again),
+    /// just outside the tolerance, and the default start 0 when the experiment starts at 1.
+    #[test]
+    fn do_step_takes_a_step_only_from_the_instances_own_time() {
+        let c = stepping("from-own-time", 0.0);
+        assert_eq!(step(c, 0.0, 0.1), OK);
+        assert_eq!(now(c), (0.1, State::StepComplete));
+        let within = 0.1 + 5e-10;
+        assert_eq!(step(c, within, 0.1), OK, "{:?}", logged("from-own-time"));
+        assert_eq!(now(c), (within + 0.1, State::StepComplete));
+        assert!(logged("from-own-time").is_empty());
+        // SAFETY: a live instance, freed once.
+        unsafe { free_instance::<Probe>(c) };
+
+        let refused = [
+            ("ahead", 0.0, &[][..], 0.5),
+            ("behind", 0.0, &[0.0, 0.1][..], 0.1),
+            ("outside-the-tolerance", 1.0, &[1.0][..], 1.1 + 3e-9),
+            ("not-the-start", 1.0, &[][..], 0.0),
+        ];
+        for (name, start, before, t) in refused {
+            let c = stepping(name, start);
+            for &b in before {
+                assert_eq!(step(c, b, 0.1), OK, "{name}: the step from {b}");
+            }
+            let (time, _) = now(c);
+            assert!((t - time).abs() > 2e-9, "{name}: {t} is not {time}");
+            assert_eq!(step(c, t, 0.1), ERROR, "{name}: a step from {t} at {time}");
+            assert_eq!(
+                now(c),
+                (time, State::Error),
+                "{name}: the time is unchanged"
+            );
+            let want = format!(
+                "fmi2DoStep: currentCommunicationPoint {t} does not match the FMU's time {time}"
+            );
+            let log = logged(name);
+            assert!(
+                log.len() == 1 && log[0].starts_with(&want),
+                "{name}: {log:?}, want {want:?}"
+            );
+            // SAFETY: a live instance, freed once.
+            unsafe { free_instance::<Probe>(c) };
+        }
+    }
 
     #[test]
     fn status_kinds_are_named_as_the_standard_names_them() {
