@@ -11,6 +11,8 @@
 //! rotors; quaternion scalar first, body → inertial; ZYX Euler angles. SI units throughout.
 #![forbid(unsafe_code)]
 
+#[doc(hidden)]
+pub mod by_name;
 pub mod environment;
 pub mod kinematics;
 pub mod ocean;

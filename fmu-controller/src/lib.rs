@@ -445,34 +445,7 @@ mod tests {
         f.rate_max = [r("att_rate_max_water"), r("att_rate_max_air")];
         f.accel_max = [r("att_accel_max_water"), r("att_accel_max_air")];
         let mut truth = Vehicle::default();
-        (truth.mass, truth.height, truth.radius, truth.volume) =
-            (r("mass"), r("height"), r("radius"), r("volume"));
-        truth.inertia = [r("Ix"), r("Iy"), r("Iz")];
-        truth.added_mass = [
-            r("X_udot"),
-            r("Y_vdot"),
-            r("Z_wdot"),
-            r("K_pdot"),
-            r("M_qdot"),
-            r("N_rdot"),
-        ];
-        truth.damping_water = [
-            r("d_w_u"),
-            r("d_w_v"),
-            r("d_w_w"),
-            r("d_w_p"),
-            r("d_w_q"),
-            r("d_w_r"),
-        ];
-        truth.damping_air = [
-            r("d_a_u"),
-            r("d_a_v"),
-            r("d_a_w"),
-            r("d_a_p"),
-            r("d_a_q"),
-            r("d_a_r"),
-        ];
-        (truth.z_b0, truth.kappa) = (r("z_b0"), r("kappa"));
+        dynamics::by_name::vehicle_body(&mut truth, r);
         let mut env = Environment::default();
         (env.rho_water, env.gravity) = (r("rho_water"), r("g"));
         let mismatch = Mismatch {

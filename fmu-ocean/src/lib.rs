@@ -292,24 +292,7 @@ mod tests {
         (want.current_speed, want.current_direction) = (r("current_speed"), r("current_direction"));
         (want.water_depth, want.current_exponent) = (r("water_depth"), r("current_exponent"));
         (want.hull_radius, want.hull_length) = (r("hull_radius"), r("hull_length"));
-        let e = &mut want.env;
-        (e.rho_water, e.gravity) = (r("rho_water"), r("g"));
-        for j in 0..3 {
-            let n = j + 1;
-            e.gust_amplitude[j] = r(&format!("gust_amplitude_{n}"));
-            e.gust_omega[j] = r(&format!("gust_omega_{n}"));
-            e.gust_phase_x[j] = r(&format!("gust_phase_x_{n}"));
-            e.gust_phase_y[j] = r(&format!("gust_phase_y_{n}"));
-        }
-        for (axis, waves) in [("x", &mut e.waves_x), ("y", &mut e.waves_y)] {
-            for (j, c) in waves.iter_mut().enumerate() {
-                let n = j + 1;
-                c.amplitude = r(&format!("wave_{axis}_amplitude_{n}"));
-                c.omega = r(&format!("wave_{axis}_omega_{n}"));
-                c.phase = r(&format!("wave_{axis}_phase_{n}"));
-            }
-        }
-        (e.c_m, e.c_d, e.c_mz, e.c_dz) = (r("C_M"), r("C_D"), r("C_Mz"), r("C_Dz"));
+        dynamics::by_name::sea(&mut want.env, r);
         assert_eq!(ocean_params(&v), Ok(want));
     }
 }

@@ -409,46 +409,14 @@ mod tests {
         let r = |n: &str| fmi2::real_named(&v, n);
         let b = |n: &str| fmi2::boolean_named(&v, n);
         let mut want = Params::default();
+        dynamics::by_name::vehicle_body(&mut want.vehicle, r);
         let w = &mut want.vehicle;
-        (w.mass, w.height, w.radius, w.volume) = (r("mass"), r("height"), r("radius"), r("volume"));
-        w.inertia = [r("Ix"), r("Iy"), r("Iz")];
-        w.added_mass = [
-            r("X_udot"),
-            r("Y_vdot"),
-            r("Z_wdot"),
-            r("K_pdot"),
-            r("M_qdot"),
-            r("N_rdot"),
-        ];
-        w.damping_water = [
-            r("d_w_u"),
-            r("d_w_v"),
-            r("d_w_w"),
-            r("d_w_p"),
-            r("d_w_q"),
-            r("d_w_r"),
-        ];
-        w.damping_air = [
-            r("d_a_u"),
-            r("d_a_v"),
-            r("d_a_w"),
-            r("d_a_p"),
-            r("d_a_q"),
-            r("d_a_r"),
-        ];
-        (w.z_b0, w.kappa) = (r("z_b0"), r("kappa"));
         (w.thrust_max, w.torque_max_xy, w.torque_max_z) =
             (r("thrust_max"), r("torque_max_xy"), r("torque_max_z"));
         let e = &mut want.env;
-        (e.rho_water, e.rho_air, e.gravity) = (r("rho_water"), r("rho_air"), r("g"));
+        dynamics::by_name::sea(e, r);
+        e.rho_air = r("rho_air");
         e.wind_mean = [r("wind_mean_x"), r("wind_mean_y"), r("wind_mean_z")];
-        for j in 0..3 {
-            let n = j + 1;
-            e.gust_amplitude[j] = r(&format!("gust_amplitude_{n}"));
-            e.gust_omega[j] = r(&format!("gust_omega_{n}"));
-            e.gust_phase_x[j] = r(&format!("gust_phase_x_{n}"));
-            e.gust_phase_y[j] = r(&format!("gust_phase_y_{n}"));
-        }
         e.k_wind = [r("K_wind_x"), r("K_wind_y"), r("K_wind_z")];
         e.current = [
             r("current_mean_x"),
@@ -456,15 +424,6 @@ mod tests {
             r("current_mean_z"),
         ];
         e.k_current = [r("K_current_x"), r("K_current_y"), r("K_current_z")];
-        for (axis, waves) in [("x", &mut e.waves_x), ("y", &mut e.waves_y)] {
-            for (j, c) in waves.iter_mut().enumerate() {
-                let n = j + 1;
-                c.amplitude = r(&format!("wave_{axis}_amplitude_{n}"));
-                c.omega = r(&format!("wave_{axis}_omega_{n}"));
-                c.phase = r(&format!("wave_{axis}_phase_{n}"));
-            }
-        }
-        (e.c_m, e.c_d, e.c_mz, e.c_dz) = (r("C_M"), r("C_D"), r("C_Mz"), r("C_Dz"));
         for i in 0..6 {
             let n = i + 1;
             e.uncertainty_amplitude[i] = r(&format!("uncertainty_amplitude_{n}"));
