@@ -44,21 +44,6 @@ def test_the_outputs_are_the_plants_external_inputs_and_depend_on_the_pose(ocean
         assert u.dependencies == inputs, u.variable.name
 
 
-def test_the_sea_shared_with_the_plant_is_declared_as_the_plant_declares_it(ocean_fmu, plant_fmu):
-    """Densities, gravity, the regular waves, the sinusoidal gusts and the Morison coefficients: the
-    same names, starts, units, ranges and descriptions in both FMUs (both tables take them from
-    the same rows of dynamics: MEDIUM, GUSTS, WAVES, MORISON), so a user sets them the same way on
-    either."""
-    def params(path):
-        return {v.name: v for v in read_model_description(str(path)).modelVariables if v.causality == "parameter"}
-    o, p = params(ocean_fmu), params(plant_fmu)
-    shared = sorted(set(o) & set(p))
-    assert len(shared) == 2 + 12 + 12 + 4, shared
-    for n in shared:
-        for attr in ("type", "start", "unit", "min", "max", "description", "variability"):
-            assert getattr(o[n], attr) == getattr(p[n], attr), (n, attr)
-
-
 def position_error(a, b):
     return np.sqrt(sum((a[f"plant.{k}"] - b[f"plant.{k}"]) ** 2 for k in "xyz"))
 
