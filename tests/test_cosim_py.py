@@ -112,6 +112,22 @@ def test_the_gil_is_released_while_a_run_steps():
     assert len(during) > 20 and gaps.max() < 0.25 * (t1 - t0), (len(during), gaps.max(), t1 - t0)
 
 
+def test_python_and_the_cli_read_the_schemes_from_one_registry():
+    """hauv_cosim.algorithms() is what `cosim algorithms` lists, the default first; an unknown name
+    is refused by both with the same message, which lists the registered names."""
+    names = [n for n, _ in hauv_cosim.algorithms()]
+    listed = cosim("algorithms").stdout.splitlines()
+    assert [line.split()[0] for line in listed] == names
+    assert [line.split(None, 1)[1] for line in listed] == [d for _, d in hauv_cosim.algorithms()]
+    assert names[0] == System(SYSTEMS / "case1.toml").algorithm == "gauss-seidel"
+    assert "jacobi" in names
+    r = cosim("run", SYSTEMS / "case1.toml", "--algorithm", "sequential", check=False)
+    with pytest.raises(CosimError) as e:
+        System(SYSTEMS / "case1.toml", algorithm="sequential")
+    assert r.returncode == 2 and r.stderr.strip() == f"cosim: error: {e.value}"
+    assert str(e.value).endswith("the registered schemes are " + ", ".join(names))
+
+
 def test_errors_are_python_exceptions_with_the_clis_message(tmp_path):
     r = cosim("run", SYSTEMS / "case1.toml", "--set", "plant.nope=1", check=False)
     with pytest.raises(CosimError) as e:
@@ -207,7 +223,7 @@ def test_the_type_stubs_give_the_modules_signatures():
                 real = cls if f.name == "__new__" else getattr(cls, f.name)
                 assert stub_params(f) == real_params(real), f"{node.name}.{f.name}"
                 checked += 1
-    assert checked == 11, "every function and method of the stub"
+    assert checked == 12, "every function and method of the stub"
 
 
 def test_a_system_runs_after_the_working_folder_changed(tmp_path, monkeypatch):

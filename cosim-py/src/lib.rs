@@ -363,7 +363,7 @@ fn result_from(d: &Bound<'_, PyDict>) -> PyResult<RunResult> {
 #[pymethods]
 impl PySystem {
     /// Read `path` (.toml or .ssp) with the CLI's overrides: `set` (a list of
-    /// "instance.variable=value"), `algorithm` ("jacobi" or "gauss-seidel"), `step`, `stop`,
+    /// "instance.variable=value"), `algorithm` (a name of `algorithms()`), `step`, `stop`,
     /// `all_outputs`, `inputs` (CSV tables that drive unconnected inputs), `tolerance`.
     #[new]
     #[pyo3(signature = (path, *, set=Vec::new(), algorithm=None, step=None, stop=None, all_outputs=false, inputs=Vec::new(), tolerance=None))]
@@ -432,13 +432,10 @@ impl PySystem {
         self.system.step
     }
 
-    /// The coupling scheme: "jacobi" or "gauss-seidel".
+    /// The coupling scheme's name (one of `algorithms()`).
     #[getter]
-    fn algorithm(&self) -> &'static str {
-        match self.system.algorithm {
-            cosim::Algorithm::Jacobi => "jacobi",
-            cosim::Algorithm::GaussSeidel => "gauss-seidel",
-        }
+    fn algorithm(&self) -> &str {
+        &self.system.algorithm
     }
 
     /// The parameters and start values the system sets, by instance: {instance: {name: value}}.
@@ -619,6 +616,16 @@ impl PySystem {
     }
 }
 
+/// The registered coupling schemes, the names `algorithm` takes: a list of (name, description),
+/// the default first (what `cosim algorithms` prints).
+#[pyfunction]
+fn algorithms() -> Vec<(&'static str, &'static str)> {
+    cosim::algorithm::REGISTRY
+        .iter()
+        .map(|e| (e.name, e.description))
+        .collect()
+}
+
 /// Every combination of `--vary` specifications ("inst.var=a:b" for the integers a to b, or
 /// "inst.var=v1,v2,..."), as `cosim sweep` runs them: a list of assignment lists.
 #[pyfunction]
@@ -639,6 +646,7 @@ fn summary_csv(columns: Vec<String>, results: Vec<Bound<'_, PyDict>>) -> PyResul
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySystem>()?;
     m.add_class::<PyRun>()?;
+    m.add_function(wrap_pyfunction!(algorithms, m)?)?;
     m.add_function(wrap_pyfunction!(variants, m)?)?;
     m.add_function(wrap_pyfunction!(summary_csv, m)?)?;
     m.add("CosimError", m.py().get_type::<CosimError>())?;

@@ -1,25 +1,51 @@
-//! The coupling algorithms, written against [`Slave`]: how values move between instances and in
-//! which order instances step.
+//! What every coupling scheme ([`crate::algorithm`]) shares: the value [`Transfer`]s, the
+//! [`Exchange`] through which a scheme reads, sets and steps the instances, and the [`Coupling`]
+//! of a run (a scheme with the system's order, transfers and tables).
 //!
-//! - **Jacobi**: at t_n every connected output is read first, then every input is set, then every
-//!   instance steps to t_{n+1}. Every connection carries a one-step delay, whatever the order of the
-//!   instances and whether an FMU has direct feedthrough (what libcosim's fixed-step algorithm and
-//!   OMSimulator do).
-//! - **Gauss–Seidel**: instances step one after another in a fixed order; before its step an
-//!   instance takes the latest outputs of the others. A connection from an instance earlier in the
-//!   order carries no delay; one from a later instance carries one step.
 //! - **An FMU that ends the simulation** (fmi2Discard with fmi2Terminated, reported by a slave as
 //!   [`Error::Terminated`]) ends the run at its last successful time t_end, normally. Instances that
 //!   step after it in the same communication step are stepped only to t_end (not at all when t_end
 //!   is the step's start); those that stepped before it have completed the step to t + h (FMI 2.0
-//!   gives a master no way back without FMU states) and are named in [`Ended::ahead`].
-//! - **Initialization** (both): in the Gauss–Seidel order, each instance's inputs are set from the
-//!   outputs of the instances it reads from, so that start values propagate along the order.
+//!   gives a master no way back without FMU states) and are named in [`Ended::ahead`]. Every
+//!   scheme steps through [`Exchange::advance`], which applies these rules.
+//! - **Initialization** ([`Exchange::initialize_along`], what every scheme of the registry does):
+//!   in the Gauss–Seidel order, each instance's inputs are
+//!   set from the outputs of the instances it reads from, so that start values propagate along
+//!   the order.
 
 use crate::Error;
+use crate::algorithm::Scheme;
 use crate::slave::Slave;
-use crate::system::Algorithm;
 use model_description::BaseType;
+
+/// A system's slaves as a scheme reaches them: by index, whatever their types.
+pub trait Slaves {
+    /// How many there are.
+    fn len(&self) -> usize;
+    /// Whether there are none.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Slave `k` (an index below [`Slaves::len`]).
+    fn at(&mut self, k: usize) -> &mut dyn Slave;
+    /// The name of slave `k`.
+    fn name_of(&self, k: usize) -> &str;
+}
+
+/// The slaves of a slice, as [`Slaves`].
+struct SliceOf<'a, S>(&'a mut [S]);
+
+impl<S: Slave> Slaves for SliceOf<'_, S> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    fn at(&mut self, k: usize) -> &mut dyn Slave {
+        &mut self.0[k]
+    }
+    fn name_of(&self, k: usize) -> &str {
+        self.0[k].name()
+    }
+}
 
 /// One batch of values moved from one instance to another: the connections between the same
 /// source and destination of the same type, read and written in one call each.
@@ -57,8 +83,8 @@ impl Transfer {
     }
 
     /// Read the source's outputs into the buffer.
-    fn read<S: Slave>(&mut self, slaves: &mut [S]) -> Result<(), Error> {
-        let s = &mut slaves[self.src];
+    fn read(&mut self, slaves: &mut dyn Slaves) -> Result<(), Error> {
+        let s = slaves.at(self.src);
         match self.ty {
             BaseType::Real => s.get_real(&self.src_vr, &mut self.reals),
             BaseType::Boolean => s.get_boolean(&self.src_vr, &mut self.ints),
@@ -73,8 +99,8 @@ impl Transfer {
     }
 
     /// Write the buffer into the destination's inputs.
-    fn write<S: Slave>(&self, slaves: &mut [S]) -> Result<(), Error> {
-        let d = &mut slaves[self.dst];
+    fn write(&self, slaves: &mut dyn Slaves) -> Result<(), Error> {
+        let d = slaves.at(self.dst);
         match self.ty {
             BaseType::Real => d.set_real(&self.dst_vr, &self.reals),
             BaseType::Boolean => d.set_boolean(&self.dst_vr, &self.ints),
@@ -157,7 +183,7 @@ impl Reached {
 impl StepLog {
     /// The step's outcome: [`Stepped::Ended`] with the instances past the end time when an
     /// instance ended the simulation.
-    fn outcome<S: Slave>(self, slaves: &[S]) -> Stepped {
+    fn outcome(self, slaves: &dyn Slaves) -> Stepped {
         match self.ended {
             None => Stepped::Full,
             Some((instance, time, message)) => {
@@ -167,7 +193,7 @@ impl StepLog {
                         .reached
                         .all()
                         .filter(|(_, r)| *r > time + tol)
-                        .map(|(k, r)| (slaves[k].name().to_owned(), r))
+                        .map(|(k, r)| (slaves.name_of(k).to_owned(), r))
                         .collect(),
                     instance,
                     time,
@@ -183,13 +209,7 @@ impl StepLog {
 /// Step one slave within a communication step from `t` to `t + h`, shortened to the end time when
 /// an instance has already ended the simulation in this step (an instance that cannot take a step
 /// of another size is then left at `t`).
-fn step_slave<S: Slave>(
-    s: &mut S,
-    k: usize,
-    t: f64,
-    h: f64,
-    log: &mut StepLog,
-) -> Result<(), Error> {
+fn step_slave(s: &mut dyn Slave, k: usize, t: f64, h: f64, log: &mut StepLog) -> Result<(), Error> {
     let hk = match &log.ended {
         Some((_, end, _)) if *end < t + h => end - t,
         _ => h,
@@ -221,12 +241,103 @@ fn step_slave<S: Slave>(
     }
 }
 
-/// How a system's instances exchange values and step.
-#[derive(Debug, Clone)]
+/// What a [`Scheme`] works with during one initialization or communication step: the slaves,
+/// the system's Gauss–Seidel order, the value transfers and the table-driven inputs. Every
+/// read, set and step of a scheme goes through it.
+pub struct Exchange<'a> {
+    slaves: &'a mut dyn Slaves,
+    order: &'a [usize],
+    transfers: &'a mut [Transfer],
+    tables: &'a mut [crate::input::TableFeed],
+    log: StepLog,
+}
+
+impl<'a> Exchange<'a> {
+    /// The number of instances (indices 0 to `instances() - 1`, in the system's order).
+    pub fn instances(&self) -> usize {
+        self.slaves.len()
+    }
+
+    /// The system's Gauss–Seidel order: its `order`, or the master's topological order.
+    pub fn order(&self) -> &'a [usize] {
+        self.order
+    }
+
+    /// Instance `k` itself, for a scheme that needs more than the calls below.
+    pub fn slave(&mut self, k: usize) -> &mut dyn Slave {
+        self.slaves.at(k)
+    }
+
+    /// Read every connected output into the transfers' buffers (in the transfers' order).
+    pub fn read_outputs(&mut self) -> Result<(), Error> {
+        for tr in self.transfers.iter_mut() {
+            tr.read(self.slaves)?;
+        }
+        Ok(())
+    }
+
+    /// Set every connected input from the transfers' buffers (as [`Exchange::read_outputs`] left
+    /// them).
+    pub fn write_inputs(&mut self) -> Result<(), Error> {
+        for tr in self.transfers.iter() {
+            tr.write(self.slaves)?;
+        }
+        Ok(())
+    }
+
+    /// Set the inputs of instance `k` from the present outputs of the instances it reads from.
+    pub fn feed(&mut self, k: usize) -> Result<(), Error> {
+        for tr in self.transfers.iter_mut().filter(|t| t.dst == k) {
+            tr.read(self.slaves)?;
+            tr.write(self.slaves)?;
+        }
+        Ok(())
+    }
+
+    /// Set the table-driven inputs (see [`crate::input`]) to their values at `t`; `after_event`
+    /// false in initialization mode (a jump at the start time is not yet taken), true before a
+    /// step.
+    pub fn apply_tables(&mut self, t: f64, after_event: bool) -> Result<(), Error> {
+        for feed in self.tables.iter_mut() {
+            feed.apply(self.slaves, t, after_event)?;
+        }
+        Ok(())
+    }
+
+    /// Step instance `k` within the communication step from `t` to `t + h`: shortened to the end
+    /// time when an instance has already ended the simulation in this step (an instance that
+    /// cannot take a step of another size is then left at `t`; see the module documentation).
+    /// An instance that ends the simulation is not an error here; any other error of the step is
+    /// returned with the time `t`.
+    pub fn advance(&mut self, k: usize, t: f64, h: f64) -> Result<(), Error> {
+        step_slave(self.slaves.at(k), k, t, h, &mut self.log)
+    }
+
+    /// The initialization every registered scheme does: enter initialization mode everywhere,
+    /// set the table-driven inputs at `start`, set each instance's inputs from its sources
+    /// instance by instance in `order` (so that start values propagate along it), exit
+    /// initialization mode everywhere.
+    pub fn initialize_along(&mut self, order: &[usize], start: f64) -> Result<(), Error> {
+        for k in 0..self.slaves.len() {
+            self.slaves.at(k).enter_initialization_mode()?;
+        }
+        self.apply_tables(start, false)?;
+        for &k in order {
+            self.feed(k)?;
+        }
+        for k in 0..self.slaves.len() {
+            self.slaves.at(k).exit_initialization_mode()?;
+        }
+        Ok(())
+    }
+}
+
+/// How a system's instances exchange values and step in a run.
+#[derive(Debug)]
 pub struct Coupling {
-    /// Jacobi or Gauss–Seidel.
-    pub algorithm: Algorithm,
-    /// The order of instances for Gauss–Seidel steps and for initialization.
+    /// The scheme (one of [`crate::algorithm::REGISTRY`], or any other [`Scheme`]).
+    pub scheme: Box<dyn Scheme>,
+    /// The system's Gauss–Seidel order of the instances (also that of initialization).
     pub order: Vec<usize>,
     /// The value transfers, grouped by (source, destination, type).
     pub transfers: Vec<Transfer>,
@@ -236,322 +347,49 @@ pub struct Coupling {
 }
 
 impl Coupling {
-    /// Set every instance's inputs from its sources, instance by instance in `order`.
-    fn propagate_in_order<S: Slave>(
-        &mut self,
-        slaves: &mut [S],
-        mut each: impl FnMut(&mut [S], usize) -> Result<(), Error>,
-    ) -> Result<(), Error> {
-        for &k in &self.order {
-            for t in self.transfers.iter_mut().filter(|t| t.dst == k) {
-                t.read(slaves)?;
-                t.write(slaves)?;
-            }
-            each(slaves, k)?;
-        }
-        Ok(())
+    /// The coupling of the registered scheme `name` (an unknown name is an error that lists the
+    /// registered ones), with no transfers or tables yet.
+    pub fn named(name: &str, order: Vec<usize>) -> Result<Coupling, Error> {
+        Ok(Coupling {
+            scheme: (crate::algorithm::lookup(name)?.new)(),
+            order,
+            transfers: Vec::new(),
+            inputs: Vec::new(),
+        })
     }
 
-    /// Initialization at `start`: enter initialization mode everywhere, set the table-driven
-    /// inputs, propagate start values along the order, exit initialization mode everywhere.
+    /// The scheme's view of these slaves.
+    fn run<S: Slave, T>(
+        &mut self,
+        slaves: &mut [S],
+        f: impl FnOnce(&mut dyn Scheme, &mut Exchange<'_>) -> Result<T, Error>,
+    ) -> Result<(T, Stepped), Error> {
+        let mut set = SliceOf(slaves);
+        let mut x = Exchange {
+            slaves: &mut set,
+            order: &self.order,
+            transfers: &mut self.transfers,
+            tables: &mut self.inputs,
+            log: StepLog::default(),
+        };
+        let r = f(self.scheme.as_mut(), &mut x)?;
+        let Exchange { slaves, log, .. } = x;
+        Ok((r, log.outcome(slaves)))
+    }
+
+    /// Initialization at `start`, as the scheme does it (see [`Scheme::initialize`]).
     pub fn initialize<S: Slave>(&mut self, slaves: &mut [S], start: f64) -> Result<(), Error> {
-        for s in slaves.iter_mut() {
-            s.enter_initialization_mode()?;
-        }
-        self.apply_tables(slaves, start, false)?;
-        self.propagate_in_order(slaves, |_, _| Ok(()))?;
-        for s in slaves.iter_mut() {
-            s.exit_initialization_mode()?;
-        }
-        Ok(())
-    }
-
-    /// Set the table-driven inputs to their values at `t`; `after_event` false in initialization
-    /// mode (a jump at the start time is not yet taken), true before a step.
-    fn apply_tables<S: Slave>(
-        &mut self,
-        slaves: &mut [S],
-        t: f64,
-        after_event: bool,
-    ) -> Result<(), Error> {
-        for feed in &mut self.inputs {
-            feed.apply(slaves, t, after_event)?;
-        }
-        Ok(())
+        self.run(slaves, |s, x| s.initialize(x, start)).map(|_| ())
     }
 
     /// One communication step from `t` to `t + h`.
     pub fn step<S: Slave>(&mut self, slaves: &mut [S], t: f64, h: f64) -> Result<Stepped, Error> {
-        let mut log = StepLog::default();
-        match self.algorithm {
-            Algorithm::Jacobi => {
-                // Every output at t first, then every input (tables included): no value set in
-                // this step can reach another instance through a feedthrough output before
-                // everyone stepped.
-                for tr in self.transfers.iter_mut() {
-                    tr.read(slaves)?;
-                }
-                self.apply_tables(slaves, t, true)?;
-                for tr in &self.transfers {
-                    tr.write(slaves)?;
-                }
-                for (k, s) in slaves.iter_mut().enumerate() {
-                    step_slave(s, k, t, h, &mut log)?;
-                }
-            }
-            Algorithm::GaussSeidel => {
-                self.apply_tables(slaves, t, true)?;
-                self.propagate_in_order(slaves, |slaves, k| {
-                    step_slave(&mut slaves[k], k, t, h, &mut log)
-                })?
-            }
-        }
-        Ok(log.outcome(slaves))
+        self.run(slaves, |s, x| s.step(x, t, h)).map(|((), o)| o)
     }
 }
 
 #[cfg(test)]
-pub(crate) mod mock {
-    //! A mock slave: Reals only, with an optional state and optional direct feedthrough, that logs
-    //! every call.
-    use super::*;
-    use std::cell::RefCell;
-    use std::rc::Rc;
-
-    /// What a mock does: y = state + (feedthrough ? u : 0); a step adds u·h to the state (an
-    /// integrator) or, without a state, does nothing. vr 0 is the input u, vr 1 the output y.
-    pub struct Mock {
-        pub name: String,
-        pub u: f64,
-        pub state: f64,
-        pub feedthrough: bool,
-        pub integrates: bool,
-        pub fail_at: Option<f64>,
-        pub calls: Rc<RefCell<Vec<String>>>,
-    }
-
-    impl Mock {
-        pub fn new(name: &str, calls: &Rc<RefCell<Vec<String>>>) -> Mock {
-            Mock {
-                name: name.into(),
-                u: 0.0,
-                state: 0.0,
-                feedthrough: false,
-                integrates: true,
-                fail_at: None,
-                calls: calls.clone(),
-            }
-        }
-        fn log(&self, what: String) {
-            self.calls
-                .borrow_mut()
-                .push(format!("{}.{what}", self.name));
-        }
-        fn y(&self) -> f64 {
-            self.state + if self.feedthrough { self.u } else { 0.0 }
-        }
-    }
-
-    fn unsupported(f: &str) -> Error {
-        Error::System(format!("mock: {f} not supported"))
-    }
-
-    impl Slave for Mock {
-        fn name(&self) -> &str {
-            &self.name
-        }
-        fn setup_experiment(
-            &mut self,
-            _: Option<f64>,
-            _: f64,
-            _: Option<f64>,
-        ) -> Result<(), Error> {
-            self.log("setup".into());
-            Ok(())
-        }
-        fn enter_initialization_mode(&mut self) -> Result<(), Error> {
-            self.log("enter".into());
-            Ok(())
-        }
-        fn exit_initialization_mode(&mut self) -> Result<(), Error> {
-            self.log("exit".into());
-            Ok(())
-        }
-        fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
-            self.log(format!("step({t})"));
-            if self.fail_at.is_some_and(|f| t >= f) {
-                return Err(Error::Fmi {
-                    instance: self.name.clone(),
-                    function: "fmi2DoStep".into(),
-                    status: "fmi2Error".into(),
-                    message: "mock failure".into(),
-                });
-            }
-            if self.integrates {
-                self.state += self.u * h;
-            }
-            Ok(())
-        }
-        fn terminate(&mut self) -> Result<(), Error> {
-            self.log("terminate".into());
-            Ok(())
-        }
-        fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
-            if vr.len() != out.len() {
-                return Err(crate::slave::length_mismatch(
-                    &self.name,
-                    "get",
-                    vr.len(),
-                    out.len(),
-                ));
-            }
-            for (r, o) in vr.iter().zip(out.iter_mut()) {
-                *o = if *r == 0 { self.u } else { self.y() };
-            }
-            self.log(format!("get={:?}", out));
-            Ok(())
-        }
-        fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
-            if vr != [0] || values.len() != 1 {
-                return Err(unsupported("set of anything but u"));
-            }
-            self.u = values[0];
-            self.log(format!("set={}", values[0]));
-            Ok(())
-        }
-        fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> Result<(), Error> {
-            Err(unsupported("get_integer"))
-        }
-        fn set_integer(&mut self, _: &[u32], _: &[i32]) -> Result<(), Error> {
-            Err(unsupported("set_integer"))
-        }
-        fn get_boolean(&mut self, _: &[u32], _: &mut [i32]) -> Result<(), Error> {
-            Err(unsupported("get_boolean"))
-        }
-        fn set_boolean(&mut self, _: &[u32], _: &[i32]) -> Result<(), Error> {
-            Err(unsupported("set_boolean"))
-        }
-        fn get_string(&mut self, _: u32) -> Result<String, Error> {
-            Err(unsupported("get_string"))
-        }
-        fn set_string(&mut self, _: u32, _: &str) -> Result<(), Error> {
-            Err(unsupported("set_string"))
-        }
-    }
-
-    /// A slave of every type: what is set is stored by value reference, what is read comes from
-    /// the store (0, false or "" when never set); a step adds 1 to every Integer. With
-    /// `failing_get`, fmi2GetReal writes NaN into its output and fails.
-    #[derive(Default)]
-    pub struct Store {
-        pub failing_get: bool,
-        pub reals: std::collections::BTreeMap<u32, f64>,
-        pub ints: std::collections::BTreeMap<u32, i32>,
-        pub bools: std::collections::BTreeMap<u32, i32>,
-        pub strings: std::collections::BTreeMap<u32, String>,
-    }
-
-    fn get<T: Clone + Default>(
-        m: &std::collections::BTreeMap<u32, T>,
-        vr: &[u32],
-        out: &mut [T],
-    ) -> Result<(), Error> {
-        if vr.len() != out.len() {
-            return Err(crate::slave::length_mismatch(
-                "store",
-                "get",
-                vr.len(),
-                out.len(),
-            ));
-        }
-        for (r, o) in vr.iter().zip(out.iter_mut()) {
-            *o = m.get(r).cloned().unwrap_or_default();
-        }
-        Ok(())
-    }
-
-    fn set<T: Clone>(
-        m: &mut std::collections::BTreeMap<u32, T>,
-        vr: &[u32],
-        values: &[T],
-    ) -> Result<(), Error> {
-        if vr.len() != values.len() {
-            return Err(crate::slave::length_mismatch(
-                "store",
-                "set",
-                vr.len(),
-                values.len(),
-            ));
-        }
-        for (r, v) in vr.iter().zip(values) {
-            m.insert(*r, v.clone());
-        }
-        Ok(())
-    }
-
-    impl Slave for Store {
-        fn name(&self) -> &str {
-            "store"
-        }
-        fn setup_experiment(
-            &mut self,
-            _: Option<f64>,
-            _: f64,
-            _: Option<f64>,
-        ) -> Result<(), Error> {
-            Ok(())
-        }
-        fn enter_initialization_mode(&mut self) -> Result<(), Error> {
-            Ok(())
-        }
-        fn exit_initialization_mode(&mut self) -> Result<(), Error> {
-            Ok(())
-        }
-        fn do_step(&mut self, _: f64, _: f64) -> Result<(), Error> {
-            for v in self.ints.values_mut() {
-                *v += 1;
-            }
-            Ok(())
-        }
-        fn terminate(&mut self) -> Result<(), Error> {
-            Ok(())
-        }
-        fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
-            if self.failing_get {
-                out.fill(f64::NAN);
-                return Err(Error::System("store: a failing getter".into()));
-            }
-            get(&self.reals, vr, out)
-        }
-        fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
-            set(&mut self.reals, vr, values)
-        }
-        fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
-            get(&self.ints, vr, out)
-        }
-        fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
-            set(&mut self.ints, vr, values)
-        }
-        fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
-            get(&self.bools, vr, out)
-        }
-        fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
-            set(&mut self.bools, vr, values)
-        }
-        fn get_string(&mut self, vr: u32) -> Result<String, Error> {
-            Ok(self.strings.get(&vr).cloned().unwrap_or_default())
-        }
-        fn set_string(&mut self, vr: u32, value: &str) -> Result<(), Error> {
-            self.strings.insert(vr, value.to_owned());
-            Ok(())
-        }
-    }
-
-    /// y of `src` -> u of `dst`.
-    pub fn wire(src: usize, dst: usize) -> Transfer {
-        Transfer::new(src, dst, BaseType::Real, vec![1], vec![0])
-    }
-}
+pub(crate) mod mock;
 
 #[cfg(test)]
 mod tests {
@@ -578,7 +416,7 @@ mod tests {
     }
 
     /// A chain source -> a -> b of the given kinds; the source is an integrator driven by u = 1.
-    fn chain(feedthrough: bool, reversed: bool, alg: Algorithm) -> (Vec<Mock>, Coupling) {
+    fn chain(feedthrough: bool, reversed: bool, alg: &str) -> (Vec<Mock>, Coupling) {
         let log = calls();
         let mut src = Mock::new("src", &log);
         src.u = 1.0;
@@ -595,7 +433,7 @@ mod tests {
             (vec![src, a, b], 0, 1, 2)
         };
         let c = Coupling {
-            algorithm: alg,
+            scheme: (crate::algorithm::lookup(alg).unwrap().new)(),
             order: vec![s, ia, ib],
             transfers: if reversed {
                 vec![wire(ia, ib), wire(s, ia)]
@@ -626,7 +464,7 @@ mod tests {
         // Feedthrough chain: b's input at step n is a's output read at t_n, which is a's input set
         // at t_{n-1}: two steps behind the source, in either order of the instances.
         for reversed in [false, true] {
-            let (slaves, c) = chain(true, reversed, Algorithm::Jacobi);
+            let (slaves, c) = chain(true, reversed, "jacobi");
             let (s, b) = if reversed { (2, 0) } else { (0, 2) };
             let mut slaves = run(slaves, c, 4);
             // The source integrated u = 1 for 4 steps of 0.5 s: y = 2.0.
@@ -641,7 +479,7 @@ mod tests {
         let results: Vec<f64> = [false, true]
             .iter()
             .map(|&rev| {
-                let (slaves, mut c) = chain(true, false, Algorithm::Jacobi);
+                let (slaves, mut c) = chain(true, false, "jacobi");
                 if rev {
                     c.transfers.reverse();
                 }
@@ -653,7 +491,7 @@ mod tests {
 
     #[test]
     fn gauss_seidel_passes_values_without_delay_along_the_order() {
-        let (slaves, c) = chain(true, false, Algorithm::GaussSeidel);
+        let (slaves, c) = chain(true, false, "gauss-seidel");
         let mut slaves = run(slaves, c, 4);
         // The source steps first; a and b read its new output through feedthrough in the same step.
         assert_eq!(y_of(&mut slaves, 0), 2.0);
@@ -663,7 +501,7 @@ mod tests {
 
     #[test]
     fn gauss_seidel_steps_in_the_given_order_and_sets_inputs_just_before() {
-        let (mut slaves, mut c) = chain(false, false, Algorithm::GaussSeidel);
+        let (mut slaves, mut c) = chain(false, false, "gauss-seidel");
         c.order = vec![2, 1, 0];
         c.initialize(&mut slaves, 0.0).unwrap();
         let log = slaves[0].calls.clone();
@@ -689,7 +527,7 @@ mod tests {
 
     #[test]
     fn jacobi_reads_every_output_before_setting_any_input_then_steps_all() {
-        let (mut slaves, mut c) = chain(false, false, Algorithm::Jacobi);
+        let (mut slaves, mut c) = chain(false, false, "jacobi");
         c.initialize(&mut slaves, 0.0).unwrap();
         let log = slaves[0].calls.clone();
         log.borrow_mut().clear();
@@ -720,7 +558,7 @@ mod tests {
         let b = Mock::new("b", &log);
         let mut slaves = vec![src, a, b];
         let mut c = Coupling {
-            algorithm: Algorithm::Jacobi,
+            scheme: Box::new(crate::algorithm::Jacobi),
             order: vec![0, 1, 2],
             transfers: vec![wire(1, 2), wire(0, 1)],
             inputs: Vec::new(),
@@ -737,7 +575,7 @@ mod tests {
 
     #[test]
     fn a_failing_slave_stops_the_step_with_its_name_and_time() {
-        let (mut slaves, mut c) = chain(false, false, Algorithm::Jacobi);
+        let (mut slaves, mut c) = chain(false, false, "jacobi");
         slaves[1].fail_at = Some(1.0);
         c.initialize(&mut slaves, 0.0).unwrap();
         c.step(&mut slaves, 0.0, 0.5).unwrap();
@@ -758,7 +596,7 @@ mod tests {
         src.strings.insert(4, "hello".into());
         let mut slaves = vec![src, Store::default()];
         let mut c = Coupling {
-            algorithm: Algorithm::Jacobi,
+            scheme: Box::new(crate::algorithm::Jacobi),
             order: vec![0, 1],
             transfers: vec![
                 Transfer::new(0, 1, BaseType::Real, vec![1], vec![10]),

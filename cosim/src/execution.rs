@@ -2,7 +2,7 @@
 //! to [`Observer`]s.
 //!
 //! Time is an integer tick: t_n = start + n·step, never an accumulated float ([`crate::time`]).
-//! The coupling rules are in [`crate::coupling`]. Rows are recorded at every communication point,
+//! The coupling rules are in [`crate::coupling`] and beside each scheme in [`crate::algorithm`]. Rows are recorded at every communication point,
 //! after all instances reached it (row 0 after initialization), when an observer asks for rows;
 //! otherwise the recorded variables are read once, at the end.
 
@@ -12,7 +12,7 @@ use crate::fmu::{Counts, Fmu, Instance, LogSink};
 use crate::observer::{CsvWriter, LastValues, Observer};
 use crate::plan::Assignment;
 use crate::slave::Slave;
-use crate::system::{Algorithm, Value};
+use crate::system::Value;
 use crate::time::Grid;
 use model_description::BaseType;
 use std::io::Write;
@@ -129,7 +129,7 @@ pub struct Plan {
     pub columns: Vec<String>,
     /// Warnings found while checking (e.g. a possible algebraic loop).
     pub warnings: Vec<String>,
-    pub(crate) algorithm: Algorithm,
+    pub(crate) algorithm: &'static crate::algorithm::Entry,
     pub(crate) start: f64,
     pub(crate) stop: f64,
     /// The tolerance for every instance (else each FMU's DefaultExperiment tolerance).
@@ -362,7 +362,7 @@ impl Plan {
         let t_wall = Instant::now();
         let mut insts = self.instantiate(opts.log_sink.clone())?;
         let mut coupling = Coupling {
-            algorithm: self.algorithm,
+            scheme: (self.algorithm.new)(),
             order: self.order.clone(),
             transfers: self.transfers.clone(),
             inputs: self.inputs.clone(),
@@ -470,7 +470,7 @@ mod tests {
         let mut dst = Mock::new("dst", &log);
         dst.fail_at = fail_at;
         let c = Coupling {
-            algorithm: Algorithm::Jacobi,
+            scheme: Box::new(crate::algorithm::Jacobi),
             order: vec![0, 1],
             transfers: vec![wire(0, 1)],
             inputs: Vec::new(),
@@ -542,7 +542,7 @@ mod tests {
         s.reals.insert(3, 0.5);
         let mut slaves = vec![s];
         let mut c = Coupling {
-            algorithm: Algorithm::Jacobi,
+            scheme: Box::new(crate::algorithm::Jacobi),
             order: vec![0],
             transfers: vec![],
             inputs: Vec::new(),

@@ -15,7 +15,6 @@
 //! Unlike fmpy, the master does not shorten communication steps to land on the table's jumps.
 
 use crate::Error;
-use crate::slave::Slave;
 use model_description::BaseType;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -235,9 +234,9 @@ impl TableFeed {
     }
 
     /// Set every driven input to the table's value at `time`.
-    pub fn apply<S: Slave>(
+    pub fn apply(
         &mut self,
-        slaves: &mut [S],
+        slaves: &mut dyn crate::coupling::Slaves,
         time: f64,
         after_event: bool,
     ) -> Result<(), Error> {
@@ -247,7 +246,7 @@ impl TableFeed {
                 g.reals[k] = x;
                 g.ints[k] = x as i32;
             }
-            let s = &mut slaves[g.dst];
+            let s = slaves.at(g.dst);
             match g.ty {
                 BaseType::Real => s.set_real(&g.vrs, &g.reals)?,
                 BaseType::Boolean => {

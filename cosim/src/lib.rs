@@ -6,11 +6,13 @@
 //! - [`system`]: a system of instances, parameters and connections from a TOML file, or from an
 //!   SSP 1.0 archive ([`ssp`]);
 //! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
-//!   Jacobi or Gauss–Seidel coupling and record CSV, or Parquet (the `parquet` module, cargo feature `parquet`);
+//!   a coupling scheme of [`algorithm`] (Jacobi, Gauss–Seidel, …, chosen by name) and record CSV,
+//!   or Parquet (the `parquet` module, cargo feature `parquet`);
 //! - [`load`]: read a system file with the command line's overrides (the CLI and the Python
 //!   package share it);
 //! - [`sweep`]: run N variants of a system in parallel.
 
+pub mod algorithm;
 pub mod coupling;
 pub mod execution;
 pub mod fmu;
@@ -33,7 +35,7 @@ pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};
 pub use parquet::ParquetWriter;
 pub use plan::{open_fmus, plan};
 pub use slave::Slave;
-pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
+pub use system::{Connection, InstanceSpec, Port, System, Value};
 
 use std::path::PathBuf;
 

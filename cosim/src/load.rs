@@ -3,7 +3,7 @@
 //! way.
 
 use crate::Error;
-use crate::system::{Algorithm, InputSpec, System};
+use crate::system::{InputSpec, System};
 use std::path::{Path, PathBuf};
 
 /// What a user can change of a system file without editing it (the CLI's common options).
@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 pub struct Overrides {
     /// `instance.variable=value` assignments of parameters and start values, applied in order.
     pub set: Vec<String>,
-    /// Coupling scheme.
-    pub algorithm: Option<Algorithm>,
+    /// Coupling scheme, by its name in [`crate::algorithm::REGISTRY`].
+    pub algorithm: Option<String>,
     /// Communication step, s (required for an SSP without one).
     pub step: Option<f64>,
     /// Stop time, s.
@@ -25,15 +25,10 @@ pub struct Overrides {
     pub tolerance: Option<f64>,
 }
 
-/// Parse a coupling scheme's name as the CLI spells it (`jacobi`, `gauss-seidel`).
-pub fn algorithm(name: &str) -> Result<Algorithm, Error> {
-    match name {
-        "jacobi" => Ok(Algorithm::Jacobi),
-        "gauss-seidel" => Ok(Algorithm::GaussSeidel),
-        other => Err(Error::System(format!(
-            "unknown coupling scheme \"{other}\" (jacobi or gauss-seidel)"
-        ))),
-    }
+/// A coupling scheme's name checked against the registry (see [`crate::algorithm::lookup`]: an
+/// unknown name is an error that lists the registered ones).
+pub fn algorithm(name: &str) -> Result<String, Error> {
+    crate::algorithm::lookup(name).map(|e| e.name.to_owned())
 }
 
 /// A system read from a `.toml` system file or an `.ssp` archive (by the extension, in any
@@ -68,9 +63,12 @@ pub fn apply(sys: &mut System, o: &Overrides) -> Result<(), Error> {
         file: f.clone(),
         instance: None,
     }));
-    if let Some(a) = o.algorithm {
-        sys.algorithm = a;
+    if let Some(a) = &o.algorithm {
+        sys.algorithm = a.clone();
     }
+    // The file's name as well as an override's: a system that names no registered scheme is
+    // refused here, before any FMU is opened.
+    crate::algorithm::lookup(&sys.algorithm)?;
     for s in &o.set {
         sys.set(s)?;
     }
@@ -106,7 +104,7 @@ mod tests {
         let mut sys = System::from_toml(TWO, Path::new("/base")).unwrap();
         let o = Overrides {
             set: vec!["a.k=2".into(), "a.k=3".into()],
-            algorithm: Some(Algorithm::Jacobi),
+            algorithm: Some("jacobi".into()),
             step: Some(0.25),
             stop: Some(4.0),
             all_outputs: true,
@@ -115,7 +113,7 @@ mod tests {
         };
         apply(&mut sys, &o).unwrap();
         assert_eq!((sys.step, sys.stop, sys.tolerance), (0.25, 4.0, Some(1e-6)));
-        assert_eq!(sys.algorithm, Algorithm::Jacobi);
+        assert_eq!(sys.algorithm, "jacobi");
         assert!(sys.record.is_empty(), "all outputs");
         assert_eq!(
             sys.inputs.last().map(|i| i.file.clone()),
@@ -137,7 +135,25 @@ mod tests {
         let e = apply(&mut sys, &o).unwrap_err();
         assert!(e.to_string().contains("no instance \"c\""), "{e}");
         let e = algorithm("sequential").unwrap_err();
-        assert!(e.to_string().contains("jacobi or gauss-seidel"), "{e}");
-        assert_eq!(algorithm("gauss-seidel").unwrap(), Algorithm::GaussSeidel);
+        assert!(
+            e.to_string()
+                .contains("registered schemes are gauss-seidel, jacobi"),
+            "{e}"
+        );
+        assert_eq!(algorithm("gauss-seidel").unwrap(), "gauss-seidel");
+        // An unknown name in the file is refused as an override's is.
+        let mut sys =
+            System::from_toml(&format!("algorithm = \"gs\"\n{TWO}"), Path::new("/b")).unwrap();
+        let e = apply(&mut sys, &Overrides::default()).unwrap_err();
+        assert!(
+            e.to_string().contains("unknown coupling scheme \"gs\""),
+            "{e}"
+        );
+        let o = Overrides {
+            algorithm: Some("jacobi".into()),
+            ..Overrides::default()
+        };
+        apply(&mut sys, &o).unwrap();
+        assert_eq!(sys.algorithm, "jacobi");
     }
 }

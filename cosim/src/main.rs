@@ -24,8 +24,8 @@ struct Common {
     /// Override a parameter or start value: instance.variable=value (repeatable).
     #[arg(long = "set", value_name = "INST.VAR=VALUE")]
     set: Vec<String>,
-    /// Coupling scheme (overrides the file).
-    #[arg(long, value_parser = ["jacobi", "gauss-seidel"])]
+    /// Coupling scheme by name (overrides the file); `cosim algorithms` lists them.
+    #[arg(long, value_name = "NAME")]
     algorithm: Option<String>,
     /// Communication step in s (required for an SSP without one; overrides the file).
     #[arg(long)]
@@ -67,6 +67,8 @@ enum Cmd {
         #[arg(long)]
         verbose: bool,
     },
+    /// List the coupling schemes (the names `--algorithm` and a system file's `algorithm` take).
+    Algorithms,
     /// Run variants of a system in parallel: one CSV per run and a summary.csv.
     Sweep {
         #[command(flatten)]
@@ -88,11 +90,7 @@ impl Common {
     fn overrides(&self) -> Result<cosim::load::Overrides, Error> {
         Ok(cosim::load::Overrides {
             set: self.set.clone(),
-            algorithm: self
-                .algorithm
-                .as_deref()
-                .map(cosim::load::algorithm)
-                .transpose()?,
+            algorithm: self.algorithm.clone(),
             step: self.step,
             stop: self.stop,
             all_outputs: self.all_outputs,
@@ -170,6 +168,10 @@ fn summary_line(name: &str, counts: &cosim::fmu::Counts) -> String {
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
         Cmd::Check { common } => check(&common),
+        Cmd::Algorithms => {
+            print!("{}", algorithms());
+            Ok(())
+        }
         Cmd::Run {
             common,
             output,
@@ -183,6 +185,15 @@ fn run(cli: Cli) -> Result<(), Error> {
             jobs,
         } => sweep(&common, &vary, &out_dir, jobs),
     }
+}
+
+/// `cosim algorithms`: every registered scheme, its name and what it does, one a line.
+fn algorithms() -> String {
+    let width = cosim::algorithm::names().map(str::len).max().unwrap_or(0);
+    cosim::algorithm::REGISTRY
+        .iter()
+        .map(|e| format!("{:width$}  {}\n", e.name, e.description))
+        .collect()
 }
 
 /// `cosim check`: the system against its FMUs, nothing run.

@@ -190,7 +190,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         order: gauss_seidel_order(sys),
         columns,
         warnings,
-        algorithm: sys.algorithm,
+        algorithm: crate::algorithm::lookup(&sys.algorithm)?,
         start: sys.start,
         stop: sys.stop,
         tolerance: sys.tolerance,

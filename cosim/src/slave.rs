@@ -1,9 +1,9 @@
 //! [`Slave`]: the calls a coupling algorithm makes on one simulation unit, and their contract.
 //!
-//! The algorithms ([`crate::coupling`]) and the run loop ([`crate::execution`]) see instances only
-//! through this trait, so they can be tested against mock slaves, and a unit that is not an FMU
-//! (a model in Rust, a remote process) can take part. [`crate::fmu::Instance`] is the FMI 2.0
-//! implementation.
+//! The coupling schemes ([`crate::algorithm`], through [`crate::coupling::Exchange`]) and the run
+//! loop ([`crate::execution`]) see instances only through this trait, so they can be tested
+//! against mock slaves, and a unit that is not an FMU (a model in Rust, a remote process) can take
+//! part. [`crate::fmu::Instance`] is the FMI 2.0 implementation.
 //!
 //! The contract the algorithms rely on (FMI 2.0 section 4.2.4, the Co-Simulation state machine):
 //! 1. `setup_experiment`, then parameter and start values through the setters, then

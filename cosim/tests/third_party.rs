@@ -541,7 +541,7 @@ fn strings_and_booleans_travel_through_a_chain_of_real_fmus() {
     slaves[0].set_string(0, "x y, \"z\"").unwrap();
     slaves[0].set_boolean(&[0], &[1]).unwrap();
     let mut c = Coupling {
-        algorithm: cosim::Algorithm::Jacobi,
+        scheme: Box::new(cosim::algorithm::Jacobi),
         order: vec![0, 1],
         transfers: vec![
             Transfer::new(0, 1, BaseType::String, vec![1], vec![0]),

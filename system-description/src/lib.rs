@@ -17,7 +17,7 @@ pub mod osp;
 pub mod ssp;
 pub mod system;
 
-pub use system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
+pub use system::{Connection, InstanceSpec, Port, System, Value};
 
 use std::path::PathBuf;
 

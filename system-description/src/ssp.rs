@@ -3,7 +3,7 @@
 
 use crate::Error;
 use crate::archive::{Limits, extract};
-use crate::system::{Algorithm, Connection, InstanceSpec, Port, System, Value};
+use crate::system::{Connection, DEFAULT_ALGORITHM, InstanceSpec, Port, System, Value};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -203,7 +203,7 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
         start,
         stop,
         step,
-        algorithm: Algorithm::GaussSeidel,
+        algorithm: DEFAULT_ALGORITHM.to_owned(),
         order: None,
         record: Vec::new(),
         output: None,

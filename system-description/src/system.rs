@@ -46,15 +46,9 @@ impl std::fmt::Display for Value {
     }
 }
 
-/// How the instances are stepped together.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Algorithm {
-    /// All instances step from the same inputs (values at t_n), then all outputs are transferred.
-    Jacobi,
-    /// Instances step one after another in order; each reads the latest outputs of the others.
-    GaussSeidel,
-}
+/// The coupling scheme of a system that names none (`algorithm` in a system file; an SSP always
+/// runs with it).
+pub const DEFAULT_ALGORITHM: &str = "gauss-seidel";
 
 /// One instance of an FMU.
 #[derive(Debug, Clone, PartialEq)]
@@ -132,8 +126,10 @@ pub struct System {
     pub stop: f64,
     /// Communication step, s.
     pub step: f64,
-    /// Coupling scheme.
-    pub algorithm: Algorithm,
+    /// The coupling scheme's name. The master knows the schemes (its registry, in its `algorithm`
+    /// module) and refuses an unknown name with the list of the registered ones; this crate keeps
+    /// the name as written.
+    pub algorithm: String,
     /// Gauss–Seidel order (instance names); default: the master's topological order of the connections.
     pub order: Option<Vec<String>>,
     /// Variables to record (all outputs of all instances when empty).
@@ -183,7 +179,7 @@ struct File {
     stop: f64,
     step: f64,
     #[serde(default = "default_algorithm")]
-    algorithm: Algorithm,
+    algorithm: String,
     #[serde(default)]
     order: Option<Vec<String>>,
     #[serde(default)]
@@ -200,8 +196,8 @@ struct File {
     inputs: Vec<FileInput>,
 }
 
-fn default_algorithm() -> Algorithm {
-    Algorithm::GaussSeidel
+fn default_algorithm() -> String {
+    DEFAULT_ALGORITHM.to_owned()
 }
 
 impl System {

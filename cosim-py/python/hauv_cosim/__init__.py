@@ -25,9 +25,9 @@ from typing import Iterable, Mapping, Sequence, Union
 import numpy as np
 
 from . import _native
-from ._native import CosimError, summary_csv, variants
+from ._native import CosimError, algorithms, summary_csv, variants
 
-__all__ = ["System", "Run", "CosimError", "run", "variants", "summary_csv", "__version__"]
+__all__ = ["System", "Run", "CosimError", "run", "algorithms", "variants", "summary_csv", "__version__"]
 __version__ = _native.__version__
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -109,7 +109,8 @@ class System(_native.System):
     ``System(path, *, set=[], algorithm=None, step=None, stop=None, all_outputs=False,
     inputs=[], tolerance=None)`` reads it with the same overrides as the ``cosim`` command line:
     ``set`` is a list of ``"instance.variable=value"`` (parameters and start values),
-    ``algorithm`` is ``"jacobi"`` or ``"gauss-seidel"``, ``inputs`` are CSV tables that drive
+    ``algorithm`` is a coupling scheme's name (``"gauss-seidel"``, ``"jacobi"``, …: see
+    :func:`algorithms`), ``inputs`` are CSV tables that drive
     unconnected inputs. The FMUs are opened once, on first use, and shared by every run of this
     object.
     """

@@ -39,7 +39,7 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Mapping, Optional, Sequence, Union
 
-from . import CosimError, System, _assignments, summary_csv, variants
+from . import CosimError, System, _assignments, algorithms, summary_csv, variants
 
 __all__ = ["sweep", "main", "SweepError", "SweepResult"]
 
@@ -480,7 +480,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    help="inst.var=a:b (integers a..=b) or inst.var=v1,v2,... ; several give their product")
     p.add_argument("--set", action="append", default=[], metavar="INST.VAR=VALUE",
                    help="override a parameter or start value (repeatable)")
-    p.add_argument("--algorithm", choices=["jacobi", "gauss-seidel"], help="coupling scheme (overrides the file)")
+    p.add_argument("--algorithm", choices=[name for name, _ in algorithms()], help="coupling scheme (overrides the file)")
     p.add_argument("--step", type=float, help="communication step in s (overrides the file)")
     p.add_argument("--stop", type=float, help="stop time in s (overrides the file)")
     p.add_argument("--all-outputs", action="store_true", help="record every output of every instance")
