@@ -7,7 +7,8 @@
 //!   SSP 1.0 archive ([`ssp`]);
 //! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
 //!   a coupling scheme of [`algorithm`] (Jacobi, Gauss–Seidel, …, chosen by name) and record CSV,
-//!   or Parquet (the `parquet` module, cargo feature `parquet`);
+//!   or Parquet (the `parquet` module, cargo feature `parquet`); the slaves of a run may be of
+//!   different kinds ([`Slave`]: an FMU [`Instance`], an [`InProcess`] Rust model);
 //! - [`load`]: read a system file with the command line's overrides (the CLI and the Python
 //!   package share it);
 //! - [`sweep`]: run N variants of a system in parallel.
@@ -16,6 +17,7 @@ pub mod algorithm;
 pub mod coupling;
 pub mod execution;
 pub mod fmu;
+pub mod in_process;
 pub mod input;
 pub mod load;
 pub mod observer;
@@ -30,6 +32,7 @@ pub use system_description::{archive, ssp, system};
 
 pub use execution::{Outcome, Plan, RunOptions};
 pub use fmu::{Fmu, Instance};
+pub use in_process::InProcess;
 pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};
 #[cfg(feature = "parquet")]
 pub use parquet::ParquetWriter;

@@ -3,7 +3,8 @@
 //! The coupling schemes ([`crate::algorithm`], through [`crate::coupling::Exchange`]) and the run
 //! loop ([`crate::execution`]) see instances only through this trait, so they can be tested
 //! against mock slaves, and a unit that is not an FMU (a model in Rust, a remote process) can take
-//! part. [`crate::fmu::Instance`] is the FMI 2.0 implementation.
+//! part. [`crate::fmu::Instance`] is the FMI 2.0 implementation, [`crate::in_process::InProcess`]
+//! one for a Rust model; a `Box<dyn Slave>` is a slave too, so one run can mix them.
 //!
 //! The contract the algorithms rely on (FMI 2.0 section 4.2.4, the Co-Simulation state machine):
 //! 1. `setup_experiment`, then parameter and start values through the setters, then
@@ -128,5 +129,59 @@ impl Slave for crate::fmu::Instance {
     }
     fn set_string(&mut self, vr: u32, value: &str) -> Result<(), Error> {
         crate::fmu::Instance::set_string(self, vr, value)
+    }
+}
+
+/// A boxed slave of any kind is a slave: a run of `Vec<Box<dyn Slave>>` mixes FMUs and other units.
+impl<T: Slave + ?Sized> Slave for Box<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Error> {
+        (**self).setup_experiment(tolerance, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> Result<(), Error> {
+        (**self).enter_initialization_mode()
+    }
+    fn exit_initialization_mode(&mut self) -> Result<(), Error> {
+        (**self).exit_initialization_mode()
+    }
+    fn can_vary_step(&self) -> bool {
+        (**self).can_vary_step()
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        (**self).do_step(t, h)
+    }
+    fn terminate(&mut self) -> Result<(), Error> {
+        (**self).terminate()
+    }
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), Error> {
+        (**self).get_real(vr, out)
+    }
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), Error> {
+        (**self).set_real(vr, values)
+    }
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        (**self).get_integer(vr, out)
+    }
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
+        (**self).set_integer(vr, values)
+    }
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
+        (**self).get_boolean(vr, out)
+    }
+    fn set_boolean(&mut self, vr: &[u32], values: &[i32]) -> Result<(), Error> {
+        (**self).set_boolean(vr, values)
+    }
+    fn get_string(&mut self, vr: u32) -> Result<String, Error> {
+        (**self).get_string(vr)
+    }
+    fn set_string(&mut self, vr: u32, value: &str) -> Result<(), Error> {
+        (**self).set_string(vr, value)
     }
 }
