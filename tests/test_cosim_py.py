@@ -24,7 +24,7 @@ def same_bits(a, b):
     return a.shape == b.shape and np.array_equal(a.view(np.int64), b.view(np.int64))
 
 
-@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel"])
+@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel", "gauss-seidel-reverse"])
 @pytest.mark.parametrize("case", [1, 2])
 def test_the_python_api_gives_the_cli_numbers_bit_for_bit(tmp_path, case, algorithm):
     out = tmp_path / "cli.csv"
@@ -120,7 +120,7 @@ def test_python_and_the_cli_read_the_schemes_from_one_registry():
     assert [line.split()[0] for line in listed] == names
     assert [line.split(None, 1)[1] for line in listed] == [d for _, d in hauv_cosim.algorithms()]
     assert names[0] == System(SYSTEMS / "case1.toml").algorithm == "gauss-seidel"
-    assert "jacobi" in names
+    assert {"jacobi", "gauss-seidel-reverse"} <= set(names)
     r = cosim("run", SYSTEMS / "case1.toml", "--algorithm", "sequential", check=False)
     with pytest.raises(CosimError) as e:
         System(SYSTEMS / "case1.toml", algorithm="sequential")

@@ -9,7 +9,7 @@
 //!   gives a master no way back without FMU states) and are named in [`Ended::ahead`]. Every
 //!   scheme steps through [`Exchange::advance`], which applies these rules.
 //! - **Initialization** ([`Exchange::initialize_along`], what every scheme of the registry does):
-//!   in the Gauss–Seidel order, each instance's inputs are
+//!   in the Gauss–Seidel order (the reversed scheme: its own order), each instance's inputs are
 //!   set from the outputs of the instances it reads from, so that start values propagate along
 //!   the order.
 
@@ -523,6 +523,34 @@ mod tests {
                 "src.step(0)"
             ]
         );
+    }
+
+    #[test]
+    fn gauss_seidel_reverse_steps_the_instances_last_first_whatever_the_order() {
+        let (mut slaves, mut c) = chain(false, false, "gauss-seidel-reverse");
+        c.order = vec![1, 0, 2];
+        c.initialize(&mut slaves, 0.0).unwrap();
+        let log = slaves[0].calls.clone();
+        let sets: Vec<String> = log
+            .borrow()
+            .iter()
+            .filter(|c| c.contains("set="))
+            .cloned()
+            .collect();
+        assert_eq!(
+            sets,
+            ["b.set=0", "a.set=0"],
+            "initialization in the same order"
+        );
+        log.borrow_mut().clear();
+        c.step(&mut slaves, 0.0, 0.5).unwrap();
+        let got: Vec<String> = log
+            .borrow()
+            .iter()
+            .filter(|c| c.contains("step"))
+            .cloned()
+            .collect();
+        assert_eq!(got, ["b.step(0)", "a.step(0)", "src.step(0)"]);
     }
 
     #[test]

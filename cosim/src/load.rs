@@ -137,7 +137,7 @@ mod tests {
         let e = algorithm("sequential").unwrap_err();
         assert!(
             e.to_string()
-                .contains("registered schemes are gauss-seidel, jacobi"),
+                .contains("registered schemes are gauss-seidel, jacobi, gauss-seidel-reverse"),
             "{e}"
         );
         assert_eq!(algorithm("gauss-seidel").unwrap(), "gauss-seidel");
@@ -150,10 +150,10 @@ mod tests {
             "{e}"
         );
         let o = Overrides {
-            algorithm: Some("jacobi".into()),
+            algorithm: Some("gauss-seidel-reverse".into()),
             ..Overrides::default()
         };
         apply(&mut sys, &o).unwrap();
-        assert_eq!(sys.algorithm, "jacobi");
+        assert_eq!(sys.algorithm, "gauss-seidel-reverse");
     }
 }

@@ -1,12 +1,15 @@
-//! The coupling seam: an FMU and an in-process Rust model in one run. Needs the packaged
-//! Oscillator FMU in `out/` (made by `cargo run --release -p build-fmu -- --out out fmi2-test-fmu
-//! fmu-plant fmu-controller`, which the test command runs first).
+//! The coupling seam: an FMU and an in-process Rust model in one run, and a scheme added as one
+//! file. Needs the packaged Oscillator and HAUV FMUs in `out/` (made by
+//! `cargo run --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller`, which
+//! the test command runs first).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
 use cosim::coupling::{Coupling, Transfer};
 use cosim::execution::{Recorder, drive};
 use cosim::time::Grid;
-use cosim::{Error, Fmu, InProcess, Instance, Observer, Slave};
+use cosim::{
+    Error, Fmu, InProcess, Instance, Observer, RunOptions, Slave, System, open_fmus, plan,
+};
 use model_description::BaseType;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -173,4 +176,58 @@ fn an_fmu_and_an_in_process_rust_model_exchange_values_in_one_run() {
     }
     // The two schemes differ here (the test would not tell them apart otherwise).
     assert_ne!(fmu_and_rust("jacobi").0, fmu_and_rust("gauss-seidel").0);
+}
+
+/// The HAUV controller and plant of case 1 for 2 s, instances in the order given, with `head`
+/// (the algorithm and order lines) on top; the CSV a run writes.
+fn hauv_csv(head: &str, plant_first: bool) -> Vec<u8> {
+    let controller = format!(
+        "[[instance]]\nname = \"controller\"\nfmu = {:?}\nparameters = {{ algorithm = 1, trajectory = 1 }}\n",
+        packaged("HauvController")
+    );
+    let plant = format!(
+        "[[instance]]\nname = \"plant\"\nfmu = {:?}\nparameters = {{ x0 = 2.5, y0 = 0.5, z0 = -5.5 }}\n",
+        packaged("HauvPlant")
+    );
+    let (a, b) = if plant_first {
+        (plant, controller)
+    } else {
+        (controller, plant)
+    };
+    let text = format!(
+        "stop = 2.0\nstep = 0.002\n{head}\nrecord = [\"plant.x\", \"plant.z\", \"plant.q1\", \
+         \"controller.thrust\", \"controller.torque_y\"]\n{a}{b}\
+         [[connection]]\nfrom = \"plant\"\nto = \"controller\"\nvariables = [\"x\", \"y\", \"z\", \
+         \"vx\", \"vy\", \"vz\", \"q0\", \"q1\", \"q2\", \"q3\", \"wx\", \"wy\", \"wz\"]\n\
+         [[connection]]\nfrom = \"controller\"\nto = \"plant\"\nvariables = [\"thrust\", \
+         \"torque_x\", \"torque_y\", \"torque_z\"]\n"
+    );
+    let sys = System::from_toml(&text, Path::new(".")).unwrap();
+    let fmus = open_fmus(&sys).unwrap();
+    let mut p = plan(&sys, &fmus).unwrap();
+    let mut csv = Vec::new();
+    let o = p.run(Some(&mut csv), &RunOptions::default()).unwrap();
+    assert!(o.error.is_none(), "{:?}", o.error);
+    csv
+}
+
+#[test]
+fn gauss_seidel_reverse_is_gauss_seidel_with_the_instances_listed_in_reverse() {
+    // Declared controller, plant: the reversed scheme steps the plant first, whatever `order`
+    // says.
+    let reversed = hauv_csv(
+        "algorithm = \"gauss-seidel-reverse\"\norder = [\"controller\", \"plant\"]",
+        false,
+    );
+    let listed_in_reverse = hauv_csv(
+        "algorithm = \"gauss-seidel\"\norder = [\"plant\", \"controller\"]",
+        true,
+    );
+    assert!(reversed == listed_in_reverse, "the two runs differ");
+    // In the declared order the loop gives other numbers: the comparison can fail.
+    let forward = hauv_csv(
+        "algorithm = \"gauss-seidel\"\norder = [\"controller\", \"plant\"]",
+        false,
+    );
+    assert!(forward != reversed, "the order of the loop does not show");
 }

@@ -11,9 +11,11 @@
 //! scheme is one file here and one line in [`REGISTRY`].
 
 mod gauss_seidel;
+mod gauss_seidel_reverse;
 mod jacobi;
 
 pub use gauss_seidel::GaussSeidel;
+pub use gauss_seidel_reverse::GaussSeidelReverse;
 pub use jacobi::Jacobi;
 
 use crate::Error;
@@ -60,6 +62,11 @@ pub static REGISTRY: &[Entry] = &[
         description: "every output is read, then every input set, then every instance steps (one step of delay)",
         new: || Box::new(Jacobi),
     },
+    Entry {
+        name: "gauss-seidel-reverse",
+        description: "Gauss-Seidel in the reverse of the order the instances are declared in",
+        new: || Box::new(GaussSeidelReverse::default()),
+    },
 ];
 
 /// The names of the registered schemes, in the registry's order.
@@ -104,7 +111,8 @@ mod tests {
         let e = lookup("sequential").unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown coupling scheme \"sequential\"; the registered schemes are gauss-seidel, jacobi"
+            "unknown coupling scheme \"sequential\"; the registered schemes are gauss-seidel, \
+             jacobi, gauss-seidel-reverse"
         );
         assert_eq!(e.exit_code(), 2);
     }
