@@ -94,9 +94,15 @@ pub struct Ssp {
     _dir: tempfile::TempDir,
 }
 
+/// The type of the SSD annotation that names the master's coupling scheme:
+/// `<ssc:Annotation type="org.hauv.cosim"><CouplingScheme name="jacobi"/></ssc:Annotation>`.
+pub const ANNOTATION_TYPE: &str = "org.hauv.cosim";
+
 /// Read `path` (.ssp). SSP 1.0 has no communication step: it is `step` when given, else
 /// OMSimulator's `FixedStepMaster` annotation's `stepSize` when the archive has one (as [`write()`]
-/// writes it); with neither, an error says to give one.
+/// writes it); with neither, an error says to give one. The coupling scheme is the `name` of a
+/// `CouplingScheme` element in an annotation of type [`ANNOTATION_TYPE`], else the default
+/// ([`DEFAULT_ALGORITHM`]); the master checks the name.
 pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
     let dir = tempfile::Builder::new()
         .prefix("cosim-ssp-")
@@ -117,6 +123,9 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
     let mut connections = Vec::new();
     let (mut start, mut stop) = (0.0, None::<f64>);
     let mut annotated = None;
+    let mut algorithm = None;
+    // Whether the reader is inside an annotation of ANNOTATION_TYPE.
+    let mut in_ours = false;
     let mut depth_in_component = false;
     loop {
         match r.read_event().map_err(|e| err(e.to_string()))? {
@@ -159,6 +168,12 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                             },
                         });
                     }
+                    "Annotation" => in_ours = a.get("type").is_some_and(|t| t == ANNOTATION_TYPE),
+                    "CouplingScheme" if in_ours => {
+                        algorithm = Some(a.get("name").cloned().ok_or_else(|| {
+                            err("a CouplingScheme annotation has no name".into())
+                        })?);
+                    }
                     // OMSimulator's step annotation (as `write` writes it, or OMSimulator exports).
                     "FixedStepMaster" => {
                         if let Some(h) = a.get("stepSize") {
@@ -184,6 +199,7 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                 }
             }
             Event::End(e) if e.local_name().as_ref() == "Component" => depth_in_component = false,
+            Event::End(e) if e.local_name().as_ref() == "Annotation" => in_ours = false,
             Event::Eof => break,
             _ => {}
         }
@@ -203,7 +219,7 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
         start,
         stop,
         step,
-        algorithm: DEFAULT_ALGORITHM.to_owned(),
+        algorithm: algorithm.unwrap_or_else(|| DEFAULT_ALGORITHM.to_owned()),
         order: None,
         record: Vec::new(),
         output: None,
@@ -374,6 +390,65 @@ mod tests {
         write(path, "S", &components, &[], 0.0, 3.0, step).unwrap();
     }
 
+    /// A copy of the archive `src` at `dst` with its SystemStructure.ssd edited.
+    fn edit_ssd(src: &Path, dst: &Path, edit: impl Fn(&str) -> String) {
+        let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+        let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+        for i in 0..zin.len() {
+            let mut e = zin.by_index(i).unwrap();
+            let name = e.name().unwrap().into_owned();
+            let mut data = Vec::new();
+            std::io::Read::read_to_end(&mut e, &mut data).unwrap();
+            if name == "SystemStructure.ssd" {
+                data = edit(&String::from_utf8(data).unwrap()).into_bytes();
+            }
+            zout.start_file(name.as_str(), zip::write::SimpleFileOptions::default())
+                .unwrap();
+            zout.write_all(&data).unwrap();
+        }
+        zout.finish().unwrap();
+    }
+
+    #[test]
+    fn the_coupling_scheme_travels_in_the_masters_own_annotation() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.ssp");
+        write_sample(&path, 0.004);
+        let with = |annotation: &str| {
+            let dst = dir.path().join("annotated.ssp");
+            edit_ssd(&path, &dst, |text| {
+                text.replacen(
+                    "    <ssd:Annotations>\n",
+                    &format!("    <ssd:Annotations>\n{annotation}\n"),
+                    1,
+                )
+            });
+            read(&dst, None).map(|s| s.system.algorithm)
+        };
+        let ours = |body: &str| {
+            format!("      <ssc:Annotation type=\"{ANNOTATION_TYPE}\">{body}</ssc:Annotation>")
+        };
+        assert_eq!(
+            with(&ours("<CouplingScheme name=\"jacobi\"/>")).unwrap(),
+            "jacobi"
+        );
+        // Kept as written: the master checks it against its schemes.
+        assert_eq!(
+            with(&ours("<CouplingScheme name=\"nope\"/>")).unwrap(),
+            "nope"
+        );
+        // Another tool's element of that name is not ours.
+        let other =
+            "      <ssc:Annotation type=\"x.y\"><CouplingScheme name=\"jacobi\"/></ssc:Annotation>";
+        assert_eq!(with(other).unwrap(), DEFAULT_ALGORITHM);
+        let e = with(&ours("<CouplingScheme/>")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("CouplingScheme annotation has no name"),
+            "{e}"
+        );
+    }
+
     #[test]
     fn the_step_travels_in_omsimulators_annotation_and_without_one_must_be_given() {
         let dir = tempfile::tempdir().unwrap();
@@ -387,28 +462,14 @@ mod tests {
             0.01,
             "--step wins"
         );
+        assert_eq!(ssp.system.algorithm, DEFAULT_ALGORITHM);
         // The same archive without the annotation: no step unless one is given.
         let stripped = dir.path().join("bare.ssp");
-        {
-            let mut zin = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
-            let mut zout = zip::ZipWriter::new(std::fs::File::create(&stripped).unwrap());
-            for i in 0..zin.len() {
-                let mut e = zin.by_index(i).unwrap();
-                let name = e.name().unwrap().into_owned();
-                let mut data = Vec::new();
-                std::io::Read::read_to_end(&mut e, &mut data).unwrap();
-                if name == "SystemStructure.ssd" {
-                    let text = String::from_utf8(data).unwrap();
-                    let (a, rest) = text.split_once("    <ssd:Annotations>").unwrap();
-                    let (_, b) = rest.split_once("</ssd:Annotations>\n").unwrap();
-                    data = format!("{a}{b}").into_bytes();
-                }
-                zout.start_file(name.as_str(), zip::write::SimpleFileOptions::default())
-                    .unwrap();
-                zout.write_all(&data).unwrap();
-            }
-            zout.finish().unwrap();
-        }
+        edit_ssd(&path, &stripped, |text| {
+            let (a, rest) = text.split_once("    <ssd:Annotations>").unwrap();
+            let (_, b) = rest.split_once("</ssd:Annotations>\n").unwrap();
+            format!("{a}{b}")
+        });
         let e = match read(&stripped, None) {
             Ok(_) => panic!("read without a step"),
             Err(e) => e.to_string(),

@@ -5,8 +5,8 @@
 //! scheme shares (the value transfers, the table-driven inputs, the end of the simulation by an
 //! instance) is in [`crate::coupling::Exchange`], through which a scheme does all of it.
 //!
-//! The registry is the only list of schemes: the system files (`algorithm = "..."` in TOML; an
-//! SSP runs with the default), the CLI (`cosim run --algorithm NAME`, `cosim algorithms`) and the
+//! The registry is the only list of schemes: the system files (`algorithm = "..."` in TOML, a
+//! `CouplingScheme` annotation in an SSP, see [`crate::ssp::ANNOTATION_TYPE`]), the CLI (`cosim run --algorithm NAME`, `cosim algorithms`) and the
 //! Python package (`algorithm="..."`, `hauv_cosim.algorithms()`) all look names up here, so a new
 //! scheme is one file here and one line in [`REGISTRY`].
 
