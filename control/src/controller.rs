@@ -4,7 +4,7 @@
 //!
 //! One call of [`Controller::step`] is one sample: it computes the command from the measurement at
 //! `t` and the controller's state, then advances that state by `dt` with explicit Euler using the
-//! pre-step values (spec §16, steps 1–8).
+//! pre-step values (model §16, steps 1–8).
 
 use crate::params::{Algorithm, Gains, Nominal};
 use crate::trajectory::{Reference, Shaper, Trajectory};
@@ -94,7 +94,7 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// A controller at its initial state (observers at zero, ρ̂ = ρ0, spec §13).
+    /// A controller at its initial state (observers at zero, ρ̂ = ρ0, model §13).
     pub fn new(algorithm: Algorithm, gains: Gains, nominal: Nominal) -> Self {
         let rho0 = gains.rho0;
         Controller {
@@ -272,7 +272,7 @@ impl Controller {
         cmd
     }
 
-    /// The nominal model's terms at the measured state (spec §5, §9).
+    /// The nominal model's terms at the measured state (model §5, §9).
     fn model_terms(&self, m: &Measurement) -> ModelTerms {
         let r = rquat(&m.q);
         let v_body = r.transpose() * m.v;

@@ -19,7 +19,7 @@ pub fn quat_conj(q: &Vector4<f64>) -> Vector4<f64> {
     Vector4::new(q[0], -q[1], -q[2], -q[3])
 }
 
-/// Guarded sig^γ(e) = |e|^γ sign(e) and its derivative factor g′(e) (spec §9).
+/// Guarded sig^γ(e) = |e|^γ sign(e) and its derivative factor g′(e) (model §9).
 ///
 /// **Deviation from the spec, on purpose.** The spec's guard replaces sig^γ by the line e0^{γ−1} e
 /// for |e| < e0. That is continuous, but its slope e0^{γ−1} differs from the outer slope γ e0^{γ−1}
@@ -42,7 +42,7 @@ pub fn sig_gamma(e: f64, gamma: f64, e0: f64) -> (f64, f64) {
     }
 }
 
-/// Learning rate η = η_max (1 − exp(−(a|x| + b|y|))) (spec §9, §11).
+/// Learning rate η = η_max (1 − exp(−(a|x| + b|y|))) (model §9, §11).
 #[inline]
 pub fn learning_rate(eta_max: f64, a: f64, x: f64, b: f64, y: f64) -> f64 {
     eta_max * (1.0 - (-(a * x.abs() + b * y.abs())).exp())
@@ -63,7 +63,7 @@ pub struct Decomposition {
     pub limited: bool,
 }
 
-/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d (spec §10, revised 2026-12-14).
+/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d (model §10, revised 2026-12-14).
 ///
 /// The vertical component is floored at `uz_min` > 0 (never ask for a downward push: the rotors
 /// cannot give one, and a pitch beyond 90° would follow); the horizontal part is scaled down, keeping

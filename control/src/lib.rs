@@ -1,4 +1,9 @@
-//! Controllers of the coaxial HAUV (spec §9–12), pure Rust, no FMI.
+//! Controllers of the coaxial HAUV (model §9–12), pure Rust, no FMI.
+//!
+//! The control laws, their gains with defaults and sources, and their deviations from the
+//! reconstructed spec are written out in [`docs/model.md`](../../docs/model.md) (the path is
+//! relative to this file; the document is `docs/model.md` at the repository's root). A comment that
+//! cites "model §n" means section n of that document.
 //!
 //! - [`Algorithm::Proposed`]: disturbance-observer-enhanced adaptive terminal sliding-mode position
 //!   loop with learning-rate gains, and a quaternion feedforward PD attitude loop with its own

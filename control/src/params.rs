@@ -1,4 +1,4 @@
-//! Controller gains, limits and the nominal model (spec §8 "model mismatch", §9–12; all values
+//! Controller gains, limits and the nominal model (model §8 "model mismatch", §9–12; all values
 //! \[RECON\] stand-ins for the paper's lost Table 1).
 
 use crate::controller::{quat_conj, quat_mul};
@@ -64,7 +64,7 @@ impl Algorithm {
     }
 }
 
-/// Every gain and limit of the cascade (spec §12 "Controller defaults").
+/// Every gain and limit of the cascade (model §12 "Controller defaults").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Gains {
     /// Sliding-surface linear gain Λ (diagonal), 1/s.
@@ -144,7 +144,7 @@ pub type FilterRow = Param<AttitudeFilter>;
 /// A row of a [`Mismatch`] parameter.
 pub type MismatchRow = Param<Mismatch>;
 
-/// The gains and limits of both loops and of the baseline (spec §12 "Controller defaults"; the
+/// The gains and limits of both loops and of the baseline (model §12 "Controller defaults"; the
 /// reference shaper's and the attitude filter's are [`crate::trajectory::SHAPER`] and
 /// [`ATTITUDE_FILTER`]).
 #[rustfmt::skip]
@@ -385,7 +385,7 @@ impl Default for Gains {
 }
 
 /// The controller's nominal model of the vehicle: the plant's structure with mismatched
-/// hydrodynamics (spec §8: M̂_A = 1.2 M_A, d̂ = 0.8 d, V̂ = 0.98 V; m and I exact).
+/// hydrodynamics (model §8: M̂_A = 1.2 M_A, d̂ = 0.8 d, V̂ = 0.98 V; m and I exact).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Nominal {
     /// Nominal vehicle.

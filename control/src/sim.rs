@@ -1,4 +1,4 @@
-//! Closed loop of controller and plant without FMI, in the order of spec §16: read the state,
+//! Closed loop of controller and plant without FMI, in the order of model §16: read the state,
 //! compute the command, hold it over one RK4-sub-stepped plant step, advance the controller.
 
 use crate::controller::{Command, Controller, Measurement};
@@ -7,7 +7,7 @@ use crate::trajectory::{Reference, Trajectory};
 use dynamics::{Input, Params, State};
 use nalgebra::Vector3;
 
-/// The two cases of the paper (spec §13).
+/// The two cases of the paper (model §13).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Case {
     /// Spiral climb, 50 s, from (2.5, 0.5, −5.5) ([`dynamics::CASE_1`]).

@@ -1,4 +1,4 @@
-//! Reference trajectories with analytic derivatives (spec §13).
+//! Reference trajectories with analytic derivatives (model §13).
 
 use nalgebra::Vector3;
 use parameters::Param;

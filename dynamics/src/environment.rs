@@ -1,10 +1,10 @@
 //! Environmental loads: sea wind, ocean current, Airy waves with Morison forces, and the lumped
-//! uncertainty (spec §7).
+//! uncertainty (model §7).
 
 use crate::params::{Environment, Vehicle, WaveComponent};
 use nalgebra::{Vector3, Vector6};
 
-/// Inertial wind velocity V̄_w + V_g(t), with the gust a deterministic sum of sines (spec §7.1).
+/// Inertial wind velocity V̄_w + V_g(t), with the gust a deterministic sum of sines (model §7.1).
 pub fn wind_velocity(env: &Environment, t: f64) -> Vector3<f64> {
     let mut gx = 0.0;
     let mut gy = 0.0;
@@ -30,13 +30,13 @@ pub fn quadratic(k: &[f64; 3], v: &Vector3<f64>) -> Vector3<f64> {
     )
 }
 
-/// Deep-water wave number k = ω²/g (spec §7.3).
+/// Deep-water wave number k = ω²/g (model §7.3).
 #[inline]
 pub fn wave_number(omega: f64, g: f64) -> f64 {
     omega * omega / g
 }
 
-/// Water-particle kinematics of one Airy component at phase θ and height z (≤ 0), spec §7.3.
+/// Water-particle kinematics of one Airy component at phase θ and height z (≤ 0), model §7.3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Particle {
     /// Horizontal velocity (along the travel direction), m/s.
@@ -95,7 +95,7 @@ pub fn elevation(env: &Environment, x: f64, y: f64, t: f64) -> f64 {
 }
 
 /// The wetted span of the upright hull centred at height z: (z_bot, z_top), or `None` when dry
-/// (spec §7.3: z_bot = z − H/2, z_top = min(z + H/2, 0)).
+/// (model §7.3: z_bot = z − H/2, z_top = min(z + H/2, 0)).
 #[inline]
 pub fn wetted_span(height: f64, z: f64) -> Option<(f64, f64)> {
     let bot = z - 0.5 * height;
@@ -104,7 +104,7 @@ pub fn wetted_span(height: f64, z: f64) -> Option<(f64, f64)> {
 }
 
 /// Morison wave force on the wetted span, inertial frame, and its application height z_c relative
-/// to the CG (spec §7.3, closed-form integrals I1, I2 over the span, θ at the vehicle's (x, y)).
+/// to the CG (model §7.3, closed-form integrals I1, I2 over the span, θ at the vehicle's (x, y)).
 pub fn wave_force(
     env: &Environment,
     veh: &Vehicle,
@@ -166,7 +166,7 @@ pub fn wave_force_with(
     (f, 0.5 * (bot + top) - p.z)
 }
 
-/// The Morison coefficients of spec §7.3 for a vertical cylinder of radius `r`: the one closed form
+/// The Morison coefficients of model §7.3 for a vertical cylinder of radius `r`: the one closed form
 /// of the wave load on a wetted span, shared by the plant's regular waves and the ocean model's
 /// irregular sea (`crate::ocean`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -203,7 +203,7 @@ impl Morison {
 
     /// The load of one Airy component (amplitude A, frequency ω, wave number k) on the span from
     /// z_bot to z_top, given sin θ, cos θ at the hull and e^{k z_bot}, e^{k z_top}: (F_h along the
-    /// component's direction of travel, F_z), spec §7.3's I1, I2 closed form.
+    /// component's direction of travel, F_z), model §7.3's I1, I2 closed form.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn span_load(
@@ -263,7 +263,7 @@ pub fn uncertainty_noise(env: &Environment, t: f64) -> Vector6<f64> {
     })
 }
 
-/// The lumped uncertainty Δ_i(t) = a_i sin(Ω_i t) + b_i n_i(t), body frame (spec §7.4).
+/// The lumped uncertainty Δ_i(t) = a_i sin(Ω_i t) + b_i n_i(t), body frame (model §7.4).
 pub fn uncertainty(env: &Environment, t: f64) -> Vector6<f64> {
     uncertainty_noise(env, t)
         + Vector6::from_fn(|i, _| {

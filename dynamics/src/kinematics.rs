@@ -1,4 +1,4 @@
-//! Frames, quaternions and rotations (spec §1 and §3).
+//! Frames, quaternions and rotations (model §1 and §3).
 //!
 //! Conventions, stated once: the inertial frame {E} has z up with its origin on the calm sea surface;
 //! the body frame {B} sits at the centre of gravity with z_b along the hull towards the rotors. A

@@ -1,5 +1,10 @@
 //! Physics of the coaxial hybrid aerial–underwater vehicle (HAUV), after Lu et al., Applied Sciences
-//! 2025, 15(2), 703, as reconstructed in the project's `paper-model.md` (cited as "spec §n").
+//! 2025, 15(2), 703, as reconstructed in the project's `paper-model.md`.
+//!
+//! The equations this crate implements, its parameters with their defaults and sources, and its
+//! deviations from the reconstruction are written out in [`docs/model.md`](../../docs/model.md)
+//! (the path is relative to this file; the document is `docs/model.md` at the repository's root).
+//! A comment that cites "model §n" means section n of that document.
 //!
 //! Pure Rust, no FMI: a 6-DOF rigid body in quaternions whose added mass, damping and buoyancy switch
 //! smoothly across the water surface with λ(z) (§4), loaded by thrust and torques (§6), sea wind on

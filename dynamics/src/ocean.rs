@@ -588,7 +588,7 @@ impl Ocean {
     }
 
     /// The wave force on the upright hull centred at `p`, inertial, and its application height
-    /// relative to the CG (spec §7.3: the wetted span's centre).
+    /// relative to the CG (model §7.3: the wetted span's centre).
     pub fn wave_force(&self, p: &Vector3<f64>, t: f64) -> (Vector3<f64>, f64) {
         let prm = &self.params;
         let hull = self.hull();

@@ -18,7 +18,7 @@ pub type EnvRow = Param<Environment>;
 /// A row of a [`Switches`] parameter.
 pub type SwitchRow = Param<Switches>;
 
-/// The form of the cross-medium switching coefficient λ(z) (spec §4).
+/// The form of the cross-medium switching coefficient λ(z) (model §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SwitchingForm {
     /// λ = ½[1 − tanh(κ z / H)], the paper's smooth form [FOUND structure, RECON κ].
@@ -29,7 +29,7 @@ pub enum SwitchingForm {
     Linear,
 }
 
-/// Rigid body, hydrodynamics and actuation of the vehicle (spec §5, §6, §8). Units, defaults and
+/// Rigid body, hydrodynamics and actuation of the vehicle (model §5, §6, §8). Units, defaults and
 /// sources are those of the rows [`VEHICLE_BODY`] and [`VEHICLE_LIMITS`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Vehicle {
@@ -134,7 +134,7 @@ impl Default for Vehicle {
 }
 
 impl Vehicle {
-    /// Equivalent chamber length L_c = V/(πR²), m (spec §5.4).
+    /// Equivalent chamber length L_c = V/(πR²), m (model §5.4).
     pub fn chamber_length(&self) -> f64 {
         self.volume / (std::f64::consts::PI * self.radius * self.radius)
     }
@@ -143,7 +143,7 @@ impl Vehicle {
 /// Regular wave components per direction that the FMUs declare (`wave_x_amplitude_1`, `_2`, ...).
 pub const WAVE_SLOTS: usize = 2;
 
-/// One regular wave component (spec §7.3).
+/// One regular wave component (model §7.3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WaveComponent {
     /// Amplitude A, m; a component of zero amplitude is off.
@@ -163,7 +163,7 @@ pub enum WaveAxis {
     Y,
 }
 
-/// Wind, current, waves and the lumped uncertainty (spec §7; stand-ins for the paper's lost
+/// Wind, current, waves and the lumped uncertainty (model §7; stand-ins for the paper's lost
 /// Table A1). Units, defaults and sources are those of the rows [`MEDIUM`], [`GUSTS`], [`WAVES`],
 /// [`MORISON`] and [`BUILT_IN_LOADS`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -241,7 +241,7 @@ pub const MEDIUM: &[Param<Environment>] = &[
     EnvRow::real("g", "m/s2", 9.81, |x| &mut x.gravity).min(1.0).max(30.0).doc("gravitational acceleration"),
 ];
 
-/// The sinusoidal gusts of the wind (spec §7.1), shared by the plant and the ocean.
+/// The sinusoidal gusts of the wind (model §7.1), shared by the plant and the ocean.
 #[rustfmt::skip]
 pub const GUSTS: &[Param<Environment>] = &[
     EnvRow::real("gust_amplitude_1", "m/s", 0.8, |x| &mut x.gust_amplitude[0]).min(0.0).doc("gust component 1 amplitude").recon(),
@@ -258,7 +258,7 @@ pub const GUSTS: &[Param<Environment>] = &[
     EnvRow::real("gust_phase_y_3", "rad", 2.9, |x| &mut x.gust_phase_y[2]).doc("gust component 3 phase along y").recon(),
 ];
 
-/// The regular waves, [`WAVE_SLOTS`] components per direction (spec §7.3), shared by the plant
+/// The regular waves, [`WAVE_SLOTS`] components per direction (model §7.3), shared by the plant
 /// and the ocean; a component of zero amplitude is off.
 #[rustfmt::skip]
 pub const WAVES: &[Param<Environment>] = &[
@@ -276,7 +276,7 @@ pub const WAVES: &[Param<Environment>] = &[
     EnvRow::real("wave_y_phase_2", "rad", 0.0, |x| &mut x.wave_slot(WaveAxis::Y, 1).phase).doc("phase of wave component 2 along y").recon(),
 ];
 
-/// The Morison coefficients of the wave loads (spec §7.3), shared by the plant and the ocean.
+/// The Morison coefficients of the wave loads (model §7.3), shared by the plant and the ocean.
 #[rustfmt::skip]
 pub const MORISON: &[Param<Environment>] = &[
     EnvRow::real("C_M", "1", 2.0, |x| &mut x.c_m).min(0.0).doc("Morison inertia coefficient, horizontal").recon(),
@@ -285,7 +285,7 @@ pub const MORISON: &[Param<Environment>] = &[
     EnvRow::real("C_Dz", "1", 0.2, |x| &mut x.c_dz).min(0.0).doc("reduced Morison drag coefficient, vertical").recon(),
 ];
 
-/// The plant's built-in wind and current loads and its lumped uncertainty (spec §7.1, §7.2, §7.4).
+/// The plant's built-in wind and current loads and its lumped uncertainty (model §7.1, §7.2, §7.4).
 #[rustfmt::skip]
 pub const BUILT_IN_LOADS: &[Param<Environment>] = &[
     EnvRow::real("rho_air", "kg/m3", 1.225, |x| &mut x.rho_air).min(1e-09).doc("air density"),
@@ -365,7 +365,7 @@ impl Default for Environment {
     }
 }
 
-/// Which environmental loads act (each can be isolated, spec §16).
+/// Which environmental loads act (each can be isolated, model §16).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Switches {
     /// Sea wind on the dry part.
@@ -456,7 +456,7 @@ impl Params {
     }
 }
 
-/// One of the paper's two flights (spec §13): where the vehicle starts and how long it flies. The
+/// One of the paper's two flights (model §13): where the vehicle starts and how long it flies. The
 /// one source of these numbers in Rust; the system files `examples/systems/case1.toml` and
 /// `case2.toml` (which the master, fmpy scripts and Python tests read) are checked against them.
 #[derive(Debug, Clone, Copy, PartialEq)]

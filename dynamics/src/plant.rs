@@ -1,4 +1,4 @@
-//! The 6-DOF plant: state, the pure derivative, and the fixed-step RK4 integrator (spec §5.5, §13).
+//! The 6-DOF plant: state, the pure derivative, and the fixed-step RK4 integrator (model §5.5, §13).
 
 use crate::environment::{
     Sinusoids, quadratic, uncertainty, wave_exp_kh, wave_force_with, wind_velocity,
@@ -75,7 +75,7 @@ pub struct Derivative {
     pub w: Vector3<f64>,
 }
 
-/// The inputs held over a step: the controls (spec §2, §6: total thrust along +z_b and body
+/// The inputs held over a step: the controls (model §2, §6: total thrust along +z_b and body
 /// torques) and the environment given from outside the plant.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Input {
@@ -140,7 +140,7 @@ impl External {
 }
 
 impl Input {
-    /// The input with the actuator limits of spec §6 applied: T ∈ [0, T_max], |τ| within limits.
+    /// The input with the actuator limits of model §6 applied: T ∈ [0, T_max], |τ| within limits.
     pub fn saturated(&self, p: &Params) -> Input {
         let v = &p.vehicle;
         Input {
@@ -214,7 +214,7 @@ pub fn time_loads(prm: &Params, t: f64) -> TimeLoads {
     }
 }
 
-/// The 6-DOF dynamics (spec §5.5):
+/// The 6-DOF dynamics (model §5.5):
 /// `M(z) ν̇ = τ_c + τ_env + Δ(t) − C(ν)ν − D(ν)ν − g(η)`, with ṗ = R v and q̇ = T(q) ω.
 /// The input is applied as given (saturate it first with [`Input::saturated`]).
 pub fn derivative(prm: &Params, s: &State, u: &Input, t: f64) -> (Derivative, Loads) {
@@ -314,7 +314,7 @@ pub fn derivative_with(
 }
 
 /// One classic RK4 step of length `h` with the input held (zero-order hold), then renormalisation
-/// of the quaternion (spec §3, §13).
+/// of the quaternion (model §3, §13).
 pub fn rk4_step(prm: &Params, s: &State, u: &Input, t: f64, h: f64) -> State {
     let t1 = t + h;
     let tm = t + 0.5 * h;

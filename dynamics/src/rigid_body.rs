@@ -1,11 +1,11 @@
-//! Mass, Coriolis, damping and restoring terms of the cross-medium rigid body (spec §4 and §5),
+//! Mass, Coriolis, damping and restoring terms of the cross-medium rigid body (model §4 and §5),
 //! in Fossen's notation: M ν̇ + C(ν) ν + D(ν) ν + g(η) = τ.
 
 use crate::kinematics::skew;
 use crate::params::{SwitchingForm, Vehicle};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-/// Cross-medium switching coefficient λ(z): 1 fully underwater, 0 in air (spec §4).
+/// Cross-medium switching coefficient λ(z): 1 fully underwater, 0 in air (model §4).
 pub fn switching(veh: &Vehicle, z: f64) -> f64 {
     let h = veh.height;
     match veh.switching {
@@ -21,7 +21,7 @@ pub fn switching(veh: &Vehicle, z: f64) -> f64 {
     }
 }
 
-/// Diagonal of M(z) = M_RB + λ M_A (spec §5.1).
+/// Diagonal of M(z) = M_RB + λ M_A (model §5.1).
 pub fn mass_diagonal(veh: &Vehicle, lambda: f64) -> Vector6<f64> {
     let m = veh.mass;
     let i = veh.inertia;
@@ -47,7 +47,7 @@ pub fn coriolis_times_nu(diag: &Vector6<f64>, v: &Vector3<f64>, w: &Vector3<f64>
     Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z)
 }
 
-/// C(ν)ν = m2c(M_RB, ν)ν + λ m2c(M_A, ν)ν (spec §5.2).
+/// C(ν)ν = m2c(M_RB, ν)ν + λ m2c(M_A, ν)ν (model §5.2).
 pub fn coriolis(veh: &Vehicle, lambda: f64, v: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
     let i = veh.inertia;
     let a = veh.added_mass;
@@ -56,7 +56,7 @@ pub fn coriolis(veh: &Vehicle, lambda: f64, v: &Vector3<f64>, w: &Vector3<f64>) 
     coriolis_times_nu(&rb, v, w) + lambda * coriolis_times_nu(&am, v, w)
 }
 
-/// D(ν)ν = (λ d_w + (1 − λ) d_a) ⊙ |ν| ⊙ ν (spec §5.3).
+/// D(ν)ν = (λ d_w + (1 − λ) d_a) ⊙ |ν| ⊙ ν (model §5.3).
 pub fn damping(veh: &Vehicle, lambda: f64, nu: &Vector6<f64>) -> Vector6<f64> {
     Vector6::from_fn(|k, _| {
         let d = lambda * veh.damping_water[k] + (1.0 - lambda) * veh.damping_air[k];
@@ -64,20 +64,20 @@ pub fn damping(veh: &Vehicle, lambda: f64, nu: &Vector6<f64>) -> Vector6<f64> {
     })
 }
 
-/// Buoyancy-centre height above the CG, z_B(λ) = z_B0 − (1 − λ) L_c/2 [RECON, spec §5.4].
+/// Buoyancy-centre height above the CG, z_B(λ) = z_B0 − (1 − λ) L_c/2 [RECON, model §5.4].
 #[inline]
 pub fn buoyancy_centre(veh: &Vehicle, lambda: f64) -> f64 {
     veh.z_b0 - (1.0 - lambda) * 0.5 * veh.chamber_length()
 }
 
-/// Wind-pressure-centre height above the CG, z_W(λ) = λ H/2 [RECON, spec §5.4].
+/// Wind-pressure-centre height above the CG, z_W(λ) = λ H/2 [RECON, model §5.4].
 #[inline]
 pub fn wind_centre(veh: &Vehicle, lambda: f64) -> f64 {
     lambda * 0.5 * veh.height
 }
 
 /// Restoring vector g(η) = −[f_W + f_B; r_B × f_B] with f_W = Rᵀ[0, 0, −W], f_B = Rᵀ[0, 0, B],
-/// B = λ ρ_w V g (spec §5.4, Fossen's sign: g appears on the left-hand side).
+/// B = λ ρ_w V g (model §5.4, Fossen's sign: g appears on the left-hand side).
 pub fn restoring(
     veh: &Vehicle,
     rho_water: f64,

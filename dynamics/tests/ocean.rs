@@ -234,7 +234,7 @@ fn the_irregular_sea_travels_in_its_direction() {
 
 /// The Morison force of the components `(c, s, direction)` on the wetted span by the midpoint
 /// rule: ∫ ρ C_M πR² u̇ + ρ C_D R |u| u dz along the direction of travel, and the vertical
-/// counterpart with the reduced coefficients (spec §7.3).
+/// counterpart with the reduced coefficients (model §7.3).
 fn quadrature(
     p: &Vector3<f64>,
     t: f64,

@@ -221,7 +221,7 @@ fn fully_submerged_buoyancy_acts_above_the_cg_and_rights_the_vehicle() {
 }
 
 /// Across the surface the buoyancy λ ρ V g acts at z_B(λ) = z_B0 − (1 − λ) L_c/2 above the CG, L_c =
-/// V/(πR²) the chamber's equivalent length (the centre sinks with the water line, spec §5.4), with
+/// V/(πR²) the chamber's equivalent length (the centre sinks with the water line, model §5.4), with
 /// λ worked out here from each switching form's formula.
 #[test]
 fn partly_submerged_buoyancy_acts_at_the_centre_that_sinks_with_the_water_line() {

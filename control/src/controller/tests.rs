@@ -253,7 +253,7 @@ fn the_lag_is_the_angle_between_thrust_directions_and_the_leak_beats_the_freeze(
     let des = c.desired_attitude(&dec(0.0, 0.0), 1.2, 1.0, 0.0, 0.002, false);
     assert!(des.lag < 1e-9, "{}", des.lag);
     // 30° behind while the force is limited: ρ̂ leaks (a freeze would keep it); 10° behind
-    // and limited: it holds still (spec §10).
+    // and limited: it holds still (model §10).
     let g = Gains::default();
     let m = hover_measurement(-3.0);
     c.rho_hat = Vector3::new(0.3, 0.2, 0.1);
