@@ -3,7 +3,8 @@
 //! description, and package `<modelIdentifier>.fmu`.
 //!
 //! An FMU crate is a workspace package with a `cdylib` target and a `<package>-describe` binary that
-//! calls `fmi2::describe_main`.
+//! calls `fmi2::describe_main`, and a row of the FMU manifest (`[[workspace.metadata.fmu]]` in the
+//! workspace's Cargo.toml; see `manifest`). `build-fmu --list` prints the manifest for scripts.
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Parser;
@@ -12,11 +13,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod manifest;
 mod platforms;
+use manifest::Row;
 use platforms::Platform;
-
-/// The FMU crates of the HAUV system, packaged when no package is named.
-const DEFAULT_PACKAGES: &[&str] = &["fmu-plant", "fmu-controller", "fmu-ocean"];
 
 #[derive(Parser, Debug)]
 #[command(
@@ -24,8 +24,24 @@ const DEFAULT_PACKAGES: &[&str] = &["fmu-plant", "fmu-controller", "fmu-ocean"];
     about = "Build and package FMI 2.0 Co-Simulation FMUs from the workspace's FMU crates"
 )]
 struct Cli {
-    /// Packages to build (default: the HAUV plant, controller and ocean).
+    /// Packages to build (default: the manifest's rows with `system = true`, the HAUV system).
     packages: Vec<String>,
+    /// Build every FMU of the manifest.
+    #[arg(long, conflicts_with = "packages")]
+    all: bool,
+    /// Print the manifest, one FMU a line, and build nothing: the fields of `--field` (default
+    /// package and model_identifier), tab-separated.
+    #[arg(long)]
+    list: bool,
+    /// With --list: a field to print (repeatable, in this order): package, model_identifier,
+    /// platforms (comma-separated), system, fuzz, layer_tests (true/false), lib (the crate's
+    /// library name), path (its directory, relative to the workspace root).
+    #[arg(long = "field", requires = "list")]
+    fields: Vec<String>,
+    /// With --list: only the FMUs with this role flag set (repeatable: all of them): system,
+    /// fuzz, layer_tests.
+    #[arg(long = "with", requires = "list")]
+    roles: Vec<String>,
     /// Directory the .fmu files are written to.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -68,11 +84,14 @@ fn workspace_root(meta: &serde_json::Value) -> Result<PathBuf> {
         .ok_or_else(|| anyhow!("`cargo metadata` gives no workspace_root"))
 }
 
-/// What `cargo metadata` says of one FMU package.
+/// What `cargo metadata` and the manifest say of one FMU package.
 struct FmuPackage {
     name: String,
     lib_name: String,
     describe_bin: String,
+    /// Its directory, relative to the workspace root.
+    path: String,
+    row: Row,
 }
 
 fn metadata() -> Result<(PathBuf, serde_json::Value)> {
@@ -98,7 +117,7 @@ fn cargo() -> String {
     std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())
 }
 
-fn find_package(meta: &serde_json::Value, name: &str) -> Result<FmuPackage> {
+fn find_package(meta: &serde_json::Value, rows: &[Row], name: &str) -> Result<FmuPackage> {
     let packages = meta["packages"].as_array().cloned().unwrap_or_default();
     let known: Vec<&str> = packages.iter().filter_map(|p| p["name"].as_str()).collect();
     let p = packages
@@ -124,6 +143,19 @@ fn find_package(meta: &serde_json::Value, name: &str) -> Result<FmuPackage> {
     {
         bail!("package \"{name}\" has no binary \"{describe}\" (it must call fmi2::describe_main)");
     }
+    let row = rows.iter().find(|r| r.package == name).ok_or_else(|| {
+        anyhow!(
+            "package \"{name}\" has no row in the FMU manifest ([[workspace.metadata.fmu]] in the \
+             workspace's Cargo.toml)"
+        )
+    })?;
+    let root = workspace_root(meta)?;
+    let dir = p["manifest_path"]
+        .as_str()
+        .map(Path::new)
+        .and_then(Path::parent)
+        .ok_or_else(|| anyhow!("`cargo metadata` gives no manifest_path of \"{name}\""))?;
+    let path = dir.strip_prefix(&root).unwrap_or(dir).display().to_string();
     Ok(FmuPackage {
         name: name.into(),
         lib_name: lib["name"]
@@ -131,7 +163,53 @@ fn find_package(meta: &serde_json::Value, name: &str) -> Result<FmuPackage> {
             .ok_or_else(|| anyhow!("cdylib target of \"{name}\" has no name"))?
             .replace('-', "_"),
         describe_bin: describe,
+        path,
+        row: row.clone(),
     })
+}
+
+/// `--list`: the manifest's rows with every role of `roles`, the `fields` of each tab-separated.
+fn list(pkgs: &[FmuPackage], fields: &[String], roles: &[String]) -> Result<()> {
+    if let Some(r) = roles
+        .iter()
+        .find(|r| !manifest::ROLES.contains(&r.as_str()))
+    {
+        bail!(
+            "--with: no role \"{r}\" (roles: {})",
+            manifest::ROLES.join(", ")
+        );
+    }
+    if let Some(f) = fields
+        .iter()
+        .find(|f| !manifest::FIELDS.contains(&f.as_str()))
+    {
+        bail!(
+            "--field: no field \"{f}\" (fields: {})",
+            manifest::FIELDS.join(", ")
+        );
+    }
+    let default = ["package".to_string(), "model_identifier".to_string()];
+    let fields = if fields.is_empty() {
+        &default[..]
+    } else {
+        fields
+    };
+    let mut out = String::new();
+    for p in pkgs
+        .iter()
+        .filter(|p| roles.iter().all(|r| p.row.has_role(r)))
+    {
+        let values = fields
+            .iter()
+            .map(|f| manifest::field(&p.row, f, &p.lib_name, &p.path))
+            .collect::<Result<Vec<_>>>()?;
+        out.push_str(&values.join("\t"));
+        out.push('\n');
+    }
+    std::io::stdout()
+        .write_all(out.as_bytes())
+        .context("cannot write to stdout")?;
+    Ok(())
 }
 
 /// `xs:dateTime` of SOURCE_DATE_EPOCH (reproducible builds) or of now.
@@ -239,7 +317,17 @@ fn package(
         .context("the describe binary wrote no documentation/index.html")?;
     let mut files = vec![("modelDescription.xml".to_string(), xml.into_bytes(), 0o644)];
     let mut sizes = Vec::new();
-    for (p, dir) in builds {
+    if id != pkg.row.model_identifier {
+        bail!(
+            "{}: the description's modelIdentifier is \"{id}\", its manifest row says \"{}\"",
+            pkg.name,
+            pkg.row.model_identifier
+        );
+    }
+    for (p, dir) in builds
+        .iter()
+        .filter(|(p, _)| pkg.row.platforms.iter().any(|f| f == p.folder))
+    {
         let lib = dir.join(p.library_file(&pkg.lib_name));
         let binary =
             std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
@@ -438,16 +526,28 @@ fn read_md(fmu: &Path) -> Result<ModelDescription> {
 }
 
 fn run(cli: Cli) -> Result<()> {
-    let names: Vec<String> = if cli.packages.is_empty() {
-        DEFAULT_PACKAGES.iter().map(|s| s.to_string()).collect()
+    let (target_dir, meta) = metadata()?;
+    let rows = manifest::read(&meta)?;
+    let names: Vec<String> = if cli.list || cli.all {
+        rows.iter().map(|r| r.package.clone()).collect()
+    } else if cli.packages.is_empty() {
+        rows.iter()
+            .filter(|r| r.system)
+            .map(|r| r.package.clone())
+            .collect()
     } else {
         cli.packages.clone()
     };
-    let (target_dir, meta) = metadata()?;
     let pkgs: Vec<FmuPackage> = names
         .iter()
-        .map(|n| find_package(&meta, n))
+        .map(|n| find_package(&meta, &rows, n))
         .collect::<Result<_>>()?;
+    if cli.list {
+        return list(&pkgs, &cli.fields, &cli.roles);
+    }
+    if pkgs.is_empty() {
+        bail!("no package to build: the FMU manifest has no row with system = true");
+    }
     // Before anything is built: a bad --platforms costs no build.
     let chosen = platforms::chosen(cli.platforms.as_deref())?;
 
@@ -466,9 +566,16 @@ fn run(cli: Cli) -> Result<()> {
     }
     let profile = if cli.debug { "debug" } else { "release" };
     let bin_dir = target_dir.join(profile);
-    let names: Vec<String> = pkgs.iter().map(|p| p.name.clone()).collect();
     let mut builds = Vec::new();
     for p in chosen {
+        let names: Vec<String> = pkgs
+            .iter()
+            .filter(|k| k.row.platforms.iter().any(|f| f == p.folder))
+            .map(|k| k.name.clone())
+            .collect();
+        if names.is_empty() {
+            continue;
+        }
         platforms::cross_build(&p, &cargo(), &names, cli.debug)?;
         let dir = p.bin_dir(&target_dir, profile);
         builds.push((p, dir));

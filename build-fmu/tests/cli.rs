@@ -60,7 +60,7 @@ fn refused(test: &str, args: &[&str], message: &str) {
 fn a_package_that_is_not_in_the_workspace_is_named() {
     refused(
         "unknown",
-        &["fmu-plant", "nope"],
+        &["nope"],
         "no package \"nope\" in this workspace",
     );
 }
@@ -78,13 +78,27 @@ fn a_package_without_a_cdylib_is_not_an_fmu_crate() {
 fn an_unknown_platform_is_refused_before_anything_is_built() {
     refused(
         "platform",
-        &["--platforms", "linux64,darwin64", "fmi2-test-fmu"],
+        &["--platforms", "linux64,darwin64"],
         "--platforms: \"darwin64\" is not one this packager builds (linux64, win64)",
     );
     refused(
         "no-platform",
-        &["--platforms", " , ", "fmi2-test-fmu"],
+        &["--platforms", " , "],
         "--platforms names no platform",
+    );
+}
+
+#[test]
+fn a_list_of_an_unknown_field_or_role_is_refused() {
+    refused(
+        "field",
+        &["--list", "--field", "package", "--field", "colour"],
+        "--field: no field \"colour\"",
+    );
+    refused(
+        "role",
+        &["--list", "--with", "hauv"],
+        "--with: no role \"hauv\"",
     );
 }
 
