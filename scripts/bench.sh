@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Benchmarks: criterion for the plant, the controller and the ocean, one fmi2DoStep through the C
-# ABI, and the whole-run harness of the master (examples/bench.py). Each writes its table into
-# README.md with the date and the machine (examples/criterion_table.py, examples/bench.py,
-# examples/bench_cosim_py.py). Run on an otherwise idle machine.
+# Benchmarks: criterion for the plant, the controller and the FMU crates that have benches, one
+# fmi2DoStep through the C ABI, and the whole-run harness of the master (examples/bench.py). Each
+# writes its table into README.md with the date and the machine (examples/criterion_table.py,
+# examples/bench.py, examples/bench_cosim_py.py). Run on an otherwise idle machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --tests
-cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean
+cargo run --quiet --release -p build-fmu -- --out out --all
 cargo build --quiet --release -p cosim --example dostep_timing
 cargo build --quiet --release -p cosim
 # The criterion table takes the estimates written from here on, not older ones of renamed benches.
@@ -15,7 +15,10 @@ since=$(mktemp target/criterion/.since.XXXXXX)
 trap 'rm -f "$since"' EXIT
 cargo bench -p dynamics --bench plant
 cargo bench -p control --bench controller
-cargo bench -p fmu-ocean --bench ocean
+# The criterion benches of the FMU crates that have any (a benches/ folder), from the FMU manifest.
+while IFS=$'\t' read -r pkg path; do
+  if [ -d "$path/benches" ]; then cargo bench -p "$pkg" --benches; fi
+done < <(cargo run --quiet --release -p build-fmu -- --list --field package --field path)
 .venv/bin/python examples/criterion_table.py --since "$since"
 .venv/bin/python examples/bench.py
 # The Python package and the Dask sweep against the CLI, Parquet against CSV (issue 17).

@@ -36,7 +36,10 @@ if ! cargo mutants --version 2>/dev/null | grep -q "$version"; then
   cargo install --quiet --locked cargo-mutants --version "$version"
 fi
 # The C-ABI and packaged-FMU tests need the packaged FMUs.
-cargo run --quiet --release -p build-fmu -- --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean >/dev/null
+cargo run --quiet --release -p build-fmu -- --out out --all >/dev/null
+# The crates whose tests are the export layer's C-ABI tests (`layer_tests` in the FMU manifest).
+layer=$(cargo run --quiet --release -p build-fmu -- --list --field package --with layer_tests | paste -sd, -)
+[ -n "$layer" ] || { echo "mutants.sh: no FMU of the manifest has layer_tests = true" >&2; exit 1; }
 export RUST_BACKTRACE=0
 mkdir -p mutants.out
 # Two jobs: most of a mutant's time is linking and single-threaded tests, so the two cores help.
@@ -45,7 +48,7 @@ common=(--no-shuffle --jobs 2)
 # dynamics the plant's bit-identity against the code before its external inputs, in control).
 test_packages() {
   case $1 in
-    fmi2) echo fmi2,fmi2-test-fmu ;;
+    fmi2) echo "fmi2,$layer" ;;
     dynamics) echo dynamics,control ;;
     *) echo "$1" ;;
   esac

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: build and package the FMUs (plant, controller, ocean), then simulate the HAUV system
-# with them.
+# The main job: build and package the FMUs of the HAUV system (the FMU manifest's rows with
+# `system = true`, build-fmu's default), then simulate the system with them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The packager and the master are one build of the dev profile, with their dependencies built
@@ -28,10 +28,10 @@ scripts/setup.sh --python &
 python_setup=$!
 [ -z "$prebuild" ] || wait "$prebuild" || true
 cargo build --quiet "${tools[@]}"
-target/debug/build-fmu --out out fmu-plant fmu-controller fmu-ocean
+target/debug/build-fmu --out out
 # Case 1 (spiral climb through the surface) through the Rust master: writes out/case1_proposed.csv.
 target/debug/cosim run examples/systems/case1.toml
-# The same flight with the environment as its own FMU (HauvOcean): writes out/case1_ocean.csv.
+# The same flight with the environment as its own FMU (the ocean): writes out/case1_ocean.csv.
 target/debug/cosim run examples/systems/case1_ocean.toml
 # The same system coupled by a plain fmpy loop, with a summary of the paper's numbers.
 wait "$python_setup"

@@ -35,7 +35,12 @@ RUST_BACKTRACE=0 cargo test --workspace --exclude cosim-py --no-run --message-fo
 packager=$(artifact "$built" bin build-fmu)
 linux_c_abi=$(artifact "$built" test c_abi)
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
-"$packager" --out out fmi2-test-fmu fmu-plant fmu-controller fmu-ocean
+"$packager" --out out --all
+# The crates whose tests are the export layer's C-ABI tests (`layer_tests` in the FMU manifest), as
+# `-p` arguments for the win64 runs below.
+layer=()
+while read -r p; do layer+=(-p "$p"); done < <("$packager" --list --field package --with layer_tests)
+[ ${#layer[@]} -gt 0 ] || { echo "test.sh: no FMU of the manifest has layer_tests = true" >&2; exit 1; }
 # (The Python tests run the master and the Rust examples of the test build above: no release build
 # of them, which took 108 s and 70 s from a clean clone; see tests/conftest.py.)
 echo "== the master's Python package (hauv_cosim: PyO3 + maturin) into .venv"
@@ -58,11 +63,11 @@ win=x86_64-pc-windows-gnu
 # building it for win64 lengthened the test command for nothing Windows-specific; the master's unit
 # tests without Parquet are these. The `wine` profile is the release optimisation without LTO: from
 # scratch on this 2-core machine, 113 s of build against 213 s with the release profile's.
-RUST_BACKTRACE=0 cargo test --profile wine --target "$win" -p fmi2-test-fmu -p cosim --no-default-features
-# A state serialized by the linux64 Oscillator continues in the win64 one: the linux64 c_abi test of
+RUST_BACKTRACE=0 cargo test --profile wine --target "$win" "${layer[@]}" -p cosim --no-default-features
+# A state serialized by the linux64 test FMU continues in the win64 one: the linux64 c_abi test of
 # the test build above, the Windows one as the child process (the same selection of packages and
 # features as the line before, so that nothing is built again).
-cargo test --profile wine --target "$win" -p fmi2-test-fmu -p cosim --no-default-features --test c_abi --no-run \
+cargo test --profile wine --target "$win" "${layer[@]}" -p cosim --no-default-features --test c_abi --no-run \
   --message-format=json-render-diagnostics >"$built"
 win_c_abi=$(artifact "$built" test c_abi)
 # The wine server of the runs above lingers for a few seconds after its last program; a program

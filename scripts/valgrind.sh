@@ -26,14 +26,18 @@ if ! command -v valgrind >/dev/null 2>&1; then
   fi
 fi
 # The test binaries of the C-ABI tests (debug build: memcheck sees every access as written).
-mapfile -t bins < <(cargo test --quiet -p fmi2-test-fmu --tests --no-run --message-format=json \
+# The crates of those tests: `layer_tests` in the FMU manifest.
+layer=()
+while read -r p; do layer+=(-p "$p"); done < <(cargo run --quiet -p build-fmu -- --list --field package --with layer_tests)
+[ ${#layer[@]} -gt 0 ] || { echo "valgrind.sh: no FMU of the manifest has layer_tests = true" >&2; exit 1; }
+mapfile -t bins < <(cargo test --quiet "${layer[@]}" --tests --no-run --message-format=json \
   | python3 -c '
 import json, sys
 for line in sys.stdin:
     m = json.loads(line)
     if m.get("reason") == "compiler-artifact" and m.get("executable") and m["target"]["kind"] == ["test"]:
         print(m["target"]["name"], m["executable"])')
-[ ${#bins[@]} -gt 0 ] || { echo "valgrind.sh: cargo built no test binary of fmi2-test-fmu" >&2; exit 1; }
+[ ${#bins[@]} -gt 0 ] || { echo "valgrind.sh: cargo built no test binary of ${layer[*]}" >&2; exit 1; }
 logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
 table="| test binary | tests passed | memcheck errors | definitely lost | indirectly lost | possibly lost |
