@@ -1,12 +1,53 @@
-"""Shared fixtures: the packaged FMUs in out/ (built by build-fmu before pytest runs)."""
+"""Shared fixtures: the FMU manifest and the packaged FMUs in out/ (built by build-fmu before pytest
+runs). The fixtures of the FMUs that tests are about by name are in fmu_fixtures.py."""
 import pathlib
 import shutil
 import subprocess
+import tomllib
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "out"
+
+pytest_plugins = ["fmu_fixtures"]
+
+# The fields of a manifest row (Cargo.toml, [[workspace.metadata.fmu]]) and the role flags among
+# them, which default to False; build-fmu reads the same rows (build-fmu/src/manifest.rs).
+MANIFEST_FIELDS = {"package", "model_identifier", "platforms", "system", "fuzz", "layer_tests"}
+ROLES = ("system", "fuzz", "layer_tests")
+
+
+def manifest() -> list[dict]:
+    """The FMU manifest: the [[workspace.metadata.fmu]] rows of the workspace's Cargo.toml, each
+    with its role flags filled in (False when left out) and, from the crate's own Cargo.toml,
+    "path" (its directory, relative to the workspace root) and "lib" (its library's name)."""
+    with open(ROOT / "Cargo.toml", "rb") as f:
+        ws = tomllib.load(f)["workspace"]
+    crates = {}
+    for member in ws["members"]:
+        with open(ROOT / member / "Cargo.toml", "rb") as f:
+            crate = tomllib.load(f)
+        name = crate["package"]["name"]
+        crates[name] = (member, crate.get("lib", {}).get("name", name).replace("-", "_"))
+    rows = []
+    for row in ws["metadata"]["fmu"]:
+        unknown = set(row) - MANIFEST_FIELDS
+        assert not unknown, f"manifest row {row}: unknown fields {unknown}"
+        assert row["package"] in crates, f"manifest row {row}: no workspace member is {row['package']}"
+        path, lib = crates[row["package"]]
+        rows.append({**{r: False for r in ROLES}, **row, "path": path, "lib": lib})
+    return rows
+
+
+FMUS = manifest()
+
+
+def every_fmu(role=None, platform=None):
+    """pytest.param of each manifest row (with the role flag `role` set, packaged for `platform`),
+    named by its model identifier: what a test that holds for every FMU is parametrised over."""
+    return [pytest.param(r, id=r["model_identifier"]) for r in FMUS
+            if (role is None or r[role]) and (platform is None or platform in r["platforms"])]
 
 
 def fmu_path(model_identifier: str) -> pathlib.Path:
@@ -14,11 +55,6 @@ def fmu_path(model_identifier: str) -> pathlib.Path:
     if not p.exists():
         pytest.fail(f"{p} is missing: run `cargo run --release -p build-fmu -- --out out ...` first")
     return p
-
-
-@pytest.fixture(scope="session")
-def oscillator_fmu() -> pathlib.Path:
-    return fmu_path("Oscillator")
 
 
 def fmutool_check(path: pathlib.Path) -> str:
@@ -62,11 +98,6 @@ def example(name: str) -> pathlib.Path:
     return rust_test_build() / "examples" / name
 
 
-@pytest.fixture(scope="session")
-def plant_fmu() -> pathlib.Path:
-    return fmu_path("HauvPlant")
-
-
 def direct_run(thrust, tx, ty, tz, stop, step, max_step=1e-3):
     """The plant crate's own trajectory (no FMI), from the `direct_run` example."""
     import numpy as np
@@ -77,16 +108,6 @@ def direct_run(thrust, tx, ty, tz, stop, step, max_step=1e-3):
     names = lines[0].split(",")
     data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}
-
-
-@pytest.fixture(scope="session")
-def controller_fmu() -> pathlib.Path:
-    return fmu_path("HauvController")
-
-
-@pytest.fixture(scope="session")
-def ocean_fmu() -> pathlib.Path:
-    return fmu_path("HauvOcean")
 
 
 def rust_closed_loop(case, algorithm, step=0.002):

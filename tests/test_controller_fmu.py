@@ -4,22 +4,12 @@ import sys
 import numpy as np
 import pytest
 from fmpy import read_model_description
-from fmpy.validation import validate_fmu
 
-from conftest import ROOT, fmutool_check, logged_instance, refused, rust_closed_loop
+from conftest import ROOT, logged_instance, refused, rust_closed_loop
 
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_analysis import ALGORITHMS  # noqa: E402
 from hauv_fmpy import COMMANDS, MEASURED, run  # noqa: E402
-
-
-def test_validate_fmu_reports_nothing(controller_fmu):
-    assert validate_fmu(str(controller_fmu)) == []
-
-
-def test_fmutool_check_passes(controller_fmu):
-    code, out = fmutool_check(controller_fmu)
-    assert code == 0 and "No semantic error" in out and "ERROR" not in out, out
 
 
 def test_the_algorithm_codes_are_the_fmus(controller_fmu):

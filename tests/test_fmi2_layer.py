@@ -6,22 +6,6 @@ import tempfile
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
-from fmpy.validation import validate_fmu
-
-from conftest import fmutool_check
-
-
-def test_validate_fmu_reports_nothing(oscillator_fmu):
-    problems = validate_fmu(str(oscillator_fmu))
-    assert problems == [], problems
-
-
-def test_fmutool_check_passes(oscillator_fmu):
-    code, out = fmutool_check(oscillator_fmu)
-    print(out)
-    assert code == 0, out
-    assert "No semantic error" in out, out
-    assert "ERROR" not in out, out
 
 
 def test_model_description_as_fmpy_reads_it(oscillator_fmu):

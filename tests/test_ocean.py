@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
-from fmpy.validation import validate_fmu
 
-from conftest import ROOT, fmutool_check
+from conftest import ROOT
 from test_cosim import cosim, read_csv
 
 import sys
@@ -19,15 +18,6 @@ sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import ENVIRONMENT, POSE, run  # noqa: E402
 
 SYSTEMS = ROOT / "examples" / "systems"
-
-
-def test_validate_fmu_reports_nothing(ocean_fmu):
-    assert validate_fmu(str(ocean_fmu)) == []
-
-
-def test_fmutool_check_passes(ocean_fmu):
-    code, out = fmutool_check(ocean_fmu)
-    assert code == 0 and "No semantic error" in out and "ERROR" not in out, out
 
 
 def test_the_outputs_are_the_plants_external_inputs_and_depend_on_the_pose(ocean_fmu, plant_fmu):

@@ -2,9 +2,8 @@
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from fmpy.validation import validate_fmu
 
-from conftest import log_callbacks, refused, direct_run, fmutool_check
+from conftest import log_callbacks, refused, direct_run
 
 INPUT_NAMES = ["thrust", "torque_x", "torque_y", "torque_z"]
 
@@ -12,15 +11,6 @@ INPUT_NAMES = ["thrust", "torque_x", "torque_y", "torque_z"]
 def constant_inputs(stop, values):
     dtype = [("time", np.float64)] + [(n, np.float64) for n in INPUT_NAMES]
     return np.array([(0.0, *values), (stop, *values)], dtype=dtype)
-
-
-def test_validate_fmu_reports_nothing(plant_fmu):
-    assert validate_fmu(str(plant_fmu)) == []
-
-
-def test_fmutool_check_passes(plant_fmu):
-    code, out = fmutool_check(plant_fmu)
-    assert code == 0 and "No semantic error" in out and "ERROR" not in out, out
 
 
 def test_interface_contract(plant_fmu):

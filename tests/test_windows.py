@@ -14,7 +14,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import OUT, ROOT, master_binary
+from conftest import OUT, ROOT, every_fmu, master_binary
 
 # Built by scripts/test.sh with the `wine` profile (the release optimisation without LTO).
 COSIM_EXE = ROOT / "target" / "x86_64-pc-windows-gnu" / "wine" / "cosim.exe"
@@ -37,11 +37,14 @@ def wine_env():
     return {**os.environ, "WINEPREFIX": str(PREFIX), "WINEDEBUG": "-all"}
 
 
-@pytest.mark.parametrize("name", ["Oscillator", "HauvPlant", "HauvController", "HauvOcean"])
-def test_every_fmu_holds_a_linux64_and_a_win64_binary_that_export_every_function(name, tmp_path):
+@pytest.mark.parametrize("fmu", every_fmu(platform="win64"))
+def test_every_fmu_holds_a_linux64_and_a_win64_binary_that_export_every_function(fmu, tmp_path):
+    """Every FMU of the manifest packaged for win64."""
+    name = fmu["model_identifier"]
     with zipfile.ZipFile(OUT / f"{name}.fmu") as z:
         names = z.namelist()
-        assert f"binaries/linux64/{name}.so" in names and f"binaries/win64/{name}.dll" in names, names
+        assert f"binaries/win64/{name}.dll" in names, names
+        assert ("linux64" in fmu["platforms"]) == (f"binaries/linux64/{name}.so" in names), names
         assert names.count("modelDescription.xml") == 1
         dll = tmp_path / f"{name}.dll"
         dll.write_bytes(z.read(f"binaries/win64/{name}.dll"))
