@@ -1,8 +1,8 @@
 //! FMUs that behave like the exports of other tools, for the master's tests.
 //!
-//! The HAUV FMUs and the Oscillator are built with this project's export layer, which keeps every
-//! rule; a master must also cope with FMUs that do what other exporters do. Each FMU here is one
-//! kind of `c/fmu.c` (see its header comment) with a hand-written `modelDescription.xml`:
+//! The HAUV FMUs and the export layer's test FMU are built with this project's export layer, which
+//! keeps every rule; a master must also cope with FMUs that do what other exporters do. Each FMU
+//! here is one kind of `c/fmu.c` (see its header comment) with a hand-written `modelDescription.xml`:
 //!
 //! | FMU | stands in for |
 //! |---|---|
