@@ -1,6 +1,7 @@
 // Shared body of the FMI call-sequence fuzz targets: random sequences of FMI 2.0 calls with random
 // arguments into one FMU, through its C ABI (the exported symbols, linked from the FMU's rlib).
-// Included by fmi_calls_plant.rs and fmi_calls_controller.rs, which define `GUID`.
+// Included by the targets scripts/fuzz.sh generates, one per FMU of the manifest with `fuzz = true`,
+// each calling `fuzz_fmu!` with that FMU's Model type.
 
 use fmi_sys::fmi2 as sys;
 use std::ffi::c_char;
