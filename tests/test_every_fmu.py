@@ -2,13 +2,14 @@
 parametrised over its rows: a new FMU is checked here from its row alone. scripts/test.sh packages
 every row (build-fmu --all) before pytest runs."""
 import subprocess
+import tomllib
 import zipfile
 
 import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import FMUS, OUT, ROOT, every_fmu, fmu_path, fmutool_check
+from conftest import FMUS, OUT, ROOT, every_fmu, fmu_path, fmutool_check, rust_test_build
 
 EXTENSIONS = {"linux64": "so", "win64": "dll"}
 
@@ -46,8 +47,9 @@ def test_fmpy_simulates_ten_steps_with_the_defaults(fmu):
 
 
 def test_the_packagers_list_is_the_manifest():
-    """`build-fmu --list` (what the scripts iterate) prints the rows of tomllib's reading."""
-    r = subprocess.run(["cargo", "run", "--quiet", "-p", "build-fmu", "--", "--list", "--field", "package",
+    """`build-fmu --list` (what the scripts iterate) prints the rows of tomllib's reading. The
+    packager of the test build (as scripts/test.sh runs it)."""
+    r = subprocess.run([rust_test_build() / "build-fmu", "--list", "--field", "package",
                         "--field", "model_identifier", "--field", "platforms", "--field", "system",
                         "--field", "fuzz", "--field", "layer_tests", "--field", "path", "--field", "lib"],
                        cwd=ROOT, capture_output=True, text=True, timeout=900)
@@ -56,3 +58,19 @@ def test_the_packagers_list_is_the_manifest():
     assert rows == [[f["package"], f["model_identifier"], ",".join(f["platforms"]), str(f["system"]).lower(),
                      str(f["fuzz"]).lower(), str(f["layer_tests"]).lower(), f["path"], f["lib"]] for f in FMUS]
     assert all((OUT / f"{f['model_identifier']}.fmu").exists() for f in FMUS), "build-fmu --all packages every row"
+
+
+def test_every_fmu_crate_of_the_workspace_has_a_manifest_row():
+    """A member with a cdylib and a `<package>-describe` binary (what build-fmu packages) that the
+    manifest leaves out would be packaged, tested and fuzzed by nothing."""
+    with open(ROOT / "Cargo.toml", "rb") as f:
+        members = tomllib.load(f)["workspace"]["members"]
+    crates = []
+    for m in members:
+        with open(ROOT / m / "Cargo.toml", "rb") as f:
+            c = tomllib.load(f)
+        name = c["package"]["name"]
+        if "cdylib" in c.get("lib", {}).get("crate-type", []) and any(
+                b.get("name") == f"{name}-describe" for b in c.get("bin", [])):
+            crates.append(name)
+    assert sorted(crates) == sorted(f["package"] for f in FMUS)
