@@ -16,9 +16,10 @@ trap 'rm -f "$since"' EXIT
 cargo bench -p dynamics --bench plant
 cargo bench -p control --bench controller
 # The criterion benches of the FMU crates that have any (a benches/ folder), from the FMU manifest.
+fmus=$(cargo run --quiet --release -p build-fmu -- --list --field package --field path)
 while IFS=$'\t' read -r pkg path; do
   if [ -d "$path/benches" ]; then cargo bench -p "$pkg" --benches; fi
-done < <(cargo run --quiet --release -p build-fmu -- --list --field package --field path)
+done <<<"$fmus"
 .venv/bin/python examples/criterion_table.py --since "$since"
 .venv/bin/python examples/bench.py
 # The Python package and the Dask sweep against the CLI, Parquet against CSV (issue 17).

@@ -39,7 +39,8 @@ echo "== build-fmu (the master's Rust tests and the Python tests use the package
 # The crates whose tests are the export layer's C-ABI tests (`layer_tests` in the FMU manifest), as
 # `-p` arguments for the win64 runs below.
 layer=()
-while read -r p; do layer+=(-p "$p"); done < <("$packager" --list --field package --with layer_tests)
+packages=$("$packager" --list --field package --with layer_tests)
+for p in $packages; do layer+=(-p "$p"); done
 [ ${#layer[@]} -gt 0 ] || { echo "test.sh: no FMU of the manifest has layer_tests = true" >&2; exit 1; }
 # (The Python tests run the master and the Rust examples of the test build above: no release build
 # of them, which took 108 s and 70 s from a clean clone; see tests/conftest.py.)

@@ -28,7 +28,8 @@ fi
 # The test binaries of the C-ABI tests (debug build: memcheck sees every access as written).
 # The crates of those tests: `layer_tests` in the FMU manifest.
 layer=()
-while read -r p; do layer+=(-p "$p"); done < <(cargo run --quiet -p build-fmu -- --list --field package --with layer_tests)
+packages=$(cargo run --quiet -p build-fmu -- --list --field package --with layer_tests)
+for p in $packages; do layer+=(-p "$p"); done
 [ ${#layer[@]} -gt 0 ] || { echo "valgrind.sh: no FMU of the manifest has layer_tests = true" >&2; exit 1; }
 mapfile -t bins < <(cargo test --quiet "${layer[@]}" --tests --no-run --message-format=json \
   | python3 -c '

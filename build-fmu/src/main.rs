@@ -31,7 +31,7 @@ struct Cli {
     all: bool,
     /// Print the manifest, one FMU a line, and build nothing: the fields of `--field` (default
     /// package and model_identifier), tab-separated.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "packages")]
     list: bool,
     /// With --list: a field to print (repeatable, in this order): package, model_identifier,
     /// platforms (comma-separated), system, fuzz, layer_tests (true/false), lib (the crate's
