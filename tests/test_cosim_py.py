@@ -24,7 +24,7 @@ def same_bits(a, b):
     return a.shape == b.shape and np.array_equal(a.view(np.int64), b.view(np.int64))
 
 
-@pytest.mark.parametrize("algorithm", ["jacobi", "gauss-seidel", "gauss-seidel-reverse"])
+@pytest.mark.parametrize("algorithm", [name for name, _ in hauv_cosim.algorithms()])
 @pytest.mark.parametrize("case", [1, 2])
 def test_the_python_api_gives_the_cli_numbers_bit_for_bit(tmp_path, case, algorithm):
     out = tmp_path / "cli.csv"

@@ -414,6 +414,11 @@ pub const MISMATCH: &[MismatchRow] = &[
 ];
 
 impl Mismatch {
+    /// Check the factors against the bounds of their rows ([`MISMATCH`]).
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
+        check(MISMATCH, self)
+    }
+
     /// The spec's mismatch ([`MISMATCH`]).
     pub fn spec() -> Mismatch {
         let mut m = Mismatch::NONE;

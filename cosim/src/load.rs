@@ -135,9 +135,10 @@ mod tests {
         let e = apply(&mut sys, &o).unwrap_err();
         assert!(e.to_string().contains("no instance \"c\""), "{e}");
         let e = algorithm("sequential").unwrap_err();
+        let listed = crate::algorithm::names().collect::<Vec<_>>().join(", ");
         assert!(
             e.to_string()
-                .contains("registered schemes are gauss-seidel, jacobi, gauss-seidel-reverse"),
+                .contains(&format!("registered schemes are {listed}")),
             "{e}"
         );
         assert_eq!(algorithm("gauss-seidel").unwrap(), "gauss-seidel");

@@ -27,8 +27,9 @@ pub mod rigid_body;
 
 pub use params::{
     BUILT_IN_LOADS, CASE_1, CASE_2, DEFAULT_SEED, ENVIRONMENT_ROWS, Environment, Flight, GUSTS,
-    INITIAL_EULER, InvalidParameter, MEDIUM, MORISON, Params, SWITCHES, Switches, SwitchingForm,
-    VEHICLE_BODY, VEHICLE_LIMITS, Vehicle, WAVE_SLOTS, WAVES, WaveAxis, WaveComponent,
+    INITIAL_EULER, InvalidParameter, MEDIUM, MORISON, Params, SEA, SWITCHES, Switches,
+    SwitchingForm, VEHICLE_BODY, VEHICLE_LIMITS, Vehicle, WAVE_SLOTS, WAVES, WaveAxis,
+    WaveComponent,
 };
 pub use plant::{
     Derivative, EXTERNAL_INPUTS, External, Input, Loads, State, TimeLoads, advance, derivative,

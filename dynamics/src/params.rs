@@ -322,9 +322,15 @@ pub const BUILT_IN_LOADS: &[Param<Environment>] = &[
     EnvRow::real("noise_rate", "Hz", 10.0, |x| &mut x.noise_rate).min(1e-06).doc("rate of the uncertainty noise draws (linearly interpolated)").recon(),
 ];
 
+/// The sea the plant and the ocean share, as one list: [`MEDIUM`], [`GUSTS`], [`WAVES`] and
+/// [`MORISON`].
+pub const SEA: &[EnvRow] = &parameters::concat::<
+    Environment,
+    { MEDIUM.len() + GUSTS.len() + WAVES.len() + MORISON.len() },
+>(&[MEDIUM, GUSTS, WAVES, MORISON]);
+
 /// Every row of [`Environment`].
-pub const ENVIRONMENT_ROWS: [&[Param<Environment>]; 5] =
-    [MEDIUM, GUSTS, WAVES, MORISON, BUILT_IN_LOADS];
+pub const ENVIRONMENT_ROWS: [&[Param<Environment>]; 2] = [SEA, BUILT_IN_LOADS];
 
 /// The default seed of the lumped uncertainty's noise (the plant's `seed`) \[RECON\].
 pub const DEFAULT_SEED: i32 = 42;

@@ -23,6 +23,9 @@ pub mod description;
 mod export;
 mod logger;
 pub mod state;
+mod table;
+#[doc(hidden)]
+pub mod testing;
 mod uri;
 mod vars;
 
@@ -31,10 +34,12 @@ pub use fmi_sys::fmi2 as sys;
 #[doc(hidden)]
 pub use fmi2_abi as abi;
 pub use logger::{Category, LOG_CATEGORIES, Logger, Status};
+#[doc(hidden)]
+pub use testing::{
+    boolean_named, distinct_parameters, integer_named, one_flag_flipped, real_named,
+};
 pub use uri::resource_path;
 pub use vars::{SetPhase, Start, Values, VarDef, Variables, check_table};
-#[doc(hidden)]
-pub use vars::{boolean_named, distinct_parameters, real_named};
 
 pub use model_description::{Causality, Initial, Variability};
 

@@ -4,6 +4,7 @@
 //! come the value references (the position in the table), the start values, the get/set dispatch and
 //! the whole `ModelVariables`/`ModelStructure` part of modelDescription.xml.
 
+pub use crate::table::Variables;
 use model_description::{Causality, Initial, Variability};
 use parameters::{Kind, Param};
 use serde::{Deserialize, Serialize};
@@ -256,140 +257,6 @@ pub enum SetPhase {
     Stepping,
 }
 
-/// Implemented (by [`variable_table!`](crate::variable_table)) for the type that names an FMU's
-/// variables.
-pub trait Variables: Copy + Eq + std::fmt::Debug + Send + Sync + 'static {
-    /// Every variable, in value-reference order.
-    const ALL: &'static [Self];
-    /// The declaration of one variable.
-    fn def(self) -> VarDef;
-    /// Value reference = position in [`Self::ALL`].
-    fn vr(self) -> u32;
-}
-
-/// Declare an FMU's variables once, in value-reference order: the FMU's own variables, each a
-/// name with its [`VarDef`], and the parameter rows of a struct, `params(ROWS)` (or
-/// `params(ROWS, "note")`, which appends the note to each description), each row becoming one
-/// parameter. The result is a type whose associated constants name the FMU's own variables.
-///
-/// ```
-/// use fmi2::{VarDef, Variables};
-/// #[derive(Default)]
-/// struct Gain {
-///     k: f64,
-/// }
-/// const GAIN: &[parameters::Param<Gain>] =
-///     &[parameters::Param::<Gain>::real("k", "1", 2.0, |g| &mut g.k).doc("gain")];
-///
-/// fmi2::variable_table! {
-///     /// Variables of a gain.
-///     pub struct Var {
-///         U = VarDef::real("u", 0.0).input().doc("input"),
-///         params(GAIN),
-///         Y = VarDef::real("y", 0.0).output().doc("output"),
-///     }
-/// }
-/// assert_eq!((Var::U.vr(), Var::Y.vr()), (0, 2));
-/// assert_eq!(Var::ALL.len(), 3);
-/// assert_eq!(Var::ALL[1].def().name, "k");
-/// ```
-#[macro_export]
-macro_rules! variable_table {
-    ($(#[$meta:meta])* $vis:vis struct $name:ident { $($body:tt)* }) => {
-        $crate::__variable_rows! { (table i) [$(#[$meta])*] $vis $name [0usize] [] []; $($body)* }
-    };
-}
-
-/// The rows of [`variable_table!`], one at a time: the next value reference, the statements
-/// that fill the table and the constants of the own variables.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __variable_rows {
-    (($t:ident $i:ident) [$($meta:tt)*] $vis:vis $name:ident [$($at:tt)*] [$($fill:tt)*] [$($consts:tt)*];
-        params($rows:path $(, $note:literal)?) $(, $($rest:tt)*)?) => {
-        $crate::__variable_rows! {
-            ($t $i) [$($meta)*] $vis $name [$($at)* + $rows.len()]
-            [$($fill)* {
-                let rows: &[_] = $rows;
-                let mut k = 0;
-                while k < rows.len() {
-                    $t[$i] = $crate::VarDef::param(&rows[k], $crate::__note!($($note)?));
-                    $i += 1;
-                    k += 1;
-                }
-            }]
-            [$($consts)*];
-            $($($rest)*)?
-        }
-    };
-    (($t:ident $i:ident) [$($meta:tt)*] $vis:vis $name:ident [$($at:tt)*] [$($fill:tt)*] [$($consts:tt)*];
-        $variant:ident = $def:expr $(, $($rest:tt)*)?) => {
-        $crate::__variable_rows! {
-            ($t $i) [$($meta)*] $vis $name [$($at)* + 1]
-            [$($fill)* $t[$i] = $def; $i += 1;]
-            [$($consts)* pub const $variant: $name = $name(($($at)*) as u32);];
-            $($($rest)*)?
-        }
-    };
-    (($t:ident $i:ident) [$($meta:tt)*] $vis:vis $name:ident [$($at:tt)*] [$($fill:tt)*] [$($consts:tt)*];) => {
-        $($meta)*
-        #[derive(Clone, Copy, PartialEq, Eq, Hash)]
-        $vis struct $name(u32);
-
-        #[allow(non_upper_case_globals, missing_docs, dead_code)]
-        impl $name {
-            $($consts)*
-        }
-
-        impl $name {
-            /// The declarations, in value-reference order.
-            const TABLE: &'static [$crate::VarDef] = &{
-                let mut $t = [$crate::VarDef::PLACEHOLDER; $($at)*];
-                let mut $i = 0usize;
-                $($fill)*
-                assert!($i == $t.len());
-                $t
-            };
-        }
-
-        impl $crate::Variables for $name {
-            const ALL: &'static [Self] = &{
-                let mut all = [$name(0); $($at)*];
-                let mut k = 0;
-                while k < all.len() {
-                    all[k] = $name(k as u32);
-                    k += 1;
-                }
-                all
-            };
-            fn def(self) -> $crate::VarDef {
-                Self::TABLE[self.0 as usize]
-            }
-            fn vr(self) -> u32 {
-                self.0
-            }
-        }
-
-        impl ::std::fmt::Debug for $name {
-            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
-                f.write_str(Self::TABLE[self.0 as usize].name)
-            }
-        }
-    };
-}
-
-/// The note of a `params(...)` entry of [`variable_table!`].
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __note {
-    () => {
-        None
-    };
-    ($note:literal) => {
-        Some($note)
-    };
-}
-
 /// The current values of all variables of an instance, indexed by value reference.
 ///
 /// Every array is as long as the table, so an index is always in range; only the entries of the
@@ -545,54 +412,6 @@ impl<V: Variables> Values<V> {
 /// A C string of `s`, with any interior NUL replaced so nothing is lost silently.
 pub(crate) fn to_cstring(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{fffd}")).unwrap_or_default()
-}
-
-/// For the mapping tests of FMU crates: every Real parameter of a table's values set to a value
-/// of its own near its start (start · (1 + 1e-4·k) + 1e-4·k for the k-th parameter, k from 1,
-/// clamped to the variable's bounds) and every Boolean parameter flipped, as fmi2SetReal and
-/// fmi2SetBoolean would set them. Each Real so set is distinct from every other (checked), so a
-/// field that took another parameter's value shows in a comparison.
-pub fn distinct_parameters<V: Variables>() -> Values<V> {
-    let mut v = Values::<V>::from_start();
-    let mut taken: Vec<f64> = Vec::new();
-    let mut k = 0.0;
-    for var in V::ALL {
-        let d = var.def();
-        if d.causality != Causality::Parameter {
-            continue;
-        }
-        let i = var.vr() as usize;
-        match d.start {
-            Start::Real(x) => {
-                k += 1.0;
-                let mut y = x * (1.0 + 1e-4 * k) + 1e-4 * k;
-                y = y.clamp(d.min.unwrap_or(f64::MIN), d.max.unwrap_or(f64::MAX));
-                assert!(!taken.contains(&y), "{}: {y} is not distinct", d.name);
-                taken.push(y);
-                v.reals[i] = y;
-            }
-            Start::Boolean(b) => v.booleans[i] = !b,
-            _ => {}
-        }
-    }
-    v
-}
-
-/// The value of the Real variable `name` of a table's values (for the mapping tests; panics on
-/// a name that the table does not hold as a Real).
-pub fn real_named<V: Variables>(values: &Values<V>, name: &str) -> f64 {
-    match V::ALL.iter().find(|v| v.def().name == name) {
-        Some(v) if matches!(v.def().start, Start::Real(_)) => values.reals[v.vr() as usize],
-        _ => panic!("no Real variable {name}"),
-    }
-}
-
-/// The value of the Boolean variable `name` (as [`real_named`]).
-pub fn boolean_named<V: Variables>(values: &Values<V>, name: &str) -> bool {
-    match V::ALL.iter().find(|v| v.def().name == name) {
-        Some(v) if matches!(v.def().start, Start::Boolean(_)) => values.booleans[v.vr() as usize],
-        _ => panic!("no Boolean variable {name}"),
-    }
 }
 
 /// Check a table for the mistakes the type system cannot catch: duplicate names, start outside

@@ -87,7 +87,7 @@ fmi2::variable_table! {
         Saturated = VarDef::boolean("saturated", false).output().doc("true when the thrust or a torque command was clamped"),
         Algorithm = VarDef::integer("algorithm", 1).parameter().min(1.0).max(3.0).doc("control law: 1 proposed (DO-enhanced adaptive terminal SMC and feed-forward PD), 2 DO removed (the same laws without the disturbance observers), 3 PID-PD baseline"),
         TrajectoryP = VarDef::integer("trajectory", 1).parameter().min(0.0).max(2.0).doc("0 external reference inputs, 1 spiral climb (case 1), 2 vertical climb (case 2)"),
-        ModelMismatch = VarDef::boolean("model_mismatch", true).parameter().doc("use the spec's model mismatch in the nominal model (added mass x1.2, damping x0.8, volume x0.98)"),
+        ModelMismatch = VarDef::boolean("model_mismatch", true).parameter().doc("use the spec's model mismatch in the nominal model (the factors mismatch_added_mass, mismatch_damping and mismatch_volume on the added masses, the damping and the volume)"),
         params(control::GAINS),
         params(control::SHAPER),
         params(control::ATTITUDE_FILTER),
@@ -147,6 +147,7 @@ pub fn configure(v: &Values<Var>) -> Result<(Controller, Trajectory), String> {
     let mismatch = if v.boolean(V::ModelMismatch) {
         let mut m = Mismatch::NONE;
         v.apply(control::MISMATCH, &mut m)?;
+        m.validate().map_err(|e| e.to_string())?;
         m
     } else {
         Mismatch::NONE
@@ -456,5 +457,21 @@ mod tests {
         let (ctl, _) = configure(&v).unwrap();
         assert_eq!(ctl.gains, g);
         assert_eq!(ctl.nominal, Nominal::of(&truth, &env, mismatch));
+        // The switches one at a time: each changes its own field only.
+        for (name, v) in fmi2::one_flag_flipped::<Var>() {
+            let (ctl, _) = configure(&v).unwrap();
+            let (mut g, mut nominal) = (Gains::default(), Nominal::default());
+            match name {
+                "ref_shaping" => g.shaper.enabled = false,
+                "attitude_filter" => g.attitude_filter.enabled = false,
+                "att_braking" => g.attitude_filter.braking = false,
+                "model_mismatch" => {
+                    nominal =
+                        Nominal::of(&Vehicle::default(), &Environment::default(), Mismatch::NONE)
+                }
+                other => panic!("a switch the test does not know: {other}"),
+            }
+            assert_eq!((ctl.gains, ctl.nominal), (g, nominal), "{name}");
+        }
     }
 }

@@ -46,10 +46,7 @@ fmi2::variable_table! {
         GustComponents = VarDef::integer("gust_components", dynamics::ocean::DEFAULT_COMPONENTS as i32).parameter().min(1.0).max(4096.0).doc("harmonics per axis of the Kaimal realisation: logarithmically equal bins from 1/600 Hz to 2 Hz (gust_model 2)"),
         CurrentProfileP = VarDef::integer("current_profile", 0).parameter().min(0.0).max(1.0).doc("0 uniform with depth, 1 the power law v(z) = current_speed ((d + z)/d)^current_exponent of DNV-RP-C205 (2010) 4.1.4, zero below the sea floor z = -d"),
         params(dynamics::ocean::OCEAN),
-        params(dynamics::MEDIUM),
-        params(dynamics::GUSTS),
-        params(dynamics::WAVES),
-        params(dynamics::MORISON),
+        params(dynamics::SEA),
     }
 }
 
@@ -105,14 +102,7 @@ pub fn ocean_params(v: &Values<Var>) -> Result<OceanParams, String> {
         ..OceanParams::default()
     };
     v.apply(dynamics::ocean::OCEAN, &mut p)?;
-    for rows in [
-        dynamics::MEDIUM,
-        dynamics::GUSTS,
-        dynamics::WAVES,
-        dynamics::MORISON,
-    ] {
-        v.apply(rows, &mut p.env)?;
-    }
+    v.apply(dynamics::SEA, &mut p.env)?;
     Ok(p)
 }
 
@@ -293,6 +283,10 @@ mod tests {
         (want.water_depth, want.current_exponent) = (r("water_depth"), r("current_exponent"));
         (want.hull_radius, want.hull_length) = (r("hull_radius"), r("hull_length"));
         dynamics::by_name::sea(&mut want.env, r);
+        let n = |name: &str| fmi2::integer_named(&v, name);
+        (want.wave_components, want.gust_components) =
+            (n("wave_components") as usize, n("gust_components") as usize);
+        (want.wave_seed, want.gust_seed) = (n("wave_seed") as u64, n("gust_seed") as u64);
         assert_eq!(ocean_params(&v), Ok(want));
     }
 }

@@ -59,14 +59,11 @@ fmi2::variable_table! {
         Yaw0 = VarDef::real("yaw0", dynamics::INITIAL_EULER[2]).parameter().unit("rad").display("deg").doc("initial yaw angle [RECON 10 deg]"),
         params(dynamics::SWITCHES),
         Seed = VarDef::integer("seed", dynamics::DEFAULT_SEED).parameter().min(0.0).doc("seed of the lumped-uncertainty random function"),
-        MaxStep = VarDef::real("max_step", 0.001).parameter().unit("s").min(1e-09).max(1.0).doc("largest internal RK4 step; a communication step may take at most 1,000,000 sub-steps (about 0.6 s of computing), a longer one is refused"),
+        MaxStep = VarDef::real("max_step", DEFAULT_MAX_STEP).parameter().unit("s").min(1e-09).max(1.0).doc("largest internal RK4 step; a communication step may take at most 1,000,000 sub-steps (about 0.6 s of computing), a longer one is refused"),
         SwitchingForm = VarDef::integer("switching_form", 1).parameter().min(1.0).max(3.0).doc("switching function: 1 tanh (paper), 2 step, 3 linear"),
         params(dynamics::VEHICLE_BODY),
         params(dynamics::VEHICLE_LIMITS),
-        params(dynamics::MEDIUM),
-        params(dynamics::GUSTS),
-        params(dynamics::WAVES),
-        params(dynamics::MORISON),
+        params(dynamics::SEA),
         params(dynamics::BUILT_IN_LOADS),
         WindXIn = VarDef::real("wind_x", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("external wind velocity at the vehicle along inertial x, added to the built-in wind (enable_wind); turned into a load on the dry part with K_wind and 1 - submersion"),
         WindYIn = VarDef::real("wind_y", 0.0).input().unit("m/s").min(-1000.0).max(1000.0).doc("external wind velocity at the vehicle along inertial y, added to the built-in wind (enable_wind); turned into a load on the dry part with K_wind and 1 - submersion"),
@@ -117,6 +114,9 @@ pub fn plant_params(v: &Values<Var>) -> Result<Params, String> {
     prm.validate().map_err(|e| e.to_string())?;
     Ok(prm)
 }
+
+/// The default of `max_step`, the largest RK4 sub-step, s (1 ms, model §13).
+pub const DEFAULT_MAX_STEP: f64 = 1e-3;
 
 /// Most RK4 sub-steps one communication step may take: about 0.6 s of computing (issue 18
 /// measured 5.6 s for 10 M sub-steps), so one fmi2DoStep stays under a second; a step that would need more is
@@ -247,7 +247,7 @@ impl Model for HauvPlant {
         HauvPlant {
             params: Params::default(),
             state: State::at_rest(Vector3::zeros(), Vector3::zeros()),
-            max_step: 1e-3,
+            max_step: DEFAULT_MAX_STEP,
             last_input: Input::default(),
         }
     }
@@ -431,6 +431,7 @@ mod tests {
             e.uncertainty_noise[i] = r(&format!("uncertainty_noise_{n}"));
         }
         e.noise_rate = r("noise_rate");
+        e.seed = fmi2::integer_named(&v, "seed") as u64;
         let s = &mut want.switches;
         (s.wind, s.current, s.waves, s.uncertainty) = (
             b("enable_wind"),
@@ -439,5 +440,18 @@ mod tests {
             b("enable_uncertainty"),
         );
         assert_eq!(plant_params(&v), Ok(want));
+        // The switches one at a time: each turns off its own load only.
+        for (name, v) in fmi2::one_flag_flipped::<Var>() {
+            let mut want = Params::default();
+            let s = &mut want.switches;
+            match name {
+                "enable_wind" => s.wind = false,
+                "enable_current" => s.current = false,
+                "enable_waves" => s.waves = false,
+                "enable_uncertainty" => s.uncertainty = false,
+                other => panic!("a switch the test does not know: {other}"),
+            }
+            assert_eq!(plant_params(&v), Ok(want), "{name}");
+        }
     }
 }

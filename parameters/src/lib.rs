@@ -198,6 +198,25 @@ pub const fn default_of<S>(rows: &[Param<S>], name: &str) -> f64 {
     panic!("no parameter row of that name")
 }
 
+/// The rows of `parts` one after another, as one list, at compile time (`N` must be their
+/// number, or the build stops): for rows that several FMUs take together.
+pub const fn concat<S, const N: usize>(parts: &[&[Param<S>]]) -> [Param<S>; N] {
+    assert!(!parts.is_empty() && !parts[0].is_empty(), "no rows to join");
+    let mut out = [parts[0][0]; N];
+    let (mut i, mut p) = (0, 0);
+    while p < parts.len() {
+        let mut k = 0;
+        while k < parts[p].len() {
+            out[i] = parts[p][k];
+            i += 1;
+            k += 1;
+        }
+        p += 1;
+    }
+    assert!(i == N, "N is not the number of rows");
+    out
+}
+
 /// Whether two strings are equal, in a `const` context.
 pub const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());
@@ -380,6 +399,9 @@ mod tests {
         let f = Row::flag("f", false, |p| &mut p.on).min(1.0).display("deg");
         assert!(matches!(f.kind, Kind::Flag { default: false, .. }));
         assert!(f.real_default().is_nan());
+        const JOINED: [Row; 5] = concat(&[ROWS, ROWS.split_at(1).0]);
+        let names: Vec<&str> = JOINED.iter().map(|r| r.name).collect();
+        assert_eq!(names, ["a", "b_1", "b_2", "on", "a"]);
         const B2: f64 = default_of(ROWS, "b_2");
         assert_eq!(B2, 7.0);
         assert!(str_eq("abc", "abc") && !str_eq("abc", "abd") && !str_eq("ab", "abc"));

@@ -8,14 +8,13 @@
 //! The registry is the only list of schemes: the system files (`algorithm = "..."` in TOML, a
 //! `CouplingScheme` annotation in an SSP, see [`crate::ssp::ANNOTATION_TYPE`]), the CLI (`cosim run --algorithm NAME`, `cosim algorithms`) and the
 //! Python package (`algorithm="..."`, `hauv_cosim.algorithms()`) all look names up here, so a new
-//! scheme is one file here and one line in [`REGISTRY`].
+//! scheme is one file here, its `mod` line and one entry in [`REGISTRY`]; nothing else lists them
+//! (the tests read the registry).
 
 mod gauss_seidel;
 mod gauss_seidel_reverse;
 mod jacobi;
 
-pub use gauss_seidel::GaussSeidel;
-pub use gauss_seidel_reverse::GaussSeidelReverse;
 pub use jacobi::Jacobi;
 
 use crate::Error;
@@ -55,7 +54,7 @@ pub static REGISTRY: &[Entry] = &[
     Entry {
         name: "gauss-seidel",
         description: "instances step one after another in the Gauss-Seidel order, each from the latest outputs",
-        new: || Box::new(GaussSeidel),
+        new: || Box::new(gauss_seidel::GaussSeidel),
     },
     Entry {
         name: "jacobi",
@@ -65,7 +64,7 @@ pub static REGISTRY: &[Entry] = &[
     Entry {
         name: "gauss-seidel-reverse",
         description: "Gauss-Seidel in the reverse of the order the instances are declared in",
-        new: || Box::new(GaussSeidelReverse::default()),
+        new: || Box::new(gauss_seidel_reverse::GaussSeidelReverse::default()),
     },
 ];
 
@@ -109,11 +108,12 @@ mod tests {
     #[test]
     fn an_unknown_name_is_an_error_that_lists_the_registered_ones() {
         let e = lookup("sequential").unwrap_err();
+        let listed = names().collect::<Vec<_>>().join(", ");
         assert_eq!(
             e.to_string(),
-            "unknown coupling scheme \"sequential\"; the registered schemes are gauss-seidel, \
-             jacobi, gauss-seidel-reverse"
+            format!("unknown coupling scheme \"sequential\"; the registered schemes are {listed}")
         );
+        assert!(listed.starts_with("gauss-seidel, jacobi"), "{listed}");
         assert_eq!(e.exit_code(), 2);
     }
 }
