@@ -136,7 +136,7 @@ def test_errors_are_python_exceptions_with_the_clis_message(tmp_path):
     assert e.value.exit_code == 2 and e.value.kind == "system" and e.value.run is None
     with pytest.raises(CosimError, match=r"nothere\.toml") as e:
         System(tmp_path / "nothere.toml")
-    assert e.value.kind == "description" and e.value.exit_code == 2
+    assert e.value.kind == "description" and e.value.exit_code == 4
     with pytest.raises(CosimError, match="unknown coupling scheme \"sequential\""):
         System(SYSTEMS / "case1.toml", algorithm="sequential")
     with pytest.raises(CosimError, match="below the declared min 0"):
@@ -153,11 +153,11 @@ def test_an_fmu_error_names_instance_function_time_and_status_and_keeps_the_rows
     with pytest.raises(CosimError) as e:
         System(system).run()
     err = e.value
-    assert r.returncode == 1 and r.stderr.strip() == f"cosim: error: {err}"
+    assert r.returncode == 6 and r.stderr.strip() == f"cosim: error: {err}"
     assert (err.kind, err.instance, err.function, err.time, err.status) == ("fmi", "osc", "fmi2DoStep", 0.0, "fmi2Error")
     assert "fault injection: error at t = 0" in err.fmu_message
     assert isinstance(err.run, hauv_cosim.Run) and err.run.rows == 1 and err.run.time.tolist() == [0.0]
-    assert err.exit_code == 1
+    assert err.exit_code == 6
 
 
 def test_a_timeout_stops_the_run_with_the_rows_so_far():

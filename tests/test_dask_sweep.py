@@ -207,7 +207,7 @@ def test_a_scheduler_that_is_not_there_is_a_clear_error_within_seconds(tmp_path)
     r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "x",
                    "--scheduler", f"tcp://127.0.0.1:{port}", "--timeout", 2, timeout=60)
     took = time.monotonic() - t0
-    assert r.returncode == 6, (r.stdout, r.stderr)
+    assert r.returncode == 8, (r.stdout, r.stderr)
     assert f"hauv-sweep: error: cannot reach the Dask scheduler at tcp://127.0.0.1:{port} within 2 s" in r.stderr
     assert "Traceback" not in r.stderr
     assert took < 20, took
@@ -217,7 +217,7 @@ def test_bad_arguments_are_clear_errors(tmp_path):
     r = hauv_sweep(CASE1, "--vary", "plant.seed", "--out-dir", tmp_path / "x")
     assert r.returncode == 2 and "is not of the form inst.var=a:b" in r.stderr and "Traceback" not in r.stderr
     r = hauv_sweep(tmp_path / "none.toml", "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "x")
-    assert r.returncode == 2 and "none.toml" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 4 and "none.toml" in r.stderr and "Traceback" not in r.stderr
     r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--chunk", 0)
     assert r.returncode == 2 and "--chunk must be at least 1" in r.stderr
 
@@ -291,9 +291,9 @@ def test_an_ssp_and_an_input_table_sweep_as_in_cosim_with_shared_dir(cluster, tm
 def test_more_bad_arguments_are_clear_errors(tmp_path):
     (tmp_path / "file").write_text("")
     r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "file", "--scheduler", "tcp://127.0.0.1:1")
-    assert r.returncode == 5 and "--out-dir" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert r.returncode == 7 and "--out-dir" in r.stderr and "Traceback" not in r.stderr, r.stderr
     r = hauv_sweep(CASE1, "--vary", "plant.seed=1:2", "--out-dir", tmp_path / "y", "--scheduler", "127.0.0.1", "--timeout", 2)
-    assert r.returncode == 6 and "cannot reach the Dask scheduler at 127.0.0.1" in r.stderr, r.stderr
+    assert r.returncode == 8 and "cannot reach the Dask scheduler at 127.0.0.1" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
 
 

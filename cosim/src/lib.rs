@@ -24,6 +24,7 @@ pub mod observer;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod plan;
+pub mod single;
 pub mod slave;
 pub mod sweep;
 pub mod time;
@@ -137,6 +138,28 @@ impl From<system_description::Error> for Error {
     }
 }
 
+/// The CLI's exit codes, one per kind of failure (`cosim --help` prints this table).
+pub const EXIT_CODES: &str = "\
+Exit codes:
+  0  success (also when an FMU ends the run itself: fmi2Discard with fmi2Terminated)
+  1  internal error of the master (a bug)
+  2  bad command line: an unknown option or a bad value (--step -1), an override that names no
+     instance or variable, a system that does not fit its FMUs (a missing FMU, a variable it
+     lacks), a communication step longer than the run, or a stop not after the start
+  3  the wall-clock limit (--timeout) was reached (the rows so far are kept)
+  4  the system file is missing, unreadable, of an unknown kind or not valid
+     (TOML, SSP, or the FMU given as the system: the same code whatever its kind)
+  5  an FMU failed to load (its archive, modelDescription.xml, binary or fmi2Instantiate)
+  6  the simulation failed: an FMU returned fmi2Error or fmi2Fatal (the rows so far are kept)
+  7  an output file or temporary folder could not be written";
+
+/// Whether an archive error of an `.fmu` is one of the system file's own (the FMU given as the
+/// system is not an FMU at all, or its extension names no kind): those are marked by
+/// [`single::KINDS`] in their reason.
+fn is_system_fmu_error(e: &system_description::Error) -> bool {
+    matches!(e, system_description::Error::Archive { reason, .. } if reason.contains(single::KINDS))
+}
+
 impl Error {
     /// Attach the communication point to an FMI error.
     pub fn at(self, t: f64) -> Error {
@@ -156,24 +179,36 @@ impl Error {
         }
     }
 
-    /// The process exit code the CLI uses for this error (documented in the README).
+    /// The process exit code the CLI uses for this error, one per kind of failure (the table is
+    /// [`EXIT_CODES`], printed by `cosim --help` and in the README).
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Fmi { .. } | Error::Instantiate { .. } => 1,
-            Error::Terminated { .. } => 0,
+            Error::System(_) => 2,
             Error::Deadline { .. } => 3,
             Error::ModelDescription { .. }
             | Error::Library { .. }
-            | Error::MissingSymbol { .. } => 4,
-            Error::System(_) => 2,
-            Error::Io(_) | Error::File { .. } => 5,
+            | Error::MissingSymbol { .. }
+            | Error::Instantiate { .. } => 5,
+            Error::Fmi { .. } => 6,
+            Error::Terminated { .. } => 0,
+            Error::Io(_) | Error::File { .. } => 7,
             Error::Description(e) => match e.as_ref() {
-                system_description::Error::Archive { .. } => 4,
-                system_description::Error::Read { .. }
+                // An FMU's archive (a system names it, or it is the system): the FMU failed to
+                // load. Any other archive is the system's (an SSP).
+                system_description::Error::Archive { path, .. }
+                    if path
+                        .extension()
+                        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"))
+                        && !is_system_fmu_error(e) =>
+                {
+                    5
+                }
+                system_description::Error::Archive { .. }
+                | system_description::Error::Read { .. }
                 | system_description::Error::Toml { .. }
                 | system_description::Error::Xml { .. }
-                | system_description::Error::System(_) => 2,
-                system_description::Error::Io { .. } | system_description::Error::Zip { .. } => 5,
+                | system_description::Error::System(_) => 4,
+                system_description::Error::Io { .. } | system_description::Error::Zip { .. } => 7,
             },
         }
     }

@@ -1,8 +1,6 @@
-//! `cosim`: run FMI 2.0 Co-Simulation systems from a TOML system file or an SSP archive.
+//! `cosim`: run FMI 2.0 Co-Simulation systems from a TOML system file, an SSP archive or one FMU.
 //!
-//! Exit codes: 0 success; 1 an FMU failed during the run (the CSV keeps the rows so far);
-//! 2 a bad system file or command line; 3 the wall-clock limit was reached (rows kept);
-//! 4 a bad or unloadable FMU/SSP archive; 5 an input/output error.
+//! Exit codes: one per kind of failure, [`cosim::EXIT_CODES`] (printed by `cosim --help`).
 
 use clap::{Parser, Subcommand};
 use cosim::{Error, Observer, RunOptions, System, open_fmus, plan};
@@ -11,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(version, about = "A small FMI 2.0 Co-Simulation master")]
+#[command(version, about = "A small FMI 2.0 Co-Simulation master", after_help = after_help())]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,
@@ -19,7 +17,8 @@ struct Cli {
 
 #[derive(clap::Args, Clone)]
 struct Common {
-    /// The system: a .toml system file or a .ssp archive.
+    /// The system: a .toml system file, a .ssp archive, or one .fmu run on its own with its
+    /// DefaultExperiment, recording its outputs to NAME_out.csv.
     system: PathBuf,
     /// Override a parameter or start value: instance.variable=value (repeatable).
     #[arg(long = "set", value_name = "INST.VAR=VALUE")]
@@ -27,11 +26,12 @@ struct Common {
     /// Coupling scheme by name (overrides the file); `cosim algorithms` lists them.
     #[arg(long, value_name = "NAME")]
     algorithm: Option<String>,
-    /// Communication step in s (required for an SSP without one; overrides the file).
-    #[arg(long)]
+    /// Communication step in s (required for an SSP without one; overrides the file). Not
+    /// longer than the run.
+    #[arg(long, allow_hyphen_values = true)]
     step: Option<f64>,
-    /// Stop time in s (overrides the file).
-    #[arg(long)]
+    /// Stop time in s (overrides the file). After the start.
+    #[arg(long, allow_hyphen_values = true)]
     stop: Option<f64>,
     /// Record every output of every instance (instead of the file's `record` list).
     #[arg(long)]
@@ -42,7 +42,7 @@ struct Common {
     inputs: Vec<PathBuf>,
     /// Relative tolerance for every FMU's fmi2SetupExperiment (overrides the file; default: each
     /// FMU's DefaultExperiment tolerance, when it declares one).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     tolerance: Option<f64>,
 }
 
@@ -61,11 +61,15 @@ enum Cmd {
         #[arg(long, short)]
         output: Option<PathBuf>,
         /// Stop with exit code 3 if the run takes longer than this many seconds of wall time.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         timeout: Option<f64>,
         /// Print FMU warnings and errors as they are logged.
         #[arg(long)]
         verbose: bool,
+        /// Print plain progress lines on stderr (every 10 % of the run) even when stderr is not
+        /// a terminal (a terminal gets the progress bar without it).
+        #[arg(long)]
+        progress: bool,
     },
     /// List the coupling schemes (the names `--algorithm` and a system file's `algorithm` take).
     Algorithms,
@@ -76,11 +80,11 @@ enum Cmd {
         /// inst.var=a:b (integers a..=b) or inst.var=v1,v2,... ; several --vary give their product.
         #[arg(long, required = true)]
         vary: Vec<String>,
-        /// Folder for the CSV files.
-        #[arg(long, default_value = "sweep")]
+        /// Folder for the CSV files (the default is under out/, which git ignores).
+        #[arg(long, default_value = "out/sweep")]
         out_dir: PathBuf,
         /// Worker threads.
-        #[arg(long, default_value_t = 2)]
+        #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
         jobs: usize,
     },
 }
@@ -100,28 +104,57 @@ impl Common {
     }
 }
 
-/// A system file read, with an SSP's temporary folder kept alive.
+/// A system file of any kind read (see [`cosim::single`]), with an SSP's temporary folder kept
+/// alive.
 fn load(c: &Common) -> Result<(System, Option<cosim::ssp::Ssp>), Error> {
-    cosim::load::load(&c.system, &c.overrides()?)
+    cosim::single::load(&c.system, &c.overrides()?)
+}
+
+/// What `cosim --help` ends with: the time-grid rules and the exit codes.
+fn after_help() -> String {
+    format!(
+        "A communication step longer than the run, and a stop time not after the start, are \
+         refused (exit code 2) rather than warned about: either run would be cut short to one \
+         partial step or none, and its output would not be what was asked for.\n\n{}",
+        cosim::EXIT_CODES
+    )
 }
 
 /// A progress bar on stderr, shown when the run takes more than a second (and stderr is a
-/// terminal), redrawn at most five times a second.
+/// terminal), redrawn at most five times a second; or, with `--progress` when stderr is not a
+/// terminal, a plain line every 10 % of the run.
 struct Progress {
     enabled: bool,
+    lines: bool,
+    start: f64,
+    stop: f64,
+    next_tenth: u64,
     started: Instant,
     last: Instant,
     shown: bool,
 }
 
 impl Progress {
-    fn new(enabled: bool) -> Progress {
+    fn new(enabled: bool, lines: bool, start: f64, stop: f64) -> Progress {
         Progress {
             enabled,
+            lines,
+            start,
+            stop,
+            next_tenth: 1,
             started: Instant::now(),
             last: Instant::now(),
             shown: false,
         }
+    }
+}
+
+/// The plain progress line of `--progress`.
+fn progress_line(percent: u64, time: f64, start: f64, stop: f64) -> String {
+    if start == 0.0 {
+        format!("progress: {percent} % (t = {time} s of {stop} s)")
+    } else {
+        format!("progress: {percent} % (t = {time} s of {start} s to {stop} s)")
     }
 }
 
@@ -133,6 +166,17 @@ impl Observer for Progress {
         Ok(())
     }
     fn progress(&mut self, done: u64, total: u64, time: f64) {
+        if self.lines {
+            let tenths = done * 10 / total.max(1);
+            if tenths >= self.next_tenth {
+                self.next_tenth = tenths + 1;
+                eprintln!(
+                    "{}",
+                    progress_line(tenths * 10, time, self.start, self.stop)
+                );
+            }
+            return;
+        }
         if !self.enabled
             || self.started.elapsed() < Duration::from_secs(1)
             || self.last.elapsed() < Duration::from_millis(200)
@@ -177,7 +221,8 @@ fn run(cli: Cli) -> Result<(), Error> {
             output,
             timeout,
             verbose,
-        } => run_system(&common, output, timeout, verbose),
+            progress,
+        } => run_system(&common, output, timeout, verbose, progress),
         Cmd::Sweep {
             common,
             vary,
@@ -225,6 +270,7 @@ fn run_system(
     output: Option<PathBuf>,
     timeout: Option<f64>,
     verbose: bool,
+    progress: bool,
 ) -> Result<(), Error> {
     let t_open = Instant::now();
     let (sys, _keep) = load(common)?;
@@ -249,7 +295,8 @@ fn run_system(
             }))
         }),
     };
-    let mut bar = Progress::new(std::io::stderr().is_terminal());
+    let terminal = std::io::stderr().is_terminal();
+    let mut bar = Progress::new(terminal, progress && !terminal, sys.start, sys.stop);
     let mut observers: Vec<&mut dyn Observer> = vec![&mut bar];
     if let Some(w) = recording.as_mut() {
         observers.push(w.as_mut());
@@ -345,8 +392,46 @@ fn sweep(common: &Common, vary: &[String], out_dir: &Path, jobs: usize) -> Resul
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
-        eprintln!("cosim: error: {e}");
-        std::process::exit(e.exit_code());
+    // A panic is a bug of the master: exit code 1 (the hook has printed its message).
+    match std::panic::catch_unwind(|| run(cli)) {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => {
+            eprintln!("cosim: error: {e}");
+            std::process::exit(e.exit_code());
+        }
+        Err(_) => std::process::exit(1),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_lines_name_the_percentage_and_the_times() {
+        assert_eq!(
+            progress_line(25, 12.5, 0.0, 50.0),
+            "progress: 25 % (t = 12.5 s of 50 s)"
+        );
+        assert_eq!(
+            progress_line(50, 2.0, 1.0, 3.0),
+            "progress: 50 % (t = 2 s of 1 s to 3 s)"
+        );
+    }
+
+    #[test]
+    fn negative_values_parse_and_the_help_lists_the_exit_codes() {
+        let cli = Cli::try_parse_from(["cosim", "run", "a.toml", "--step", "-0.01"]).unwrap();
+        let Cmd::Run { common, .. } = cli.command else {
+            panic!("not run")
+        };
+        assert_eq!(common.step, Some(-0.01));
+        // clap's own test of a negative number does not take an exponent: hyphen values do.
+        let cli = Cli::try_parse_from(["cosim", "run", "a.toml", "--tolerance", "-1e-6"]).unwrap();
+        let Cmd::Run { common, .. } = cli.command else {
+            panic!("not run")
+        };
+        assert_eq!(common.tolerance, Some(-1e-6));
+        assert!(after_help().contains(cosim::EXIT_CODES));
     }
 }

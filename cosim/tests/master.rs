@@ -375,7 +375,7 @@ fn a_failing_fmu_stops_the_run_keeping_the_rows_and_naming_instance_and_time() {
             && msg.contains("fmi2Error"),
         "{msg}"
     );
-    assert_eq!(e.exit_code(), 1);
+    assert_eq!(e.exit_code(), 6);
     let csv = String::from_utf8(buf).unwrap();
     assert_eq!(
         csv.lines().count(),

@@ -90,7 +90,7 @@ fn a_discard_without_terminated_is_a_failure_with_the_rows_kept() {
     sys.set("counter.terminate=false").unwrap();
     let (o, rows, _) = run(&sys);
     let e = o.error.expect("a failure");
-    assert_eq!(e.exit_code(), 1);
+    assert_eq!(e.exit_code(), 6);
     let msg = e.to_string();
     assert!(
         msg.contains("fmi2DoStep at t = 0.3 returned fmi2Discard")

@@ -43,12 +43,12 @@ from . import CosimError, System, _assignments, algorithms, summary_csv, variant
 
 __all__ = ["sweep", "main", "SweepError", "SweepResult"]
 
-# Exit codes of hauv-sweep: those of `cosim sweep` (README), and two of its own.
+# Exit codes of hauv-sweep: those of `cosim` (`cosim --help`, README), and one of its own (8).
+EXIT_UNEXPECTED = 1
 EXIT_BAD_INPUT = 2
 EXIT_RUNS_FAILED = 2
-EXIT_IO = 5
-EXIT_NO_SCHEDULER = 6
-EXIT_UNEXPECTED = 7
+EXIT_IO = 7
+EXIT_NO_SCHEDULER = 8
 
 
 class SweepError(Exception):
@@ -273,7 +273,7 @@ def sweep(
     system: str,
     vary: Sequence[str],
     *,
-    out_dir: str = "sweep",
+    out_dir: str = "out/sweep",
     set: Union[Sequence[str], Mapping[str, object]] = (),
     algorithm: Optional[str] = None,
     step: Optional[float] = None,
@@ -486,7 +486,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--all-outputs", action="store_true", help="record every output of every instance")
     p.add_argument("--input", action="append", default=[], metavar="FILE", help="a CSV table that drives unconnected inputs")
     p.add_argument("--tolerance", type=float, help="relative tolerance for every FMU")
-    p.add_argument("--out-dir", default="sweep", help="folder for the CSV files (default: sweep)")
+    p.add_argument("--out-dir", default="out/sweep", help="folder for the CSV files (default: out/sweep, which git ignores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
     p.add_argument("--workers", "--jobs", dest="workers", type=int, default=2,
                    help="worker processes of the LocalCluster (default: 2; --jobs as in cosim sweep)")
