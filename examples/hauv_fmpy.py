@@ -16,6 +16,20 @@ from fmpy.fmi2 import FMU2Slave
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 SYSTEMS = ROOT / "examples" / "systems"
+# Where the packager writes the FMUs (`build-fmu --out out`).
+OUT = ROOT / "out"
+
+
+def _fmu(path, default):
+    """An FMU's path: `default` in the repository's out/ when None; a relative path that does not
+    exist from the current folder is taken from the repository root, so that the README's
+    `run("out/HauvPlant.fmu", ...)` works started from any folder."""
+    if path is None:
+        return OUT / default
+    p = pathlib.Path(path)
+    if not p.is_absolute() and not p.exists() and (ROOT / p).exists():
+        return ROOT / p
+    return p
 
 
 def _system(case):
@@ -77,10 +91,13 @@ class Unit:
                 raise ValueError(f"cannot set {n} of type {t}")
 
 
-def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
+def run(plant_path=None, controller_path=None, case=1, algorithm=1, step=0.002, stop=None,
         plant_start=None, controller_start=None, record=None, reference=None,
         ocean_path=None, ocean_start=None):
     """Run one case; return a dict of numpy arrays (time first) and the wall time in seconds.
+
+    `plant_path` and `controller_path` default to the FMUs in the repository's out/; relative paths
+    that do not exist from the current folder are taken from the repository root (any folder works).
 
     `reference`, if given, is a function of time returning a dict of controller inputs (for example
     x_ref, y_ref, z_ref, yaw_ref and the feed-forward vx_ref .. az_ref of a guidance model, with
@@ -93,6 +110,10 @@ def run(plant_path, controller_path, case=1, algorithm=1, step=0.002, stop=None,
     """
     trajectory, p0, duration = CASES[case]
     stop = duration if stop is None else stop
+    plant_path = _fmu(plant_path, "HauvPlant.fmu")
+    controller_path = _fmu(controller_path, "HauvController.fmu")
+    if ocean_path is not None:
+        ocean_path = _fmu(ocean_path, "HauvOcean.fmu")
     plant = Unit(plant_path, "plant")
     ctrl = Unit(controller_path, "controller")
     record = record or {

@@ -99,6 +99,13 @@ class Run:
 
         return pd.DataFrame(self.to_dict())
 
+    def plot(self, *variables: str, ax=None):
+        """Draw the recorded ``variables`` (``"inst.var"``) over time with matplotlib, one line each,
+        in ``ax`` when given (else a new Figure); return the Figure (see :mod:`hauv_cosim.plot`)."""
+        from .plot import plot_columns
+
+        return plot_columns(self.to_dict(), variables, ax=ax)
+
     def __repr__(self) -> str:
         return f"Run({self.rows} rows to t = {self.end_time} s, {len(self.columns)} columns, {self.wall:.3f} s wall)"
 
