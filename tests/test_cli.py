@@ -181,6 +181,12 @@ def test_hauv_plot_writes_a_png_with_the_asked_labels(tmp_path):
     ax = fig.axes[0]
     assert ax.get_xlabel() == "time (s)" and ax.get_ylabel() == "plant.z, plant.x"
     assert ax.get_title() == "short.csv" and [ln.get_label() for ln in ax.lines] == ["plant.z", "plant.x"]
+    # A Parquet result reads as the same columns.
+    pytest.importorskip("pyarrow")
+    from hauv_cosim.plot import read_result
+    assert cosim("run", SYSTEMS / "case1.toml", "--stop", "1", "-o", tmp_path / "short.parquet").returncode == 0
+    a, b = read_result(result), read_result(tmp_path / "short.parquet")
+    assert list(a) == list(b) and all((a[k] == b[k]).all() for k in a)
     r = subprocess.run([str(exe), str(result), "plant.nope", "-o", str(png)], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 2 and "plant.nope" in r.stderr and "Traceback" not in r.stderr, r.stderr

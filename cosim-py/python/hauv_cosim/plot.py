@@ -45,8 +45,6 @@ def plot_columns(columns: Mapping[str, np.ndarray], variables: Sequence[str], ti
     """Draw ``columns[v]`` over ``columns["time"]`` for each v in ``variables``; return the Figure.
 
     An unknown name raises KeyError with the names there are."""
-    import matplotlib
-
     if ax is None:
         import matplotlib.figure
 
@@ -69,15 +67,14 @@ def plot_columns(columns: Mapping[str, np.ndarray], variables: Sequence[str], ti
     if len(variables) > 1:
         ax.legend()
     ax.grid(True, alpha=0.3)
-    del matplotlib
     return fig
 
 
-def plot_result(result, variables: Sequence[str], output=None):
-    """Plot ``variables`` of the result file ``result``; save to ``output`` (PNG, SVG, PDF, by its
-    extension) when given. Returns the matplotlib Figure."""
+def plot_result(result, variables: Sequence[str], output=None, ax=None):
+    """Plot ``variables`` of the result file ``result`` (in ``ax`` when given); save to ``output``
+    (PNG, SVG, PDF, by its extension) when given. Returns the matplotlib Figure."""
     result = pathlib.Path(result)
-    fig = plot_columns(read_result(result), variables, title=result.name)
+    fig = plot_columns(read_result(result), variables, title=result.name, ax=ax)
     if output is not None:
         fig.savefig(output, dpi=DPI)
     return fig
@@ -89,15 +86,17 @@ def main(argv=None) -> int:
     p.add_argument("variables", nargs="+", metavar="VAR", help="columns to plot, instance.variable")
     p.add_argument("-o", "--output", help="write the figure to this file (PNG by default) instead of showing it")
     a = p.parse_args(argv)
+    ax = None
+    if a.output is None:
+        import matplotlib.pyplot as plt
+
+        ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)[1]
     try:
-        fig = plot_result(a.result, a.variables, a.output)
+        plot_result(a.result, a.variables, a.output, ax=ax)
     except (OSError, KeyError, ValueError) as e:
         print(f"hauv-plot: error: {e.args[0] if isinstance(e, KeyError) else e}", file=sys.stderr)
         return 2
     if a.output is None:
-        import matplotlib.pyplot as plt
-
-        plt.figure(fig)
         plt.show()
     else:
         print(f"{a.output}: {', '.join(a.variables)} over time")
