@@ -611,7 +611,7 @@ mod tests {
         let e = c.step(&mut slaves, 1.0, 0.5).unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("\"a\"") && msg.contains("at t = 1"), "{msg}");
-        assert_eq!(e.exit_code(), 1);
+        assert_eq!(e.exit_code(), 6);
     }
 
     #[test]
