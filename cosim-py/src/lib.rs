@@ -15,7 +15,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -364,9 +364,11 @@ fn result_from(d: &Bound<'_, PyDict>) -> PyResult<RunResult> {
 impl PySystem {
     /// Read `path` (.toml or .ssp) with the CLI's overrides: `set` (a list of
     /// "instance.variable=value"), `algorithm` (a name of `algorithms()`), `step`, `stop`,
-    /// `all_outputs`, `inputs` (CSV tables that drive unconnected inputs), `tolerance`.
+    /// `all_outputs`, `inputs` (CSV tables that drive unconnected inputs), `tolerance`, `fmus`
+    /// (instance name -> FMU path: the CLI's `--fmu`, which drops the parameter values and record
+    /// entries the new FMU lacks) and `preload` (shared libraries to load globally first).
     #[new]
-    #[pyo3(signature = (path, *, set=Vec::new(), algorithm=None, step=None, stop=None, all_outputs=false, inputs=Vec::new(), tolerance=None))]
+    #[pyo3(signature = (path, *, set=Vec::new(), algorithm=None, step=None, stop=None, all_outputs=false, inputs=Vec::new(), tolerance=None, fmus=BTreeMap::new(), preload=Vec::new()))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -378,12 +380,19 @@ impl PySystem {
         all_outputs: bool,
         inputs: Vec<PathBuf>,
         tolerance: Option<f64>,
+        fmus: BTreeMap<String, PathBuf>,
+        preload: Vec<PathBuf>,
     ) -> PyResult<Self> {
         let read = || -> Result<_, Error> {
             let mut o = overrides(set, stop, algorithm.as_deref(), all_outputs)?;
             o.step = step;
             o.inputs = inputs;
             o.tolerance = tolerance;
+            o.fmus = fmus
+                .iter()
+                .map(|(k, v)| format!("{k}={}", v.display()))
+                .collect();
+            o.preload = preload;
             cosim::load::load(&path, &o)
         };
         let (mut system, ssp) = read().map_err(|e| to_py(py, &e, None))?;

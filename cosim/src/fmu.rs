@@ -88,9 +88,22 @@ impl Fmu {
         load_host_libraries();
         // SAFETY: loading a shared library runs its initialisers; that is what opening an FMU means,
         // and the archive came from the user who asked to run it.
-        let lib = unsafe { load_library(&bin) }.map_err(|e| Error::Library {
+        let lib = unsafe { load_library(&bin) }.or_else(|e| {
+            let reason = format!("cannot load binaries/{plat}/{id}.{ext}: {e}");
+            // An FMU written in Python (PythonFMU) expects its host to have libpython loaded:
+            // give the process one, say so, and try again.
+            if !(cfg!(unix) && crate::host::wants_python(&e.to_string())) {
+                return Err(reason);
+            }
+            let note = crate::host::preload_python().map_err(|why| format!("{reason}; {why}"))?;
+            eprintln!("cosim: {}: {note}", path.display());
+            // SAFETY: as above.
+            unsafe { load_library(&bin) }
+                .map_err(|e| format!("cannot load binaries/{plat}/{id}.{ext}: {e}"))
+        });
+        let lib = lib.map_err(|reason| Error::Library {
             path: path.to_path_buf(),
-            reason: format!("cannot load binaries/{plat}/{id}.{ext}: {e}"),
+            reason,
         })?;
         let api = Api::load(&lib).map_err(|missing| Error::MissingSymbol {
             path: path.to_path_buf(),

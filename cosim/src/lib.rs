@@ -15,8 +15,10 @@
 
 pub mod algorithm;
 pub mod coupling;
+pub mod diagnose;
 pub mod execution;
 pub mod fmu;
+pub mod host;
 pub mod in_process;
 pub mod input;
 pub mod load;

@@ -23,6 +23,10 @@ pub struct Overrides {
     pub inputs: Vec<PathBuf>,
     /// Relative tolerance for every FMU's fmi2SetupExperiment.
     pub tolerance: Option<f64>,
+    /// `instance=path.fmu`: replace an instance's FMU (see [`swap`]); applied before `set`.
+    pub fmus: Vec<String>,
+    /// Shared libraries to load globally before any FMU (besides the system file's `preload`).
+    pub preload: Vec<PathBuf>,
 }
 
 /// A coupling scheme's name checked against the registry (see [`crate::algorithm::lookup`]: an
@@ -42,9 +46,13 @@ pub fn load(path: &Path, o: &Overrides) -> Result<(System, Option<crate::ssp::Ss
         let ssp = crate::ssp::read(path, o.step)?;
         (ssp.system.clone(), Some(ssp))
     } else {
+        crate::host::add_search_root(path.parent().unwrap_or(Path::new(".")));
         (System::from_toml_file(path)?, None)
     };
     apply(&mut sys, o)?;
+    for lib in o.preload.iter().chain(&sys.preload) {
+        crate::host::preload(lib)?;
+    }
     Ok((sys, keep))
 }
 
@@ -69,6 +77,11 @@ pub fn apply(sys: &mut System, o: &Overrides) -> Result<(), Error> {
     // The file's name as well as an override's: a system that names no registered scheme is
     // refused here, before any FMU is opened.
     crate::algorithm::lookup(&sys.algorithm)?;
+    for f in &o.fmus {
+        for note in swap(sys, f)? {
+            eprintln!("note: {note}");
+        }
+    }
     for s in &o.set {
         sys.set(s)?;
     }
@@ -77,6 +90,86 @@ pub fn apply(sys: &mut System, o: &Overrides) -> Result<(), Error> {
     }
     sys.check_shape()?;
     Ok(())
+}
+
+/// Apply `instance=path.fmu`: the instance runs the FMU at `path` (relative to the current
+/// directory) instead of its own, and the system's parameter values and record entries of that
+/// instance that name variables the new FMU lacks are dropped. Returns a note for each one
+/// dropped.
+pub fn swap(sys: &mut System, spec: &str) -> Result<Vec<String>, Error> {
+    let (name, path) = spec.split_once('=').ok_or_else(|| {
+        Error::System(format!(
+            "--fmu \"{spec}\" is not of the form instance=path.fmu"
+        ))
+    })?;
+    let inst = sys
+        .instances
+        .iter()
+        .position(|i| i.name == name)
+        .ok_or_else(|| Error::System(format!("--fmu {spec}: no instance \"{name}\"")))?;
+    let path = PathBuf::from(path);
+    let names = variable_names(&path)?;
+    let mut notes = Vec::new();
+    let i = &mut sys.instances[inst];
+    i.fmu = path.clone();
+    i.parameters.retain(|v, _| {
+        let keep = names.contains(v);
+        if !keep {
+            notes.push(format!(
+                "--fmu {spec}: dropped the parameter value {name}.{v} ({} has no variable \"{v}\")",
+                path.display()
+            ));
+        }
+        keep
+    });
+    sys.record.retain(|p| {
+        let keep = p.instance != name || names.contains(&p.variable);
+        if !keep {
+            notes.push(format!(
+                "--fmu {spec}: dropped the record entry {p} ({} has no variable \"{}\")",
+                path.display(),
+                p.variable
+            ));
+        }
+        keep
+    });
+    Ok(notes)
+}
+
+/// The names of an FMU's variables, from its modelDescription.xml (its binary is not loaded).
+fn variable_names(path: &Path) -> Result<std::collections::HashSet<String>, Error> {
+    if !path.is_file() {
+        return Err(Error::System(format!(
+            "--fmu: the FMU {} does not exist",
+            path.display()
+        )));
+    }
+    let dir = tempfile::Builder::new()
+        .prefix("cosim-swap-")
+        .tempdir()
+        .map_err(|source| Error::File {
+            context: "cannot create a temporary folder".into(),
+            source,
+        })?;
+    crate::archive::extract(path, dir.path(), crate::archive::Limits::default())?;
+    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(|_| {
+        system_description::Error::Archive {
+            path: path.to_path_buf(),
+            reason: "contains no modelDescription.xml".into(),
+        }
+    })?;
+    let md = model_description::ModelDescription::from_xml(&xml).map_err(|e| {
+        Error::ModelDescription {
+            path: path.to_path_buf(),
+            reason: model_description::error_chain(&e),
+        }
+    })?;
+    Ok(md
+        .model_variables
+        .variables
+        .into_iter()
+        .map(|v| v.name)
+        .collect())
 }
 
 #[cfg(test)]
@@ -110,6 +203,7 @@ mod tests {
             all_outputs: true,
             inputs: vec!["table.csv".into()],
             tolerance: Some(1e-6),
+            ..Overrides::default()
         };
         apply(&mut sys, &o).unwrap();
         assert_eq!((sys.step, sys.stop, sys.tolerance), (0.25, 4.0, Some(1e-6)));
@@ -155,5 +249,42 @@ mod tests {
         };
         apply(&mut sys, &o).unwrap();
         assert_eq!(sys.algorithm, "gauss-seidel-reverse");
+    }
+
+    #[test]
+    fn a_swap_drops_and_names_what_the_new_fmu_lacks() {
+        use std::io::Write;
+        let dir = tempfile::tempdir().unwrap();
+        let fmu = dir.path().join("New.fmu");
+        let mut z = zip::ZipWriter::new(std::fs::File::create(&fmu).unwrap());
+        z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())
+            .unwrap();
+        z.write_all(
+            br#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="New" guid="{1}">
+  <CoSimulation modelIdentifier="New"/>
+  <ModelVariables>
+    <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="k" valueReference="1" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Outputs><Unknown index="1" dependencies=""/></Outputs></ModelStructure>
+</fmiModelDescription>"#,
+        )
+        .unwrap();
+        z.finish().unwrap();
+        let text = TWO.replace("name = \"a\"\n", "name = \"a\"\n        parameters = { k = 2, gain = 3 }\n");
+        let text = text.replace("record = [\"a.y\"]", "record = [\"a.y\", \"a.z\", \"b.z\"]");
+        let mut sys = System::from_toml(&text, Path::new("/base")).unwrap();
+        let notes = swap(&mut sys, &format!("a={}", fmu.display())).unwrap();
+        assert_eq!(sys.instances[0].fmu, fmu);
+        assert_eq!(sys.instances[0].parameters.len(), 1, "k kept, gain dropped");
+        assert_eq!(sys.record.len(), 2, "a.y and b.z kept");
+        assert_eq!(notes.len(), 2, "{notes:?}");
+        assert!(notes[0].contains("dropped the parameter value a.gain"), "{notes:?}");
+        assert!(notes[1].contains("dropped the record entry a.z"), "{notes:?}");
+        let e = swap(&mut sys, "c=x.fmu").unwrap_err();
+        assert!(e.to_string().contains("no instance \"c\""), "{e}");
+        let e = swap(&mut sys, "a=/nonexistent.fmu").unwrap_err();
+        assert!(e.to_string().contains("/nonexistent.fmu does not exist"), "{e}");
     }
 }

@@ -44,6 +44,14 @@ struct Common {
     /// FMU's DefaultExperiment tolerance, when it declares one).
     #[arg(long)]
     tolerance: Option<f64>,
+    /// Replace an instance's FMU: instance=path.fmu (repeatable). Parameter values and record
+    /// entries of the system that name variables the new FMU lacks are dropped, with a note.
+    #[arg(long = "fmu", value_name = "INST=PATH")]
+    fmus: Vec<String>,
+    /// Load a shared library with its symbols global before any FMU, for an FMU that expects its
+    /// host to provide them (repeatable; libpython is found by itself).
+    #[arg(long = "preload", value_name = "LIB")]
+    preload: Vec<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -52,6 +60,9 @@ enum Cmd {
     Check {
         #[command(flatten)]
         common: Common,
+        /// Refuse warnings too (a unit mismatch, a unitless end against one with a unit).
+        #[arg(long)]
+        strict: bool,
     },
     /// Run a system and write its CSV (or Parquet).
     Run {
@@ -96,6 +107,8 @@ impl Common {
             all_outputs: self.all_outputs,
             inputs: self.inputs.clone(),
             tolerance: self.tolerance,
+            fmus: self.fmus.clone(),
+            preload: self.preload.clone(),
         })
     }
 }
@@ -167,7 +180,7 @@ fn summary_line(name: &str, counts: &cosim::fmu::Counts) -> String {
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
-        Cmd::Check { common } => check(&common),
+        Cmd::Check { common, strict } => check(&common, strict),
         Cmd::Algorithms => {
             print!("{}", algorithms());
             Ok(())
@@ -197,11 +210,11 @@ fn algorithms() -> String {
 }
 
 /// `cosim check`: the system against its FMUs, nothing run.
-fn check(common: &Common) -> Result<(), Error> {
+fn check(common: &Common, strict: bool) -> Result<(), Error> {
     let (sys, _keep) = load(common)?;
-    let fmus = open_fmus(&sys)?;
+    let (fmus, shown) = cosim::diagnose::report(&sys, &common.system, strict)?;
     let p = plan(&sys, &fmus)?;
-    for w in &p.warnings {
+    for w in p.warnings.iter().filter(|w| !shown.contains(w)) {
         eprintln!("warning: {w}");
     }
     println!(

@@ -37,7 +37,7 @@ fn var<'a>(fmu: &'a Fmu, port: &Port) -> Result<&'a ScalarVariable, Error> {
 /// A variable and its position in ModelVariables. The position, not the value reference, names a
 /// variable: FMI 2.0 lets variables of different types share a value reference (many exporters
 /// number each type from 0).
-fn var_at<'a>(fmu: &'a Fmu, port: &Port) -> Result<(usize, &'a ScalarVariable), Error> {
+pub(crate) fn var_at<'a>(fmu: &'a Fmu, port: &Port) -> Result<(usize, &'a ScalarVariable), Error> {
     fmu.md
         .model_variables
         .variables
@@ -136,7 +136,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
     let (groups, edges, mut connected) = connections(sys, &fmu_of)?;
     let inputs = table_inputs(sys, &fmu_of, &mut connected)?;
     check_inputs_connected(sys, &fmu_of, &connected)?;
-    let mut warnings: Vec<String> = Vec::new();
+    let mut warnings: Vec<String> = unit_warnings(sys, &fmu_of);
     for (initial, when) in [(false, "while stepping"), (true, "at initialization")] {
         if let Some(cycle) = feedthrough_cycle(&fmu_of, &edges, initial) {
             warnings.push(format!(
@@ -199,7 +199,10 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
 }
 
 /// The opened FMU of every instance, in the order of the instances.
-fn fmus_of(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Vec<Arc<Fmu>>, Error> {
+pub(crate) fn fmus_of(
+    sys: &System,
+    fmus: &HashMap<PathBuf, Arc<Fmu>>,
+) -> Result<Vec<Arc<Fmu>>, Error> {
     sys.instances
         .iter()
         .map(|i| {
@@ -215,7 +218,12 @@ fn fmus_of(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Vec<Arc<Fm
 }
 
 /// A parameter or start value checked against its variable.
-fn assignment(fmu: &Fmu, instance: &str, name: &str, val: &Value) -> Result<Assignment, Error> {
+pub(crate) fn assignment(
+    fmu: &Fmu,
+    instance: &str,
+    name: &str,
+    val: &Value,
+) -> Result<Assignment, Error> {
     let port = Port {
         instance: instance.to_owned(),
         variable: name.to_owned(),
@@ -364,7 +372,7 @@ fn table_inputs(
 }
 
 /// One connection: from an output to an input, of the same type and unit. Returns the type.
-fn check_connection(
+pub(crate) fn check_connection(
     c: &crate::system::Connection,
     vf: &ScalarVariable,
     vt: &ScalarVariable,
@@ -391,18 +399,49 @@ fn check_connection(
             "{what}: type mismatch, {tf:?} -> {tt:?}"
         )));
     }
-    if let (Some(uf), Some(ut)) = (vf.unit(), vt.unit())
-        && uf != ut
-    {
-        return Err(Error::System(format!(
-            "{what}: unit mismatch, \"{uf}\" -> \"{ut}\""
-        )));
-    }
     Ok(tf)
 }
 
+/// The warning for a connection whose ends' units differ, or where one end has a unit and the
+/// other none (the values pass unconverted either way).
+pub(crate) fn unit_warning(
+    c: &crate::system::Connection,
+    vf: &ScalarVariable,
+    vt: &ScalarVariable,
+) -> Option<String> {
+    let what = format!("connection {} -> {}", c.from, c.to);
+    match (vf.unit(), vt.unit()) {
+        (Some(uf), Some(ut)) if uf != ut => {
+            Some(format!("{what}: unit mismatch, \"{uf}\" -> \"{ut}\""))
+        }
+        (Some(u), None) => Some(format!(
+            "{what}: {} has the unit \"{u}\", {} has none",
+            c.from, c.to
+        )),
+        (None, Some(u)) => Some(format!(
+            "{what}: {} has no unit, {} has the unit \"{u}\"",
+            c.from, c.to
+        )),
+        _ => None,
+    }
+}
+
+/// The unit warnings of every connection of a system whose variables exist.
+pub(crate) fn unit_warnings(sys: &System, fmu_of: &[Arc<Fmu>]) -> Vec<String> {
+    let idx = sys.instance_index();
+    sys.connections
+        .iter()
+        .filter_map(|c| {
+            let (a, b) = (idx[c.from.instance.as_str()], idx[c.to.instance.as_str()]);
+            let vf = var(&fmu_of[a], &c.from).ok()?;
+            let vt = var(&fmu_of[b], &c.to).ok()?;
+            unit_warning(c, vf, vt)
+        })
+        .collect()
+}
+
 /// Every input is connected, has a start value or is given one.
-fn check_inputs_connected(
+pub(crate) fn check_inputs_connected(
     sys: &System,
     fmu_of: &[Arc<Fmu>],
     connected: &HashMap<VarRef, String>,

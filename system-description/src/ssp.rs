@@ -225,6 +225,7 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
         output: None,
         tolerance: None,
         inputs: Vec::new(),
+        preload: Vec::new(),
     };
     system.check_shape()?;
     Ok(Ssp { system, _dir: dir })

@@ -141,6 +141,10 @@ pub struct System {
     pub tolerance: Option<f64>,
     /// Tables that drive unconnected inputs.
     pub inputs: Vec<InputSpec>,
+    /// Shared libraries to load, with their symbols made global, before any FMU: those an FMU
+    /// expects its host process to provide (a system file's `preload`; a path with a folder is
+    /// relative to the file's folder, a bare name is looked for by the dynamic loader).
+    pub preload: Vec<PathBuf>,
 }
 
 #[derive(Deserialize)]
@@ -194,6 +198,8 @@ struct File {
     connections: Vec<FileConnection>,
     #[serde(rename = "input", default)]
     inputs: Vec<FileInput>,
+    #[serde(default)]
+    preload: Vec<PathBuf>,
 }
 
 fn default_algorithm() -> String {
@@ -274,6 +280,17 @@ impl System {
                 .map(|i| InputSpec {
                     file: base.join(i.file),
                     instance: i.instance,
+                })
+                .collect(),
+            preload: f
+                .preload
+                .into_iter()
+                .map(|p| {
+                    if p.components().count() > 1 {
+                        base.join(p)
+                    } else {
+                        p
+                    }
                 })
                 .collect(),
         };

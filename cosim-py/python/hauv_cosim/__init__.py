@@ -111,7 +111,11 @@ class System(_native.System):
     ``set`` is a list of ``"instance.variable=value"`` (parameters and start values),
     ``algorithm`` is a coupling scheme's name (``"gauss-seidel"``, ``"jacobi"``, …: see
     :func:`algorithms`), ``inputs`` are CSV tables that drive
-    unconnected inputs. The FMUs are opened once, on first use, and shared by every run of this
+    unconnected inputs. ``fmus`` (``{"controller": "PDController.fmu"}``) replaces instances'
+    FMUs as the command line's ``--fmu`` does: the system's parameter values and record entries
+    that the new FMU lacks are dropped (a note on stderr names each); ``preload`` lists shared
+    libraries to load with global symbols first (an FMU written in Python needs none here: it runs
+    inside Python). The FMUs are opened once, on first use, and shared by every run of this
     object.
     """
 

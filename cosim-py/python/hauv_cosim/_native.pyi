@@ -2,7 +2,7 @@
 
 import os
 import pathlib
-from typing import Optional, Sequence, Union
+from typing import Mapping, Optional, Sequence, Union
 
 _Path = Union[str, "os.PathLike[str]"]
 
@@ -45,6 +45,8 @@ class System:
         all_outputs: bool = ...,
         inputs: Sequence[_Path] = ...,
         tolerance: Optional[float] = ...,
+        fmus: Mapping[str, _Path] = ...,
+        preload: Sequence[_Path] = ...,
     ) -> "System": ...
     @property
     def path(self) -> pathlib.Path: ...
