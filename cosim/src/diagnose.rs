@@ -1,7 +1,7 @@
 //! `cosim check`'s report: every problem of a system against its FMUs at once (parameter values,
 //! record entries, connections, their types and units, unconnected inputs), each with where it
 //! comes from (the file and line of a TOML system file, or "record list", "connection N") and a
-//! "did you mean" for a near miss. [`crate::plan`] stops at the first error; this walks them all.
+//! "did you mean" for a near miss. [`crate::plan()`] stops at the first error; this walks them all.
 
 use crate::fmu::Fmu;
 use crate::plan::{assignment, check_connection, unit_warning, var_at};
@@ -418,9 +418,9 @@ mod tests {
         assert_eq!(s.parameter("b", "k"), Some(12));
         assert_eq!(s.find(0..s.lines.len(), "\"b.zz\""), Some(3));
         let port = |t: &str| Port::parse(t).unwrap();
-        assert_eq!(s.connection(1, Some(&port("b.w"))), Some(16));
-        assert_eq!(s.connection(2, Some(&port("b.r"))), Some(19));
-        assert_eq!(s.connection(2, None), Some(17));
+        assert_eq!(s.connection(1, Some(&port("b.w"))), Some(17));
+        assert_eq!(s.connection(2, Some(&port("b.r"))), Some(20));
+        assert_eq!(s.connection(2, None), Some(18));
         assert_eq!(s.connection(3, None), None);
     }
 }

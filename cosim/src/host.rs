@@ -97,9 +97,9 @@ const ASK: &str = "import os, sysconfig as s; g = s.get_config_var; \
 /// The outcome of giving the process a libpython, kept from the first FMU that asked.
 static PYTHON: Mutex<Option<Result<String, String>>> = Mutex::new(None);
 
-/// Load the libpython of the first interpreter of [`interpreters`] that names one that loads, once
-/// per process. Returns a line for the log (the library and the interpreter it came from), or why
-/// none could be loaded.
+/// Load the libpython of the first interpreter that names one that loads (the project's `.venv`,
+/// then `python3`), once per process. Returns a line for the log (the library and the interpreter
+/// it came from), or why none could be loaded.
 pub fn preload_python() -> Result<String, String> {
     let mut done = PYTHON.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(r) = done.as_ref() {

@@ -257,8 +257,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let fmu = dir.path().join("New.fmu");
         let mut z = zip::ZipWriter::new(std::fs::File::create(&fmu).unwrap());
-        z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default())
-            .unwrap();
+        z.start_file(
+            "modelDescription.xml",
+            zip::write::SimpleFileOptions::default(),
+        )
+        .unwrap();
         z.write_all(
             br#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="New" guid="{1}">
@@ -272,7 +275,10 @@ mod tests {
         )
         .unwrap();
         z.finish().unwrap();
-        let text = TWO.replace("name = \"a\"\n", "name = \"a\"\n        parameters = { k = 2, gain = 3 }\n");
+        let text = TWO.replace(
+            "name = \"a\"\n",
+            "name = \"a\"\n        parameters = { k = 2, gain = 3 }\n",
+        );
         let text = text.replace("record = [\"a.y\"]", "record = [\"a.y\", \"a.z\", \"b.z\"]");
         let mut sys = System::from_toml(&text, Path::new("/base")).unwrap();
         let notes = swap(&mut sys, &format!("a={}", fmu.display())).unwrap();
@@ -280,11 +286,20 @@ mod tests {
         assert_eq!(sys.instances[0].parameters.len(), 1, "k kept, gain dropped");
         assert_eq!(sys.record.len(), 2, "a.y and b.z kept");
         assert_eq!(notes.len(), 2, "{notes:?}");
-        assert!(notes[0].contains("dropped the parameter value a.gain"), "{notes:?}");
-        assert!(notes[1].contains("dropped the record entry a.z"), "{notes:?}");
+        assert!(
+            notes[0].contains("dropped the parameter value a.gain"),
+            "{notes:?}"
+        );
+        assert!(
+            notes[1].contains("dropped the record entry a.z"),
+            "{notes:?}"
+        );
         let e = swap(&mut sys, "c=x.fmu").unwrap_err();
         assert!(e.to_string().contains("no instance \"c\""), "{e}");
         let e = swap(&mut sys, "a=/nonexistent.fmu").unwrap_err();
-        assert!(e.to_string().contains("/nonexistent.fmu does not exist"), "{e}");
+        assert!(
+            e.to_string().contains("/nonexistent.fmu does not exist"),
+            "{e}"
+        );
     }
 }
