@@ -73,11 +73,20 @@ def test_the_same_swap_through_the_python_package(pd_fmu):
     assert abs(run["plant.z"][-1] - 2.0) < Z_BOUND, run["plant.z"][-1]
 
 
-def test_preloading_a_missing_library_is_an_error_that_names_it():
+def test_preloading_a_missing_library_is_an_error_that_names_it(tmp_path):
     for cmd in ("check", "run"):
         r = cosim(cmd, HOVER, "--preload", "/nonexistent/libhostless.so")
         assert r.returncode != 0
         assert "cannot preload the library /nonexistent/libhostless.so" in r.stderr, r.stderr
+    # The system file's own `preload`, a bare name for the dynamic loader, likewise.
+    s = tmp_path / "preload.toml"
+    s.write_text('preload = ["libhostless.so.9"]\n' + HOVER.read_text().replace("../../out", str(ROOT / "out")))
+    r = cosim("check", s)
+    assert r.returncode == 2 and "cannot preload the library libhostless.so.9" in r.stderr, r.stderr
+    # One that exists loads, and the system checks.
+    s.write_text('preload = ["libm.so.6"]\n' + HOVER.read_text().replace("../../out", str(ROOT / "out")))
+    r = cosim("check", s, "--preload", "libz.so.1")
+    assert r.returncode == 0, r.stderr
 
 
 THREE_MISTAKES = """\

@@ -302,4 +302,17 @@ mod tests {
             "{e}"
         );
     }
+
+    #[test]
+    fn a_system_files_preload_is_a_bare_name_or_relative_to_the_file() {
+        let text = format!("preload = [\"libx.so.1\", \"lib/liby.so\"]\n{TWO}");
+        let sys = System::from_toml(&text, Path::new("/base")).unwrap();
+        assert_eq!(
+            sys.preload,
+            vec![
+                PathBuf::from("libx.so.1"),
+                PathBuf::from("/base/lib/liby.so")
+            ]
+        );
+    }
 }
