@@ -211,6 +211,7 @@ pub fn fmu_system(path: &Path) -> Result<System, Error> {
         output: Some(PathBuf::from(format!("{name}_out.csv"))),
         tolerance: None,
         inputs: vec![],
+        preload: vec![],
     })
 }
 
@@ -231,6 +232,7 @@ mod tests {
             output: None,
             tolerance: None,
             inputs: vec![],
+            preload: vec![],
         }
     }
 
