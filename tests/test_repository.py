@@ -45,6 +45,8 @@ NAMES_ALLOWED = {
     "tests/test_adversarial.py": "tests of the export layer through its test FMU",
     "tests/test_cosim.py": "tests of the master with particular FMUs",
     "tests/test_cosim_py.py": "tests of the master's Python package with particular FMUs",
+    "tests/test_cli.py": "tests of the master's command line with particular FMUs",
+    "tests/test_swap.py": "tests of swapping the HAUV controller for a Python-written one",
 }
 
 

@@ -108,7 +108,10 @@ pub fn load(path: &Path, o: &Overrides) -> Result<(System, Option<crate::ssp::Ss
         ..Overrides::default()
     };
     let (mut sys, keep) = match kind {
-        Kind::Fmu => (fmu_system(path)?, None),
+        Kind::Fmu => {
+            crate::host::add_search_root(path.parent().unwrap_or(Path::new(".")));
+            (fmu_system(path)?, None)
+        }
         Kind::Toml => crate::load::load(path, &first).map_err(|e| not_toml(path, e))?,
         Kind::Ssp => crate::load::load(path, &first)?,
     };
@@ -117,6 +120,10 @@ pub fn load(path: &Path, o: &Overrides) -> Result<(System, Option<crate::ssp::Ss
         e => e,
     })?;
     check_grid(&sys)?;
+    // The command line's preloads (the file's were loaded with it).
+    for lib in &o.preload {
+        crate::host::preload(lib)?;
+    }
     Ok((sys, keep))
 }
 
