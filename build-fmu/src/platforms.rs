@@ -194,9 +194,10 @@ const WINDOWS_SYSTEM_DLLS: [&str; 9] = [
     "synchronization.dll",
 ];
 
-/// Why a win64 DLL cannot go into an FMU: an FMI function it does not export, or a DLL it imports
-/// outside Windows' system set (`api-ms-win-*` API sets included).
-pub fn check_dll(bytes: &[u8]) -> Result<(), String> {
+/// Why a win64 DLL cannot go into an FMU: an FMI function it does not export (the common and
+/// Co-Simulation ones, and the Model Exchange ones when the FMU declares Model Exchange), or a
+/// DLL it imports outside Windows' system set (`api-ms-win-*` API sets included).
+pub fn check_dll(bytes: &[u8], model_exchange: bool) -> Result<(), String> {
     use object::Object;
     let file = object::File::parse(bytes).map_err(|e| format!("not a PE file: {e}"))?;
     if file.format() != object::BinaryFormat::Pe {
@@ -211,6 +212,7 @@ pub fn check_dll(bytes: &[u8]) -> Result<(), String> {
     let missing: Vec<&str> = fmi2_abi::NAMES
         .iter()
         .copied()
+        .filter(|n| model_exchange || !fmi2_abi::MODEL_EXCHANGE_NAMES.contains(n))
         .filter(|n| !exports.iter().any(|e| e == n))
         .collect();
     if !missing.is_empty() {
@@ -246,7 +248,10 @@ mod tests {
         cmd.args(["-shared", "-O1", "-o"]).arg(dir.join("x.dll"));
         for (file, text) in sources {
             std::fs::write(dir.join(file), text).unwrap();
-            cmd.arg(dir.join(file));
+            // A header is included by the sources, not compiled.
+            if !file.ends_with(".h") {
+                cmd.arg(dir.join(file));
+            }
         }
         cmd.args(flags);
         let out = cmd
@@ -263,11 +268,23 @@ mod tests {
     }
 
     const FMU_C: &str = include_str!("../../test-fmus/c/fmu.c");
+    /// The FMI 2.0 types fmu.c includes from beside it.
+    const TYPES_H: &str = include_str!("../../test-fmus/c/fmi2types.h");
 
     #[test]
     fn a_dll_with_every_fmi_function_and_only_system_imports_passes() {
-        let ok = dll("ok", &[("fmu.c", FMU_C)], &["-DKIND_FEEDTHROUGH"]);
-        assert_eq!(check_dll(&ok), Ok(()));
+        let ok = dll(
+            "ok",
+            &[("fmu.c", FMU_C), ("fmi2types.h", TYPES_H)],
+            &["-DKIND_FEEDTHROUGH"],
+        );
+        assert_eq!(check_dll(&ok, false), Ok(()));
+        // The C test FMU is Co-Simulation only: as Model Exchange it lacks those functions.
+        let e = check_dll(&ok, true).unwrap_err();
+        assert!(
+            e.starts_with("it does not export fmi2EnterEventMode, fmi2NewDiscreteStates"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -280,7 +297,7 @@ mod tests {
             )],
             &[],
         );
-        let e = check_dll(&one).unwrap_err();
+        let e = check_dll(&one, false).unwrap_err();
         assert!(
             e.starts_with("it does not export fmi2GetTypesPlatform, fmi2Instantiate"),
             "{e}"
@@ -294,6 +311,7 @@ mod tests {
         )
         .unwrap();
         std::fs::write(dir.join("fmu.c"), FMU_C).unwrap();
+        std::fs::write(dir.join("fmi2types.h"), TYPES_H).unwrap();
         std::fs::write(
             dir.join("extra.c"),
             "int hauv_helper(void);\nint use_it(void) { return hauv_helper(); }\n",
@@ -323,9 +341,9 @@ mod tests {
         ]);
         let foreign = std::fs::read(dir.join("foreign.dll")).unwrap();
         std::fs::remove_dir_all(&dir).ok();
-        let e = check_dll(&foreign).unwrap_err();
+        let e = check_dll(&foreign, false).unwrap_err();
         assert!(e.contains("it imports hauvhelper.dll"), "{e}");
-        let e = check_dll(b"MZ but not a PE file").unwrap_err();
+        let e = check_dll(b"MZ but not a PE file", false).unwrap_err();
         assert!(e.starts_with("not a PE file"), "{e}");
     }
 }

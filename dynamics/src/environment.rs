@@ -1,6 +1,11 @@
 //! Environmental loads: sea wind, ocean current, Airy waves with Morison forces, and the lumped
 //! uncertainty (model §7).
+//!
+//! The loads that depend on the state (wind, current and wave loads, the wetted span, the
+//! elevation at the vehicle) are generic over the scalar ([`Real`]) so that the same code gives
+//! exact derivatives (model §13.1); the time-only loads (gusts, uncertainty) are `f64`.
 
+use crate::dual::Real;
 use crate::params::{Environment, Vehicle, WaveComponent};
 use nalgebra::{Vector3, Vector6};
 
@@ -22,11 +27,11 @@ pub fn wind_velocity(env: &Environment, t: f64) -> Vector3<f64> {
 
 /// Quadratic load K ⊙ |v| ⊙ v, elementwise.
 #[inline]
-pub fn quadratic(k: &[f64; 3], v: &Vector3<f64>) -> Vector3<f64> {
+pub fn quadratic<T: Real>(k: &[f64; 3], v: &Vector3<T>) -> Vector3<T> {
     Vector3::new(
-        k[0] * v.x.abs() * v.x,
-        k[1] * v.y.abs() * v.y,
-        k[2] * v.z.abs() * v.z,
+        v.x.abs() * k[0] * v.x,
+        v.y.abs() * k[1] * v.y,
+        v.z.abs() * k[2] * v.z,
     )
 }
 
@@ -53,8 +58,8 @@ pub struct Particle {
 
 /// Phase θ = k s − ω t + ε of a component at horizontal coordinate `s` along its direction.
 #[inline]
-pub fn phase(c: &WaveComponent, g: f64, s: f64, t: f64) -> f64 {
-    wave_number(c.omega, g) * s - c.omega * t + c.phase
+pub fn phase<T: Real>(c: &WaveComponent, g: f64, s: T, t: f64) -> T {
+    s * wave_number(c.omega, g) - c.omega * t + c.phase
 }
 
 /// Airy particle kinematics: u = Aω e^{kz} cos θ, u̇ = Aω² e^{kz} sin θ, w = Aω e^{kz} sin θ,
@@ -76,41 +81,38 @@ pub fn particle(c: &WaveComponent, g: f64, s: f64, z: f64, t: f64) -> Particle {
 
 /// Surface elevation at (x, y): the sum of the x- and y-travelling components (those of zero
 /// amplitude left out).
-pub fn elevation(env: &Environment, x: f64, y: f64, t: f64) -> f64 {
+pub fn elevation<T: Real>(env: &Environment, x: T, y: T, t: f64) -> T {
     let g = env.gravity;
     let on = |c: &&WaveComponent| c.amplitude != 0.0;
-    let ex: f64 = env
-        .waves_x
-        .iter()
-        .filter(on)
-        .map(|c| c.amplitude * phase(c, g, x, t).cos())
-        .sum();
-    let ey: f64 = env
-        .waves_y
-        .iter()
-        .filter(on)
-        .map(|c| c.amplitude * phase(c, g, y, t).cos())
-        .sum();
-    ex + ey
+    // Summed from −0.0, the neutral element `f64`'s `Sum` starts from, so the f64 result keeps
+    // its bits (the sign of an all-zero sum included).
+    let sum = |waves: &[WaveComponent], s: T| {
+        waves
+            .iter()
+            .filter(on)
+            .map(|c| phase(c, g, s, t).cos() * c.amplitude)
+            .fold(T::cst(-0.0), |a, b| a + b)
+    };
+    sum(&env.waves_x, x) + sum(&env.waves_y, y)
 }
 
 /// The wetted span of the upright hull centred at height z: (z_bot, z_top), or `None` when dry
 /// (model §7.3: z_bot = z − H/2, z_top = min(z + H/2, 0)).
 #[inline]
-pub fn wetted_span(height: f64, z: f64) -> Option<(f64, f64)> {
+pub fn wetted_span<T: Real>(height: f64, z: T) -> Option<(T, T)> {
     let bot = z - 0.5 * height;
     let top = (z + 0.5 * height).min(0.0);
-    (top > bot).then_some((bot, top))
+    (top.re() > bot.re()).then_some((bot, top))
 }
 
 /// Morison wave force on the wetted span, inertial frame, and its application height z_c relative
 /// to the CG (model §7.3, closed-form integrals I1, I2 over the span, θ at the vehicle's (x, y)).
-pub fn wave_force(
+pub fn wave_force<T: Real>(
     env: &Environment,
     veh: &Vehicle,
-    p: &Vector3<f64>,
+    p: &Vector3<T>,
     t: f64,
-) -> (Vector3<f64>, f64) {
+) -> (Vector3<T>, T) {
     wave_force_with(env, veh, p, t, None)
 }
 
@@ -126,19 +128,19 @@ pub fn wave_exp_kh<'a>(env: &'a Environment, veh: &Vehicle) -> impl Iterator<Ite
 /// [`wave_force`] with e^{k_i H} of the components given (when `exp_kh` covers them), which saves one
 /// `exp` per component when the hull is fully wet: then e^{k z_top} = e^{k z_bot} · e^{kH}. When the
 /// hull pierces the surface, z_top = 0 and e^{k z_top} = 1.
-pub fn wave_force_with(
+pub fn wave_force_with<T: Real>(
     env: &Environment,
     veh: &Vehicle,
-    p: &Vector3<f64>,
+    p: &Vector3<T>,
     t: f64,
     exp_kh: Option<&[f64]>,
-) -> (Vector3<f64>, f64) {
+) -> (Vector3<T>, T) {
     let Some((bot, top)) = wetted_span(veh.height, p.z) else {
-        return (Vector3::zeros(), 0.0);
+        return (Vector3::zeros(), T::zero());
     };
     let g = env.gravity;
     let coef = Morison::new(env, veh.radius);
-    let fully_wet = top < 0.0;
+    let fully_wet = top.re() < 0.0;
     let mut f = Vector3::zeros();
     let nx = env.waves_x.len();
     for (i, c) in env.waves_x.iter().chain(&env.waves_y).enumerate() {
@@ -148,22 +150,22 @@ pub fn wave_force_with(
         let (s, axis) = if i < nx { (p.x, 0) } else { (p.y, 1) };
         let k = wave_number(c.omega, g);
         let (sn, cs) = phase(c, g, s, t).sin_cos();
-        let e_bot = (k * bot).exp();
+        let e_bot = (bot * k).exp();
         let e_top = if !fully_wet {
-            1.0
+            T::one()
         } else {
             // e^{kH} overflows for kH > 709 (short waves on a long hull) while e^{k z_bot}
             // underflows to 0, and 0·∞ is NaN: then the exponential itself.
             match exp_kh.and_then(|e| e.get(i)).filter(|e| e.is_finite()) {
-                Some(e) => e_bot * e,
-                None => (k * top).exp(),
+                Some(e) => e_bot * *e,
+                None => (top * k).exp(),
             }
         };
         let (fh, fz) = coef.span_load(c.amplitude, c.omega, k, sn, cs, e_bot, e_top);
         f[axis] += fh;
         f.z += fz;
     }
-    (f, 0.5 * (bot + top) - p.z)
+    (f, (bot + top) * 0.5 - p.z)
 }
 
 /// The Morison coefficients of model §7.3 for a vertical cylinder of radius `r`: the one closed form
@@ -206,25 +208,28 @@ impl Morison {
     /// component's direction of travel, F_z), model §7.3's I1, I2 closed form.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    pub fn span_load(
+    pub fn span_load<T: Real>(
         &self,
         amplitude: f64,
         omega: f64,
         k: f64,
-        sn: f64,
-        cs: f64,
-        e_bot: f64,
-        e_top: f64,
-    ) -> (f64, f64) {
+        sn: T,
+        cs: T,
+        e_bot: T,
+        e_top: T,
+    ) -> (T, T) {
         let (rho, r, area) = (self.rho, self.radius, self.area);
         let i1 = (e_top - e_bot) / k;
         let i2 = (e_top * e_top - e_bot * e_bot) / (2.0 * k);
         let aw2 = amplitude * omega * omega;
         let a2w2 = amplitude * aw2;
+        // The products of constants first, then the state's factors on the right, in the order
+        // of the formula: ρ C_M A Aω² sin θ I1 + ρ C_D R A²ω² |cos θ| cos θ I2, and vertically.
         (
-            rho * self.c_m * area * aw2 * sn * i1 + rho * self.c_d * r * a2w2 * cs.abs() * cs * i2,
-            rho * self.c_mz * area * (-aw2 * cs) * i1
-                + rho * self.c_dz * r * a2w2 * sn.abs() * sn * i2,
+            sn * (rho * self.c_m * area * aw2) * i1
+                + cs.abs() * (rho * self.c_d * r * a2w2) * cs * i2,
+            cs * -aw2 * (rho * self.c_mz * area) * i1
+                + sn.abs() * (rho * self.c_dz * r * a2w2) * sn * i2,
         )
     }
 }

@@ -5,30 +5,36 @@
 //! quaternion is stored **scalar first**, `q = [q0, q1, q2, q3] = [η, ε]`, and rotates body to inertial.
 //! (nalgebra's own quaternion stores `[i, j, k, w]`; this crate never uses it, so no conversion is
 //! hidden anywhere.) Euler angles are ZYX: R = Rz(ψ) Ry(θ) Rx(φ).
+//!
+//! The functions of the dynamics are generic over the scalar ([`Real`]): `f64` for simulation, a
+//! dual number for exact derivatives (model §13.1).
 
+use crate::dual::Real;
 use nalgebra::{Matrix3, Vector3, Vector4};
 
 /// Skew-symmetric matrix S(a) with S(a) b = a × b (Fossen's `Smtrx`).
 #[inline]
-pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+pub fn skew<T: Real>(a: &Vector3<T>) -> Matrix3<T> {
+    let o = T::zero();
+    Matrix3::new(o, -a.z, a.y, a.z, o, -a.x, -a.y, a.x, o)
 }
 
 /// Rotation matrix body → inertial of a unit quaternion, R(q) = I + 2η S(ε) + 2 S(ε)² (MSS `Rquat`).
 #[inline]
-pub fn rquat(q: &Vector4<f64>) -> Matrix3<f64> {
+pub fn rquat<T: Real>(q: &Vector4<T>) -> Matrix3<T> {
     let eta = q[0];
     let s = skew(&Vector3::new(q[1], q[2], q[3]));
-    Matrix3::identity() + 2.0 * eta * s + 2.0 * s * s
+    // I + (2η) S + (2S) S, each scalar product written with the scalar on the right (see `Real`).
+    Matrix3::identity() + s * (eta * 2.0) + T::mat_mat(&s.map(|x| x * 2.0), &s)
 }
 
 /// Quaternion rate q̇ = ½ [−εᵀ; η I + S(ε)] ω for a body angular rate ω (MSS `Tquat`).
 #[inline]
-pub fn quat_rate(q: &Vector4<f64>, w: &Vector3<f64>) -> Vector4<f64> {
+pub fn quat_rate<T: Real>(q: &Vector4<T>, w: &Vector3<T>) -> Vector4<T> {
     let eta = q[0];
     let e = Vector3::new(q[1], q[2], q[3]);
-    let de = 0.5 * (eta * w + e.cross(w));
-    Vector4::new(-0.5 * e.dot(w), de.x, de.y, de.z)
+    let de = (w * eta + e.cross(w)).map(|x| x * 0.5);
+    Vector4::new(e.dot(w) * -0.5, de.x, de.y, de.z)
 }
 
 /// ZYX Euler angles (roll φ, pitch θ, yaw ψ) → unit quaternion (MSS `euler2q`, half-angle products).
@@ -45,11 +51,12 @@ pub fn euler2q(phi: f64, theta: f64, psi: f64) -> Vector4<f64> {
 }
 
 /// Unit quaternion → ZYX Euler angles (φ, θ, ψ); θ is clamped at ±90° (MSS `q2euler`).
-pub fn q2euler(q: &Vector4<f64>) -> Vector3<f64> {
+pub fn q2euler<T: Real>(q: &Vector4<T>) -> Vector3<T> {
     let (q0, q1, q2, q3) = (q[0], q[1], q[2], q[3]);
-    let phi = (2.0 * (q0 * q1 + q2 * q3)).atan2(1.0 - 2.0 * (q1 * q1 + q2 * q2));
-    let theta = (2.0 * (q0 * q2 - q3 * q1)).clamp(-1.0, 1.0).asin();
-    let psi = (2.0 * (q0 * q3 + q1 * q2)).atan2(1.0 - 2.0 * (q2 * q2 + q3 * q3));
+    let one = T::one();
+    let phi = ((q0 * q1 + q2 * q3) * 2.0).atan2(one - (q1 * q1 + q2 * q2) * 2.0);
+    let theta = ((q0 * q2 - q3 * q1) * 2.0).clamp(-1.0, 1.0).asin();
+    let psi = ((q0 * q3 + q1 * q2) * 2.0).atan2(one - (q2 * q2 + q3 * q3) * 2.0);
     Vector3::new(phi, theta, psi)
 }
 

@@ -1,5 +1,5 @@
 //! Physics of the coaxial hybrid aerial–underwater vehicle (HAUV), after Lu et al., Applied Sciences
-//! 2025, 15(2), 703, as reconstructed in the project's `paper-model.md`.
+//! 2025, 15(2), 703, as reconstructed by the project (its account: `docs/model.md`).
 //!
 //! The equations this crate implements, its parameters with their defaults and sources, and its
 //! deviations from the reconstruction are written out in [`docs/model.md`](../../docs/model.md)
@@ -18,8 +18,10 @@
 
 #[doc(hidden)]
 pub mod by_name;
+pub mod dual;
 pub mod environment;
 pub mod kinematics;
+pub mod me;
 pub mod ocean;
 pub mod params;
 pub mod plant;

@@ -1,4 +1,4 @@
-//! The environment as its own component (HauvOcean, interface.md): wind, current and wave loads at
+//! The environment as its own component (HauvOcean): wind, current and wave loads at
 //! the vehicle, computed from its position and attitude alone, for a plant whose built-in
 //! environment is switched off.
 //!
@@ -59,7 +59,7 @@ pub enum CurrentProfile {
     PowerLaw,
 }
 
-/// The parameters of the ocean (interface.md's HauvOcean table and the spec's §7.5 values).
+/// The parameters of the ocean (HauvOcean's parameters, with model §7.5's values).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OceanParams {
     /// Densities, gravity, the regular waves, the sinusoidal gusts and the Morison coefficients
@@ -141,7 +141,7 @@ pub const DEFAULT_COMPONENTS: usize = 64;
 pub const DEFAULT_REALISATION_SEED: u64 = 1;
 
 impl Default for OceanParams {
-    /// The spec's §7.5 environment: what the plant's built-in wind, current and waves are
+    /// Model §7.5's environment: what the plant's built-in wind, current and waves are
     /// ([`OCEAN`] and the sea's rows).
     fn default() -> Self {
         let nan = f64::NAN;
@@ -396,7 +396,7 @@ pub fn kaimal_gusts(p: &OceanParams) -> [Vec<Harmonic>; 2] {
     out
 }
 
-/// What the ocean gives the plant at one instant (interface.md's HauvOcean outputs): the plant's
+/// What the ocean gives the plant at one instant (HauvOcean's outputs): the plant's
 /// external inputs themselves, and the surface elevation at the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct OceanSample {

@@ -4,8 +4,8 @@
 //! and the range checks of [`Params::validate`] come from them.
 //!
 //! Source tags: `FOUND`, the quantity (not the number) appears in the paper's text; `RECON`, the
-//! value, and often the form, is the spec's reconstruction (`paper-model.md`), because the paper's
-//! tables were lost. Every default is the spec's (§7.5 and §8).
+//! value, and often the form, is the project's reconstruction (`docs/model.md`), because the paper's
+//! tables were lost. Every default is model §7.5's and §8's.
 
 pub use parameters::InvalidParameter;
 use parameters::{Param, apply_defaults, check};

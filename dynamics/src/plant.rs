@@ -1,5 +1,6 @@
 //! The 6-DOF plant: state, the pure derivative, and the fixed-step RK4 integrator (model §5.5, §13).
 
+use crate::dual::Real;
 use crate::environment::{
     Sinusoids, quadratic, uncertainty, wave_exp_kh, wave_force_with, wind_velocity,
 };
@@ -8,7 +9,7 @@ use crate::params::Params;
 use crate::rigid_body::{
     buoyancy_centre, coriolis, damping, mass_diagonal, restoring, switching, wind_centre,
 };
-use nalgebra::{Vector3, Vector4, Vector6};
+use nalgebra::{Matrix3, Vector3, Vector4, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// The plant state.
@@ -87,7 +88,7 @@ pub struct Input {
     pub external: External,
 }
 
-/// Environment inputs from outside the plant (interface.md's external inputs of HauvPlant). The
+/// Environment inputs from outside the plant (HauvPlant's external inputs, model §2). The
 /// medium's motion is added to the built-in wind and current and turned into loads with the plant's
 /// own coefficients and submersion λ; the loads are added as they are.
 ///
@@ -114,7 +115,7 @@ pub struct External {
 }
 
 /// The FMI names of the [`External`] inputs in the plant, and of the outputs of an environment
-/// model that feeds them (interface.md: HauvPlant's external inputs, HauvOcean's outputs).
+/// model that feeds them (HauvPlant's external inputs, HauvOcean's outputs).
 pub const EXTERNAL_INPUTS: [&str; 12] = [
     "wind_x",
     "wind_y",
@@ -142,17 +143,27 @@ impl External {
 impl Input {
     /// The input with the actuator limits of model §6 applied: T ∈ [0, T_max], |τ| within limits.
     pub fn saturated(&self, p: &Params) -> Input {
-        let v = &p.vehicle;
+        let (thrust, torque) = saturate(p, self.thrust, &self.torque);
         Input {
-            thrust: self.thrust.clamp(0.0, v.thrust_max),
-            torque: Vector3::new(
-                self.torque.x.clamp(-v.torque_max_xy, v.torque_max_xy),
-                self.torque.y.clamp(-v.torque_max_xy, v.torque_max_xy),
-                self.torque.z.clamp(-v.torque_max_z, v.torque_max_z),
-            ),
+            thrust,
+            torque,
             external: self.external,
         }
     }
+}
+
+/// The actuator limits of model §6 on thrust and torques, in any scalar (a clamped input's
+/// derivative is 0 beyond its limit).
+pub(crate) fn saturate<T: Real>(p: &Params, thrust: T, torque: &Vector3<T>) -> (T, Vector3<T>) {
+    let v = &p.vehicle;
+    (
+        thrust.clamp(0.0, v.thrust_max),
+        Vector3::new(
+            torque.x.clamp(-v.torque_max_xy, v.torque_max_xy),
+            torque.y.clamp(-v.torque_max_xy, v.torque_max_xy),
+            torque.z.clamp(-v.torque_max_z, v.torque_max_z),
+        ),
+    )
 }
 
 /// What the derivative computes on the way, for outputs and diagnostics.
@@ -214,6 +225,59 @@ pub fn time_loads(prm: &Params, t: f64) -> TimeLoads {
     }
 }
 
+/// The state and input of [`dynamics`] in any scalar, by reference (the simulation calls it 200 000
+/// times a simulated minute, and a copy of the 29 numbers was 3 % of its time): the [`State`] and
+/// [`Input`] of the simulation (`f64`), or seeded dual numbers for exact derivatives (model §13.1).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Point<'a, T: Real> {
+    /// CG position in {E}.
+    pub p: &'a Vector3<T>,
+    /// Attitude quaternion, scalar first; unit (the dynamics do not normalise it).
+    pub q: &'a Vector4<T>,
+    /// Body linear velocity.
+    pub v: &'a Vector3<T>,
+    /// Body angular velocity.
+    pub w: &'a Vector3<T>,
+    /// Thrust, applied as given.
+    pub thrust: T,
+    /// Control torques, applied as given.
+    pub torque: &'a Vector3<T>,
+    /// External wind, current, force and torque (as in [`External`]).
+    pub ext: [&'a Vector3<T>; 4],
+}
+
+impl<'a> Point<'a, f64> {
+    fn new(s: &'a State, u: &'a Input) -> Self {
+        let e = &u.external;
+        Point {
+            p: &s.p,
+            q: &s.q,
+            v: &s.v,
+            w: &s.w,
+            thrust: u.thrust,
+            torque: &u.torque,
+            ext: [&e.wind, &e.current, &e.force, &e.torque],
+        }
+    }
+}
+
+/// What [`dynamics`] gives: the accelerations, the rotation and the loads on the way.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dynamics<T: Real> {
+    /// R(q), body → inertial.
+    pub r: Matrix3<T>,
+    /// v̇ (body).
+    pub v_dot: Vector3<T>,
+    /// ω̇ (body).
+    pub w_dot: Vector3<T>,
+    /// λ(z).
+    pub lambda: T,
+    /// Environmental force, body frame.
+    pub env_force_body: Vector3<T>,
+    /// Environmental torque, body frame.
+    pub env_torque_body: Vector3<T>,
+}
+
 /// The 6-DOF dynamics (model §5.5):
 /// `M(z) ν̇ = τ_c + τ_env + Δ(t) − C(ν)ν − D(ν)ν − g(η)`, with ṗ = R v and q̇ = T(q) ω.
 /// The input is applied as given (saturate it first with [`Input::saturated`]).
@@ -229,88 +293,116 @@ pub fn derivative_with(
     t: f64,
     tl: &TimeLoads,
 ) -> (Derivative, Loads) {
+    let d = dynamics(prm, &Point::new(s, u), t, tl);
+    (
+        Derivative {
+            p: d.r * s.v,
+            q: quat_rate(&s.q, &s.w),
+            v: d.v_dot,
+            w: d.w_dot,
+        },
+        Loads {
+            lambda: d.lambda,
+            env_force_body: d.env_force_body,
+            env_torque_body: d.env_torque_body,
+        },
+    )
+}
+
+/// The dynamics of [`derivative_with`] in any scalar: M(z) ν̇ = τ_c + τ_env + Δ(t) − C(ν)ν − D(ν)ν
+/// − g(η) at a point whose quaternion is taken as given (unit). The one implementation of the
+/// plant's loads and equation of motion; `f64` for the simulation, dual numbers for the Model
+/// Exchange derivatives (`crate::me`, model §13.1). Branches follow the value.
+// Inlined into `derivative_with`, so that the simulation builds no `Point` and copies no result
+// (the Model Exchange code calls it through a function of its own that is not inlined).
+#[inline(always)]
+pub(crate) fn dynamics<T: Real>(prm: &Params, s: &Point<T>, t: f64, tl: &TimeLoads) -> Dynamics<T> {
     let veh = &prm.vehicle;
     let env = &prm.env;
     let sw = prm.switches;
-    let r = rquat(&s.q);
+    let r = rquat(s.q);
     let rt = r.transpose();
     let lambda = switching(veh, s.p.z);
     let nu = Vector6::new(s.v.x, s.v.y, s.v.z, s.w.x, s.w.y, s.w.z);
 
-    let ext = &u.external;
-    let zero = Vector3::zeros();
+    let [ext_wind, ext_current, ext_force, ext_torque] = s.ext;
+    let cst3 = |x: f64, y: f64, z: f64| Vector3::new(T::cst(x), T::cst(y), T::cst(z));
+    // A zero input: exactly zero, derivatives included (`Real::is_exact_zero`), or zero in value.
+    let exact_zero = |x: &Vector3<T>| x.iter().all(|c| c.is_exact_zero());
+    let value_zero = |x: &Vector3<T>| x.iter().all(|c| c.re() == 0.0);
     let mut f_env = Vector3::zeros();
     let mut t_env = Vector3::zeros();
     // The medium's velocity: built-in (when switched on) plus external (when not zero), each term
     // left out when it is off or zero so that zero external inputs change nothing (see [`External`]).
-    let medium = |on: bool, own: Vector3<f64>, given: Vector3<f64>| match (on, given == zero) {
-        (true, true) => Some(own),
-        (true, false) => Some(own + given),
-        (false, false) => Some(given),
-        (false, true) => None,
+    // With the built-in term on, the external one is added unless it is exactly zero, so its
+    // derivative is kept at a zero value; with it off, a zero value has no load (the jump that
+    // [`External`] describes) and so no derivative.
+    let medium = |on: bool, own: Vector3<T>, given: Vector3<T>| match on {
+        true if exact_zero(&given) => Some(own),
+        true => Some(own + given),
+        false if value_zero(&given) => None,
+        false => Some(given),
     };
-    if lambda < 1.0
-        && let Some(wind) = medium(sw.wind, tl.wind, ext.wind)
+    let wind_own = cst3(tl.wind.x, tl.wind.y, tl.wind.z);
+    if lambda.re() < 1.0
+        && let Some(wind) = medium(sw.wind, wind_own, *ext_wind)
     {
-        let v_rw = rt * wind - s.v;
-        let f = (1.0 - lambda) * quadratic(&env.k_wind, &v_rw);
+        let v_rw = T::mat_vec(&rt, &wind) - s.v;
+        let f = quadratic(&env.k_wind, &v_rw) * (T::one() - lambda);
         f_env += f;
-        t_env += Vector3::new(0.0, 0.0, wind_centre(veh, lambda)).cross(&f);
+        t_env += Vector3::new(T::zero(), T::zero(), wind_centre(veh, lambda)).cross(&f);
     }
-    if lambda > 0.0
-        && let Some(current) = medium(sw.current, Vector3::from(env.current), ext.current)
+    let current_own = cst3(env.current[0], env.current[1], env.current[2]);
+    if lambda.re() > 0.0
+        && let Some(current) = medium(sw.current, current_own, *ext_current)
     {
-        let v_rc = rt * current - s.v;
-        let f = lambda * quadratic(&env.k_current, &v_rc);
+        let v_rc = T::mat_vec(&rt, &current) - s.v;
+        let f = quadratic(&env.k_current, &v_rc) * lambda;
         f_env += f;
-        t_env += Vector3::new(0.0, 0.0, buoyancy_centre(veh, lambda)).cross(&f);
+        t_env += Vector3::new(T::zero(), T::zero(), buoyancy_centre(veh, lambda)).cross(&f);
     }
     if sw.waves {
-        let (f_e, zc) = wave_force_with(env, veh, &s.p, t, Some(&tl.wave_exp_kh[..tl.wave_cached]));
-        if f_e != Vector3::zeros() {
-            let f = rt * f_e;
+        let (f_e, zc) = wave_force_with(env, veh, s.p, t, Some(&tl.wave_exp_kh[..tl.wave_cached]));
+        if !exact_zero(&f_e) {
+            let f = T::mat_vec(&rt, &f_e);
             f_env += f;
-            t_env += Vector3::new(0.0, 0.0, zc).cross(&f);
+            t_env += Vector3::new(T::zero(), T::zero(), zc).cross(&f);
         }
     }
     if sw.uncertainty {
-        f_env += Vector3::new(tl.delta[0], tl.delta[1], tl.delta[2]);
-        t_env += Vector3::new(tl.delta[3], tl.delta[4], tl.delta[5]);
+        let d = &tl.delta;
+        f_env += cst3(d[0], d[1], d[2]);
+        t_env += cst3(d[3], d[4], d[5]);
     }
-    if ext.force != zero {
-        f_env += rt * ext.force;
+    if !exact_zero(ext_force) {
+        f_env += T::mat_vec(&rt, ext_force);
     }
-    if ext.torque != zero {
-        t_env += ext.torque;
+    if !exact_zero(ext_torque) {
+        t_env += ext_torque;
     }
 
     let tau = Vector6::new(
         f_env.x,
         f_env.y,
-        u.thrust + f_env.z,
-        u.torque.x + t_env.x,
-        u.torque.y + t_env.y,
-        u.torque.z + t_env.z,
+        s.thrust + f_env.z,
+        s.torque.x + t_env.x,
+        s.torque.y + t_env.y,
+        s.torque.z + t_env.z,
     );
-    let n = coriolis(veh, lambda, &s.v, &s.w)
+    let n = coriolis(veh, lambda, s.v, s.w)
         + damping(veh, lambda, &nu)
         + restoring(veh, env.rho_water, env.gravity, lambda, &r);
     let m = mass_diagonal(veh, lambda);
     let nu_dot = (tau - n).component_div(&m);
 
-    (
-        Derivative {
-            p: r * s.v,
-            q: quat_rate(&s.q, &s.w),
-            v: Vector3::new(nu_dot[0], nu_dot[1], nu_dot[2]),
-            w: Vector3::new(nu_dot[3], nu_dot[4], nu_dot[5]),
-        },
-        Loads {
-            lambda,
-            env_force_body: f_env,
-            env_torque_body: t_env,
-        },
-    )
+    Dynamics {
+        r,
+        v_dot: Vector3::new(nu_dot[0], nu_dot[1], nu_dot[2]),
+        w_dot: Vector3::new(nu_dot[3], nu_dot[4], nu_dot[5]),
+        lambda,
+        env_force_body: f_env,
+        env_torque_body: t_env,
+    }
 }
 
 /// One classic RK4 step of length `h` with the input held (zero-order hold), then renormalisation

@@ -23,7 +23,7 @@ fn run(prm: &Params, s0: State, u: Input, t_end: f64, h: f64) -> Vec<State> {
 
 #[test]
 fn a_spinning_body_keeps_its_inertial_horizontal_velocity() {
-    // Issue 12: with no horizontal force, the inertial horizontal velocity of a body spinning about
+    // With no horizontal force, the inertial horizontal velocity of a body spinning about
     // its vertical axis stays constant, while its body-frame velocity turns the other way at the
     // spin rate (v̇_b = −ω × v_b). A flipped Coriolis sign turns the inertial velocity at twice
     // the spin rate instead.

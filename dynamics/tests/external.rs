@@ -1,4 +1,4 @@
-//! The plant's external environment inputs (interface.md): each non-zero input acts like the
+//! The plant's external environment inputs (model §2): each non-zero input acts like the
 //! built-in term or the load it stands for. (That zero inputs change nothing, bit for bit, is
 //! `control/tests/bit_identity.rs`: both cases and every switch combination against the code
 //! before the inputs.)

@@ -95,6 +95,7 @@ fn scalar_variable(v: crate::VarDef, vr: u32) -> md::ScalarVariable {
             display_unit: v.display_unit.map(str::to_owned),
             min: v.min,
             max: v.max,
+            nominal: v.nominal,
             start: write_start.then_some(x),
             ..Default::default()
         }),
@@ -131,11 +132,28 @@ fn scalar_variable(v: crate::VarDef, vr: u32) -> md::ScalarVariable {
 fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
     let info = M::info();
     let table: Vec<crate::VarDef> = M::Var::ALL.iter().map(|v| v.def()).collect();
-    let variables: Vec<md::ScalarVariable> = M::Var::ALL
+    let mut variables: Vec<md::ScalarVariable> = M::Var::ALL
         .iter()
         .zip(&table)
         .map(|(v, d)| scalar_variable(*d, v.vr()))
         .collect();
+    // Model Exchange: each derivative names its state (the 1-based index of the state variable).
+    let states = M::continuous_states();
+    for (x, dx) in states {
+        if let md::VariableKind::Real(r) = &mut variables[dx.vr() as usize].kind {
+            r.derivative = Some(x.vr() + 1);
+        }
+    }
+    let me = !states.is_empty();
+    // The dependencies the model declares, as sorted 1-based indices, by position.
+    let mut by_position: Vec<Option<Vec<u32>>> = vec![None; variables.len()];
+    for (unknown, knowns) in M::dependencies() {
+        let mut ix: Vec<u32> = knowns.iter().map(|v| v.vr() + 1).collect();
+        ix.sort_unstable();
+        ix.dedup();
+        by_position[unknown.vr() as usize] = Some(ix);
+    }
+    let declared = |i: usize| by_position[i].clone();
 
     let mut unit_names = BTreeSet::new();
     for d in &table {
@@ -188,13 +206,19 @@ fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
         .collect();
     let mut knowns: Vec<u32> = inputs.iter().chain(&exact).copied().collect();
     knowns.sort_unstable();
-    let structure = md::ModelDescription::derive_model_structure(
+    let mut structure = md::ModelDescription::derive_model_structure(
         &variables,
         |i| {
-            Some(if table[i].feedthrough {
-                inputs.clone()
-            } else {
-                vec![]
+            declared(i).or_else(|| {
+                // Model Exchange: an output's knowns include the states, which the table does not
+                // say; undeclared, it keeps the standard's default (every known).
+                (!me).then(|| {
+                    if table[i].feedthrough {
+                        inputs.clone()
+                    } else {
+                        vec![]
+                    }
+                })
             })
         },
         |i| {
@@ -205,6 +229,35 @@ fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
             })
         },
     );
+    if me {
+        structure.derivatives = Some(md::UnknownList {
+            unknowns: states
+                .iter()
+                .map(|(_, dx)| md::Unknown {
+                    index: dx.vr() + 1,
+                    dependencies: declared(dx.vr() as usize),
+                    dependencies_kind: None,
+                })
+                .collect(),
+        });
+        // The derivatives (initial = calculated) are initial unknowns too, on every known of
+        // initialization; the list stays in the order of the indices.
+        let mut initial = structure
+            .initial_unknowns
+            .take()
+            .map(|l| l.unknowns)
+            .unwrap_or_default();
+        for (_, dx) in states {
+            initial.push(md::Unknown {
+                index: dx.vr() + 1,
+                dependencies: Some(knowns.clone()),
+                dependencies_kind: None,
+            });
+        }
+        initial.sort_by_key(|u| u.index);
+        structure.initial_unknowns = Some(md::UnknownList { unknowns: initial });
+    }
+    let provides_dd = M::provides_directional_derivative();
     let (start, stop, step) = info.default_experiment;
     Ok(md::ModelDescription {
         fmi_version: "2.0".into(),
@@ -215,11 +268,21 @@ fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
         version: Some(info.version.into()),
         copyright: None,
         license: Some("MIT OR Apache-2.0".into()),
-        generation_tool: Some(format!("fmi2 export layer {}", env!("CARGO_PKG_VERSION"))),
+        generation_tool: Some(format!("hauv-fmu build-fmu {}", env!("CARGO_PKG_VERSION"))),
         generation_date_and_time: None,
         variable_naming_convention: Some("flat".into()),
         number_of_event_indicators: Some(0),
-        model_exchange: None,
+        model_exchange: me.then(|| md::ModelExchange {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: false,
+            // The layer asks nothing of fmi2CompletedIntegratorStep: no step events.
+            completed_integrator_step_not_needed: true,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: provides_dd,
+        }),
         co_simulation: Some(md::CoSimulation {
             model_identifier: info.model_identifier.into(),
             needs_execution_tool: false,
@@ -231,7 +294,7 @@ fn unstamped<M: Model>() -> Result<md::ModelDescription, String> {
             can_not_use_memory_management_functions: true,
             can_get_and_set_fmu_state: true,
             can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            provides_directional_derivative: provides_dd,
         }),
         unit_definitions: (!units.is_empty()).then_some(md::UnitDefinitions { units }),
         type_definitions: None,
@@ -384,458 +447,4 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> Result<String, String> 
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
-    use super::*;
-    use crate::{Logger, StepError, Values, VarDef};
-    use md::{Causality as C, VariableKind as K};
-
-    /// A model for the writer's tests, with the variable table given and `$name` as identifier.
-    macro_rules! probe_model {
-        ($model:ident, $var:ident, $name:literal, { $($variant:ident = $def:expr),* $(,)? }) => {
-            probe_model!($model, $var, $name, { $($variant = $def),* }, {});
-        };
-        ($model:ident, $var:ident, $name:literal, { $($variant:ident = $def:expr),* $(,)? }, { $($doc:tt)* }) => {
-            crate::variable_table! {
-                /// The probe's variables.
-                pub(crate) struct $var { $($variant = $def),* }
-            }
-            /// A model that only describes itself.
-            #[derive(Clone, serde::Serialize, serde::Deserialize)]
-            pub(crate) struct $model;
-            impl Model for $model {
-                type Var = $var;
-                fn info() -> ModelInfo {
-                    ModelInfo {
-                        model_identifier: $name,
-                        model_name: "Probe <&> \"quoted\"",
-                        description: "a probe & its <table>",
-                        author: "tests",
-                        version: "1.2",
-                        default_experiment: (0.5, 7.0, 0.25),
-                    }
-                }
-                fn new() -> Self {
-                    $model
-                }
-                fn initialize(&mut self, _: &mut Values<$var>, _: f64, _: &Logger) -> Result<(), String> {
-                    Ok(())
-                }
-                fn do_step(&mut self, _: &mut Values<$var>, _: f64, _: f64, _: &Logger) -> Result<(), StepError> {
-                    Ok(())
-                }
-                $($doc)*
-            }
-        };
-    }
-
-    probe_model!(Probe, PVar, "Probe", {
-        U = VarDef::real("u", 1.5).input().unit("N").doc("an input"),
-        Angle = VarDef::real("angle", 0.0).output().unit("rad").display("deg").doc("calculated"),
-        Rate = VarDef::real("rate", 0.0).output().feedthrough().unit("rad/s").doc("feedthrough"),
-        Pos = VarDef::real("pos", 0.0).output().initial_from_parameters().unit("m").doc("from parameters"),
-        K = VarDef::real("k", 4.0).parameter().unit("N/m").min(0.0).max(10.0).doc("a <stiffness> & \"more\""),
-        Gain = VarDef::real("gain", 2.0).tunable().unit("N").doc("tunable"),
-        Count = VarDef::integer("count", 3).parameter().min(1.0).max(9.0).doc("an Integer"),
-        Steps = VarDef::integer("steps", 0).output().doc("an Integer output"),
-        On = VarDef::boolean("on", true).tunable().doc("a Boolean"),
-        Label = VarDef::string("label", "hi").parameter().doc("a String"),
-    }, {
-        fn documentation() -> &'static str {
-            "<p>extra <b>HTML</b></p>"
-        }
-    });
-    probe_model!(Unitless, UVar, "Unitless", {
-        X = VarDef::real("x", 0.0).input().doc("no unit"),
-        Y = VarDef::real("y", 0.0).output(),
-    });
-    probe_model!(BadUnit, BVar, "BadUnit", {
-        A = VarDef::real("a", 0.0).input().unit("furlong").doc("a unit outside the grammar"),
-        B = VarDef::real("b", 0.0).input().unit("m").doc("fine"),
-        C2 = VarDef::real("c", 0.0).output().unit("furlong").doc("the same bad unit"),
-    });
-    probe_model!(Twice, TVar, "Twice", {
-        A = VarDef::real("a", 0.0).input().doc("first"),
-        B = VarDef::real("a", 0.0).output().doc("the same name again"),
-    });
-    probe_model!(Renamed, RVar, "Probe", {
-        U = VarDef::real("u", 1.5).input().unit("N").doc("an input, described differently"),
-    });
-    probe_model!(Original, OVar, "Probe", {
-        U = VarDef::real("u", 1.5).input().unit("N").doc("an input"),
-    });
-
-    fn var<'a>(d: &'a md::ModelDescription, name: &str) -> &'a md::ScalarVariable {
-        d.model_variables
-            .variables
-            .iter()
-            .find(|v| v.name == name)
-            .expect("variable in the description")
-    }
-
-    #[test]
-    fn every_variable_is_written_as_its_table_declares_it() {
-        let d = model_description::<Probe>(None).expect("description");
-        assert!(d.validate().is_empty(), "{:?}", d.validate());
-        let names: Vec<(&str, u32)> = d
-            .model_variables
-            .variables
-            .iter()
-            .map(|v| (v.name.as_str(), v.value_reference))
-            .collect();
-        assert_eq!(
-            names,
-            [
-                ("u", 0),
-                ("angle", 1),
-                ("rate", 2),
-                ("pos", 3),
-                ("k", 4),
-                ("gain", 5),
-                ("count", 6),
-                ("steps", 7),
-                ("on", 8),
-                ("label", 9)
-            ]
-        );
-        let real = |n: &str| match &var(&d, n).kind {
-            K::Real(r) => r.clone(),
-            k => panic!("{n} is {k:?}"),
-        };
-        // A start is written unless the value is calculated.
-        assert_eq!(real("u").start, Some(1.5));
-        assert_eq!(real("angle").start, None);
-        assert_eq!(real("k").start, Some(4.0));
-        assert_eq!((real("k").min, real("k").max), (Some(0.0), Some(10.0)));
-        assert_eq!((real("u").min, real("u").max), (None, None));
-        assert_eq!(real("angle").unit.as_deref(), Some("rad"));
-        assert_eq!(real("angle").display_unit.as_deref(), Some("deg"));
-        assert_eq!(real("u").display_unit, None);
-        match &var(&d, "count").kind {
-            K::Integer(i) => assert_eq!((i.start, i.min, i.max), (Some(3), Some(1), Some(9))),
-            k => panic!("{k:?}"),
-        }
-        match &var(&d, "steps").kind {
-            K::Integer(i) => assert_eq!((i.start, i.min, i.max), (None, None, None)),
-            k => panic!("{k:?}"),
-        }
-        match &var(&d, "on").kind {
-            K::Boolean(b) => assert_eq!(b.start, Some(true)),
-            k => panic!("{k:?}"),
-        }
-        match &var(&d, "label").kind {
-            K::String(s) => assert_eq!(s.start.as_deref(), Some("hi")),
-            k => panic!("{k:?}"),
-        }
-        let unitless = model_description::<Unitless>(None).expect("description");
-        assert_eq!(
-            var(&unitless, "y").description,
-            None,
-            "an empty description is left out"
-        );
-        assert_eq!(var(&d, "u").description.as_deref(), Some("an input"));
-        assert_eq!(
-            (var(&d, "gain").causality, var(&d, "gain").variability),
-            (C::Parameter, md::Variability::Tunable)
-        );
-        assert_eq!(var(&d, "u").initial, None);
-        // The facts of the model.
-        assert_eq!(d.fmi_version, "2.0");
-        assert_eq!(d.model_name, "Probe <&> \"quoted\"");
-        assert_eq!(d.version.as_deref(), Some("1.2"));
-        let cs = d.co_simulation.as_ref().expect("co-simulation");
-        assert_eq!(cs.model_identifier, "Probe");
-        assert!(
-            cs.can_get_and_set_fmu_state
-                && cs.can_serialize_fmu_state
-                && cs.can_not_use_memory_management_functions
-        );
-        assert!(
-            cs.can_handle_variable_communication_step_size
-                && !cs.needs_execution_tool
-                && !cs.can_interpolate_inputs
-        );
-        let e = d.default_experiment.as_ref().expect("default experiment");
-        assert_eq!(
-            (e.start_time, e.stop_time, e.step_size, e.tolerance),
-            (Some(0.5), Some(7.0), Some(0.25), None)
-        );
-        let cats: Vec<&str> = d
-            .log_categories
-            .as_ref()
-            .expect("categories")
-            .categories
-            .iter()
-            .map(|c| c.name.as_str())
-            .collect();
-        assert_eq!(cats, LOG_CATEGORIES.map(|(n, _)| n));
-        // Written and read back, the same description.
-        let xml = d.to_xml().expect("xml");
-        assert_eq!(md::ModelDescription::from_xml(&xml).expect("read back"), d);
-    }
-
-    #[test]
-    fn units_are_defined_once_each_with_their_si_exponents_and_display_units() {
-        let d = model_description::<Probe>(None).expect("description");
-        let units = &d.unit_definitions.as_ref().expect("units").units;
-        let names: Vec<&str> = units.iter().map(|u| u.name.as_str()).collect();
-        assert_eq!(
-            names,
-            ["N", "N/m", "m", "rad", "rad/s"],
-            "sorted, each once"
-        );
-        for u in units {
-            let b = u.base_unit.as_ref().expect("base unit");
-            let e = parse_unit(&u.name).expect("parsed");
-            assert_eq!(
-                [b.kg, b.m, b.s, b.A, b.K, b.mol, b.cd, b.rad],
-                e,
-                "{}",
-                u.name
-            );
-            assert_eq!((b.factor, b.offset), (None, None));
-            let display: Vec<(&str, Option<f64>)> = u
-                .display_units
-                .iter()
-                .map(|x| (x.name.as_str(), x.factor))
-                .collect();
-            let deg = 180.0 / std::f64::consts::PI;
-            match u.name.as_str() {
-                "rad" => assert_eq!(display, [("deg", Some(deg))]),
-                "rad/s" => assert_eq!(display, [("deg/s", Some(deg))]),
-                _ => assert!(display.is_empty(), "{}", u.name),
-            }
-        }
-        let n = units
-            .iter()
-            .find(|u| u.name == "N/m")
-            .and_then(|u| u.base_unit.as_ref())
-            .expect("N/m");
-        assert_eq!((n.kg, n.m, n.s), (1, 0, -2));
-        assert_eq!(
-            model_description::<Unitless>(None)
-                .expect("description")
-                .unit_definitions,
-            None
-        );
-        let err = model_description::<BadUnit>(None).expect_err("unknown unit");
-        assert_eq!(
-            err,
-            "unit \"furlong\" (used by [\"a\", \"c\"]) is not in the layer's SI unit grammar"
-        );
-    }
-
-    #[test]
-    fn the_structure_lists_outputs_and_what_they_depend_on() {
-        let d = model_description::<Probe>(None).expect("description");
-        let list = |l: &Option<md::UnknownList>| -> Vec<(u32, Option<Vec<u32>>)> {
-            l.as_ref()
-                .map(|l| {
-                    l.unknowns
-                        .iter()
-                        .map(|u| (u.index, u.dependencies.clone()))
-                        .collect()
-                })
-                .unwrap_or_default()
-        };
-        // 1-based: u = 1, angle 2, rate 3, pos 4, k 5, gain 6, count 7, steps 8, on 9, label 10.
-        // Inputs: u. Exact: the parameters k, gain, count, on, label.
-        let (inputs, exact, knowns) = (vec![1], vec![5, 6, 7, 9, 10], vec![1, 5, 6, 7, 9, 10]);
-        assert_eq!(
-            list(&d.model_structure.outputs),
-            [
-                (2, Some(vec![])),
-                (3, Some(inputs.clone())),
-                (4, Some(vec![])),
-                (8, Some(vec![]))
-            ]
-        );
-        assert_eq!(d.model_structure.derivatives, None);
-        assert_eq!(
-            list(&d.model_structure.initial_unknowns),
-            [
-                (2, Some(knowns.clone())),
-                (3, Some(knowns.clone())),
-                (4, Some(exact)),
-                (8, Some(knowns))
-            ]
-        );
-    }
-
-    #[test]
-    fn the_guid_is_a_hash_of_the_content_without_the_date() {
-        let g = guid::<Probe>().expect("guid");
-        let parts: Vec<usize> = g
-            .trim_matches(['{', '}'])
-            .split('-')
-            .map(str::len)
-            .collect();
-        assert_eq!(parts, [8, 4, 4, 4, 12], "{g}");
-        assert!(g.starts_with('{') && g.ends_with('}'));
-        assert!(
-            g.trim_matches(['{', '}'])
-                .chars()
-                .all(|c| c == '-' || c.is_ascii_hexdigit())
-        );
-        assert_eq!(
-            guid::<Probe>().expect("guid"),
-            g,
-            "the same content, the same GUID"
-        );
-        let dated =
-            model_description::<Probe>(Some("2026-12-18T10:00:00Z".into())).expect("description");
-        assert_eq!(dated.guid, g, "the date is not part of the hash");
-        assert_eq!(
-            dated.generation_date_and_time.as_deref(),
-            Some("2026-12-18T10:00:00Z")
-        );
-        assert_eq!(
-            model_description::<Probe>(None)
-                .expect("description")
-                .generation_date_and_time,
-            None
-        );
-        // One description changed: a new GUID.
-        assert_ne!(
-            guid::<Original>().expect("guid"),
-            guid::<Renamed>().expect("guid")
-        );
-        // The GUID is the SHA-256 of the unstamped XML, first 16 bytes.
-        let xml = unstamped::<Original>()
-            .expect("unstamped")
-            .to_xml()
-            .expect("xml");
-        let hex: String = Sha256::digest(xml.as_bytes())
-            .iter()
-            .take(16)
-            .map(|b| format!("{b:02x}"))
-            .collect();
-        assert_eq!(
-            guid::<Original>()
-                .expect("guid")
-                .replace(['{', '}', '-'], ""),
-            hex
-        );
-    }
-
-    #[test]
-    fn the_documentation_escapes_text_and_lists_every_variable() {
-        assert_eq!(
-            html_escape("a<b & \"c\" > d"),
-            "a&lt;b &amp; &quot;c&quot; &gt; d"
-        );
-        let html = documentation_html::<Probe>(Probe::documentation()).expect("html");
-        assert!(
-            html.contains("<title>Probe &lt;&amp;&gt; &quot;quoted&quot;</title>"),
-            "{html}"
-        );
-        assert!(html.contains("<p>a probe &amp; its &lt;table&gt;</p>"));
-        assert!(
-            html.contains("<p>extra <b>HTML</b></p>"),
-            "extra HTML is kept as HTML"
-        );
-        assert!(html.contains(&format!(
-            "GUID <code>{}</code>, version 1.2.",
-            guid::<Probe>().expect("guid")
-        )));
-        assert!(html.contains(
-            "<tr><td><code>k</code></td><td>4</td><td>Real</td><td>Parameter</td><td>Fixed</td><td>N/m</td><td>4</td><td>0</td><td>10</td><td>a &lt;stiffness&gt; &amp; &quot;more&quot;</td></tr>"
-        ), "{html}");
-        assert!(html.contains(
-            "<tr><td><code>count</code></td><td>6</td><td>Integer</td><td>Parameter</td><td>Fixed</td><td></td><td>3</td><td>1</td><td>9</td><td>an Integer</td></tr>"
-        ), "{html}");
-        assert!(html.contains(
-            "<tr><td><code>angle</code></td><td>1</td><td>Real</td><td>Output</td><td>Continuous</td><td>rad</td><td></td><td></td><td></td><td>calculated</td></tr>"
-        ), "{html}");
-        assert!(html.contains("<td><code>on</code></td><td>8</td><td>Boolean</td><td>Parameter</td><td>Tunable</td><td></td><td>true</td>"));
-        assert!(html.contains("<td><code>label</code></td><td>9</td><td>String</td><td>Parameter</td><td>Fixed</td><td></td><td>hi</td>"));
-        assert_eq!(html.matches("<tr><td><code>").count(), 10);
-        assert!(documentation_html::<BadUnit>("").is_err());
-        // A model that does not say otherwise adds no documentation and defers no output.
-        assert_eq!(Unitless::documentation(), "");
-        assert!(!Unitless::is_deferred(UVar::X) && !Unitless::is_deferred(UVar::Y));
-    }
-
-    #[test]
-    fn units_parse_to_si() {
-        assert_eq!(parse_unit("N.m"), Some([1, 2, -2, 0, 0, 0, 0, 0]));
-        assert_eq!(parse_unit("m/s2"), Some([0, 1, -2, 0, 0, 0, 0, 0]));
-        assert_eq!(parse_unit("kg.m2"), Some([1, 2, 0, 0, 0, 0, 0, 0]));
-        assert_eq!(parse_unit("N.s2/m2"), Some([1, -1, 0, 0, 0, 0, 0, 0]));
-        assert_eq!(parse_unit("kg/m3"), Some([1, -3, 0, 0, 0, 0, 0, 0]));
-        assert_eq!(parse_unit("rad/s"), Some([0, 0, -1, 0, 0, 0, 0, 1]));
-        assert_eq!(parse_unit("1"), Some([0; 8]));
-        assert_eq!(parse_unit("s-1"), Some([0, 0, -1, 0, 0, 0, 0, 0]));
-        assert_eq!(parse_unit("furlong"), None);
-        assert_eq!(parse_unit("m.x"), None);
-    }
-
-    /// Every symbol of the grammar, with its SI exponents written out from the SI brochure
-    /// (kg, m, s, A, K, mol, cd, rad).
-    #[test]
-    fn every_unit_symbol_has_its_si_exponents() {
-        let table: [(&str, [i32; 8]); 14] = [
-            ("kg", [1, 0, 0, 0, 0, 0, 0, 0]),
-            ("m", [0, 1, 0, 0, 0, 0, 0, 0]),
-            ("s", [0, 0, 1, 0, 0, 0, 0, 0]),
-            ("A", [0, 0, 0, 1, 0, 0, 0, 0]),
-            ("K", [0, 0, 0, 0, 1, 0, 0, 0]),
-            ("mol", [0, 0, 0, 0, 0, 1, 0, 0]),
-            ("cd", [0, 0, 0, 0, 0, 0, 1, 0]),
-            ("rad", [0, 0, 0, 0, 0, 0, 0, 1]),
-            ("N", [1, 1, -2, 0, 0, 0, 0, 0]),
-            ("J", [1, 2, -2, 0, 0, 0, 0, 0]),
-            ("W", [1, 2, -3, 0, 0, 0, 0, 0]),
-            ("Pa", [1, -1, -2, 0, 0, 0, 0, 0]),
-            ("Hz", [0, 0, -1, 0, 0, 0, 0, 0]),
-            ("1", [0; 8]),
-        ];
-        for (sym, e) in table {
-            assert_eq!(parse_unit(sym), Some(e), "{sym}");
-        }
-        // Derived: W = J/s, Pa = N/m2, Hz.s = 1.
-        assert_eq!(parse_unit("J/s"), parse_unit("W"));
-        assert_eq!(parse_unit("N/m2"), parse_unit("Pa"));
-        assert_eq!(parse_unit("Hz.s"), Some([0; 8]));
-        for bad in ["", "2", "-1", "m/", "m..s", "g", "m2x"] {
-            assert_eq!(parse_unit(bad), None, "{bad:?}");
-        }
-    }
-
-    /// Every day from 1970 to 2500 against a calendar walked one day at a time (Gregorian leap
-    /// years), and the time of day within one.
-    #[test]
-    fn every_day_is_the_walked_calendars() {
-        let leap = |y: i64| (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
-        let (mut y, mut m, mut d) = (1970i64, 1i64, 1i64);
-        let mut day = 0u64;
-        while y <= 2500 {
-            let want = format!("{y:04}-{m:02}-{d:02}T00:00:00Z");
-            assert_eq!(xs_date_time(day * 86_400), want, "day {day}");
-            let len = match m {
-                2 if leap(y) => 29,
-                2 => 28,
-                4 | 6 | 9 | 11 => 30,
-                _ => 31,
-            };
-            d += 1;
-            if d > len {
-                d = 1;
-                m += 1;
-                if m > 12 {
-                    m = 1;
-                    y += 1;
-                }
-            }
-            day += 1;
-        }
-        assert_eq!(xs_date_time(86_399), "1970-01-01T23:59:59Z");
-        assert_eq!(xs_date_time(3_661), "1970-01-01T01:01:01Z");
-    }
-
-    #[test]
-    fn dates_are_xs_date_time() {
-        assert_eq!(xs_date_time(0), "1970-01-01T00:00:00Z");
-        assert_eq!(xs_date_time(951_782_400), "2000-02-29T00:00:00Z");
-        assert_eq!(xs_date_time(1_796_893_261), "2026-12-10T09:01:01Z");
-    }
-}
+pub(crate) mod tests;

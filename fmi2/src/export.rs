@@ -1,7 +1,7 @@
 //! [`export_fmu!`]: the `extern "C"` entry points of an FMU, generated from the one list of FMI 2.0
 //! functions in `fmi2-abi`.
 
-/// Export every FMI 2.0 Co-Simulation function for a [`Model`](crate::Model) type.
+/// Export every FMI 2.0 function (Co-Simulation and Model Exchange) for a [`Model`](crate::Model) type.
 ///
 /// Call it once in an FMU crate (a `cdylib`): `fmi2::export_fmu!(MyModel);`. Each function is a thin
 /// `extern "C"` wrapper with the standard's name and the official header's signature (checked at
@@ -21,7 +21,8 @@ macro_rules! export_fmu {
 macro_rules! __export_functions {
     ($model:ty;
      global { $($g:ident $gc:ident $gt:ident $gr:ident ($($ga:ident : $gat:ty),*) -> $gret:ty;)* }
-     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:ident : $iat:ty),*) -> $iret:ty;)* }) => {
+     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:ident : $iat:ty),*) -> $iret:ty;)* }
+     model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:ident : $mat:ty),*) -> $mret:ty;)* }) => {
         const _: () = {
             $(
                 #[unsafe(no_mangle)]
@@ -42,6 +43,14 @@ macro_rules! __export_functions {
                     unsafe { $crate::api::$ir::<$model>($($ia),*) }
                 }
                 const _: $crate::sys::$it = Some($ic);
+            )*
+            $(
+                #[unsafe(no_mangle)]
+                unsafe extern "C" fn $mc($($ma: $mat),*) -> $mret {
+                    // SAFETY: as above; the instance handle is looked up, never dereferenced blindly.
+                    unsafe { $crate::api::$mr::<$model>($($ma),*) }
+                }
+                const _: $crate::sys::$mt = Some($mc);
             )*
         };
     };

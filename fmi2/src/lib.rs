@@ -1,8 +1,9 @@
-//! FMI 2.0 Co-Simulation export layer.
+//! FMI 2.0 export layer: Co-Simulation, and Model Exchange for models with continuous states.
 //!
 //! An FMU crate declares its variables once with [`variable_table!`], implements [`Model`] (what to do
-//! at initialization and in a step), and calls [`export_fmu!`]. This crate supplies everything that
-//! touches the C ABI: all FMI 2.0 Co-Simulation functions with the header's exact signatures (checked
+//! at initialization and in a step; for Model Exchange its states and right-hand side), and calls
+//! [`export_fmu!`]. This crate supplies everything that
+//! touches the C ABI: all FMI 2.0 functions with the header's exact signatures (checked
 //! at compile time against the bindgen types of the official headers, from `fmi-sys`), the state
 //! machine as a table ([`state`]), argument checks, logging through the host's callback, FMU state
 //! get/set and versioned serialization, and the model description with its GUID ([`description`]).
@@ -120,6 +121,61 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// Extra HTML for `documentation/index.html` (equations, conventions, sources).
     fn documentation() -> &'static str {
         ""
+    }
+
+    /// Model Exchange: the continuous states as (state, derivative) pairs of the table, in the
+    /// order of the state vector. Empty (the default): the FMU is Co-Simulation only. With states,
+    /// the description declares `<ModelExchange>` beside `<CoSimulation>` (one binary serves both),
+    /// and fmi2Instantiate accepts `fmi2ModelExchange`.
+    fn continuous_states() -> &'static [(Self::Var, Self::Var)] {
+        &[]
+    }
+
+    /// Model Exchange: write the derivatives and the outputs at `time` for the states and inputs
+    /// in `values` (the layer keeps the states there: fmi2SetContinuousStates writes them). It must
+    /// be a function of `values` and `time` alone, so that a solver may evaluate any state at any
+    /// time, in any order, and roll back; the layer calls it when a getter needs a result after
+    /// something changed. Called after [`Model::initialize`] too, for the initial derivatives.
+    fn evaluate(&mut self, _values: &mut Values<Self::Var>, _time: f64) -> Result<(), String> {
+        Err("this model has no Model Exchange interface".into())
+    }
+
+    /// Model Exchange: the next time event strictly after `time` (a time at which the solver must
+    /// stop, because the right-hand side is not smooth there), or `None`.
+    fn next_time_event(&self, _values: &Values<Self::Var>, _time: f64) -> Option<f64> {
+        None
+    }
+
+    /// Whether the model implements [`Model::directional_derivative`]
+    /// (`providesDirectionalDerivative` of both interfaces).
+    fn provides_directional_derivative() -> bool {
+        false
+    }
+
+    /// fmi2GetDirectionalDerivative: `out[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]` at the
+    /// current values and `time`. The layer has checked the references: for Model Exchange the
+    /// knowns are states and inputs and the unknowns derivatives and outputs; for Co-Simulation
+    /// the knowns are inputs and the unknowns outputs (section 2.1.9).
+    #[allow(clippy::too_many_arguments)]
+    fn directional_derivative(
+        &mut self,
+        _values: &Values<Self::Var>,
+        _time: f64,
+        _interface: state::Interface,
+        _unknowns: &[Self::Var],
+        _knowns: &[Self::Var],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), String> {
+        Err("directional derivatives are not provided".into())
+    }
+
+    /// The states and inputs each output or state derivative depends on, for the `dependencies`
+    /// of `ModelStructure`, as (unknown, knowns) pairs. An unknown left out keeps the layer's
+    /// default (a feedthrough output on every input, any other on none). Called once per
+    /// description.
+    fn dependencies() -> Vec<(Self::Var, Vec<Self::Var>)> {
+        Vec::new()
     }
 }
 

@@ -1,10 +1,15 @@
-//! The FMI 2.0 Co-Simulation state machine as data (FMI 2.0.x section 4.2.4, the call table).
+//! The FMI 2.0 state machines of Co-Simulation and Model Exchange as data (FMI 2.0.x section 4.2.4
+//! and section 3.2.3, the call tables).
 //!
-//! Each function has a mask of the states it may be called in; [`allowed`] checks it on entry.
+//! Each function has a mask of the states it may be called in, and an [`Interface`] (common,
+//! Co-Simulation only, Model Exchange only); [`allowed`] checks both on entry. The two machines
+//! share instantiated, initialization mode, terminated, error and fatal; stepComplete and the other
+//! step states are Co-Simulation's, event mode and continuous-time mode Model Exchange's, so a mask
+//! over the union of the states serves both.
 
 use serde::{Deserialize, Serialize};
 
-/// The states of a Co-Simulation slave.
+/// The states of an instance: a Co-Simulation slave or a Model Exchange model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[repr(u8)]
 pub enum State {
@@ -26,11 +31,26 @@ pub enum State {
     Error = 7,
     /// A function returned fmi2Fatal.
     Fatal = 8,
+    /// Model Exchange: after fmi2ExitInitializationMode or fmi2EnterEventMode.
+    EventMode = 9,
+    /// Model Exchange: after fmi2EnterContinuousTimeMode, while a solver integrates.
+    ContinuousTimeMode = 10,
+}
+
+/// Which interface an instance was instantiated for (fmi2Instantiate's `fmuType`), and which
+/// interface a function belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Interface {
+    /// FMI for Co-Simulation.
+    CoSimulation,
+    /// FMI for Model Exchange.
+    ModelExchange,
 }
 
 impl State {
-    /// Every state, in the order of the standard's table (instantiated … fatal).
-    pub const ALL: [State; 9] = [
+    /// Every state: those of the Co-Simulation table (instantiated … fatal), then Model Exchange's
+    /// own two.
+    pub const ALL: [State; 11] = [
         State::Instantiated,
         State::InitializationMode,
         State::StepComplete,
@@ -40,6 +60,8 @@ impl State {
         State::Terminated,
         State::Error,
         State::Fatal,
+        State::EventMode,
+        State::ContinuousTimeMode,
     ];
 
     const fn bit(self) -> u16 {
@@ -49,23 +71,31 @@ impl State {
 
 macro_rules! functions_with_an_instance {
     (global { $($global:tt)* }
-     instance { $($f:ident $c:ident $t:ident $r:ident ($($a:tt)*) -> $ret:ty;)* }) => {
-        /// Every FMI 2.0 Co-Simulation function that takes an instance (from the one list in
-        /// `fmi2-abi`).
+     instance { $($f:ident $c:ident $t:ident $r:ident ($($a:tt)*) -> $ret:ty;)* }
+     model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:tt)*) -> $mret:ty;)* }) => {
+        /// Every FMI 2.0 function that takes an instance (from the one list in `fmi2-abi`).
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum Func {
             $(#[doc = concat!("`", stringify!($c), "`")] $f,)*
+            $(#[doc = concat!("`", stringify!($mc), "`")] $m,)*
         }
 
         impl Func {
             /// Every function, for exhaustive tests.
-            pub const ALL: [Func; [$(stringify!($f)),*].len()] = [$(Func::$f),*];
+            pub const ALL: [Func; [$(stringify!($f),)* $(stringify!($m)),*].len()] =
+                [$(Func::$f,)* $(Func::$m),*];
 
             /// The C name, for log messages.
             pub fn c_name(self) -> &'static str {
                 match self {
                     $(Func::$f => stringify!($c),)*
+                    $(Func::$m => stringify!($mc),)*
                 }
+            }
+
+            /// Whether the function is one of Model Exchange's own ten.
+            pub const fn is_model_exchange(self) -> bool {
+                matches!(self, $(Func::$m)|*)
             }
         }
     };
@@ -95,6 +125,8 @@ const ANY_BUT_FATAL: u16 = mask(&[
     S::StepCanceled,
     S::Terminated,
     S::Error,
+    S::EventMode,
+    S::ContinuousTimeMode,
 ]);
 const GETTERS: u16 = mask(&[
     S::InitializationMode,
@@ -103,14 +135,43 @@ const GETTERS: u16 = mask(&[
     S::StepCanceled,
     S::Terminated,
     S::Error,
+    S::EventMode,
+    S::ContinuousTimeMode,
 ]);
-const SETTERS: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+/// fmi2SetReal: Model Exchange also sets continuous inputs in continuous-time mode.
+const SET_REAL: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepComplete,
+    S::EventMode,
+    S::ContinuousTimeMode,
+]);
+/// fmi2SetInteger, fmi2SetBoolean, fmi2SetString: discrete values change at events only.
+const SETTERS: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepComplete,
+    S::EventMode,
+]);
 const FMU_STATE: u16 = mask(&[
     S::Instantiated,
     S::InitializationMode,
     S::StepComplete,
     S::StepFailed,
     S::StepCanceled,
+    S::Terminated,
+    S::Error,
+    S::EventMode,
+    S::ContinuousTimeMode,
+]);
+/// The getters of Model Exchange's own vectors. fmi2GetDerivatives is also allowed in
+/// initialization mode: FMI 2.0.1 added it there with fmi2GetEventIndicators and
+/// fmi2GetContinuousStates (fmi-standard#288, #301), as the initial derivatives are initial
+/// unknowns.
+const ME_VECTORS: u16 = mask(&[
+    S::InitializationMode,
+    S::EventMode,
+    S::ContinuousTimeMode,
     S::Terminated,
     S::Error,
 ]);
@@ -131,10 +192,16 @@ pub const fn states_of(f: Func) -> u16 {
         Func::FreeInstance => mask(&State::ALL),
         Func::SetupExperiment | Func::EnterInitializationMode => mask(&[S::Instantiated]),
         Func::ExitInitializationMode => mask(&[S::InitializationMode]),
-        Func::Terminate => mask(&[S::StepComplete, S::StepFailed]),
+        Func::Terminate => mask(&[
+            S::StepComplete,
+            S::StepFailed,
+            S::EventMode,
+            S::ContinuousTimeMode,
+        ]),
         Func::Reset => FMU_STATE,
         Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => GETTERS,
-        Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => SETTERS,
+        Func::SetReal => SET_REAL,
+        Func::SetInteger | Func::SetBoolean | Func::SetString => SETTERS,
         Func::GetFMUstate
         | Func::SetFMUstate
         | Func::FreeFMUstate
@@ -157,24 +224,72 @@ pub const fn states_of(f: Func) -> u16 {
         | Func::GetIntegerStatus
         | Func::GetBooleanStatus
         | Func::GetStringStatus => STATUS,
+        Func::EnterEventMode | Func::SetTime => mask(&[S::EventMode, S::ContinuousTimeMode]),
+        Func::NewDiscreteStates | Func::EnterContinuousTimeMode => mask(&[S::EventMode]),
+        Func::CompletedIntegratorStep | Func::SetContinuousStates => mask(&[S::ContinuousTimeMode]),
+        Func::GetEventIndicators | Func::GetContinuousStates | Func::GetDerivatives => ME_VECTORS,
+        Func::GetNominalsOfContinuousStates => mask(&[
+            S::Instantiated,
+            S::EventMode,
+            S::ContinuousTimeMode,
+            S::Terminated,
+            S::Error,
+        ]),
     }
 }
 
-/// Whether `f` may be called in `s`.
-pub const fn allowed(f: Func, s: State) -> bool {
-    states_of(f) & s.bit() != 0
+/// The interface a function belongs to: `None` for the common functions (section 2.1), which
+/// both interfaces have.
+pub const fn interface_of(f: Func) -> Option<Interface> {
+    if f.is_model_exchange() {
+        return Some(Interface::ModelExchange);
+    }
+    match f {
+        Func::SetRealInputDerivatives
+        | Func::GetRealOutputDerivatives
+        | Func::DoStep
+        | Func::CancelStep
+        | Func::GetStatus
+        | Func::GetRealStatus
+        | Func::GetIntegerStatus
+        | Func::GetBooleanStatus
+        | Func::GetStringStatus => Some(Interface::CoSimulation),
+        _ => None,
+    }
+}
+
+/// Whether `f` may be called in state `s` of an instance of interface `i`.
+pub const fn allowed(f: Func, s: State, i: Interface) -> bool {
+    let ours = match interface_of(f) {
+        None => true,
+        Some(Interface::CoSimulation) => matches!(i, Interface::CoSimulation),
+        Some(Interface::ModelExchange) => matches!(i, Interface::ModelExchange),
+    };
+    ours && states_of(f) & s.bit() != 0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const ALL_STATES: [State; 9] = State::ALL;
+    const ALL_STATES: [State; 11] = State::ALL;
+    const CS: Interface = Interface::CoSimulation;
+    const ME: Interface = Interface::ModelExchange;
+
+    fn allowed(f: Func, s: State) -> bool {
+        super::allowed(f, s, CS)
+    }
 
     #[test]
     fn fatal_allows_only_free() {
-        for f in Func::ALL {
-            assert_eq!(allowed(f, S::Fatal), f == Func::FreeInstance, "{f:?}");
+        for i in [CS, ME] {
+            for f in Func::ALL {
+                assert_eq!(
+                    super::allowed(f, S::Fatal, i),
+                    f == Func::FreeInstance,
+                    "{f:?}"
+                );
+            }
         }
     }
 
@@ -182,6 +297,7 @@ mod tests {
     fn do_step_only_when_step_complete() {
         for s in ALL_STATES {
             assert_eq!(allowed(Func::DoStep, s), s == S::StepComplete, "{s:?}");
+            assert!(!super::allowed(Func::DoStep, s, ME), "{s:?}");
         }
     }
 

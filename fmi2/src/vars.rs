@@ -60,6 +60,8 @@ pub struct VarDef {
     /// state outputs of a plant): declared so in `ModelStructure/InitialUnknowns`, which lets a
     /// master see that a loop through such an output is no algebraic loop at initialization.
     pub initial_from_parameters: bool,
+    /// Nominal value (Real only): the scale of a continuous state for a solver's error control.
+    pub nominal: Option<f64>,
 }
 
 impl VarDef {
@@ -79,6 +81,7 @@ impl VarDef {
             note: None,
             feedthrough: false,
             initial_from_parameters: false,
+            nominal: None,
         }
     }
     /// A filler for a table under construction (never left in a table).
@@ -198,6 +201,11 @@ impl VarDef {
         self.description = description;
         self
     }
+    /// Nominal value of a Real (the scale a solver uses for a continuous state).
+    pub const fn nominal(mut self, nominal: f64) -> Self {
+        self.nominal = Some(nominal);
+        self
+    }
     /// Mark an output as depending directly on the inputs.
     pub const fn feedthrough(mut self) -> Self {
         self.feedthrough = true;
@@ -229,6 +237,9 @@ impl VarDef {
                 self.causality == C::Input
                     || (self.causality == C::Parameter && self.variability == Variability::Tunable)
             }
+            SetPhase::ContinuousTime => {
+                self.causality == C::Input && self.variability == Variability::Continuous
+            }
         }
     }
 
@@ -253,8 +264,10 @@ pub enum SetPhase {
     Instantiated,
     /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
     Initialization,
-    /// Between steps.
+    /// Between steps (Co-Simulation), or in event mode (Model Exchange).
     Stepping,
+    /// Model Exchange's continuous-time mode: continuous inputs only (FMI 2.0 section 3.2.3).
+    ContinuousTime,
 }
 
 /// The current values of all variables of an instance, indexed by value reference.

@@ -1,12 +1,12 @@
 //! `HauvPlant`: the coaxial HAUV plant of `dynamics` as an FMI 2.0 Co-Simulation FMU.
 //!
-//! This crate is the variable table (the contract of `interface.md` plus every parameter of the spec)
+//! This crate is the variable table (the contract of the README plus every parameter of docs/model.md)
 //! and a thin [`fmi2::Model`] over [`dynamics`]. A communication step of any length is split into
 //! whole RK4 sub-steps of at most `max_step` with the inputs held; the physics, frames and equations
 //! are documented in the `dynamics` crate and in the FMU's `documentation/index.html`.
 
 use dynamics::{External, Input, Params, State, SwitchingForm};
-use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef};
+use fmi2::{Logger, Model, ModelInfo, StepError, Values, VarDef, Variables};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -18,22 +18,22 @@ fmi2::variable_table! {
         TorqueX = VarDef::real("torque_x", 0.0).input().unit("N.m").doc("control torque about body x (clamped to +-torque_max_xy)"),
         TorqueY = VarDef::real("torque_y", 0.0).input().unit("N.m").doc("control torque about body y (clamped to +-torque_max_xy)"),
         TorqueZ = VarDef::real("torque_z", 0.0).input().unit("N.m").doc("control torque about body z (clamped to +-torque_max_z)"),
-        X = VarDef::real("x", 0.0).output().initial_from_parameters().unit("m").doc("centre-of-gravity position x, inertial (z up, 0 at the calm surface)"),
-        Y = VarDef::real("y", 0.0).output().initial_from_parameters().unit("m").doc("centre-of-gravity position y, inertial (z up, 0 at the calm surface)"),
-        Z = VarDef::real("z", 0.0).output().initial_from_parameters().unit("m").doc("centre-of-gravity position z, inertial (z up, 0 at the calm surface)"),
+        X = VarDef::real("x", 0.0).output().initial_from_parameters().nominal(1.0).unit("m").doc("centre-of-gravity position x, inertial (z up, 0 at the calm surface)"),
+        Y = VarDef::real("y", 0.0).output().initial_from_parameters().nominal(1.0).unit("m").doc("centre-of-gravity position y, inertial (z up, 0 at the calm surface)"),
+        Z = VarDef::real("z", 0.0).output().initial_from_parameters().nominal(1.0).unit("m").doc("centre-of-gravity position z, inertial (z up, 0 at the calm surface)"),
         VX = VarDef::real("vx", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity along inertial x"),
         VY = VarDef::real("vy", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity along inertial y"),
         VZ = VarDef::real("vz", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity along inertial z"),
-        BodyU = VarDef::real("u", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity along body x"),
-        BodyV = VarDef::real("v", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity along body y"),
-        BodyW = VarDef::real("w", 0.0).output().initial_from_parameters().unit("m/s").doc("velocity along body z"),
-        Q0 = VarDef::real("q0", 0.0).output().initial_from_parameters().unit("1").doc("attitude quaternion, scalar part (body to inertial)"),
-        Q1 = VarDef::real("q1", 0.0).output().initial_from_parameters().unit("1").doc("attitude quaternion, x part"),
-        Q2 = VarDef::real("q2", 0.0).output().initial_from_parameters().unit("1").doc("attitude quaternion, y part"),
-        Q3 = VarDef::real("q3", 0.0).output().initial_from_parameters().unit("1").doc("attitude quaternion, z part"),
-        WX = VarDef::real("wx", 0.0).output().initial_from_parameters().unit("rad/s").display("deg/s").doc("angular rate about body x"),
-        WY = VarDef::real("wy", 0.0).output().initial_from_parameters().unit("rad/s").display("deg/s").doc("angular rate about body y"),
-        WZ = VarDef::real("wz", 0.0).output().initial_from_parameters().unit("rad/s").display("deg/s").doc("angular rate about body z"),
+        BodyU = VarDef::real("u", 0.0).output().initial_from_parameters().nominal(1.0).unit("m/s").doc("velocity along body x"),
+        BodyV = VarDef::real("v", 0.0).output().initial_from_parameters().nominal(1.0).unit("m/s").doc("velocity along body y"),
+        BodyW = VarDef::real("w", 0.0).output().initial_from_parameters().nominal(1.0).unit("m/s").doc("velocity along body z"),
+        Q0 = VarDef::real("q0", 0.0).output().initial_from_parameters().nominal(1.0).unit("1").doc("attitude quaternion, scalar part (body to inertial)"),
+        Q1 = VarDef::real("q1", 0.0).output().initial_from_parameters().nominal(1.0).unit("1").doc("attitude quaternion, x part"),
+        Q2 = VarDef::real("q2", 0.0).output().initial_from_parameters().nominal(1.0).unit("1").doc("attitude quaternion, y part"),
+        Q3 = VarDef::real("q3", 0.0).output().initial_from_parameters().nominal(1.0).unit("1").doc("attitude quaternion, z part"),
+        WX = VarDef::real("wx", 0.0).output().initial_from_parameters().nominal(1.0).unit("rad/s").display("deg/s").doc("angular rate about body x"),
+        WY = VarDef::real("wy", 0.0).output().initial_from_parameters().nominal(1.0).unit("rad/s").display("deg/s").doc("angular rate about body y"),
+        WZ = VarDef::real("wz", 0.0).output().initial_from_parameters().nominal(1.0).unit("rad/s").display("deg/s").doc("angular rate about body z"),
         Roll = VarDef::real("roll", 0.0).output().initial_from_parameters().unit("rad").display("deg").doc("roll angle (ZYX Euler) of the same attitude"),
         Pitch = VarDef::real("pitch", 0.0).output().initial_from_parameters().unit("rad").display("deg").doc("pitch angle (ZYX Euler)"),
         Yaw = VarDef::real("yaw", 0.0).output().initial_from_parameters().unit("rad").display("deg").doc("yaw angle (ZYX Euler)"),
@@ -77,6 +77,19 @@ fmi2::variable_table! {
         TauExtXIn = VarDef::real("tau_ext_x", 0.0).input().unit("N.m").min(-1e6).max(1e6).doc("external torque about the centre of gravity, body x; added"),
         TauExtYIn = VarDef::real("tau_ext_y", 0.0).input().unit("N.m").min(-1e6).max(1e6).doc("external torque about the centre of gravity, body y; added"),
         TauExtZIn = VarDef::real("tau_ext_z", 0.0).input().unit("N.m").min(-1e6).max(1e6).doc("external torque about the centre of gravity, body z; added"),
+        DerX = VarDef::real("der(x)", 0.0).unit("m/s").doc("Model Exchange: time derivative of the position x"),
+        DerY = VarDef::real("der(y)", 0.0).unit("m/s").doc("Model Exchange: time derivative of the position y"),
+        DerZ = VarDef::real("der(z)", 0.0).unit("m/s").doc("Model Exchange: time derivative of the position z"),
+        DerQ0 = VarDef::real("der(q0)", 0.0).unit("1/s").doc("Model Exchange: time derivative of the quaternion q0"),
+        DerQ1 = VarDef::real("der(q1)", 0.0).unit("1/s").doc("Model Exchange: time derivative of the quaternion q1"),
+        DerQ2 = VarDef::real("der(q2)", 0.0).unit("1/s").doc("Model Exchange: time derivative of the quaternion q2"),
+        DerQ3 = VarDef::real("der(q3)", 0.0).unit("1/s").doc("Model Exchange: time derivative of the quaternion q3"),
+        DerU = VarDef::real("der(u)", 0.0).unit("m/s2").doc("Model Exchange: time derivative of the body velocity u"),
+        DerV = VarDef::real("der(v)", 0.0).unit("m/s2").doc("Model Exchange: time derivative of the body velocity v"),
+        DerW = VarDef::real("der(w)", 0.0).unit("m/s2").doc("Model Exchange: time derivative of the body velocity w"),
+        DerWX = VarDef::real("der(wx)", 0.0).unit("rad/s2").doc("Model Exchange: time derivative of the body rate wx"),
+        DerWY = VarDef::real("der(wy)", 0.0).unit("rad/s2").doc("Model Exchange: time derivative of the body rate wy"),
+        DerWZ = VarDef::real("der(wz)", 0.0).unit("rad/s2").doc("Model Exchange: time derivative of the body rate wz"),
     }
 }
 
@@ -118,9 +131,9 @@ pub fn plant_params(v: &Values<Var>) -> Result<Params, String> {
 /// The default of `max_step`, the largest RK4 sub-step, s (1 ms, model §13).
 pub const DEFAULT_MAX_STEP: f64 = 1e-3;
 
-/// Most RK4 sub-steps one communication step may take: about 0.6 s of computing (issue 18
-/// measured 5.6 s for 10 M sub-steps), so one fmi2DoStep stays under a second; a step that would need more is
-/// refused rather than stalling the host (issue 18).
+/// Most RK4 sub-steps one communication step may take, so that one fmi2DoStep stays well under a
+/// second of computing (a sub-step costs under a microsecond, docs/performance.md); a step that
+/// would need more is refused rather than stalling the host.
 pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
 /// The model behind the FMU: parameters, the integrated state and the input of the last step.
@@ -130,6 +143,24 @@ pub struct HauvPlant {
     state: State,
     max_step: f64,
     last_input: Input,
+    /// The full Jacobian at the point (t, x, u) of the last directional derivative, which the
+    /// next ones at the same point reuse: a host builds a Jacobian one column (one call) at a
+    /// time, and one 29-direction pass costs about six one-direction passes. Keyed by the bits of
+    /// the point; the parameters are fixed after initialization, which clears it. Not part of
+    /// an FMU state: it is recomputed on demand.
+    #[serde(skip)]
+    jacobian: Option<Box<(JacobianKey, dynamics::me::Jacobian)>>,
+}
+
+/// The point of a cached Jacobian: the bits of t, the states and the inputs.
+type JacobianKey = [u64; 1 + dynamics::me::STATES + dynamics::me::INPUTS];
+
+fn jacobian_key(t: f64, x: &[f64], u: &[f64]) -> JacobianKey {
+    let mut key = [0; 1 + dynamics::me::STATES + dynamics::me::INPUTS];
+    for (k, v) in key.iter_mut().zip(std::iter::once(&t).chain(x).chain(u)) {
+        *k = v.to_bits();
+    }
+    key
 }
 
 impl HauvPlant {
@@ -220,6 +251,90 @@ const DEFERRED: [Var; 17] = [
     V::DWZ,
 ];
 
+/// The continuous states with their derivatives, in the order of `dynamics::me`'s state vector
+/// (position, quaternion, body velocity, body rate).
+const STATES: &[(Var, Var)] = &[
+    (V::X, V::DerX),
+    (V::Y, V::DerY),
+    (V::Z, V::DerZ),
+    (V::Q0, V::DerQ0),
+    (V::Q1, V::DerQ1),
+    (V::Q2, V::DerQ2),
+    (V::Q3, V::DerQ3),
+    (V::BodyU, V::DerU),
+    (V::BodyV, V::DerV),
+    (V::BodyW, V::DerW),
+    (V::WX, V::DerWX),
+    (V::WY, V::DerWY),
+    (V::WZ, V::DerWZ),
+];
+
+/// The inputs in the order of `dynamics::me`'s input vector (controls, then the external inputs).
+const INPUTS: [Var; dynamics::me::INPUTS] = [
+    V::Thrust,
+    V::TorqueX,
+    V::TorqueY,
+    V::TorqueZ,
+    V::WindXIn,
+    V::WindYIn,
+    V::WindZIn,
+    V::CurrentXIn,
+    V::CurrentYIn,
+    V::CurrentZIn,
+    V::FExtXIn,
+    V::FExtYIn,
+    V::FExtZIn,
+    V::TauExtXIn,
+    V::TauExtYIn,
+    V::TauExtZIn,
+];
+
+/// The outputs that are not states, in the order of `dynamics::me`'s output vector.
+const OUTPUTS: [Var; dynamics::me::OUTPUTS] = [
+    V::VX,
+    V::VY,
+    V::VZ,
+    V::Roll,
+    V::Pitch,
+    V::Yaw,
+    V::Submersion,
+    V::WaveElevation,
+    V::FEnvX,
+    V::FEnvY,
+    V::FEnvZ,
+    V::TauEnvX,
+    V::TauEnvY,
+    V::TauEnvZ,
+    V::AX,
+    V::AY,
+    V::AZ,
+    V::DWX,
+    V::DWY,
+    V::DWZ,
+];
+
+/// The state and input vectors of the values (Model Exchange keeps the states in the table).
+fn me_vectors(v: &Values<Var>) -> ([f64; dynamics::me::STATES], [f64; dynamics::me::INPUTS]) {
+    (
+        std::array::from_fn(|k| v.real(STATES[k].0)),
+        std::array::from_fn(|k| v.real(INPUTS[k])),
+    )
+}
+
+/// Where a variable sits among the knowns of the Jacobian: a state or an input.
+#[derive(Clone, Copy)]
+enum Known {
+    State(usize),
+    Input(usize),
+}
+
+fn known_of(var: Var) -> Option<Known> {
+    if let Some(k) = STATES.iter().position(|p| p.0 == var) {
+        return Some(Known::State(k));
+    }
+    INPUTS.iter().position(|&u| u == var).map(Known::Input)
+}
+
 fn set3(v: &mut Values<Var>, vars: [Var; 3], x: Vector3<f64>) {
     for (k, var) in vars.into_iter().enumerate() {
         v.set_real(var, x[k]);
@@ -249,11 +364,13 @@ impl Model for HauvPlant {
             state: State::at_rest(Vector3::zeros(), Vector3::zeros()),
             max_step: DEFAULT_MAX_STEP,
             last_input: Input::default(),
+            jacobian: None,
         }
     }
 
     fn initialize(&mut self, v: &mut Values<Var>, t0: f64, _log: &Logger) -> Result<(), String> {
         self.params = plant_params(v)?;
+        self.jacobian = None;
         self.max_step = r(v, V::MaxStep);
         if !(self.max_step.is_finite() && self.max_step > 0.0) {
             return Err(format!("max_step = {} must be positive", self.max_step));
@@ -335,6 +452,138 @@ impl Model for HauvPlant {
     fn documentation() -> &'static str {
         include_str!("documentation.html")
     }
+
+    fn continuous_states() -> &'static [(Var, Var)] {
+        STATES
+    }
+
+    /// The right-hand side and the outputs of `dynamics::me` at the states and inputs of the
+    /// table: a function of them, the parameters and `t` alone (the integrated state and the held
+    /// input of Co-Simulation are not used).
+    fn evaluate(&mut self, v: &mut Values<Var>, t: f64) -> Result<(), String> {
+        let (x, u) = me_vectors(v);
+        let (dx, y) =
+            dynamics::me::rhs_and_outputs(&self.params, t, &x, &u).map_err(|e| e.to_string())?;
+        for ((_, der), d) in STATES.iter().zip(dx) {
+            v.set_real(*der, d);
+        }
+        for (var, y) in OUTPUTS.iter().zip(y) {
+            v.set_real(*var, y);
+        }
+        Ok(())
+    }
+
+    fn next_time_event(&self, _v: &Values<Var>, t: f64) -> Option<f64> {
+        dynamics::me::next_time_event(&self.params, t)
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    /// Model Exchange: the full Jacobian of `dynamics::me` (automatic differentiation, one
+    /// 29-direction pass per point, cached for the calls at the same point) times the seed on
+    /// the knowns; a state output's derivative by its own state is 1. Co-Simulation: no
+    /// output depends directly on an input (the derived outputs use the input held over the last
+    /// step, and the states change only in a step), so every entry is 0.
+    fn directional_derivative(
+        &mut self,
+        v: &Values<Var>,
+        t: f64,
+        interface: fmi2::state::Interface,
+        unknowns: &[Var],
+        knowns: &[Var],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        if interface == fmi2::state::Interface::CoSimulation {
+            out.fill(0.0);
+            return Ok(());
+        }
+        let (x, u) = me_vectors(v);
+        let key = jacobian_key(t, &x, &u);
+        let cached = match self.jacobian.take() {
+            Some(c) if c.0 == key => c,
+            _ => {
+                let jac =
+                    dynamics::me::jacobian(&self.params, t, &x, &u).map_err(|e| e.to_string())?;
+                Box::new((key, jac))
+            }
+        };
+        let jac = &self.jacobian.insert(cached).1;
+        // The knowns with a non-zero seed: a column of the Jacobian each, for a host building it
+        // column by column just one.
+        let mut seeded = [(Known::State(0), 0.0); dynamics::me::STATES + dynamics::me::INPUTS];
+        let mut n = 0;
+        for (&k, &s) in knowns.iter().zip(seed) {
+            let known = known_of(k)
+                .ok_or_else(|| format!("\"{}\" is not a state or an input", k.def().name))?;
+            if s != 0.0 {
+                seeded[n] = (known, s);
+                n += 1;
+            }
+        }
+        let seeded = &seeded[..n];
+        // One row of the Jacobian times the seed.
+        let product = |rx: &[f64], ru: &[f64]| -> f64 {
+            seeded
+                .iter()
+                .map(|&(k, s)| match k {
+                    Known::State(i) => rx[i] * s,
+                    Known::Input(i) => ru[i] * s,
+                })
+                .sum()
+        };
+        for (o, &w) in out.iter_mut().zip(unknowns) {
+            *o = if let Some(k) = STATES.iter().position(|p| p.1 == w) {
+                product(&jac.dfdx[k], &jac.dfdu[k])
+            } else if let Some(k) = STATES.iter().position(|p| p.0 == w) {
+                // A state's own derivative by the knowns: the seed on it.
+                seeded
+                    .iter()
+                    .filter(|(known, _)| matches!(known, Known::State(i) if *i == k))
+                    .map(|&(_, s)| s)
+                    .sum()
+            } else if let Some(k) = OUTPUTS.iter().position(|&y| y == w) {
+                product(&jac.dydx[k], &jac.dydu[k])
+            } else {
+                return Err(format!(
+                    "\"{}\" is not an output or a derivative",
+                    w.def().name
+                ));
+            };
+        }
+        Ok(())
+    }
+
+    /// The structural pattern of `dynamics::me` (the non-zeros of its Jacobian over a fixed set
+    /// of sample states and inputs with every load switched on; see there), and each state output
+    /// on its own state.
+    fn dependencies() -> Vec<(Var, Vec<Var>)> {
+        let p = dynamics::me::dependency_pattern();
+        let knowns = |row_x: &[bool], row_u: &[bool]| -> Vec<Var> {
+            let xs = row_x
+                .iter()
+                .zip(STATES)
+                .filter(|(on, _)| **on)
+                .map(|(_, s)| s.0);
+            let us = row_u
+                .iter()
+                .zip(INPUTS)
+                .filter(|(on, _)| **on)
+                .map(|(_, u)| u);
+            xs.chain(us).collect()
+        };
+        let mut deps = Vec::new();
+        for (k, (state, der)) in STATES.iter().enumerate() {
+            deps.push((*der, knowns(&p.dfdx[k], &p.dfdu[k])));
+            deps.push((*state, vec![*state]));
+        }
+        for (k, y) in OUTPUTS.iter().enumerate() {
+            deps.push((*y, knowns(&p.dydx[k], &p.dydu[k])));
+        }
+        deps
+    }
 }
 
 fmi2::export_fmu!(HauvPlant);
@@ -355,6 +604,32 @@ mod tests {
         assert_eq!(p, Params::default());
         let md = fmi2::model_description::<HauvPlant>(None).unwrap();
         assert!(md.validate().is_empty(), "{:?}", md.validate());
+    }
+
+    /// The Model Exchange vectors of the FMU name the variables `dynamics::me` orders its state,
+    /// input and output vectors by, and every derivative is a local Real of its state's unit per
+    /// second.
+    #[test]
+    fn the_model_exchange_vectors_are_dynamics_own() {
+        let names = |vars: &[Var]| -> Vec<&str> { vars.iter().map(|v| v.def().name).collect() };
+        let states: Vec<Var> = STATES.iter().map(|p| p.0).collect();
+        assert_eq!(names(&states), dynamics::me::STATE_NAMES);
+        assert_eq!(names(&INPUTS), dynamics::me::INPUT_NAMES);
+        assert_eq!(names(&OUTPUTS), dynamics::me::OUTPUT_NAMES);
+        for (x, dx) in STATES {
+            let (x, dx) = (x.def(), dx.def());
+            assert_eq!(dx.name, format!("der({})", x.name));
+            assert_eq!(dx.causality, fmi2::Causality::Local);
+            let per_second = match x.unit.expect("a unit") {
+                "m" => "m/s",
+                "m/s" => "m/s2",
+                "1" => "1/s",
+                "rad/s" => "rad/s2",
+                other => panic!("a state in {other}"),
+            };
+            assert_eq!(dx.unit, Some(per_second), "{}", dx.name);
+            assert_eq!(x.nominal, Some(1.0), "{}", x.name);
+        }
     }
 
     #[test]

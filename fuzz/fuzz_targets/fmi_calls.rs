@@ -16,7 +16,7 @@ macro_rules! fuzz_fmu {
         libfuzzer_sys::fuzz_target!(|data: &[u8]| {
             let g = GUID.get_or_init(|| std::ffi::CString::new(fmi2::guid::<$model>().unwrap()).unwrap());
             let reals = REALS.get_or_init(real_vrs::<$var>);
-            drive(data, g, reals);
+            drive(data, g, reals, <$model as fmi2::Model>::continuous_states().len());
         });
     };
 }
@@ -59,7 +59,7 @@ fn check(s: sys::fmi2Status) {
     assert!(s < sys::fmi2Status_fmi2Fatal, "status {s}: fmi2Fatal (a panic inside the FMU) or not an fmi2Status");
 }
 
-/// Oracle (issue 18): a getter that reports fmi2OK or fmi2Warning returns finite Reals only.
+/// Oracle: a getter that reports fmi2OK or fmi2Warning returns finite Reals only.
 fn check_get(s: sys::fmi2Status, vals: &[f64]) {
     check(s);
     if s <= sys::fmi2Status_fmi2Warning {
@@ -105,7 +105,10 @@ pub fn real_vrs<V: fmi2::Variables>() -> Vec<u32> {
         .collect()
 }
 
-pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32]) {
+/// Random call sequences into one instance; `nx` is the model's number of continuous states (0
+/// for a Co-Simulation-only model), so that Model Exchange calls pass vectors of the right length
+/// most of the time and of a wrong one now and then.
+pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32], nx: usize) {
     let mut b = Bytes(data);
     let cb = sys::fmi2CallbackFunctions {
         logger: Some(sys::logger::callback_logger_handler),
@@ -114,7 +117,14 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32]) {
         stepFinished: None,
         componentEnvironment: null_mut(),
     };
-    let fmu_type = if b.u8() % 32 == 0 { sys::fmi2Type_fmi2ModelExchange } else { sys::fmi2Type_fmi2CoSimulation };
+    // Model Exchange a third of the time when the model has states (and now and then when it has
+    // none, which fmi2Instantiate must refuse), an unknown type rarely.
+    let fmu_type = match b.u8() % 32 {
+        0 => 2,
+        k if k < 11 && (nx > 0 || k == 1) => sys::fmi2Type_fmi2ModelExchange,
+        _ => sys::fmi2Type_fmi2CoSimulation,
+    };
+    let len = |b: &mut Bytes| if b.u8() % 8 == 0 { usize::from(b.u8() % 20) } else { nx };
     let g = if b.u8() % 32 == 0 { c"{wrong}".as_ptr() } else { guid.as_ptr() };
     // SAFETY: valid strings and callbacks for the call.
     let c = unsafe { fmi2Instantiate(c"fuzz".as_ptr(), fmu_type, g, c"file:///data/x%20y".as_ptr(), &cb, 0, i32::from(b.u8() % 2 == 0)) };
@@ -130,7 +140,7 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32]) {
         // SAFETY: every pointer passed is valid for the length passed (the fuzzer varies the
         // values, the lengths stay within the buffers); `c` is live until the end.
         unsafe {
-            match b.u8() % 24 {
+            match b.u8() % 32 {
                 0 => check(fmi2SetupExperiment(c, i32::from(b.u8() % 2 == 0), b.f64(), b.f64(), i32::from(b.u8() % 2 == 0), b.f64())),
                 1 => check(fmi2EnterInitializationMode(c)),
                 2 => check(fmi2ExitInitializationMode(c)),
@@ -246,6 +256,56 @@ pub fn drive(data: &[u8], guid: &std::ffi::CStr, reals: &[u32]) {
                     assert_eq!(fmi2GetReal(bogus, &0u32, 1, &mut x), sys::fmi2Status_fmi2Error);
                 }
                 20 => check_all_reals(c, reals),
+                21 => check(fmi2EnterEventMode(c)),
+                22 => {
+                    let mut info = sys::fmi2EventInfo {
+                        newDiscreteStatesNeeded: 0,
+                        terminateSimulation: 0,
+                        nominalsOfContinuousStatesChanged: 0,
+                        valuesOfContinuousStatesChanged: 0,
+                        nextEventTimeDefined: 0,
+                        nextEventTime: 0.0,
+                    };
+                    let s = fmi2NewDiscreteStates(c, &mut info);
+                    check(s);
+                    // Oracle: an announced time event is a finite time.
+                    if s == sys::fmi2Status_fmi2OK && info.nextEventTimeDefined != 0 {
+                        assert!(info.nextEventTime.is_finite(), "next event time {}", info.nextEventTime);
+                    }
+                    check(fmi2EnterContinuousTimeMode(c));
+                }
+                23 => {
+                    let (mut e, mut term) = (0, 0);
+                    check(fmi2CompletedIntegratorStep(c, 1, &mut e, &mut term));
+                    check(fmi2SetTime(c, if b.u8() % 4 == 0 { b.f64() } else { t + f64::from(b.u8()) * 1e-3 }));
+                }
+                24 | 25 => {
+                    let n = len(&mut b);
+                    let mut x: Vec<f64> = (0..n).map(|_| b.f64()).collect();
+                    match b.u8() % 4 {
+                        0 => check(fmi2SetContinuousStates(c, x.as_ptr(), n)),
+                        1 => check_get(fmi2GetDerivatives(c, x.as_mut_ptr(), n), &x),
+                        2 => check_get(fmi2GetContinuousStates(c, x.as_mut_ptr(), n), &x),
+                        _ => check_get(fmi2GetNominalsOfContinuousStates(c, x.as_mut_ptr(), n), &x),
+                    }
+                }
+                26 => {
+                    let n = usize::from(b.u8() % 3);
+                    let mut z = vec![0.0; n];
+                    check_get(fmi2GetEventIndicators(c, z.as_mut_ptr(), n), &z);
+                }
+                27 => {
+                    // Directional derivatives of random unknowns on random knowns.
+                    let (nu, nk) = (usize::from(b.u8() % 6), usize::from(b.u8() % 6));
+                    let unknowns: Vec<u32> = (0..nu).map(|_| b.vr()).collect();
+                    let knowns: Vec<u32> = (0..nk).map(|_| b.vr()).collect();
+                    let seed: Vec<f64> = (0..nk).map(|_| b.f64()).collect();
+                    let mut out = vec![0.0; nu];
+                    let s = fmi2GetDirectionalDerivative(
+                        c, unknowns.as_ptr(), nu, knowns.as_ptr(), nk, seed.as_ptr(), out.as_mut_ptr(),
+                    );
+                    check_get(s, &out);
+                }
                 _ => {
                     // A burst of steps, as a master would do.
                     for _ in 0..usize::from(b.u8() % 16) {

@@ -278,7 +278,7 @@ fn int_of(v: &mut ScalarVariable) -> &mut IntegerVariable {
     }
 }
 
-/// Issue 12: every validation rule has an input that breaks it, so disabling any rule fails a test.
+/// Every validation rule has an input that breaks it, so disabling any rule fails a test.
 /// Indices of the sample: 0 input u (Real), 1 output y (Real), 2 parameter k (Real), 3 parameter
 /// on (Boolean), 4 parameter n (Integer in [1, 3]).
 const CASES: &[Case] = &[

@@ -1,4 +1,4 @@
-//! The FMI 2.0 Co-Simulation functions, listed once.
+//! The FMI 2.0 functions, Co-Simulation and Model Exchange, listed once.
 //!
 //! [`with_functions!`] hands the list to a macro of the caller's. Everything in this workspace that
 //! needs "every FMI 2.0 CS function" expands it: the export layer's `extern "C"` definitions and their
@@ -13,21 +13,51 @@
 //! - `rust_name`: the export layer's generic function that implements it;
 //! - the arguments with the header's types (as `$crate::sys` paths) and the return type.
 //!
-//! The entries come in two groups: `global { ... }` (the functions without an instance:
-//! fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate) and `instance { ... }` (every function whose
-//! first argument is an `fmi2Component`), in the order of the standard's section 4 and its call table.
+//! The entries come in three groups: `global { ... }` (the functions without an instance:
+//! fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate), `instance { ... }` (the common and the
+//! Co-Simulation functions whose first argument is an `fmi2Component`, in the order of the
+//! standard's section 4 and its call table) and `model_exchange { ... }` (the ten functions of
+//! Model Exchange, section 3.2, in the order of its call table). [`with_function_groups!`] hands
+//! the same list over with the Co-Simulation functions in a group of their own. Every FMU of the layer exports all
+//! three groups (the standard asks for the functions of each interface an FMU declares; an extra
+//! export is harmless), while a host may find only the first two in a Co-Simulation-only FMU.
 #![deny(unsafe_code)]
 
 pub use fmi_sys::fmi2 as sys;
 
-/// Invoke `$callback! { extra global { entries } instance { entries } }` with every FMI 2.0 CS
-/// function. See the crate documentation for the form of an entry. The callback is a macro name, or
+/// Invoke `$callback! { extra global { entries } instance { entries } model_exchange { entries } }`
+/// with every FMI 2.0 function. See the crate documentation for the form of an entry. The callback is a macro name, or
 /// a path in brackets (`[$crate::some_macro]`); any tokens after it are passed on in front of the
 /// list (for example a type the callback needs).
 #[macro_export]
 macro_rules! with_functions {
     ($callback:ident $($extra:tt)*) => {
         $crate::with_functions! { [$callback] $($extra)* }
+    };
+    ([$($callback:tt)*] $($extra:tt)*) => {
+        $crate::with_function_groups! { [$crate::__merge_groups] [$($callback)*] [$($extra)*] }
+    };
+}
+
+/// Implementation detail of [`with_functions!`]: the Co-Simulation group joined to the common one.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __merge_groups {
+    ([$($callback:tt)*] [$($extra:tt)*]
+     global { $($g:tt)* } instance { $($i:tt)* } co_simulation { $($c:tt)* }
+     model_exchange { $($m:tt)* }) => {
+        $($callback)*! { $($extra)* global { $($g)* } instance { $($i)* $($c)* } model_exchange { $($m)* } }
+    };
+}
+
+/// As [`with_functions!`], with the functions in four groups: `global`, `instance` (the common
+/// functions that take an instance, FMI 2.0 section 2.1), `co_simulation` (the nine of section 4
+/// only a Co-Simulation FMU exports) and `model_exchange`. A host that loads a Model-Exchange-only
+/// FMU resolves the first two and the last.
+#[macro_export]
+macro_rules! with_function_groups {
+    ($callback:ident $($extra:tt)*) => {
+        $crate::with_function_groups! { [$callback] $($extra)* }
     };
     ([$($callback:tt)*] $($extra:tt)*) => {
         $($callback)*! {
@@ -114,6 +144,8 @@ macro_rules! with_functions {
                      n_unknowns: usize, knowns: *const $crate::sys::fmi2ValueReference, n_knowns: usize,
                      d_known: *const $crate::sys::fmi2Real, d_unknown: *mut $crate::sys::fmi2Real)
                     -> $crate::sys::fmi2Status;
+            }
+            co_simulation {
                 SetRealInputDerivatives fmi2SetRealInputDerivatives fmi2SetRealInputDerivativesTYPE
                     set_real_input_derivatives
                     (c: $crate::sys::fmi2Component, vr: *const $crate::sys::fmi2ValueReference, n: usize,
@@ -146,11 +178,46 @@ macro_rules! with_functions {
                     (c: $crate::sys::fmi2Component, kind: $crate::sys::fmi2StatusKind,
                      value: *mut $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
             }
+            model_exchange {
+                EnterEventMode fmi2EnterEventMode fmi2EnterEventModeTYPE enter_event_mode
+                    (c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+                NewDiscreteStates fmi2NewDiscreteStates fmi2NewDiscreteStatesTYPE new_discrete_states
+                    (c: $crate::sys::fmi2Component, event_info: *mut $crate::sys::fmi2EventInfo)
+                    -> $crate::sys::fmi2Status;
+                EnterContinuousTimeMode fmi2EnterContinuousTimeMode fmi2EnterContinuousTimeModeTYPE
+                    enter_continuous_time_mode (c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+                CompletedIntegratorStep fmi2CompletedIntegratorStep fmi2CompletedIntegratorStepTYPE
+                    completed_integrator_step
+                    (c: $crate::sys::fmi2Component, no_set_prior_state: $crate::sys::fmi2Boolean,
+                     enter_event_mode: *mut $crate::sys::fmi2Boolean,
+                     terminate_simulation: *mut $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+                SetTime fmi2SetTime fmi2SetTimeTYPE set_time
+                    (c: $crate::sys::fmi2Component, time: $crate::sys::fmi2Real) -> $crate::sys::fmi2Status;
+                SetContinuousStates fmi2SetContinuousStates fmi2SetContinuousStatesTYPE
+                    set_continuous_states
+                    (c: $crate::sys::fmi2Component, x: *const $crate::sys::fmi2Real, nx: usize)
+                    -> $crate::sys::fmi2Status;
+                GetDerivatives fmi2GetDerivatives fmi2GetDerivativesTYPE get_derivatives
+                    (c: $crate::sys::fmi2Component, derivatives: *mut $crate::sys::fmi2Real, nx: usize)
+                    -> $crate::sys::fmi2Status;
+                GetEventIndicators fmi2GetEventIndicators fmi2GetEventIndicatorsTYPE
+                    get_event_indicators
+                    (c: $crate::sys::fmi2Component, indicators: *mut $crate::sys::fmi2Real, ni: usize)
+                    -> $crate::sys::fmi2Status;
+                GetContinuousStates fmi2GetContinuousStates fmi2GetContinuousStatesTYPE
+                    get_continuous_states
+                    (c: $crate::sys::fmi2Component, x: *mut $crate::sys::fmi2Real, nx: usize)
+                    -> $crate::sys::fmi2Status;
+                GetNominalsOfContinuousStates fmi2GetNominalsOfContinuousStates
+                    fmi2GetNominalsOfContinuousStatesTYPE get_nominals_of_continuous_states
+                    (c: $crate::sys::fmi2Component, nominals: *mut $crate::sys::fmi2Real, nx: usize)
+                    -> $crate::sys::fmi2Status;
+            }
         }
     };
 }
 
-/// Declare every FMI 2.0 CS function as an `extern "C"` import, for a host that links an FMU's
+/// Declare every FMI 2.0 function as an `extern "C"` import, for a host that links an FMU's
 /// library statically (the fuzz targets): `fmi2_abi::declare_functions!();`.
 #[macro_export]
 macro_rules! declare_functions {
@@ -164,24 +231,51 @@ macro_rules! declare_functions {
 #[macro_export]
 macro_rules! __declare_functions {
     (global { $($g:ident $gc:ident $gt:ident $gr:ident ($($ga:ident : $gat:ty),*) -> $gret:ty;)* }
-     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:ident : $iat:ty),*) -> $iret:ty;)* }) => {
+     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:ident : $iat:ty),*) -> $iret:ty;)* }
+     model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:ident : $mat:ty),*) -> $mret:ty;)* }) => {
         #[allow(dead_code, clippy::unused_unit)]
         unsafe extern "C" {
             $(fn $gc($($ga: $gat),*) -> $gret;)*
             $(fn $ic($($ia: $iat),*) -> $iret;)*
+            $(fn $mc($($ma: $mat),*) -> $mret;)*
         }
     };
 }
 
-/// The C names of every function, in the list's order.
+/// The C names of every function, in the list's order (Co-Simulation and common functions first,
+/// then the Model Exchange ones).
 pub const NAMES: &[&str] = {
     macro_rules! names {
         (global { $($g:ident $gc:ident $gt:ident $gr:ident ($($ga:tt)*) -> $gret:ty;)* }
-         instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:tt)*) -> $iret:ty;)* }) => {
-            &[$(stringify!($gc),)* $(stringify!($ic),)*]
+         instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:tt)*) -> $iret:ty;)* }
+         model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:tt)*) -> $mret:ty;)* }) => {
+            &[$(stringify!($gc),)* $(stringify!($ic),)* $(stringify!($mc),)*]
         };
     }
     with_functions!(names)
+};
+
+/// The C names of the Model Exchange functions only (the `model_exchange` group).
+pub const MODEL_EXCHANGE_NAMES: &[&str] = {
+    macro_rules! names {
+        (global { $($g:tt)* } instance { $($i:tt)* }
+         model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:tt)*) -> $mret:ty;)* }) => {
+            &[$(stringify!($mc),)*]
+        };
+    }
+    with_functions!(names)
+};
+
+/// The C names of the nine Co-Simulation functions only (the `co_simulation` group).
+pub const CO_SIMULATION_NAMES: &[&str] = {
+    macro_rules! names {
+        (global { $($g:tt)* } instance { $($i:tt)* }
+         co_simulation { $($c:ident $cc:ident $ct:ident $cr:ident ($($ca:tt)*) -> $cret:ty;)* }
+         model_exchange { $($m:tt)* }) => {
+            &[$(stringify!($cc),)*]
+        };
+    }
+    with_function_groups!(names)
 };
 
 /// The FMI 2.0 binary folder and library extension for an operating system and architecture, as
@@ -210,18 +304,24 @@ pub fn host_platform() -> Option<(&'static str, &'static str)> {
 #[allow(unsafe_code)]
 mod load;
 #[cfg(feature = "load")]
-pub use load::{Functions, MissingFunction};
+pub use load::{
+    CoSimulationFunctions, CommonFunctions, Functions, MissingFunction, ModelExchangeFunctions,
+};
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn the_list_has_every_co_simulation_function_once() {
-        // FMI 2.0 sections 2.1 and 4: 3 functions without an instance, 22 common ones that take an
-        // instance and 9 for Co-Simulation (the Model Exchange functions are not part of a CS-only
-        // FMU).
-        assert_eq!(NAMES.len(), 34);
+    fn the_list_has_every_function_once() {
+        // FMI 2.0 sections 2.1, 3 and 4: 3 functions without an instance, 22 common ones that take
+        // an instance, 9 for Co-Simulation and 10 for Model Exchange.
+        assert_eq!(NAMES.len(), 44);
+        assert_eq!(MODEL_EXCHANGE_NAMES.len(), 10);
+        assert_eq!(&NAMES[34..], MODEL_EXCHANGE_NAMES);
+        assert_eq!(&NAMES[25..34], CO_SIMULATION_NAMES);
+        assert_eq!(CO_SIMULATION_NAMES[0], "fmi2SetRealInputDerivatives");
+        assert_eq!(CO_SIMULATION_NAMES[8], "fmi2GetStringStatus");
         let mut sorted = NAMES.to_vec();
         sorted.sort_unstable();
         sorted.dedup();

@@ -1,4 +1,8 @@
-//! Every FMI 2.0 CS function of a loaded binary, resolved from the list.
+//! Every FMI 2.0 function of a loaded binary, resolved from the list: the common and Co-Simulation
+//! ones together ([`Functions`], all required, for a host of Co-Simulation FMUs), or apart
+//! ([`CommonFunctions`] and [`CoSimulationFunctions`], for a host that also loads FMUs without
+//! Co-Simulation), and the Model Exchange ones ([`ModelExchangeFunctions`], resolved only for an
+//! FMU that declares Model Exchange).
 
 use crate::sys;
 
@@ -25,8 +29,10 @@ impl std::error::Error for MissingFunction {}
 
 macro_rules! functions {
     (global { $($g:ident $gc:ident $gt:ident $gr:ident ($($ga:tt)*) -> $gret:ty;)* }
-     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:tt)*) -> $iret:ty;)* }) => {
-        /// Every FMI 2.0 CS function of a loaded binary, as bare function pointers with the header's
+     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:tt)*) -> $iret:ty;)* }
+     co_simulation { $($c:ident $cc:ident $ct:ident $cr:ident ($($ca:tt)*) -> $cret:ty;)* }
+     model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:tt)*) -> $mret:ty;)* }) => {
+        /// Every common and Co-Simulation FMI 2.0 function of a loaded binary, as bare function pointers with the header's
         /// types. All are resolved by [`Functions::load`], so a binary that lacks one is refused with
         /// its name, even if the host never calls it. The pointers are valid while the library is
         /// loaded: keep the `Library` alive at least as long as this value.
@@ -35,6 +41,7 @@ macro_rules! functions {
         pub struct Functions {
             $(#[doc = concat!("`", stringify!($gc), "`")] pub $gc: <sys::$gt as FnOf>::F,)*
             $(#[doc = concat!("`", stringify!($ic), "`")] pub $ic: <sys::$it as FnOf>::F,)*
+            $(#[doc = concat!("`", stringify!($cc), "`")] pub $cc: <sys::$ct as FnOf>::F,)*
         }
 
         impl Functions {
@@ -43,13 +50,69 @@ macro_rules! functions {
                 Ok(Functions {
                     $($gc: resolve::<sys::$gt>(lib, stringify!($gc))?,)*
                     $($ic: resolve::<sys::$it>(lib, stringify!($ic))?,)*
+                    $($cc: resolve::<sys::$ct>(lib, stringify!($cc))?,)*
+                })
+            }
+        }
+
+        /// The functions every FMI 2.0 binary exports, whichever interface it declares: the three
+        /// without an instance and the common ones that take an instance (FMI 2.0 section 2.1); valid
+        /// while the library is loaded, as [`Functions`].
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct CommonFunctions {
+            $(#[doc = concat!("`", stringify!($gc), "`")] pub $gc: <sys::$gt as FnOf>::F,)*
+            $(#[doc = concat!("`", stringify!($ic), "`")] pub $ic: <sys::$it as FnOf>::F,)*
+        }
+
+        impl CommonFunctions {
+            /// Resolve every common function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<CommonFunctions, MissingFunction> {
+                Ok(CommonFunctions {
+                    $($gc: resolve::<sys::$gt>(lib, stringify!($gc))?,)*
+                    $($ic: resolve::<sys::$it>(lib, stringify!($ic))?,)*
+                })
+            }
+        }
+
+        /// The nine Co-Simulation functions of a loaded binary (FMI 2.0 section 4), resolved only
+        /// for an FMU that declares Co-Simulation; valid while the library is loaded, as
+        /// [`Functions`].
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct CoSimulationFunctions {
+            $(#[doc = concat!("`", stringify!($cc), "`")] pub $cc: <sys::$ct as FnOf>::F,)*
+        }
+
+        impl CoSimulationFunctions {
+            /// Resolve every Co-Simulation function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<CoSimulationFunctions, MissingFunction> {
+                Ok(CoSimulationFunctions {
+                    $($cc: resolve::<sys::$ct>(lib, stringify!($cc))?,)*
+                })
+            }
+        }
+
+        /// The ten Model Exchange functions of a loaded binary, as bare function pointers with the
+        /// header's types; valid while the library is loaded, as [`Functions`].
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct ModelExchangeFunctions {
+            $(#[doc = concat!("`", stringify!($mc), "`")] pub $mc: <sys::$mt as FnOf>::F,)*
+        }
+
+        impl ModelExchangeFunctions {
+            /// Resolve every Model Exchange function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<ModelExchangeFunctions, MissingFunction> {
+                Ok(ModelExchangeFunctions {
+                    $($mc: resolve::<sys::$mt>(lib, stringify!($mc))?,)*
                 })
             }
         }
     };
 }
 
-crate::with_functions!(functions);
+crate::with_function_groups!(functions);
 
 fn resolve<T>(lib: &libloading::Library, name: &'static str) -> Result<T::F, MissingFunction>
 where

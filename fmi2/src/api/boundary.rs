@@ -84,10 +84,19 @@ pub(super) fn with_instance<M: Model>(
         // SAFETY: as above; the host calls one instance from one thread at a time (FMI 2.0 2.1.1),
         // so this is the only reference for the duration of the call.
         let inst = unsafe { &mut *ptr };
-        if !allowed(f, inst.cur.state) {
+        if !allowed(f, inst.cur.state, inst.cur.interface) {
+            let why = match crate::state::interface_of(f) {
+                Some(i) if i != inst.cur.interface => {
+                    format!(
+                        " (a {i:?} function, and this is a {:?} instance)",
+                        inst.cur.interface
+                    )
+                }
+                _ => String::new(),
+            };
             return Err(Fail(
                 Status::Error,
-                format!("illegal call in state {:?}", inst.cur.state),
+                format!("illegal call in state {:?}{why}", inst.cur.state),
             ));
         }
         body(inst)

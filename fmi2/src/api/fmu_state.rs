@@ -102,6 +102,12 @@ pub unsafe fn set_fmu_state<M: Model>(
 ) -> sys::fmi2Status {
     with_instance::<M>(c, Func::SetFMUstate, |inst| {
         let snap = own_snapshot(inst, state)?.snap.clone();
+        if snap.interface != inst.cur.interface {
+            return err(format!(
+                "FMUstate was taken from a {:?} instance; this one is {:?}",
+                snap.interface, inst.cur.interface
+            ));
+        }
         inst.cur = snap;
         Ok(Status::Ok)
     })

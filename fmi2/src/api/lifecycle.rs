@@ -7,7 +7,7 @@ use super::boundary::{
 use super::registry::{register, unregister};
 use super::{FREED_MAGIC, Fail, Instance, SnapshotBox, err};
 use crate::logger::{Category, Logger, Status};
-use crate::state::{Func, State};
+use crate::state::{Func, Interface, State};
 use crate::{Model, sys};
 use std::any::TypeId;
 use std::ffi::c_char;
@@ -28,7 +28,8 @@ pub fn get_version<M: Model>() -> *const c_char {
 }
 
 /// fmi2Instantiate. Returns null (after logging the reason, when a logger was given) if the type is
-/// not Co-Simulation, the GUID does not match, the name is empty or the callbacks are missing.
+/// neither Co-Simulation nor (for a model with continuous states) Model Exchange, the GUID does not
+/// match, the name is empty or the callbacks are missing.
 ///
 /// # Safety
 /// Pointer arguments must be null or valid for their C types.
@@ -70,11 +71,22 @@ pub unsafe fn instantiate<M: Model>(
             Ok(n) if n.is_empty() => return fail("instanceName is empty".into()),
             Ok(_) => {}
         }
-        if fmu_type != sys::fmi2Type_fmi2CoSimulation {
-            return fail(format!(
-                "fmuType {fmu_type} requested; this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
-            ));
-        }
+        let has_states = !M::continuous_states().is_empty();
+        let interface = match fmu_type {
+            sys::fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            sys::fmi2Type_fmi2ModelExchange if has_states => Interface::ModelExchange,
+            _ if has_states => {
+                return fail(format!(
+                    "fmuType {fmu_type} requested; this FMU supports Model Exchange \
+                     (fmi2ModelExchange = 0) and Co-Simulation (fmi2CoSimulation = 1)"
+                ));
+            }
+            _ => {
+                return fail(format!(
+                    "fmuType {fmu_type} requested; this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
+                ));
+            }
+        };
         let ours = match cached_guid::<M>() {
             Some(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
             None => {
@@ -118,7 +130,7 @@ pub unsafe fn instantiate<M: Model>(
                 M::info().model_identifier
             ));
         }
-        let inst = Box::new(Instance::<M>::fresh(log, ours, resource_dir));
+        let inst = Box::new(Instance::<M>::fresh(log, ours, resource_dir, interface));
         let p = Box::into_raw(inst);
         register::<M>(p as usize) as sys::fmi2Component
     }));
@@ -272,7 +284,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys:
     })
 }
 
-/// fmi2ExitInitializationMode: validates the parameters and computes the initial state.
+/// fmi2ExitInitializationMode: validates the parameters and computes the initial state. A
+/// Co-Simulation instance is then ready to step, a Model Exchange one in event mode.
 ///
 /// Any handle may be passed: one that is not a live instance is refused.
 ///
@@ -285,7 +298,10 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::
         inst.refresh_initial()?;
         inst.cur.time = inst.cur.start_time;
         inst.cur.last_successful_time = inst.cur.start_time;
-        inst.cur.state = State::StepComplete;
+        inst.cur.state = match inst.cur.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         Ok(Status::Ok)
     })
 }
@@ -313,7 +329,7 @@ pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
     with_instance::<M>(c, Func::Reset, |inst| {
-        inst.cur = Instance::<M>::initial_snapshot();
+        inst.cur = Instance::<M>::initial_snapshot(inst.cur.interface);
         Ok(Status::Ok)
     })
 }

@@ -18,6 +18,7 @@
 mod boundary;
 mod fmu_state;
 mod lifecycle;
+mod model_exchange;
 mod registry;
 mod serial;
 mod step;
@@ -25,11 +26,12 @@ mod values;
 
 pub use fmu_state::*;
 pub use lifecycle::*;
+pub use model_exchange::*;
 pub use step::*;
 pub use values::*;
 
 use crate::logger::{Logger, Status};
-use crate::state::State;
+use crate::state::{Interface, State};
 use crate::vars::{SetPhase, Start, Values, Variables};
 use crate::{Model, sys};
 use serde::{Deserialize, Serialize};
@@ -44,8 +46,9 @@ pub(super) const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 /// Header of a serialized FMU state.
 pub(super) const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
 /// Version of the serialized layout; bump when `Snapshot` changes. Version 2 added the SHA-256 of
-/// the payload to the header (issue 18); version 3 the flag of pending deferred outputs (issue 13).
-pub const SERIAL_VERSION: u32 = 3;
+/// the payload to the header; version 3 the flag of pending deferred outputs; version 4 the
+/// interface of the instance and the Model Exchange evaluation flag.
+pub const SERIAL_VERSION: u32 = 4;
 
 /// Largest number of value references accepted in one get/set call. The C API cannot tell us how long
 /// the host's arrays are; a count beyond this is taken as a corrupted argument, not read.
@@ -56,10 +59,11 @@ pub const MAX_VALUE_REFERENCES: usize = 1 << 20;
 pub const TIME_TOLERANCE: f64 = 1e-9;
 
 /// Every phase in which variables may be set.
-const PHASES: [SetPhase; 3] = [
+const PHASES: [SetPhase; 4] = [
     SetPhase::Instantiated,
     SetPhase::Initialization,
     SetPhase::Stepping,
+    SetPhase::ContinuousTime,
 ];
 
 /// The bit of `p` in [`Instance`]'s table of settable phases.
@@ -68,6 +72,7 @@ fn phase_bit(p: SetPhase) -> u8 {
         SetPhase::Instantiated => 1,
         SetPhase::Initialization => 2,
         SetPhase::Stepping => 4,
+        SetPhase::ContinuousTime => 8,
     }
 }
 
@@ -144,6 +149,8 @@ pub(super) fn err<T>(msg: impl Into<String>) -> Result<T, Fail> {
 #[derive(Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub(super) struct Snapshot<M: Model> {
+    /// Co-Simulation or Model Exchange, as instantiated (kept by fmi2Reset).
+    interface: Interface,
     state: State,
     time: f64,
     start_time: f64,
@@ -154,6 +161,9 @@ pub(super) struct Snapshot<M: Model> {
     dirty: bool,
     /// The deferred outputs are those of an earlier time: complete them before a getter reads one.
     outputs_pending: bool,
+    /// Model Exchange: the time, a state or an input changed since the derivatives and outputs
+    /// were last evaluated ([`Model::evaluate`]).
+    me_dirty: bool,
     values: Values<M::Var>,
     model: M,
 }
@@ -204,7 +214,12 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
-    fn fresh(log: Logger, guid: String, resource_dir: Option<PathBuf>) -> Self {
+    fn fresh(
+        log: Logger,
+        guid: String,
+        resource_dir: Option<PathBuf>,
+        interface: Interface,
+    ) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
             defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
@@ -230,14 +245,15 @@ impl<M: Model> Instance<M> {
             log,
             guid,
             resource_dir,
-            cur: Self::initial_snapshot(),
+            cur: Self::initial_snapshot(interface),
             live_snapshots: HashSet::new(),
             pending_status: CString::default(),
         }
     }
 
-    fn initial_snapshot() -> Snapshot<M> {
+    fn initial_snapshot(interface: Interface) -> Snapshot<M> {
         Snapshot {
+            interface,
             state: State::Instantiated,
             time: 0.0,
             start_time: 0.0,
@@ -247,6 +263,7 @@ impl<M: Model> Instance<M> {
             terminated_by_model: false,
             dirty: true,
             outputs_pending: false,
+            me_dirty: true,
             values: Values::from_start(),
             model: M::new(),
         }
@@ -261,7 +278,8 @@ impl<M: Model> Instance<M> {
         match self.cur.state {
             State::Instantiated => Some(SetPhase::Instantiated),
             State::InitializationMode => Some(SetPhase::Initialization),
-            State::StepComplete => Some(SetPhase::Stepping),
+            State::StepComplete | State::EventMode => Some(SetPhase::Stepping),
+            State::ContinuousTimeMode => Some(SetPhase::ContinuousTime),
             _ => None,
         }
     }
@@ -275,10 +293,36 @@ impl<M: Model> Instance<M> {
                 .model
                 .initialize(&mut self.cur.values, start, &self.log)
                 .or_else(|e| err(format!("initialization failed: {e}")))?;
-            // No state whose outputs are not finite is accepted (issue 18): the host gets the reason
-            // now, not a NaN with fmi2OK or a failure at the first step.
+            if self.cur.interface == Interface::ModelExchange {
+                self.cur
+                    .model
+                    .evaluate(&mut self.cur.values, start)
+                    .or_else(|e| err(format!("the initial derivatives: {e}")))?;
+                self.cur.me_dirty = false;
+            }
+            // No state whose outputs are not finite is accepted: the host gets the reason now,
+            // not a NaN with fmi2OK or a failure at the first step.
             self.check_finite(|| "initialization".into())?;
             self.cur.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Model Exchange: evaluate the derivatives and outputs when the time, a state or an input
+    /// changed since the last evaluation (initialization mode has its own, [`Self::refresh_initial`]).
+    #[inline]
+    fn refresh_model_exchange(&mut self) -> Result<(), Fail> {
+        if self.cur.interface == Interface::ModelExchange
+            && self.cur.me_dirty
+            && self.cur.state != State::InitializationMode
+        {
+            let t = self.cur.time;
+            self.cur
+                .model
+                .evaluate(&mut self.cur.values, t)
+                .or_else(|e| err(format!("the model cannot be evaluated at t = {t}: {e}")))?;
+            self.check_finite(|| format!("the evaluation at t = {t}"))?;
+            self.cur.me_dirty = false;
         }
         Ok(())
     }
@@ -289,7 +333,7 @@ impl<M: Model> Instance<M> {
         // Entries of non-Real variables stay 0.0 in `reals`, so one pass over it checks every Real.
         // x·0 is ±0 for a finite x and NaN for an infinite or NaN one, and a NaN survives every
         // sum: eight running sums of x·0, which the compiler keeps in vector registers (SSE2 has
-        // no 64-bit integer compare, so a test of the exponent bits took 2.4 times as long),
+        // no 64-bit integer compare, so a test of the exponent bits is slower),
         // are all zero exactly when every Real is finite. The position is only searched then.
         if all_finite(&self.cur.values.reals) {
             return Ok(());
@@ -402,7 +446,8 @@ impl<M: Model> Instance<M> {
     #[inline]
     fn after_set(&mut self) {
         self.cur.dirty = true;
-        if self.deferred_feedthrough {
+        self.cur.me_dirty = true;
+        if self.deferred_feedthrough && self.cur.interface == Interface::CoSimulation {
             self.cur.outputs_pending = true;
         }
     }
@@ -417,10 +462,16 @@ mod tests {
     fn an_instance_keeps_the_resource_folder_it_was_given() {
         let log = || Logger::new(None, std::ptr::null_mut(), "resources", false);
         let dir = std::path::PathBuf::from("/some/fmu/resources");
-        let inst = Instance::<Unitless>::fresh(log(), String::new(), Some(dir.clone()));
+        let inst = Instance::<Unitless>::fresh(
+            log(),
+            String::new(),
+            Some(dir.clone()),
+            Interface::CoSimulation,
+        );
         assert_eq!(inst.resource_dir(), Some(dir.as_path()));
         assert_eq!(
-            Instance::<Unitless>::fresh(log(), String::new(), None).resource_dir(),
+            Instance::<Unitless>::fresh(log(), String::new(), None, Interface::CoSimulation)
+                .resource_dir(),
             None
         );
     }
@@ -432,7 +483,7 @@ mod tests {
     fn set_reals_one_pass_check_agrees_with_the_checks_one_by_one() {
         use crate::description::tests::{PVar, Probe};
         let log = Logger::new(None, std::ptr::null_mut(), "set", false);
-        let mut inst = Instance::<Probe>::fresh(log, String::new(), None);
+        let mut inst = Instance::<Probe>::fresh(log, String::new(), None, Interface::CoSimulation);
         let n = inst.defs.len() as u32;
         let values = [
             f64::NEG_INFINITY,
@@ -505,7 +556,8 @@ mod tests {
     #[test]
     fn check_finite_finds_any_number_of_non_finite_reals() {
         let log = Logger::new(None, std::ptr::null_mut(), "finite", false);
-        let mut inst = Instance::<Unitless>::fresh(log, String::new(), None);
+        let mut inst =
+            Instance::<Unitless>::fresh(log, String::new(), None, Interface::CoSimulation);
         let (x, y) = (UVar::X.vr() as usize, UVar::Y.vr() as usize);
         let check = |inst: &Instance<Unitless>| {
             inst.check_finite(|| "the test".into())

@@ -7,7 +7,7 @@ use std::cell::Cell;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// The live instances of this library (issue 18): the handle given to the host, the instance's
+/// The live instances of this library: the handle given to the host, the instance's
 /// address and its model type. The handle is a token that is never reused (not the address, which
 /// the allocator may hand to the next instance), so a freed, foreign or made-up `fmi2Component`
 /// is looked up, not dereferenced, and gets fmi2Error instead of a crash or another instance. The

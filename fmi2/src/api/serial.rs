@@ -3,7 +3,7 @@
 use super::{Fail, SERIAL_TAG, SERIAL_VERSION, Snapshot, err};
 use crate::Model;
 use crate::logger::Status;
-use crate::state::State;
+use crate::state::{Interface, State};
 use crate::vars::{Start, Variables};
 
 pub(super) fn payload_digest(payload: &[u8]) -> [u8; 32] {
@@ -113,6 +113,21 @@ pub(super) fn decode<M: Model>(guid: &str, bytes: &[u8]) -> Result<Snapshot<M>, 
             snap.start_time, snap.last_successful_time, snap.time, snap.stop_time
         ));
     }
+    let own_states = match snap.interface {
+        Interface::CoSimulation => {
+            !matches!(snap.state, State::EventMode | State::ContinuousTimeMode)
+        }
+        Interface::ModelExchange => !matches!(
+            snap.state,
+            State::StepComplete | State::StepFailed | State::StepInProgress | State::StepCanceled
+        ),
+    };
+    if !own_states {
+        return err(format!(
+            "serialized state is in state {:?}, which a {:?} instance has not",
+            snap.state, snap.interface
+        ));
+    }
     if matches!(
         snap.state,
         State::Fatal | State::StepInProgress | State::StepCanceled
@@ -155,7 +170,7 @@ mod tests {
 
     /// A state the probe could be in after a few steps.
     fn stepping() -> Snapshot<Probe> {
-        let mut s = Instance::<Probe>::initial_snapshot();
+        let mut s = Instance::<Probe>::initial_snapshot(Interface::CoSimulation);
         s.state = State::StepComplete;
         (s.start_time, s.last_successful_time, s.time, s.stop_time) = (1.0, 2.0, 2.0, Some(5.0));
         s
@@ -186,7 +201,7 @@ mod tests {
             bytes
         );
         // Before initialization ends the clock is not checked, only the stop.
-        let mut early = Instance::<Probe>::initial_snapshot();
+        let mut early = Instance::<Probe>::initial_snapshot(Interface::CoSimulation);
         (
             early.start_time,
             early.last_successful_time,

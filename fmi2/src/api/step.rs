@@ -1,31 +1,11 @@
-//! fmi2DoStep, fmi2CancelStep, the status queries and the unsupported derivative functions.
+//! fmi2DoStep, fmi2CancelStep, the status queries and the unsupported input and output derivative
+//! functions.
 
 use super::boundary::{host_write, with_instance};
 use super::{Fail, err, time_tolerance};
 use crate::logger::{Category, Status};
 use crate::state::{Func, State};
 use crate::{Model, StepError, sys};
-
-/// fmi2GetDirectionalDerivative: not supported (providesDirectionalDerivative = false).
-///
-/// Any handle may be passed: one that is not a live instance is refused. The arrays are not read.
-///
-/// # Safety
-/// The host calls an instance from one thread at a time and frees it during no other call on it
-/// (FMI 2.0 section 2.1.1; see [`crate::api`]).
-pub unsafe fn get_directional_derivative<M: Model>(
-    c: sys::fmi2Component,
-    _unknowns: *const sys::fmi2ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const sys::fmi2ValueReference,
-    _n_knowns: usize,
-    _d_known: *const sys::fmi2Real,
-    _d_unknown: *mut sys::fmi2Real,
-) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetDirectionalDerivative, |_| {
-        err("not supported: the FMU declares providesDirectionalDerivative=\"false\"")
-    })
-}
 
 /// fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false).
 ///
@@ -341,7 +321,12 @@ mod tests {
         });
         let callback: sys::fmi2CallbackLogger = Some(sys::logger::callback_logger_handler);
         let log = Logger::new(callback, std::ptr::null_mut(), name, false);
-        let inst = Box::new(Instance::<Probe>::fresh(log, String::new(), None));
+        let inst = Box::new(Instance::<Probe>::fresh(
+            log,
+            String::new(),
+            None,
+            crate::state::Interface::CoSimulation,
+        ));
         let c = register::<Probe>(Box::into_raw(inst) as usize) as sys::fmi2Component;
         // SAFETY: a live instance, called from one thread.
         unsafe {

@@ -8,7 +8,7 @@ use crate::state::Func;
 use crate::vars::to_cstring;
 use crate::{Model, sys};
 
-/// No getter returns fmi2OK with a non-finite Real (issue 18), from any state (fmi2GetReal is also
+/// No getter returns fmi2OK with a non-finite Real, from any state (fmi2GetReal is also
 /// allowed after an error, for diagnosis): `out` holds the values of `vrs` just read.
 pub(super) fn reals_finite<M: Model>(
     inst: &Instance<M>,
@@ -56,6 +56,7 @@ macro_rules! getter {
                 let out = unsafe { slice_mut(value, nvr) }?;
                 let deferred = inst.check_vrs(vrs, $kind)?;
                 inst.refresh_initial()?;
+                inst.refresh_model_exchange()?;
                 if deferred {
                     inst.complete_deferred();
                 }

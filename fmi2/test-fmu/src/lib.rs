@@ -1,7 +1,8 @@
 //! `Oscillator`: the export layer's test FMU. Not a part of the HAUV system.
 //!
 //! A forced mass–spring–damper, m·ẍ = F − k·x − c·ẋ, integrated with classic RK4 in `substeps` equal
-//! sub-steps per communication step. It has a variable of every type and causality the layer handles,
+//! sub-steps per communication step (Co-Simulation), or by the host's solver (Model Exchange: the
+//! states x and v, the derivatives `der(x)` and `der(v)`, exact directional derivatives). It has a variable of every type and causality the layer handles,
 //! and a tunable `fault` switch that makes the next step panic (1), discard half-way (2), produce a NaN
 //! (3) or return an error (4), so that tests can drive every failure path through the C ABI.
 
@@ -25,8 +26,13 @@ fmi2::variable_table! {
         DampingOn = VarDef::boolean("damping_on", true).tunable().doc("apply the damper"),
         Label = VarDef::string("label", "oscillator").tunable().doc("free text, echoed in log messages"),
         Fault = VarDef::integer("fault", 0).tunable().min(0.0).max(4.0).doc("fault injection for tests: 0 none, 1 panic, 2 discard, 3 NaN, 4 error"),
+        DerX = VarDef::real("der(x)", 0.0).unit("m/s").doc("Model Exchange: derivative of the position"),
+        DerV = VarDef::real("der(v)", 0.0).unit("m/s2").doc("Model Exchange: derivative of the velocity"),
     }
 }
+
+/// The continuous states and their derivatives (Model Exchange).
+const STATES: &[(Var, Var)] = &[(Var::X, Var::DerX), (Var::V, Var::DerV)];
 
 /// The model state: position and velocity.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -85,6 +91,82 @@ impl Model for Oscillator {
 
     fn complete_outputs(&mut self, vals: &mut Values<Var>, _time: f64) {
         self.publish_energy(vals);
+    }
+
+    fn continuous_states() -> &'static [(Var, Var)] {
+        STATES
+    }
+
+    fn evaluate(&mut self, vals: &mut Values<Var>, t: f64) -> Result<(), String> {
+        let (x, v) = (vals.real(Var::X), vals.real(Var::V));
+        let a = match vals.integer(Var::Fault) {
+            1 => panic!("fault injection: panic requested in the evaluation at t = {t}"),
+            3 => f64::NAN,
+            4 => return Err(format!("fault injection: error at t = {t}")),
+            _ => Self::accel(vals, x, v),
+        };
+        vals.set_real(Var::DerX, v);
+        vals.set_real(Var::DerV, a);
+        let e = 0.5 * vals.real(Var::Mass) * v * v + 0.5 * vals.real(Var::Stiffness) * x * x;
+        vals.set_real(Var::Energy, e);
+        Ok(())
+    }
+
+    fn provides_directional_derivative() -> bool {
+        true
+    }
+
+    /// The Jacobian of a linear model, written out: ∂ẋ/∂v = 1; ∂v̇/∂x = −k/m, ∂v̇/∂v = −c/m,
+    /// ∂v̇/∂F = 1/m; ∂E/∂x = k x, ∂E/∂v = m v; a state output's derivative by its own state is 1.
+    /// In Co-Simulation no output depends directly on the input.
+    fn directional_derivative(
+        &mut self,
+        vals: &Values<Var>,
+        _time: f64,
+        interface: fmi2::state::Interface,
+        unknowns: &[Var],
+        knowns: &[Var],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let (m, k) = (vals.real(Var::Mass), vals.real(Var::Stiffness));
+        let c = if vals.boolean(Var::DampingOn) {
+            vals.real(Var::Damping)
+        } else {
+            0.0
+        };
+        let (x, v) = (vals.real(Var::X), vals.real(Var::V));
+        let me = interface == fmi2::state::Interface::ModelExchange;
+        let partial = |u: Var, w: Var| -> f64 {
+            match (u, w) {
+                _ if !me => 0.0,
+                (Var::DerX, Var::V) | (Var::X, Var::X) | (Var::V, Var::V) => 1.0,
+                (Var::DerV, Var::X) => -k / m,
+                (Var::DerV, Var::V) => -c / m,
+                (Var::DerV, Var::Force) => 1.0 / m,
+                (Var::Energy, Var::X) => k * x,
+                (Var::Energy, Var::V) => m * v,
+                _ => 0.0,
+            }
+        };
+        for (o, &u) in out.iter_mut().zip(unknowns) {
+            *o = knowns
+                .iter()
+                .zip(seed)
+                .map(|(&w, s)| partial(u, w) * s)
+                .sum();
+        }
+        Ok(())
+    }
+
+    fn dependencies() -> Vec<(Var, Vec<Var>)> {
+        vec![
+            (Var::DerX, vec![Var::V]),
+            (Var::DerV, vec![Var::X, Var::V, Var::Force]),
+            (Var::X, vec![Var::X]),
+            (Var::V, vec![Var::V]),
+            (Var::Energy, vec![Var::X, Var::V]),
+        ]
     }
 
     fn check_state(&self) -> Result<(), String> {

@@ -1,4 +1,4 @@
-//! Issue 18: what an adversarial host finds, as regression tests through the C ABI of the
+//! What an adversarial host finds, as regression tests through the C ABI of the
 //! Oscillator's shared library. Non-finite values are never returned with fmi2OK, corrupted
 //! serialized states are refused, freed and foreign handles get fmi2Error instead of a crash, and
 //! the smaller points (time tolerance, buffer size, instance name, '#' in log text).
@@ -28,7 +28,7 @@ fn foreign_and_freed_handles_are_refused_not_dereferenced() {
     let bogus = 0x1000 as sys::fmi2Component;
     let mut x = 0.0;
     // SAFETY: the handles are not instances; the registry of live instances makes every call on them
-    // a defined fmi2Error (before the fix these crashed with SIGSEGV).
+    // a defined fmi2Error, never a dereference of the bogus pointer.
     unsafe {
         assert_eq!((f.fmi2DoStep)(bogus, 0.0, 0.1, 1), ERROR);
         assert_eq!((f.fmi2GetReal)(bogus, &X, 1, &mut x), ERROR);

@@ -59,9 +59,9 @@ fn instantiate_refuses_bad_arguments() {
         ),
         (
             c"bad_type",
-            sys::fmi2Type_fmi2ModelExchange,
+            7,
             good.as_ptr(),
-            "only Co-Simulation",
+            "fmuType 7 requested; this FMU supports Model Exchange",
         ),
         (
             c"null_guid",
@@ -272,9 +272,18 @@ fn bad_arguments_are_refused_and_change_nothing() {
         (
             "directional",
             Box::new(|i: &Inst| unsafe {
-                (i.fmu.fmi2GetDirectionalDerivative)(i.c, null(), 0, null(), 0, null(), null_mut())
+                let (mut out, seed) = ([0.0], [1.0]);
+                (i.fmu.fmi2GetDirectionalDerivative)(
+                    i.c,
+                    [FORCE].as_ptr(),
+                    1,
+                    [FORCE].as_ptr(),
+                    1,
+                    seed.as_ptr(),
+                    out.as_mut_ptr(),
+                )
             }),
-            "providesDirectionalDerivative",
+            "is not an output, as an unknown must be",
         ),
         (
             "input_derivatives",

@@ -68,6 +68,8 @@ pub const GUID_PLACEHOLDER: &str = "";
 pub struct Fmu {
     pub lib: Library,
     functions: fmi2_abi::Functions,
+    /// The Model Exchange functions.
+    pub me: fmi2_abi::ModelExchangeFunctions,
 }
 
 impl Fmu {
@@ -76,7 +78,8 @@ impl Fmu {
         // SAFETY: loading our own test library, whose initialisers are Rust's.
         let lib = unsafe { Library::new(path) }.expect("load FMU library");
         let functions = fmi2_abi::Functions::load(&lib).expect("every FMI function exported");
-        Fmu { lib, functions }
+        let me = fmi2_abi::ModelExchangeFunctions::load(&lib).expect("every ME function exported");
+        Fmu { lib, functions, me }
     }
 }
 
@@ -118,6 +121,13 @@ pub struct Inst<'a> {
 
 impl<'a> Inst<'a> {
     pub fn new(fmu: &'a Fmu, name: &str) -> Inst<'a> {
+        Self::of_type(fmu, name, sys::fmi2Type_fmi2CoSimulation)
+    }
+    /// A Model Exchange instance.
+    pub fn model_exchange(fmu: &'a Fmu, name: &str) -> Inst<'a> {
+        Self::of_type(fmu, name, sys::fmi2Type_fmi2ModelExchange)
+    }
+    fn of_type(fmu: &'a Fmu, name: &str, fmu_type: sys::fmi2Type) -> Inst<'a> {
         let cb = Box::new(callbacks());
         let n = CString::new(name).unwrap();
         let g = CString::new(guid()).unwrap();
@@ -125,7 +135,7 @@ impl<'a> Inst<'a> {
         let c = unsafe {
             (fmu.fmi2Instantiate)(
                 n.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
+                fmu_type,
                 g.as_ptr(),
                 c"file:///data/some%20dir/resources".as_ptr(),
                 &*cb,
@@ -230,11 +240,63 @@ pub enum Reach {
     Terminated,
     Error,
     Fatal,
+    MeInstantiated,
+    MeInit,
+    EventMode,
+    ContinuousTime,
+    MeTerminated,
+    MeError,
+    MeFatal,
 }
 
 pub fn reach<'a>(f: &'a Fmu, r: Reach, name: &str) -> Inst<'a> {
-    let i = Inst::new(f, name);
+    use Reach as R;
+    let me = matches!(
+        r,
+        R::MeInstantiated
+            | R::MeInit
+            | R::EventMode
+            | R::ContinuousTime
+            | R::MeTerminated
+            | R::MeError
+            | R::MeFatal
+    );
+    let i = if me {
+        Inst::model_exchange(f, name)
+    } else {
+        Inst::new(f, name)
+    };
+    // SAFETY (all calls below): a live instance.
+    let to_ct = |i: &Inst| {
+        i.init();
+        assert_eq!(unsafe { (f.me.fmi2EnterContinuousTimeMode)(i.c) }, OK);
+    };
     match r {
+        R::MeInstantiated => {}
+        R::MeInit => {
+            assert_eq!(i.setup(0.0, None), OK);
+            assert_eq!(i.enter(), OK);
+        }
+        R::EventMode => i.init(),
+        R::ContinuousTime => to_ct(&i),
+        R::MeTerminated => {
+            to_ct(&i);
+            assert_eq!(unsafe { (f.fmi2Terminate)(i.c) }, OK);
+        }
+        R::MeError => {
+            to_ct(&i);
+            assert_eq!(unsafe { (f.me.fmi2SetTime)(i.c, f64::NAN) }, ERROR);
+        }
+        R::MeFatal => {
+            to_ct(&i);
+            assert_eq!(unsafe { (f.me.fmi2EnterEventMode)(i.c) }, OK);
+            assert_eq!(i.set_ints(&[FAULT], &[1]), OK);
+            let mut dx = [0.0; 2];
+            assert_eq!(
+                unsafe { (f.me.fmi2GetDerivatives)(i.c, dx.as_mut_ptr(), 2) },
+                FATAL
+            );
+        }
         Reach::Instantiated => {}
         Reach::Init => {
             assert_eq!(i.setup(0.0, None), OK);
@@ -272,7 +334,12 @@ pub fn state_of(r: Reach) -> fmi2::state::State {
         Reach::StepComplete => S::StepComplete,
         Reach::StepFailed => S::StepFailed,
         Reach::Terminated => S::Terminated,
-        Reach::Error => S::Error,
-        Reach::Fatal => S::Fatal,
+        Reach::Error | Reach::MeError => S::Error,
+        Reach::Fatal | Reach::MeFatal => S::Fatal,
+        Reach::MeInstantiated => S::Instantiated,
+        Reach::MeInit => S::InitializationMode,
+        Reach::EventMode => S::EventMode,
+        Reach::ContinuousTime => S::ContinuousTimeMode,
+        Reach::MeTerminated => S::Terminated,
     }
 }
