@@ -1,4 +1,4 @@
-"""The master as a Python package (hauv_cosim, issue 17) against the cosim CLI, and Parquet output."""
+"""The master as a Python package (hauv_cosim) against the cosim CLI, and Parquet output."""
 import inspect
 import pathlib
 import re
@@ -37,6 +37,27 @@ def test_the_python_api_gives_the_cli_numbers_bit_for_bit(tmp_path, case, algori
         assert same_bits(run[c], cli[c]), c
     assert run.rows == len(cli["time"]) == 3001 and run.end_time == 6.0
     assert run.counts["plant"][0] == 3000, "3000 doStep calls of the plant"
+
+
+def test_a_model_exchange_instance_runs_from_its_system_file_as_in_the_cli(tmp_path):
+    """A system file that asks for the ME plant runs through the package unchanged in use: the
+    CLI's numbers bit for bit, and the solver's work in ``run.solvers``."""
+    text = (SYSTEMS / "case1.toml").read_text().replace(
+        'fmu = "../../out/HauvPlant.fmu"', 'fmu = "../../out/HauvPlant.fmu"\ninterface = "me"')
+    assert 'interface = "me"' in text
+    system = tmp_path / "case1_me.toml"
+    system.write_text(text.replace('"../../out/', f'"{ROOT / "out"}/'))
+    out = tmp_path / "cli.csv"
+    cosim("run", system, "--stop", 2, "--output", out)
+    cli = read_csv(out)
+    run = System(system).run(stop=2)
+    for c in run.columns:
+        assert same_bits(run[c], cli[c]), c
+    assert run.counts["plant"][0] == 0, "no doStep of an ME instance"
+    st = run.solvers["plant"]
+    assert set(run.solvers) == {"plant"}
+    assert st["steps"] > 0 and st["rhs"] >= st["steps"] and st["jacobians"] > 0, st
+    assert st["starts"] == 1000 and st["time_events"] == 20, st
 
 
 def test_overrides_of_the_constructor_and_of_a_run_are_the_clis(tmp_path):

@@ -1,4 +1,4 @@
-//! `hauv_cosim._native`: the `cosim` master as a CPython extension module (issue 17).
+//! `hauv_cosim._native`: the `cosim` master as a CPython extension module.
 //!
 //! A `System` (`PySystem`) is a system file read with the CLI's overrides (through
 //! `cosim::load`, the function the CLI uses); its FMUs are opened once, on first use, and shared
@@ -124,36 +124,51 @@ fn to_py(py: Python<'_>, e: &Error, run: Option<PyRun>) -> PyErr {
     }
 }
 
-/// Every recorded row, `time` first, as native-endian doubles (what NumPy reads without a copy).
+/// Every recorded row, `time` first, as doubles in one block, row by row: the memory NumPy's
+/// arrays of a [`PyRun`] point into.
 #[derive(Default)]
 struct Rows {
     columns: Vec<String>,
-    data: Vec<u8>,
+    data: Vec<f64>,
     rows: u64,
+    /// The rows the run is expected to record (its communication points), to reserve the block
+    /// once: growing it by doubling would, for a moment, hold the old block and the new one.
+    expected_rows: usize,
 }
+
+/// The most doubles reserved ahead of a run (1 GiB); a longer recording grows as it goes.
+const MAX_RESERVED: usize = 1 << 27;
 
 impl Observer for Rows {
     fn start(&mut self, columns: &[String]) -> Result<(), Error> {
         self.columns = columns.to_vec();
+        let want = self
+            .expected_rows
+            .saturating_mul(columns.len() + 1)
+            .min(MAX_RESERVED);
+        // A reservation that fails is no error: the block then grows as the rows come.
+        let _ = self.data.try_reserve_exact(want);
         Ok(())
     }
     fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
-        self.data.extend_from_slice(&time.to_ne_bytes());
-        for x in values {
-            self.data.extend_from_slice(&x.to_ne_bytes());
-        }
+        self.data.push(time);
+        self.data.extend_from_slice(values);
         self.rows += 1;
         Ok(())
     }
 }
 
-/// What a run recorded: the rows as bytes (the Python package's `Run` makes arrays of them).
+/// What a run recorded. Its rows are one block of doubles that NumPy reads in place through
+/// `__array_interface__` (the Python package's `Run` makes its arrays so): the arrays keep this
+/// object alive, and nothing is copied.
 #[pyclass(module = "hauv_cosim._native", name = "RawRun", frozen)]
 struct PyRun {
     /// The recorded columns, `inst.var`, without time.
     #[pyo3(get)]
     columns: Vec<String>,
-    data: Vec<u8>,
+    /// `rows` × (1 + len(columns)) doubles, row by row, time first. Never changed once the
+    /// object exists (it is frozen), so the address handed to NumPy stays valid.
+    data: Vec<f64>,
     /// Rows recorded (row 0 is after initialization).
     #[pyo3(get)]
     rows: u64,
@@ -170,15 +185,48 @@ struct PyRun {
     /// (instance, time, message); the run then ended normally at that time.
     #[pyo3(get)]
     ended: Option<(String, f64, String)>,
+    /// What the integration of each Model Exchange instance cost, by name: steps, rejected,
+    /// rhs, jacobians, rhs_for_jacobian, directional_derivatives, state_events, time_events,
+    /// step_events, starts.
+    #[pyo3(get)]
+    solvers: HashMap<String, HashMap<String, u64>>,
 }
 
 #[pymethods]
 impl PyRun {
-    /// The rows as bytes: `rows` × (1 + len(columns)) native-endian doubles, row by row, time
-    /// first.
+    /// A copy of the rows as bytes: `rows` × (1 + len(columns)) native-endian doubles, row by
+    /// row, time first. `numpy.asarray(raw)` reads them without a copy.
     #[getter]
     fn data<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
-        PyBytes::new(py, &self.data)
+        let bytes: Vec<u8> = self.data.iter().flat_map(|x| x.to_ne_bytes()).collect();
+        PyBytes::new(py, &bytes)
+    }
+
+    /// NumPy's array interface (version 3) of the rows: a read-only `rows` × (1 + len(columns))
+    /// C-ordered array of float64 at the block's address. NumPy keeps this object as the array's
+    /// base, so the block lives as long as any array made from it.
+    #[getter(__array_interface__)]
+    fn array_interface<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let width = self.columns.len() + 1;
+        let rows = usize::try_from(self.rows)?;
+        if rows.checked_mul(width) != Some(self.data.len()) {
+            return Err(PyException::new_err(format!(
+                "the recording holds {} numbers, not {rows} rows of {width}",
+                self.data.len()
+            )));
+        }
+        let d = PyDict::new(py);
+        d.set_item("version", 3)?;
+        d.set_item("shape", (rows, width))?;
+        let typestr = if cfg!(target_endian = "little") {
+            "<f8"
+        } else {
+            ">f8"
+        };
+        d.set_item("typestr", typestr)?;
+        // (address, read-only): NumPy's arrays must not write into a frozen object.
+        d.set_item("data", (self.data.as_ptr() as usize, true))?;
+        Ok(d)
     }
 }
 
@@ -262,7 +310,10 @@ fn run_system(
     timeout: Option<f64>,
 ) -> Result<(PyRun, Option<Error>), Error> {
     let mut p = plan(sys, fmus)?;
-    let mut rows = Rows::default();
+    let mut rows = Rows {
+        expected_rows: expected_rows(sys),
+        ..Rows::default()
+    };
     // The limit first: a bad one must not truncate an existing output file.
     let deadline = cosim::execution::deadline_after(timeout)?;
     let mut file = output.map(cosim::observer::file_recorder).transpose()?;
@@ -287,8 +338,40 @@ fn run_system(
             .map(|(n, c)| (n.clone(), (c.do_step, c.get, c.set)))
             .collect(),
         ended: o.ended.map(|e| (e.instance, e.time, e.message)),
+        solvers: o
+            .solvers
+            .iter()
+            .map(|(n, st)| {
+                let fields = [
+                    ("steps", st.steps),
+                    ("rejected", st.rejected),
+                    ("rhs", st.rhs),
+                    ("jacobians", st.jacobians),
+                    ("rhs_for_jacobian", st.rhs_for_jacobian),
+                    ("directional_derivatives", st.directional_derivatives),
+                    ("state_events", st.state_events),
+                    ("time_events", st.time_events),
+                    ("step_events", st.step_events),
+                    ("starts", st.starts),
+                ];
+                let map = fields.iter().map(|(k, v)| ((*k).to_owned(), *v)).collect();
+                (n.clone(), map)
+            })
+            .collect(),
     };
     Ok((run, o.error))
+}
+
+/// The rows a run of `sys` records when it reaches its stop time: one after initialization and
+/// one per communication step (0 when the times make no sense; the run then reports why).
+fn expected_rows(sys: &System) -> usize {
+    let steps = ((sys.stop - sys.start) / sys.step).ceil();
+    if steps.is_finite() && steps >= 0.0 {
+        // `as` saturates: an absurd length is capped by `MAX_RESERVED` anyway.
+        (steps as usize).saturating_add(1)
+    } else {
+        0
+    }
 }
 
 /// Write `path` through `f`, whole or not at all: into a temporary name beside it, renamed when

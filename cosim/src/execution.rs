@@ -9,11 +9,13 @@
 use crate::Error;
 use crate::coupling::{Coupling, Ended, Stepped, Transfer};
 use crate::fmu::{Counts, Fmu, Instance, LogSink};
+use crate::me::{SolverOptions, SolverStats};
 use crate::observer::{CsvWriter, LastValues, Observer};
 use crate::plan::Assignment;
 use crate::slave::Slave;
 use crate::system::Value;
 use crate::time::Grid;
+use crate::unit::Unit;
 use model_description::BaseType;
 use std::io::Write;
 use std::sync::Arc;
@@ -119,6 +121,8 @@ impl Recorder {
 pub struct Plan {
     pub(crate) names: Vec<String>,
     pub(crate) fmus: Vec<Arc<Fmu>>,
+    /// Per instance: `None` for Co-Simulation, the integration of a Model Exchange one.
+    pub(crate) integration: Vec<Option<SolverOptions>>,
     pub(crate) parameters: Vec<Vec<Assignment>>,
     pub(crate) transfers: Vec<Transfer>,
     pub(crate) inputs: Vec<crate::input::TableFeed>,
@@ -172,11 +176,13 @@ pub struct Outcome {
     pub wall: Duration,
     /// The part of `wall` from the first communication step on: the steps, their rows, and the
     /// end of the run (terminating the instances, finishing the recording). Without the
-    /// instantiation and initialization of the instances (1–1.5 ms per HAUV FMU, most of it
-    /// each FMU checking the GUID it is given against its own).
+    /// instantiation and initialization of the instances (most of it each FMU checking the GUID
+    /// it is given against its own; docs/performance.md).
     pub stepping: Duration,
     /// Call counts per instance.
     pub counts: Vec<(String, Counts)>,
+    /// What the integration of each Model Exchange instance cost (none for Co-Simulation ones).
+    pub solvers: Vec<(String, SolverStats)>,
     /// Final values of the recorded variables.
     pub last_row: Vec<f64>,
     /// Set when an instance ended the simulation itself (fmi2Discard with fmi2Terminated): the
@@ -337,12 +343,32 @@ impl Plan {
         self.grid.steps
     }
 
-    fn instantiate(&self, sink: Option<LogSink>) -> Result<Vec<Instance>, Error> {
+    fn instantiate(&self, sink: Option<LogSink>) -> Result<Vec<Unit>, Error> {
         let mut insts = Vec::with_capacity(self.names.len());
         for (k, name) in self.names.iter().enumerate() {
-            let mut i = Instance::new(self.fmus[k].clone(), name, sink.clone())?;
-            let tolerance = i.tolerance(self.tolerance);
-            i.setup_experiment(tolerance, self.start, Some(self.stop))?;
+            let mut i = match &self.integration[k] {
+                None => {
+                    let i = Instance::new(self.fmus[k].clone(), name, sink.clone())?;
+                    let tolerance = i.tolerance(self.tolerance);
+                    let mut u = Unit::Cs(i);
+                    u.setup_experiment(tolerance, self.start, Some(self.stop))?;
+                    u
+                }
+                #[cfg(feature = "me")]
+                Some(opts) => {
+                    let m = crate::me::MeInstance::new(
+                        self.fmus[k].clone(),
+                        name,
+                        sink.clone(),
+                        *opts,
+                    )?;
+                    let mut u = Unit::Me(Box::new(m));
+                    u.setup_experiment(self.tolerance, self.start, Some(self.stop))?;
+                    u
+                }
+                #[cfg(not(feature = "me"))]
+                Some(_) => return Err(crate::me::unavailable(name)),
+            };
             for (vr, ty, val, pname) in &self.parameters[k] {
                 set_value(&mut i, *vr, *ty, val)
                     .map_err(|e| Error::System(format!("setting {name}.{pname} = {val}: {e}")))?;
@@ -381,7 +407,14 @@ impl Plan {
             time: d.time,
             wall: t_wall.elapsed(),
             stepping: d.stepping,
-            counts: insts.iter().map(|i| (i.name.clone(), i.counts)).collect(),
+            counts: insts
+                .iter()
+                .map(|i| (i.name().to_owned(), i.counts()))
+                .collect(),
+            solvers: insts
+                .iter()
+                .filter_map(|i| Some((i.name().to_owned(), i.solver_stats()?)))
+                .collect(),
             last_row: d.last_row,
             ended: d.ended,
             error: d.error,

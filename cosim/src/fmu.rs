@@ -1,7 +1,8 @@
-//! Loading an FMI 2.0 Co-Simulation FMU and driving one instance of it.
+//! Loading an FMI 2.0 FMU (Co-Simulation, Model Exchange or both) and driving one instance of it;
+//! the Model Exchange calls and their integration are in [`crate::me`].
 
 use crate::Error;
-use crate::archive::{Limits, extract};
+use crate::unpack::{Unpacked, unpack};
 use fmi_sys::fmi2 as sys;
 use model_description::ModelDescription;
 use std::ffi::{CStr, CString, c_char, c_void};
@@ -9,9 +10,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-/// Every FMI 2.0 CS function of a loaded binary, resolved at open time from the one list in
-/// `fmi2-abi`, so an FMU that lacks one is refused with its name, even if this master never calls it.
-type Api = fmi2_abi::Functions;
+/// The common FMI 2.0 functions of a loaded binary, resolved at open time from the one list in
+/// `fmi2-abi`, so an FMU that lacks one is refused with its name, even if this master never calls
+/// it; the Co-Simulation and Model Exchange ones likewise, for each interface the FMU declares.
+type Api = fmi2_abi::CommonFunctions;
 
 /// An opened FMU: its extracted folder, its description and its loaded binary.
 pub struct Fmu {
@@ -19,12 +21,17 @@ pub struct Fmu {
     pub path: PathBuf,
     /// The parsed modelDescription.xml.
     pub md: ModelDescription,
-    /// modelIdentifier of the Co-Simulation interface.
+    /// modelIdentifier of the interface whose binary was loaded: Co-Simulation's when the FMU
+    /// declares it, else Model Exchange's.
     pub model_identifier: String,
-    api: Api,
+    pub(crate) api: Api,
+    /// The Co-Simulation functions, for an FMU that declares Co-Simulation.
+    pub(crate) cs: Option<fmi2_abi::CoSimulationFunctions>,
+    /// The Model Exchange functions, for an FMU that declares Model Exchange in the same binary.
+    pub(crate) me: Option<fmi2_abi::ModelExchangeFunctions>,
     // Dropped after `api` (whose pointers point into it) and before the folder is removed.
     _lib: libloading::Library,
-    dir: tempfile::TempDir,
+    dir: Unpacked,
 }
 
 impl std::fmt::Debug for Fmu {
@@ -36,18 +43,19 @@ impl std::fmt::Debug for Fmu {
 impl Fmu {
     /// Unpack, read and load an FMU. Errors name the file and what is wrong with it.
     pub fn open(path: &Path) -> Result<Arc<Fmu>, Error> {
-        let mut dir = tempfile::Builder::new()
-            .prefix("cosim-fmu-")
-            .tempdir()
-            .map_err(|source| Error::File {
-                context: "cannot create a temporary folder".into(),
-                source,
-            })?;
-        // COSIM_KEEP_EXTRACTED=1 keeps the unpacked FMU (to debug or profile its binary).
-        if std::env::var_os("COSIM_KEEP_EXTRACTED").is_some() {
-            dir.disable_cleanup(true);
-        }
-        extract(path, dir.path(), Limits::default())?;
+        let host = fmi2_abi::host_platform();
+        // What a run of the FMU on this host reads: its description, its resources and the
+        // host's binary folder (with any libraries beside the binary). Other platforms' binaries
+        // (a win64 DLL is as large as the linux64 library), sources and documentation stay
+        // packed: inflating and writing them was most of the time an opening took. The folder is
+        // an entry of the unpack cache (see `crate::unpack`) when it is on.
+        let plat_dir = host.map_or(String::new(), |(plat, _)| format!("binaries/{plat}/"));
+        let needed = |name: &str| {
+            name == "modelDescription.xml"
+                || name.starts_with("resources/")
+                || (!plat_dir.is_empty() && name.starts_with(plat_dir.as_str()))
+        };
+        let dir = unpack(path, &plat_dir, &needed)?;
         let xml_path = dir.path().join("modelDescription.xml");
         let xml =
             std::fs::read_to_string(&xml_path).map_err(|_| system_description::Error::Archive {
@@ -58,15 +66,23 @@ impl Fmu {
             path: path.to_path_buf(),
             reason: model_description::error_chain(&e),
         })?;
-        let id = md
+        let cs_id = md
             .co_simulation
             .as_ref()
-            .map(|c| c.model_identifier.clone())
-            .ok_or_else(|| Error::ModelDescription {
-                path: path.to_path_buf(),
-                reason: "the FMU has no CoSimulation interface".into(),
-            })?;
-        let (plat, ext) = fmi2_abi::host_platform().ok_or_else(|| Error::Library {
+            .map(|c| c.model_identifier.clone());
+        let me_id = md
+            .model_exchange
+            .as_ref()
+            .map(|m| m.model_identifier.clone());
+        let id =
+            cs_id
+                .clone()
+                .or_else(|| me_id.clone())
+                .ok_or_else(|| Error::ModelDescription {
+                    path: path.to_path_buf(),
+                    reason: "the FMU declares neither CoSimulation nor ModelExchange".into(),
+                })?;
+        let (plat, ext) = host.ok_or_else(|| Error::Library {
             path: path.to_path_buf(),
             reason: format!(
                 "FMI 2.0 defines no binary folder for this host ({}/{})",
@@ -105,10 +121,22 @@ impl Fmu {
             path: path.to_path_buf(),
             reason,
         })?;
-        let api = Api::load(&lib).map_err(|missing| Error::MissingSymbol {
+        let missing = |m: fmi2_abi::MissingFunction| Error::MissingSymbol {
             path: path.to_path_buf(),
-            symbol: missing.0.into(),
-        })?;
+            symbol: m.0.into(),
+        };
+        let api = Api::load(&lib).map_err(missing)?;
+        let cs = match &cs_id {
+            Some(_) => Some(fmi2_abi::CoSimulationFunctions::load(&lib).map_err(missing)?),
+            None => None,
+        };
+        // An ME interface with a modelIdentifier of its own is a second binary, not loaded here.
+        let me = match &me_id {
+            Some(m) if *m == id => {
+                Some(fmi2_abi::ModelExchangeFunctions::load(&lib).map_err(missing)?)
+            }
+            _ => None,
+        };
         // SAFETY: fmi2GetVersion takes no arguments (the header's type, resolved above).
         let p = unsafe { (api.fmi2GetVersion)() };
         let version = if p.is_null() {
@@ -128,6 +156,8 @@ impl Fmu {
             md,
             model_identifier: id,
             api,
+            cs,
+            me,
             _lib: lib,
             dir,
         }))
@@ -326,13 +356,34 @@ pub struct Counts {
     pub set: u64,
 }
 
+/// The FMI 2.0 interface an instance is created for (fmi2Instantiate's fmuType).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Co-Simulation: the FMU integrates itself in fmi2DoStep.
+    CoSimulation,
+    /// Model Exchange: the host integrates the FMU's continuous states ([`crate::me`]).
+    ModelExchange,
+}
+
+impl Interface {
+    /// The interface's name in system files and messages: `cs` or `me`.
+    pub fn short(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "cs",
+            Interface::ModelExchange => "me",
+        }
+    }
+}
+
 /// One running instance of an FMU.
 pub struct Instance {
     /// The FMU.
     pub fmu: Arc<Fmu>,
     /// The instance name.
     pub name: String,
-    comp: sys::fmi2Component,
+    /// The interface it was instantiated for.
+    pub interface: Interface,
+    pub(crate) comp: sys::fmi2Component,
     _cname: CString,
     _callbacks: Box<sys::fmi2CallbackFunctions>,
     /// What the FMU logged.
@@ -361,6 +412,37 @@ impl Instance {
     /// Instantiate `fmu` as a Co-Simulation slave named `name`; `sink` (if any) receives its
     /// warnings and errors as they are logged.
     pub fn new(fmu: Arc<Fmu>, name: &str, sink: Option<LogSink>) -> Result<Instance, Error> {
+        Instance::new_as(fmu, name, sink, Interface::CoSimulation)
+    }
+
+    /// Instantiate `fmu` for `interface`, which it must declare (in the binary that was loaded).
+    pub fn new_as(
+        fmu: Arc<Fmu>,
+        name: &str,
+        sink: Option<LogSink>,
+        interface: Interface,
+    ) -> Result<Instance, Error> {
+        let offered = match interface {
+            Interface::CoSimulation => fmu.cs.is_some(),
+            Interface::ModelExchange => fmu.me.is_some(),
+        };
+        if !offered {
+            return Err(Error::Instantiate {
+                instance: name.into(),
+                path: fmu.path.clone(),
+                reason: match interface {
+                    Interface::CoSimulation => "the FMU declares no CoSimulation interface".into(),
+                    Interface::ModelExchange if fmu.md.model_exchange.is_some() => format!(
+                        "the FMU's ModelExchange interface is a binary of its own (modelIdentifier \
+                         differs from \"{}\"), which this master does not load",
+                        fmu.model_identifier
+                    ),
+                    Interface::ModelExchange => {
+                        "the FMU declares no ModelExchange interface".into()
+                    }
+                },
+            });
+        }
         let log = Arc::new(LogBook {
             messages: Mutex::new(Vec::new()),
             count: AtomicUsize::new(0),
@@ -385,7 +467,10 @@ impl Instance {
         let comp = unsafe {
             (fmu.api.fmi2Instantiate)(
                 cname.as_ptr(),
-                sys::fmi2Type_fmi2CoSimulation,
+                match interface {
+                    Interface::CoSimulation => sys::fmi2Type_fmi2CoSimulation,
+                    Interface::ModelExchange => sys::fmi2Type_fmi2ModelExchange,
+                },
                 guid.as_ptr(),
                 uri.as_ptr(),
                 &*callbacks,
@@ -412,6 +497,7 @@ impl Instance {
         Ok(Instance {
             fmu,
             name: name.into(),
+            interface,
             comp,
             _cname: cname,
             _callbacks: callbacks,
@@ -449,7 +535,7 @@ impl Instance {
             .unwrap_or_default()
     }
 
-    fn check(&self, function: &str, s: sys::fmi2Status) -> Result<(), Error> {
+    pub(crate) fn check(&self, function: &str, s: sys::fmi2Status) -> Result<(), Error> {
         if s == sys::fmi2Status_fmi2OK || s == sys::fmi2Status_fmi2Warning {
             return Ok(());
         }
@@ -515,10 +601,20 @@ impl Instance {
     /// (fmi2GetBooleanStatus(fmi2Terminated)): if so, the error is [`Error::Terminated`] with its
     /// fmi2LastSuccessfulTime; otherwise a failure (this master does not retry a step).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
+        let Some(cs) = self
+            .fmu
+            .cs
+            .filter(|_| self.interface == Interface::CoSimulation)
+        else {
+            return Err(Error::System(format!(
+                "instance \"{}\" is a Model Exchange instance: fmi2DoStep is not its to call",
+                self.name
+            )));
+        };
         self.counts.do_step += 1;
         let before = self.logged();
         // SAFETY: live instance.
-        let s = unsafe { (self.fmu.api.fmi2DoStep)(self.comp, t, h, 1) };
+        let s = unsafe { (cs.fmi2DoStep)(self.comp, t, h, 1) };
         if s != sys::fmi2Status_fmi2Discard {
             return self.check("fmi2DoStep", s);
         }
@@ -527,7 +623,7 @@ impl Instance {
         let mut terminated: sys::fmi2Boolean = 0;
         // SAFETY: live instance, one out value.
         let st = unsafe {
-            (self.fmu.api.fmi2GetBooleanStatus)(
+            (cs.fmi2GetBooleanStatus)(
                 self.comp,
                 sys::fmi2StatusKind_fmi2Terminated,
                 &mut terminated,
@@ -553,7 +649,7 @@ impl Instance {
         let mut time = f64::NAN;
         // SAFETY: live instance, one out value.
         let st = unsafe {
-            (self.fmu.api.fmi2GetRealStatus)(
+            (cs.fmi2GetRealStatus)(
                 self.comp,
                 sys::fmi2StatusKind_fmi2LastSuccessfulTime,
                 &mut time,

@@ -1,6 +1,7 @@
-//! A small FMI 2.0 Co-Simulation master.
+//! A small FMI 2.0 co-simulation master.
 //!
-//! - [`fmu`]: open any FMI 2.0 CS FMU (safe unzip in [`archive`], modelDescription.xml through the
+//! - [`fmu`]: open any FMI 2.0 FMU, Co-Simulation or Model Exchange (safe unzip in [`archive`], into the shared unpack cache of
+//!   [`unpack`]; modelDescription.xml through the
 //!   `model-description` crate, every function resolved from the binary), instantiate it with a
 //!   logger, drive it, unload it;
 //! - [`system`]: a system of instances, parameters and connections from a TOML file, or from an
@@ -8,7 +9,8 @@
 //! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
 //!   a coupling scheme of [`algorithm`] (Jacobi, Gauss–Seidel, …, chosen by name) and record CSV,
 //!   or Parquet (the `parquet` module, cargo feature `parquet`); the slaves of a run may be of
-//!   different kinds ([`Slave`]: an FMU [`Instance`], an [`InProcess`] Rust model);
+//!   different kinds ([`Slave`]: an FMU [`Instance`], an [`InProcess`] Rust model, a Model
+//!   Exchange instance that the master integrates, [`me`]);
 //! - [`load`]: read a system file with the command line's overrides (the CLI and the Python
 //!   package share it);
 //! - [`sweep`]: run N variants of a system in parallel.
@@ -22,6 +24,7 @@ pub mod host;
 pub mod in_process;
 pub mod input;
 pub mod load;
+pub mod me;
 pub mod observer;
 #[cfg(feature = "parquet")]
 pub mod parquet;
@@ -30,6 +33,8 @@ pub mod single;
 pub mod slave;
 pub mod sweep;
 pub mod time;
+pub mod unit;
+pub mod unpack;
 
 pub use system_description::{archive, ssp, system};
 
@@ -41,7 +46,8 @@ pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};
 pub use parquet::ParquetWriter;
 pub use plan::{open_fmus, plan};
 pub use slave::Slave;
-pub use system::{Connection, InstanceSpec, Port, System, Value};
+pub use system::{Connection, InstanceSpec, Port, SolverSpec, System, Value};
+pub use unit::Unit;
 
 use std::path::PathBuf;
 
@@ -182,7 +188,7 @@ impl Error {
     }
 
     /// The process exit code the CLI uses for this error, one per kind of failure (the table is
-    /// [`EXIT_CODES`], printed by `cosim --help` and in the README).
+    /// [`EXIT_CODES`], printed by `cosim --help` and in docs/master.md).
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::System(_) => 2,

@@ -27,6 +27,12 @@ pub struct Overrides {
     pub fmus: Vec<String>,
     /// Shared libraries to load globally before any FMU (besides the system file's `preload`).
     pub preload: Vec<PathBuf>,
+    /// `[instance=]me` or `[instance=]cs`: the interface of an instance (without a name, of
+    /// every instance), applied in order.
+    pub interfaces: Vec<String>,
+    /// `[instance.]key=value`: a solver option of a Model Exchange instance (without a name, of
+    /// every one): `method`, `rtol`, `atol`, `max_step`, `jacobian`; applied in order.
+    pub solver: Vec<String>,
 }
 
 /// A coupling scheme's name checked against the registry (see [`crate::algorithm::lookup`]: an
@@ -85,10 +91,100 @@ pub fn apply(sys: &mut System, o: &Overrides) -> Result<(), Error> {
     for s in &o.set {
         sys.set(s)?;
     }
+    for spec in &o.interfaces {
+        interface(sys, spec)?;
+    }
+    for spec in &o.solver {
+        solver_option(sys, spec)?;
+    }
     if o.all_outputs {
         sys.record.clear();
     }
     sys.check_shape()?;
+    Ok(())
+}
+
+/// The instances a `[instance<sep>]rest` override names: the one before `sep` when that is an
+/// instance's name, else every instance. Returns their positions and the rest.
+fn targets<'a>(
+    sys: &System,
+    spec: &'a str,
+    sep: char,
+    what: &str,
+) -> Result<(Vec<usize>, &'a str), Error> {
+    if let Some((name, rest)) = spec.split_once(sep)
+        && let Some(k) = sys.instances.iter().position(|i| i.name == name)
+    {
+        return Ok((vec![k], rest));
+    }
+    if sys.instances.is_empty() {
+        return Err(Error::System(format!(
+            "{what} {spec}: the system has no instances"
+        )));
+    }
+    Ok(((0..sys.instances.len()).collect(), spec))
+}
+
+/// Apply `[instance=]me|cs`.
+pub fn interface(sys: &mut System, spec: &str) -> Result<(), Error> {
+    let (which, kind) = targets(sys, spec, '=', "--interface")?;
+    if kind != "me" && kind != "cs" {
+        return Err(Error::System(format!(
+            "--interface {spec}: \"{kind}\" is not me or cs (the form is [instance=]me|cs, \
+             where instance names one of: {})",
+            sys.instances
+                .iter()
+                .map(|i| i.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    for k in which {
+        sys.instances[k].interface = Some(kind.to_owned());
+    }
+    Ok(())
+}
+
+/// Apply `[instance.]key=value` to the solver of Model Exchange instances.
+pub fn solver_option(sys: &mut System, spec: &str) -> Result<(), Error> {
+    let (assignment, value) = spec.split_once('=').ok_or_else(|| {
+        Error::System(format!(
+            "--solver {spec} is not of the form [instance.]key=value"
+        ))
+    })?;
+    let (mut which, key) = targets(sys, assignment, '.', "--solver")?;
+    if which.len() > 1 || !assignment.contains('.') {
+        // Without an instance: the instances the system runs as Model Exchange by name.
+        which.retain(|&k| sys.instances[k].interface.as_deref() == Some("me"));
+        if which.is_empty() {
+            return Err(Error::System(format!(
+                "--solver {spec}: without an instance it applies to the instances with \
+                 interface = \"me\", and there is none (name one: instance.{assignment}, or give \
+                 --interface instance=me)"
+            )));
+        }
+    }
+    let number = || {
+        value
+            .parse::<f64>()
+            .map_err(|_| Error::System(format!("--solver {spec}: {value} is not a number")))
+    };
+    for k in which {
+        let s = sys.instances[k].solver.get_or_insert_with(Default::default);
+        match key {
+            "method" => s.method = Some(value.to_owned()),
+            "jacobian" => s.jacobian = Some(value.to_owned()),
+            "rtol" => s.rtol = Some(number()?),
+            "atol" => s.atol = Some(number()?),
+            "max_step" => s.max_step = Some(number()?),
+            _ => {
+                return Err(Error::System(format!(
+                    "--solver {spec}: no solver option \"{key}\" (method, rtol, atol, max_step, \
+                     jacobian)"
+                )));
+            }
+        }
+    }
     Ok(())
 }
 
@@ -144,19 +240,15 @@ fn variable_names(path: &Path) -> Result<std::collections::HashSet<String>, Erro
             path.display()
         )));
     }
-    let dir = tempfile::Builder::new()
-        .prefix("cosim-swap-")
-        .tempdir()
-        .map_err(|source| Error::File {
-            context: "cannot create a temporary folder".into(),
-            source,
-        })?;
-    crate::archive::extract(path, dir.path(), crate::archive::Limits::default())?;
-    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(|_| {
-        system_description::Error::Archive {
-            path: path.to_path_buf(),
-            reason: "contains no modelDescription.xml".into(),
-        }
+    let xml = crate::archive::read_entry(
+        path,
+        "modelDescription.xml",
+        crate::archive::Limits::default(),
+    )?
+    .and_then(|b| String::from_utf8(b).ok())
+    .ok_or_else(|| system_description::Error::Archive {
+        path: path.to_path_buf(),
+        reason: "contains no modelDescription.xml".into(),
     })?;
     let md = model_description::ModelDescription::from_xml(&xml).map_err(|e| {
         Error::ModelDescription {
@@ -191,6 +283,98 @@ mod tests {
         to = "b"
         variables = ["y"]
     "#;
+
+    #[test]
+    fn interface_and_solver_overrides_name_an_instance_or_every_one() {
+        let mut sys = System::from_toml(TWO, Path::new("/base")).unwrap();
+        let o = Overrides {
+            interfaces: vec!["me".into(), "b=cs".into()],
+            solver: vec![
+                "rtol=1e-8".into(),
+                "a.method=adams".into(),
+                "a.max_step=0.1".into(),
+            ],
+            ..Overrides::default()
+        };
+        apply(&mut sys, &o).unwrap();
+        assert_eq!(sys.instances[0].interface.as_deref(), Some("me"));
+        assert_eq!(sys.instances[1].interface.as_deref(), Some("cs"));
+        let s = sys.instances[0].solver.clone().unwrap();
+        assert_eq!(s.rtol, Some(1e-8));
+        assert_eq!(s.method.as_deref(), Some("adams"));
+        assert_eq!(s.max_step, Some(0.1));
+        // An unnamed solver option goes to the Model Exchange instances only.
+        assert!(sys.instances[1].solver.is_none());
+        for (o, says) in [
+            (
+                Overrides {
+                    interfaces: vec!["a=fmi3".into()],
+                    ..Default::default()
+                },
+                "not me or cs",
+            ),
+            (
+                Overrides {
+                    solver: vec!["rtol".into()],
+                    ..Default::default()
+                },
+                "key=value",
+            ),
+            (
+                Overrides {
+                    solver: vec!["a.order=2".into()],
+                    ..Default::default()
+                },
+                "no solver option",
+            ),
+            (
+                Overrides {
+                    solver: vec!["a.rtol=tight".into()],
+                    ..Default::default()
+                },
+                "not a number",
+            ),
+            (
+                Overrides {
+                    solver: vec!["rtol=1e-6".into()],
+                    ..Default::default()
+                },
+                "there is none",
+            ),
+        ] {
+            let mut sys = System::from_toml(TWO, Path::new("/base")).unwrap();
+            let e = apply(&mut sys, &o).unwrap_err().to_string();
+            assert!(e.contains(says), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_system_file_gives_the_interface_and_solver_of_an_instance() {
+        let text = "stop = 1.0\nstep = 0.5\n[[instance]]\nname = \"a\"\nfmu = \"a.fmu\"\n\
+                    interface = \"me\"\n[instance.solver]\nmethod = \"bdf\"\nrtol = 1e-7\n\
+                    jacobian = \"finite-differences\"\n";
+        let sys = System::from_toml(text, Path::new("/base")).unwrap();
+        let s = sys.instances[0].solver.clone().unwrap();
+        assert_eq!(
+            (s.method.as_deref(), s.rtol, s.jacobian.as_deref()),
+            (Some("bdf"), Some(1e-7), Some("finite-differences"))
+        );
+        let typo = text.replace("rtol", "reltol");
+        let e = System::from_toml(&typo, Path::new("/base"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("reltol"), "{e}");
+        let both = text.replace("\"me\"", "\"cs\"");
+        let e = System::from_toml(&both, Path::new("/base"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a Co-Simulation FMU integrates itself"), "{e}");
+        let odd = text.replace("\"me\"", "\"ME\"");
+        let e = System::from_toml(&odd, Path::new("/base"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"ME\" is not one of"), "{e}");
+    }
 
     #[test]
     fn every_override_lands_where_the_cli_puts_it() {

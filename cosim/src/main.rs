@@ -37,7 +37,7 @@ struct Common {
     #[arg(long)]
     all_outputs: bool,
     /// Drive unconnected inputs from a CSV table: a time column, then columns named
-    /// instance.variable (or variables of the only instance); repeatable. See the README.
+    /// instance.variable (or variables of the only instance); repeatable. See docs/master.md.
     #[arg(long = "input", value_name = "FILE")]
     inputs: Vec<PathBuf>,
     /// Relative tolerance for every FMU's fmi2SetupExperiment (overrides the file; default: each
@@ -52,6 +52,15 @@ struct Common {
     /// host to provide them (repeatable; libpython is found by itself).
     #[arg(long = "preload", value_name = "LIB")]
     preload: Vec<PathBuf>,
+    /// Run an instance as Model Exchange (integrated here by CVODE) or Co-Simulation:
+    /// [instance=]me|cs (repeatable; without an instance, every one).
+    #[arg(long = "interface", value_name = "[INST=]me|cs")]
+    interfaces: Vec<String>,
+    /// A solver option of Model Exchange instances: [instance.]key=value with key method (bdf,
+    /// adams), rtol, atol, max_step or jacobian (auto, directional, finite-differences);
+    /// repeatable; without an instance, every one.
+    #[arg(long = "solver", value_name = "[INST.]KEY=VALUE")]
+    solver: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -113,6 +122,8 @@ impl Common {
             tolerance: self.tolerance,
             fmus: self.fmus.clone(),
             preload: self.preload.clone(),
+            interfaces: self.interfaces.clone(),
+            solver: self.solver.clone(),
         })
     }
 }
@@ -332,6 +343,9 @@ fn run_system(
     );
     for (n, c) in &o.counts {
         println!("{}", summary_line(n, c));
+        if let Some((_, st)) = o.solvers.iter().find(|(m, _)| m == n) {
+            println!("    Model Exchange, CVODE: {}", st.summary());
+        }
     }
     if let Some(e) = &o.ended {
         println!("{}", ended_note(e));

@@ -121,8 +121,7 @@ impl<W: Write> Observer for CsvWriter<W> {
 
 /// CSV like [`CsvWriter`]'s, formatted and written off the stepping thread: rows are handed over
 /// in batches to formatter threads (one core fewer than the machine has, at least 1 and at most 2:
-/// on two cores a second formatter took time from the stepping thread, and recording every output
-/// of case 1 took 78-82 ms instead of 72-73), whose text a
+/// on two cores a second formatter takes time from the stepping thread), whose text a
 /// writer thread writes in the order of the batches. Recording then costs the stepping thread
 /// little more than a copy of each row (formatting every number is most of the cost of a full
 /// recording). For files the CLI writes; the bytes are the same as [`CsvWriter`]'s.

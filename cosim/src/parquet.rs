@@ -1,4 +1,4 @@
-//! [`ParquetWriter`]: the recorded rows as an Apache Parquet file (issue 17), for recordings too
+//! [`ParquetWriter`]: the recorded rows as an Apache Parquet file, for recordings too
 //! large for CSV. Every column (`time`, then `inst.var` as in the CSV header) is a required
 //! DOUBLE; the values are the same bits the CSV would print. Pages are BYTE_STREAM_SPLIT without
 //! dictionaries, compressed with LZ4 (LZ4_RAW, which readers have had since 2021); pyarrow reads it.
@@ -66,13 +66,13 @@ impl ParquetWriter {
     fn properties() -> WriterProperties {
         WriterProperties::builder()
             .set_created_by(format!("cosim {}", env!("CARGO_PKG_VERSION")))
-            // LZ4_RAW, not zstd: measured on a full 500 s recording of case 1 with pyarrow, zstd
-            // level 1 gave 114.6 MB, level 9 113.6 MB, LZ4 116.6 MB (and snappy 125.0 MB), and
-            // LZ4 is pure Rust here (lz4_flex) where zstd is a C library built for every target.
+            // LZ4_RAW, not zstd: on simulated signals it compresses within a few percent of zstd
+            // (docs/python.md), and it is pure Rust here (lz4_flex) where zstd is a C library
+            // built for every target.
             .set_compression(Compression::LZ4_RAW)
             // No dictionaries: nearly every value of a simulated signal is distinct, and a
-            // dictionary of distinct doubles is larger than the doubles (measured: 176 MB against
-            // 115 MB for a full 500 s recording of case 1). Constant columns cost nothing anyway:
+            // dictionary of distinct doubles is larger than the doubles. Constant columns cost
+            // nothing anyway:
             // LZ4 compresses their repeated bytes to almost nothing.
             .set_dictionary_enabled(false)
             // The bytes of each double split into eight streams (signs and exponents together,

@@ -133,6 +133,12 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let integration = sys
+        .instances
+        .iter()
+        .zip(&fmu_of)
+        .map(|(inst, fmu)| integration(inst, fmu))
+        .collect::<Result<Vec<_>, _>>()?;
     let (groups, edges, mut connected) = connections(sys, &fmu_of)?;
     let inputs = table_inputs(sys, &fmu_of, &mut connected)?;
     check_inputs_connected(sys, &fmu_of, &connected)?;
@@ -156,9 +162,11 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
     let (record, columns, left_out) = recorded(sys, &fmu_of)?;
     let grid = Grid::new(sys.start, sys.step, sys.stop)?;
     if grid.short_last {
-        for (inst, f) in sys.instances.iter().zip(&fmu_of) {
-            let varies =
-                f.md.co_simulation
+        for ((inst, f), me) in sys.instances.iter().zip(&fmu_of).zip(&integration) {
+            // The master integrates a Model Exchange instance: any step is its to take.
+            let varies = me.is_some()
+                || f.md
+                    .co_simulation
                     .as_ref()
                     .is_some_and(|c| c.can_handle_variable_communication_step_size);
             if !varies {
@@ -184,6 +192,7 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
         names: sys.instances.iter().map(|i| i.name.clone()).collect(),
         recorder: Recorder::new(&record),
         fmus: fmu_of,
+        integration,
         parameters,
         transfers,
         inputs,
@@ -199,6 +208,59 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
 }
 
 /// The opened FMU of every instance, in the order of the instances.
+/// How an instance runs: `None` for Co-Simulation, the integration options of a Model Exchange
+/// instance. The file's `interface` decides; without one, Co-Simulation when the FMU offers it.
+pub(crate) fn integration(
+    inst: &crate::system::InstanceSpec,
+    fmu: &Fmu,
+) -> Result<Option<crate::me::SolverOptions>, Error> {
+    let has_cs = fmu.md.co_simulation.is_some();
+    let has_me = fmu.md.model_exchange.is_some();
+    let me = match inst.interface.as_deref() {
+        Some("me") => true,
+        Some("cs") => false,
+        _ => !has_cs,
+    };
+    let offered = if me { has_me } else { has_cs };
+    if !offered {
+        return Err(Error::System(format!(
+            "instance \"{}\": interface = \"{}\", but {} declares no {} interface{}",
+            inst.name,
+            if me { "me" } else { "cs" },
+            fmu.path.display(),
+            if me { "ModelExchange" } else { "CoSimulation" },
+            if has_me || has_cs {
+                format!(
+                    " (it declares {})",
+                    if has_me {
+                        "ModelExchange"
+                    } else {
+                        "CoSimulation"
+                    }
+                )
+            } else {
+                String::new()
+            }
+        )));
+    }
+    if !me {
+        if inst.solver.is_some() {
+            return Err(Error::System(format!(
+                "instance \"{}\": a solver is given for a Co-Simulation instance (set interface = \
+                 \"me\" to integrate it in the master)",
+                inst.name
+            )));
+        }
+        return Ok(None);
+    }
+    let opts = match &inst.solver {
+        Some(spec) => crate::me::SolverOptions::from_spec(spec)
+            .map_err(|e| Error::System(format!("instance \"{}\": {e}", inst.name)))?,
+        None => crate::me::SolverOptions::default(),
+    };
+    Ok(Some(opts))
+}
+
 pub(crate) fn fmus_of(
     sys: &System,
     fmus: &HashMap<PathBuf, Arc<Fmu>>,

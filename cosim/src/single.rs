@@ -160,23 +160,17 @@ pub fn check_grid(sys: &System) -> Result<(), Error> {
     Ok(())
 }
 
-/// The modelDescription.xml of the FMU at `path` (unpacked to a temporary folder).
+/// The modelDescription.xml of the FMU at `path` (read from the archive; nothing is unpacked).
 fn model_description(path: &Path) -> Result<model_description::ModelDescription, Error> {
-    let dir = tempfile::Builder::new()
-        .prefix("cosim-md-")
-        .tempdir()
-        .map_err(|source| Error::File {
-            context: "cannot create a temporary folder".into(),
-            source,
-        })?;
-    system_description::archive::extract(
+    let bytes = system_description::archive::read_entry(
         path,
-        dir.path(),
+        "modelDescription.xml",
         system_description::archive::Limits::default(),
     )
     .map_err(|e| file_error(path, &format!("not an FMU ({e}); cosim takes {KINDS}")))?;
-    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
-        .map_err(|_| file_error(path, "not an FMU: it holds no modelDescription.xml"))?;
+    let xml = bytes
+        .and_then(|b| String::from_utf8(b).ok())
+        .ok_or_else(|| file_error(path, "not an FMU: it holds no modelDescription.xml"))?;
     model_description::ModelDescription::from_xml(&xml).map_err(|e| Error::ModelDescription {
         path: path.to_path_buf(),
         reason: model_description::error_chain(&e),
@@ -186,17 +180,22 @@ fn model_description(path: &Path) -> Result<model_description::ModelDescription,
 /// The system of one instance of the FMU at `path`: its DefaultExperiment's start, stop and step
 /// (fmpy's defaults where it declares none: start 0, stop 1 s, the step a 500th of the run),
 /// every output recorded, written to `<name>_out.csv` in the current folder (as fmpy's
-/// `simulate_fmu` command line does). The instance is named after the model identifier.
+/// `simulate_fmu` command line does). The instance is named after the model identifier (of
+/// Co-Simulation when the FMU declares it, else of Model Exchange).
 pub fn fmu_system(path: &Path) -> Result<System, Error> {
     let md = model_description(path)?;
     let name = md
         .co_simulation
         .as_ref()
         .map(|c| c.model_identifier.clone())
+        .or_else(|| {
+            md.model_exchange
+                .as_ref()
+                .map(|m| m.model_identifier.clone())
+        })
         .ok_or_else(|| Error::ModelDescription {
             path: path.to_path_buf(),
-            reason: "the FMU has no CoSimulation interface (cosim runs FMI 2.0 Co-Simulation FMUs)"
-                .into(),
+            reason: "the FMU declares neither CoSimulation nor ModelExchange".into(),
         })?;
     let de = md.default_experiment.clone().unwrap_or_default();
     let start = de.start_time.unwrap_or(0.0);
@@ -207,6 +206,8 @@ pub fn fmu_system(path: &Path) -> Result<System, Error> {
             name: name.clone(),
             fmu: path.to_path_buf(),
             parameters: Default::default(),
+            interface: None,
+            solver: None,
         }],
         connections: vec![],
         start,

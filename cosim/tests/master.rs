@@ -414,7 +414,7 @@ fn a_failing_fmu_stops_the_run_keeping_the_rows_and_naming_instance_and_time() {
     assert_eq!(String::from_utf8(buf).unwrap().lines().count(), 3);
 }
 
-/// Issue 12: the delays asserted on values. In the HAUV system Jacobi sets the plant's inputs over
+/// The delays asserted on values. In the HAUV system Jacobi sets the plant's inputs over
 /// [t_n, t_(n+1)] from the controller's outputs at t_n (row n); Gauss–Seidel with the order
 /// [controller, plant] from the controller's outputs after its step from t_n (row n + 1). The
 /// plant's trajectory is recomputed here with a standalone plant fed the recorded commands with the

@@ -1,55 +1,20 @@
 //! The master against FMUs that behave like other tools' exports (the C FMUs of the `test-fmus`
 //! crate, built here with the system's C compiler): discard and terminate, memory callbacks, libm,
 //! the tolerance, a step that is not whole nanoseconds, feedthrough of every type under Jacobi in
-//! both instance orders, limits and enumerations, String outputs (issue 14). On Linux: the FMUs are
+//! both instance orders, limits and enumerations, String outputs. On Linux: the FMUs are
 //! linux64 binaries built by the system's C compiler while the test runs.
 #![cfg(target_os = "linux")]
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
-use cosim::{Error, Observer, Outcome, RunOptions, System, open_fmus, plan};
+use cosim::{Outcome, RunOptions, System, open_fmus, plan};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
-/// The folder with Counter.fmu, Alloc.fmu and Feedthrough.fmu, built once per test binary.
+mod support;
+
+use support::Rows;
+
 fn fmus() -> &'static Path {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("third-party-fmus");
-        test_fmus::build(&dir).expect("the C test FMUs build");
-        dir
-    })
-}
-
-/// Every row a run reports.
-#[derive(Default)]
-struct Rows {
-    columns: Vec<String>,
-    rows: Vec<(f64, Vec<f64>)>,
-}
-
-impl Observer for Rows {
-    fn start(&mut self, columns: &[String]) -> Result<(), Error> {
-        self.columns = columns.to_vec();
-        Ok(())
-    }
-    fn row(&mut self, time: f64, values: &[f64]) -> Result<(), Error> {
-        self.rows.push((time, values.to_vec()));
-        Ok(())
-    }
-}
-
-impl Rows {
-    fn column(&self, name: &str) -> Vec<f64> {
-        let k = self
-            .columns
-            .iter()
-            .position(|c| c == name)
-            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.columns));
-        self.rows.iter().map(|r| r.1[k]).collect()
-    }
-    fn times(&self) -> Vec<f64> {
-        self.rows.iter().map(|r| r.0).collect()
-    }
+    support::fmus("third-party-fmus")
 }
 
 fn system(text: &str) -> System {

@@ -1,5 +1,5 @@
 /*
- * FMUs that behave like the exports of other tools, for the master's tests (issue 14). Written here
+ * FMUs that behave like the exports of other tools, for the master's tests. Written here
  * from the FMI 2.0 standard (the types below are declared from its text, not copied from its
  * headers). One source, compiled once per kind with -DKIND_<NAME>:
  *
@@ -23,32 +23,7 @@
 #include <stdio.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef void *fmi2ComponentEnvironment;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef char fmi2Char;
-typedef const fmi2Char *fmi2String;
-typedef char fmi2Byte;
-typedef int fmi2Status; /* fmi2OK 0, Warning 1, Discard 2, Error 3, Fatal 4, Pending 5 */
-typedef int fmi2Type;   /* fmi2ModelExchange 0, fmi2CoSimulation 1 */
-typedef int fmi2StatusKind; /* DoStepStatus 0, PendingStatus 1, LastSuccessfulTime 2, Terminated 3 */
-
-typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String,
-                                   fmi2String, ...);
-typedef void *(*fmi2CallbackAllocateMemory)(size_t, size_t);
-typedef void (*fmi2CallbackFreeMemory)(void *);
-typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment, fmi2Status);
-typedef struct {
-  fmi2CallbackLogger logger;
-  fmi2CallbackAllocateMemory allocateMemory;
-  fmi2CallbackFreeMemory freeMemory;
-  fmi2StepFinished stepFinished;
-  fmi2ComponentEnvironment componentEnvironment;
-} fmi2CallbackFunctions;
+#include "fmi2types.h"
 
 enum { OK = 0, WARNING = 1, DISCARD = 2, ERROR = 3 };
 enum { NREAL = 8, NINT = 4, NBOOL = 4, NSTR = 2, STRLEN = 256 };

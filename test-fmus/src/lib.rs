@@ -10,6 +10,14 @@
 //! | `Alloc` | exports that need the host's memory callbacks, call libm without linking it, read the tolerance, and step 1/30 s |
 //! | `Feedthrough` | direct feedthrough of Real, Integer, Boolean and String; limits and an enumeration it does not check |
 //!
+//! and Model Exchange only, from `c/me.c`:
+//!
+//! | FMU | stands in for |
+//! |---|---|
+//! | `BouncingBall` | a state event (a root of an event indicator) that changes the states |
+//! | `Timer` | a time event announced by the event iteration |
+//! | `Stiff` | a stiff linear system (eigenvalues -1 and -1e5) with directional derivatives |
+//!
 //! [`build`] compiles them with the system's C compiler (`cc`, or `$CC`) and packs each into
 //! `<id>.fmu`; the `test-fmus` binary does the same from the command line.
 
@@ -19,8 +27,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The source every FMU is compiled from.
+/// The source every Co-Simulation FMU is compiled from.
 const SOURCE: &str = include_str!("../c/fmu.c");
+
+/// The source every Model Exchange FMU is compiled from.
+const ME_SOURCE: &str = include_str!("../c/me.c");
+
+/// The FMI 2.0 types both sources include (`#include "fmi2types.h"`, beside them).
+const TYPES: &str = include_str!("../c/fmi2types.h");
 
 /// The second DLL of the win64 Counter (see [`build_win64_counter`]).
 const HELPER: &str = include_str!("../c/counterhelper.c");
@@ -36,14 +50,35 @@ pub const FMUS: [(&str, &str, &str); 3] = [
     ),
 ];
 
+/// (model identifier, compile-time kind, modelDescription.xml) of every Model Exchange FMU.
+pub const ME_FMUS: [(&str, &str, &str); 3] = [
+    (
+        "BouncingBall",
+        "KIND_BOUNCING",
+        include_str!("../c/BouncingBall.xml"),
+    ),
+    ("Timer", "KIND_TIMER", include_str!("../c/Timer.xml")),
+    ("Stiff", "KIND_STIFF", include_str!("../c/Stiff.xml")),
+];
+
 /// Build every FMU into `out` (created if needed); returns the `.fmu` paths in the order of
-/// [`FMUS`]. Errors say which step failed, with the compiler's output.
+/// [`FMUS`], then [`ME_FMUS`]. Errors say which step failed, with the compiler's output.
 pub fn build(out: &Path) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let types = out.join("fmi2types.h");
+    std::fs::write(&types, TYPES).map_err(|e| format!("cannot write {}: {e}", types.display()))?;
     let src = out.join("test-fmus-source.c");
     std::fs::write(&src, SOURCE).map_err(|e| format!("cannot write {}: {e}", src.display()))?;
+    let me_src = out.join("test-fmus-me-source.c");
+    std::fs::write(&me_src, ME_SOURCE)
+        .map_err(|e| format!("cannot write {}: {e}", me_src.display()))?;
     FMUS.iter()
         .map(|(id, kind, xml)| build_one(out, &src, id, kind, xml))
+        .chain(
+            ME_FMUS
+                .iter()
+                .map(|(id, kind, xml)| build_one(out, &me_src, id, kind, xml)),
+        )
         .collect()
 }
 
@@ -73,6 +108,7 @@ pub fn build_win64_counter(out: &Path) -> Result<PathBuf, String> {
             .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
     };
     write("counterhelper.c", HELPER)?;
+    write("fmi2types.h", TYPES)?;
     write("test-fmus-source.c", SOURCE)?;
     run(&[
         "-shared",

@@ -56,13 +56,16 @@ class Run:
     the 2-D array of the recorded columns (one column per name in ``columns``), and
     ``run["inst.var"]`` one column. ``wall`` is the run's wall time in s, ``counts`` the FMI calls
     per instance as (doStep, get, set), ``ended`` (instance, time, message) when an FMU ended
-    the simulation itself.
+    the simulation itself, ``solvers`` what the integration of each Model Exchange instance
+    cost (``{"plant": {"steps": ..., "rhs": ..., "jacobians": ..., ...}}``).
     """
 
     def __init__(self, raw: "_native.RawRun"):
         self.columns: list[str] = list(raw.columns)
-        width = len(self.columns) + 1
-        table = np.frombuffer(raw.data, dtype=np.float64).reshape(raw.rows, width)
+        # The recording in place (no copy): RawRun hands NumPy its block of doubles through
+        # __array_interface__, and the array keeps it alive. Read-only, as the recording is.
+        table = np.asarray(raw)
+        self._table = table
         self.time: np.ndarray = table[:, 0]
         self.values: np.ndarray = table[:, 1:]
         self.rows: int = raw.rows
@@ -70,6 +73,7 @@ class Run:
         self.wall: float = raw.wall
         self.counts: dict[str, tuple[int, int, int]] = dict(raw.counts)
         self.ended = raw.ended
+        self.solvers: dict[str, dict[str, int]] = {k: dict(v) for k, v in raw.solvers.items()}
         self._index = {c: k for k, c in enumerate(self.columns)}
 
     def __getitem__(self, name: str) -> np.ndarray:
@@ -94,10 +98,12 @@ class Run:
         return d
 
     def to_pandas(self):
-        """A pandas DataFrame with a ``time`` column and one column per recorded variable."""
+        """A pandas DataFrame with a ``time`` column and one column per recorded variable, over
+        the recording in place (no copy: it is read-only, as the arrays are; ``.copy()`` it to
+        write)."""
         import pandas as pd
 
-        return pd.DataFrame(self.to_dict())
+        return pd.DataFrame(self._table, columns=["time", *self.columns], copy=False)
 
     def plot(self, *variables: str, ax=None):
         """Draw the recorded ``variables`` (``"inst.var"``) over time with matplotlib, one line each,

@@ -21,7 +21,8 @@ class CosimError(Exception):
     run: object
 
 class RawRun:
-    """The rows of a run as bytes (hauv_cosim.Run makes NumPy arrays of them)."""
+    """The rows of a run, read in place by NumPy through ``__array_interface__`` (hauv_cosim.Run
+    makes its arrays so); ``data`` is a copy of them as bytes."""
 
     columns: list[str]
     data: bytes
@@ -29,6 +30,7 @@ class RawRun:
     time: float
     wall: float
     counts: dict[str, tuple[int, int, int]]
+    solvers: dict[str, dict[str, int]]
     ended: Optional[tuple[str, float, str]]
 
 class System:

@@ -43,7 +43,7 @@ from . import CosimError, System, _assignments, algorithms, summary_csv, variant
 
 __all__ = ["sweep", "main", "SweepError", "SweepResult"]
 
-# Exit codes of hauv-sweep: those of `cosim` (`cosim --help`, README), and one of its own (8).
+# Exit codes of hauv-sweep: those of `cosim` (`cosim --help`, docs/master.md), and one of its own (8).
 EXIT_UNEXPECTED = 1
 EXIT_BAD_INPUT = 2
 EXIT_RUNS_FAILED = 2
