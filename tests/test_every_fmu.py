@@ -14,11 +14,13 @@ from conftest import FMUS, OUT, ROOT, every_fmu, fmu_path, fmutool_check, rust_t
 EXTENSIONS = {"linux64": "so", "win64": "dll"}
 
 
+@pytest.mark.importer("fmpy validate_fmu")
 @pytest.mark.parametrize("fmu", every_fmu())
 def test_fmpys_validation_reports_nothing(fmu):
     assert validate_fmu(str(fmu_path(fmu["model_identifier"]))) == []
 
 
+@pytest.mark.importer("fmutool -check")
 @pytest.mark.parametrize("fmu", every_fmu())
 def test_fmutools_check_passes(fmu):
     code, out = fmutool_check(fmu_path(fmu["model_identifier"]))
@@ -37,6 +39,7 @@ def test_the_archive_is_what_the_manifest_row_says(fmu):
     assert binaries == {f"binaries/{p}/{name}.{EXTENSIONS[p]}" for p in fmu["platforms"]}
 
 
+@pytest.mark.importer("fmpy simulate_fmu (CS)")
 @pytest.mark.parametrize("fmu", every_fmu())
 def test_fmpy_simulates_ten_steps_with_the_defaults(fmu):
     path = fmu_path(fmu["model_identifier"])

@@ -1,4 +1,4 @@
-"""The master against FMUs that behave like other tools' exports (issue 14), with fmpy as the
+"""The master against FMUs that behave like other tools' exports, with fmpy as the
 reference: the C FMUs of the test-fmus crate (scripts/test.sh builds them into out/test-fmus).
 For each, fmpy's simulate_fmu and the master give the same rows, bit for bit.
 
@@ -49,11 +49,13 @@ def assert_same(ours, fmpy_result, names):
         np.testing.assert_array_equal(ours[n], fmpy_result[n].astype(float), err_msg=n)
 
 
+@pytest.mark.importer("fmpy validate_fmu")
 @pytest.mark.parametrize("name", ["Counter", "Alloc", "Feedthrough"])
 def test_the_test_fmus_pass_fmpys_validation(name):
     assert validate_fmu(str(c_fmu(name))) == []
 
 
+@pytest.mark.importer("the master (cosim), C FMUs of other tools' kind", "Counter")
 def test_an_fmu_that_ends_its_simulation_ends_both_runs_at_the_same_row(tmp_path):
     ref = simulate_fmu(str(c_fmu("Counter")), stop_time=1.0, output_interval=0.125,
                        output=["clock", "count"])
@@ -63,6 +65,7 @@ def test_an_fmu_that_ends_its_simulation_ends_both_runs_at_the_same_row(tmp_path
     assert 'instance "m" ended the simulation at t = 0.35 s' in stdout
 
 
+@pytest.mark.importer("the master (cosim), C FMUs of other tools' kind", "Alloc")
 def test_memory_callbacks_libm_tolerance_and_a_thirtieth_of_a_second(tmp_path):
     # Alloc refuses to instantiate without memory callbacks, calls libm's fmax without linking
     # libm, reports its tolerance, and steps 1/30 s by default.
@@ -79,10 +82,11 @@ def test_memory_callbacks_libm_tolerance_and_a_thirtieth_of_a_second(tmp_path):
     assert_same(ours, ref, ["tolerance"])
 
 
+@pytest.mark.importer("the master (cosim), C FMUs of other tools' kind", "Feedthrough")
 def test_inputs_from_a_table_equal_fmpys(tmp_path):
     # The cross-check _in.csv format: a time column, one column per input; a jump at 0.25. The
     # table's times are communication points: fmpy shortens steps to land on a table's events, the
-    # master keeps its grid (README), so only then are the two runs the same.
+    # master keeps its grid (docs/master.md), so only then are the two runs the same.
     table = tmp_path / "in.csv"
     table.write_text("time,r_in,i_in,b_in\n0,0,1,0\n0.25,1,2,1\n0.25,3,2,1\n0.625,-2,7,0\n1,0,5,0\n")
     signals = np.array(

@@ -1,4 +1,4 @@
-"""The win64 side of every FMU (issue 16): each packaged FMU holds binaries/win64/<id>.dll beside
+"""The win64 side of every FMU: each packaged FMU holds binaries/win64/<id>.dll beside
 the linux64 library, one modelDescription for both; the DLLs export every FMI 2.0 CS function and
 import only Windows' system DLLs (read with MinGW's objdump, apart from build-fmu's own check); and
 the master built for Windows runs case 1 and case 2 under wine with those DLLs, with the RMS errors
@@ -14,12 +14,14 @@ import zipfile
 import numpy as np
 import pytest
 
-from conftest import OUT, ROOT, every_fmu, master_binary
+from conftest import OUT, ROOT, TARGET, every_fmu, master_binary
 
 # Built by scripts/test.sh with the `wine` profile (the release optimisation without LTO).
-COSIM_EXE = ROOT / "target" / "x86_64-pc-windows-gnu" / "wine" / "cosim.exe"
-PREFIX = ROOT / "target" / "wine-prefix"
-FMI2_FUNCTIONS = 34
+COSIM_EXE = TARGET / "x86_64-pc-windows-gnu" / "wine" / "cosim.exe"
+PREFIX = TARGET / "wine-prefix"
+# Every FMI 2.0 function: the common and Co-Simulation ones (34) and the Model Exchange ones (10);
+# the export layer exports all of them from every FMU.
+FMI2_FUNCTIONS = 44
 SYSTEM_DLLS = {"kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll",
                "bcryptprimitives.dll", "advapi32.dll", "bcrypt.dll", "synchronization.dll"}
 

@@ -265,6 +265,22 @@ fn zip_time(unix: u64) -> zip::DateTime {
     .unwrap_or_default()
 }
 
+/// What every FMU carries besides its description, binaries and documentation page: the
+/// workspace's licence, both texts of "MIT OR Apache-2.0", in the folder FMI 2.0 provides for it,
+/// and the icon modelling tools show on the block (FMI 2.0's optional `model.png` at the root,
+/// drawn by `examples/fmu_icon.py`). Embedded, so the packager needs no path to find them.
+const SHIPPED: [(&str, &[u8]); 3] = [
+    (
+        "documentation/licenses/LICENSE-MIT",
+        include_bytes!("../../LICENSE-MIT"),
+    ),
+    (
+        "documentation/licenses/LICENSE-APACHE",
+        include_bytes!("../../LICENSE-APACHE"),
+    ),
+    ("model.png", include_bytes!("../assets/model.png")),
+];
+
 /// One FMU: its description from the host's describe binary (in `bin_dir`), and a binary for each
 /// platform from its build folder.
 fn package(
@@ -332,7 +348,7 @@ fn package(
         let binary =
             std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
         if p.ext == "dll" {
-            platforms::check_dll(&binary).map_err(|why| {
+            platforms::check_dll(&binary, md.model_exchange.is_some()).map_err(|why| {
                 anyhow!("refusing to package {}: {}: {why}", pkg.name, lib.display())
             })?;
         }
@@ -344,6 +360,9 @@ fn package(
         ));
     }
     files.push(("documentation/index.html".to_string(), html, 0o644));
+    for (name, bytes) in SHIPPED {
+        files.push((name.to_string(), bytes.to_vec(), 0o644));
+    }
     let path = out_dir.join(format!("{id}.fmu"));
     write_fmu(&path, &files, unix)?;
     std::fs::remove_dir_all(&stage).ok();
