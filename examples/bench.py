@@ -1,8 +1,8 @@
-"""Whole-run benchmark of issue 5: case 1 (50 s, 2 ms steps, plant + controller) computed
+"""Whole-run benchmark: case 1 (50 s, 2 ms steps, plant + controller) computed
 (a) by the Rust crates directly (no FMI), (b) through the Rust master with the packaged FMUs,
-(and with HauvOcean as a third FMU, issue 15), (c) through a plain fmpy loop; and a sweep of 64
+(and with HauvOcean as a third FMU), (c) through a plain fmpy loop; and a sweep of 64
 runs on 1 and on 2 threads. Each figure is the
-best of several repetitions (the Rust figures of ROUNDS interleaved rounds). Prints a markdown table and writes it into README.md."""
+best of several repetitions (the Rust figures of ROUNDS interleaved rounds). Prints a markdown table and writes it into docs/performance.md (the `perf` block)."""
 import os
 import pathlib
 import re
@@ -13,11 +13,13 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+# Cargo's target directory (CARGO_TARGET_DIR, relative to the root, or target/).
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_fmpy import run  # noqa: E402
-from readme_block import place, stamp  # noqa: E402
+from doc_block import place, stamp  # noqa: E402
 
-COSIM = ROOT / "target" / "release" / "cosim"
+COSIM = TARGET / "release" / "cosim"
 SYSTEM = ROOT / "examples" / "systems" / "case1.toml"
 
 
@@ -30,7 +32,7 @@ def best(f, n):
     return min(f() for _ in range(n))
 
 
-CLOSED_LOOP = ROOT / "target" / "release" / "examples" / "closed_loop"
+CLOSED_LOOP = TARGET / "release" / "examples" / "closed_loop"
 
 
 def direct():
@@ -120,7 +122,7 @@ def main():
         r = sorted(a / b for a, b in zip(t[num], t[den]))
         return f"median {statistics.median(r):.2f}x (from {r[0]:.2f}x to {r[-1]:.2f}x)"
 
-    # The ratios of issue 13 also round by round: the two figures of a round are measured within a
+    # The ratios of the master's targets also round by round: the two figures of a round are measured within a
     # second of each other, so a drift of the machine's speed between rounds cancels.
     md = ("| run | time | ratio |\n|---|---|---|\n" + "".join(f"| {a} | {b} | {c} |\n" for a, b, c in rows)
           + f"\nRound by round ({len(times['d'])} rounds): the master without recording against the direct loop "

@@ -1,4 +1,4 @@
-"""Whole-run benchmark of issue 17, on this machine, each figure the median of interleaved rounds:
+"""Whole-run benchmark of the Python package and the Dask sweep, on this machine, each figure the median of interleaved rounds:
 
 - a 256-run sweep of case 1 to 10 s: `cosim sweep --jobs 2` against `hauv-sweep` on a Dask
   cluster of two one-thread workers (a scheduler and two workers started here as processes), the
@@ -7,7 +7,7 @@
 - case 1 (50 s) through the Python API against the CLI's stepping time and a plain fmpy loop;
 - a 500 s run of case 1 recording every output, as CSV and as Parquet: size and time.
 
-Prints a markdown table and writes it into README.md between the cosim-py-bench markers.
+Prints a markdown table and writes it into docs/python.md between the cosim-py-bench markers.
 Run it on an otherwise idle machine (scripts/bench.sh runs it)."""
 import os
 import pathlib
@@ -19,15 +19,17 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+# Cargo's target directory (CARGO_TARGET_DIR, relative to the root, or target/).
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 sys.path.insert(0, str(ROOT / "examples"))
 sys.path.insert(0, str(ROOT / "tests"))
 from hauv_fmpy import run as fmpy_run  # noqa: E402
-from readme_block import place, stamp  # noqa: E402
+from doc_block import place, stamp  # noqa: E402
 from test_dask_sweep import Cluster  # noqa: E402
 
 import hauv_cosim  # noqa: E402
 
-COSIM = ROOT / "target" / "release" / "cosim"
+COSIM = TARGET / "release" / "cosim"
 SWEEP = pathlib.Path(sys.executable).parent / "hauv-sweep"
 CASE1 = ROOT / "examples" / "systems" / "case1.toml"
 ROUNDS = int(os.environ.get("BENCH_ROUNDS", "5"))

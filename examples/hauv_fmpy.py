@@ -2,7 +2,7 @@
 
 The coupling order is Gauss-Seidel, controller first: at every communication point t the controller
 reads the plant's outputs at t and computes the command (its doStep from t to t + h), then the plant
-integrates from t to t + h with that command held. This is the sampling of the paper (spec section 16)
+integrates from t to t + h with that command held. This is the sampling of the paper (docs/model.md §16)
 and the order of the Rust closed loop in `control::sim`.
 """
 import pathlib

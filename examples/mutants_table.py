@@ -1,6 +1,6 @@
-"""The README's mutation-testing table (issue 12): reads what `scripts/mutants.sh` left in
+"""The mutation-testing table of docs/reliability.md: reads what `scripts/mutants.sh` left in
 mutants.out/<crate>/ (cargo-mutants' outcomes.json and the run's description), prints the score
-per crate with its survivors, and with --readme places the table in README.md between the
+per crate with its survivors, and with --readme places the table in docs/reliability.md between the
 `mutants` markers.
 
     python3 examples/mutants_table.py [--readme] [--survivors]
@@ -12,7 +12,7 @@ import pathlib
 import tomllib
 from collections import Counter
 
-from readme_block import place, stamp
+from doc_block import place, stamp
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "mutants.out"
@@ -75,7 +75,7 @@ def table():
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--readme", action="store_true", help="place the table in README.md")
+    ap.add_argument("--readme", action="store_true", help="place the table in docs/reliability.md")
     ap.add_argument("--survivors", action="store_true", help="also list every missed mutant")
     args = ap.parse_args()
     md, survivors = table()

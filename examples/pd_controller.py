@@ -1,13 +1,13 @@
 """A PD altitude-and-attitude hold for the HAUV plant, written with PythonFMU.
 
-It has the controller's side of the contract (README, "The contract"): inputs for the plant's
+It has the controller's side of the contract (README, "The contract (names fixed)"): inputs for the plant's
 measured outputs ``x y z vx vy vz q0 q1 q2 q3 wx wy wz`` and outputs ``thrust torque_x torque_y
 torque_z`` (N, N.m). It holds the altitude ``z_ref`` in air: the thrust (along the body z axis)
 carries the weight m g, less the buoyancy where the hull is wet, plus a PD term on the altitude,
 divided by the cosine of the tilt; the torques are PD terms on the quaternion's vector part and the
 body rates, which keep the hull level.
 
-Build and run it in the master (README, "Swapping a component")::
+Build and run it in the master (docs/master.md, "Swapping a component")::
 
     .venv/bin/pythonfmu build -f examples/pd_controller.py -d out
     cosim run examples/systems/hover.toml --fmu controller=out/PDController.fmu

@@ -1,5 +1,5 @@
-"""The controller as a general component (issue 11): run the scenarios of the control crate, write
-their table (docs/scenarios.md, also placed in README.md) and figures of a hold and a dive through the
+"""The controller as a general component: run the scenarios of the control crate, write
+their table (the `scenarios` block of docs/scenarios.md) and figures of a hold and a dive through the
 packaged FMUs (docs/figures/scenario_*.png).
 
 Run with scripts/reproduce.sh (which builds the FMUs first), or alone after it:
@@ -20,7 +20,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "examples"))
 from hauv_analysis import ALGORITHMS  # noqa: E402
 from hauv_fmpy import run  # noqa: E402
-from readme_block import place, stamp  # noqa: E402
+from doc_block import place, stamp  # noqa: E402
 from test_scenarios import SCENARIOS, measures, reference  # noqa: E402
 
 DOCS = ROOT / "docs"
@@ -88,7 +88,6 @@ def figure(plant_fmu, controller_fmu, name, path):
 
 def main():
     md = table()
-    (DOCS / "scenarios.md").write_text("# Scenarios of the controller (issue 11)\n\n" + md)
     place("scenarios", md)
     FIGS.mkdir(parents=True, exist_ok=True)
     plant, ctrl = ROOT / "out" / "HauvPlant.fmu", ROOT / "out" / "HauvController.fmu"
@@ -96,7 +95,7 @@ def main():
         path = FIGS / f"scenario_{name}.png"
         figure(plant, ctrl, name, path)
         print(f"wrote {path.relative_to(ROOT)}")
-    print("wrote docs/scenarios.md and the table in README.md")
+    print("wrote the table in docs/scenarios.md")
 
 
 if __name__ == "__main__":

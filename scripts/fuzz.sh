@@ -7,7 +7,7 @@
 # reader and the archive opener; the FMU targets share 3 x SECONDS, the time the three HAUV FMUs
 # had when each had its own target, so that a new FMU does not lengthen the run (each at least
 # 1 s). Prints a table of the executions per target with the date and the machine; --readme also
-# places it in README.md (the `fuzz` block). RUSTC_BOOTSTRAP=1 lets the stable toolchain build
+# places it in docs/reliability.md (the `fuzz` block). RUSTC_BOOTSTRAP=1 lets the stable toolchain build
 # with -Z flags.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -103,4 +103,4 @@ done
 cd "$root"
 only=--print-only
 [ -n "$readme" ] && only=
-python3 examples/readme_block.py fuzz $only --stamp "scripts/fuzz.sh $seconds${readme:+ --readme}" <<<"$table"
+python3 examples/doc_block.py fuzz $only --stamp "scripts/fuzz.sh $seconds${readme:+ --readme}" <<<"$table"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Mutation testing with cargo-mutants (issue 12): break the code one mutation at a time and see
+# Mutation testing with cargo-mutants: break the code one mutation at a time and see
 # that a test fails. Usage:
 #   scripts/mutants.sh [CRATE...]            every mutant of the crates (default: dynamics control
 #                                            fmi2 model-description cosim; hours on 2 cores)
@@ -7,7 +7,7 @@
 #                                            0/N, round robin over the crate's mutants)
 #   scripts/mutants.sh --slice               a bounded slice for CI: the FMI state table (minutes)
 #   scripts/mutants.sh --table               print the table of the runs in mutants.out/
-# Add --readme to place the table in README.md (the `mutants` block) after the runs. Results land
+# Add --readme to place the table in docs/reliability.md (the `mutants` block) after the runs. Results land
 # in mutants.out/CRATE/ (mutants.out/caught.txt, missed.txt, ...); mutants.out/CRATE/run.txt says
 # what ran. Equivalent mutants are excluded, each with its reason, in .cargo/mutants.toml.
 set -euo pipefail

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerate the paper's comparison: FMUs, master, the five runs, docs/results.md (and its copy in
-# README.md), the figures in docs/figures/, the scenario table and figures (docs/scenarios.md), and
+# Regenerate the paper's comparison: FMUs, master, the five runs, the table of docs/results.md, the
+# figures in docs/figures/, the scenario table and figures (docs/scenarios.md), and
 # the three controllers in four seas with the ocean FMU (docs/ocean.md,
 # docs/figures/ocean_spectrum.png).
 set -euo pipefail

@@ -36,6 +36,8 @@ packager=$(artifact "$built" bin build-fmu)
 linux_c_abi=$(artifact "$built" test c_abi)
 echo "== build-fmu (the master's Rust tests and the Python tests use the packaged FMUs)"
 "$packager" --out out --all
+# Each FMU run once for its reference results, added to it (FMI-LS-REF) and to out/cross-check.
+.venv/bin/python scripts/reference_results.py
 # The crates whose tests are the export layer's C-ABI tests (`layer_tests` in the FMU manifest), as
 # `-p` arguments for the win64 runs below.
 layer=()
@@ -43,7 +45,7 @@ packages=$("$packager" --list --field package --with layer_tests)
 for p in $packages; do layer+=(-p "$p"); done
 [ ${#layer[@]} -gt 0 ] || { echo "test.sh: no FMU of the manifest has layer_tests = true" >&2; exit 1; }
 # (The Python tests run the master and the Rust examples of the test build above: no release build
-# of them, which took 108 s and 70 s from a clean clone; see tests/conftest.py.)
+# of them, which would add minutes to a clean clone's run; see tests/conftest.py.)
 echo "== the master's Python package (hauv_cosim: PyO3 + maturin) into .venv"
 # The dev build (scripts/python-package.sh says why); run scripts/python-package.sh afterwards for the
 # release build in .venv.
@@ -62,8 +64,8 @@ wine_env
 win=x86_64-pc-windows-gnu
 # Without Parquet output: its writer is platform-independent Rust, tested on linux64 above, and
 # building it for win64 lengthened the test command for nothing Windows-specific; the master's unit
-# tests without Parquet are these. The `wine` profile is the release optimisation without LTO: from
-# scratch on this 2-core machine, 113 s of build against 213 s with the release profile's.
+# tests without Parquet are these. The `wine` profile is the release optimisation without LTO, which
+# builds in about half the release profile's time.
 RUST_BACKTRACE=0 cargo test --profile wine --target "$win" "${layer[@]}" -p cosim --no-default-features
 # A state serialized by the linux64 test FMU continues in the win64 one: the linux64 c_abi test of
 # the test build above, the Windows one as the child process (the same selection of packages and
@@ -74,11 +76,20 @@ win_c_abi=$(artifact "$built" test c_abi)
 # The wine server of the runs above lingers for a few seconds after its last program; a program
 # started while it shuts down failed once with "wine client error: recvmsg: Connection reset by
 # peer". Wait until it is gone.
-if command -v wineserver >/dev/null 2>&1; then wineserver -w || true; fi
+wine_settled() { if command -v wineserver >/dev/null 2>&1; then wineserver -w || true; fi; }
+wine_settled
 FMI2_WINE_CHILD="$win_c_abi" FMI2_WINE="$WINE" "$linux_c_abi" \
   --ignored --exact a_state_serialized_on_linux_continues_in_the_windows_binary
+# The win64 branch of the cross-check tree: every FMU's win64 binary run by the master built for
+# Windows (the cosim.exe of the build above) with its reference experiment.
+wine_settled
+WINE="$WINE" .venv/bin/python scripts/reference_results.py \
+  --win64 "${CARGO_TARGET_DIR:-target}/$win/wine/cosim.exe"
+wine_settled
 echo "== pytest"
 # On every core (pytest-xdist), each test handed to the next free worker: the tests write only to
 # their own temporary directories; the builds a worker may start (the master, the Rust examples)
 # wait for each other on cargo's lock and find everything built by this script.
 .venv/bin/python -m pytest -q -n auto --dist worksteal --durations=5 tests
+# Which importer ran which FMU, from this run's record (out/compatibility.json): docs/compatibility.md.
+.venv/bin/python scripts/compatibility.py

@@ -3,7 +3,7 @@
 # with dlopen and driven through every FMI function in every state, with null pointers, freed and
 # foreign handles, forged FMU states and panics). Usage: scripts/valgrind.sh [--readme]
 # Prints per test binary the tests run, memcheck's errors and the bytes lost, with the date and the
-# machine; --readme also places the table in README.md (the `valgrind` block). Exits non-zero when
+# machine; --readme also places the table in docs/reliability.md (the `valgrind` block). Exits non-zero when
 # a test fails, memcheck reports an error, or memory is definitely lost.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -68,5 +68,5 @@ for entry in "${bins[@]}"; do
 done
 only=--print-only
 [ -n "$readme" ] && [ "$status" = 0 ] && only=
-python3 examples/readme_block.py valgrind $only --stamp "scripts/valgrind.sh${readme:+ --readme}" <<<"$table"
+python3 examples/doc_block.py valgrind $only --stamp "scripts/valgrind.sh${readme:+ --readme}" <<<"$table"
 exit $status

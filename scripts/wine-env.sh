@@ -19,7 +19,7 @@ wine_env() {
     echo "wine-env: x86_64-w64-mingw32-gcc is missing (Debian package gcc-mingw-w64-x86-64)" >&2
     return 1
   fi
-  export WINEPREFIX="$root/target/wine-prefix"
+  export WINEPREFIX="${CARGO_TARGET_DIR:-$root/target}/wine-prefix"
   export WINEDEBUG=-all
   local sys32="$WINEPREFIX/drive_c/windows/system32"
   if [ ! -f "$sys32/bcryptprimitives.dll" ]; then

@@ -1,5 +1,6 @@
 """Shared fixtures: the FMU manifest and the packaged FMUs in out/ (built by build-fmu before pytest
 runs). The fixtures of the FMUs that tests are about by name are in fmu_fixtures.py."""
+import os
 import pathlib
 import shutil
 import subprocess
@@ -9,6 +10,9 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUT = ROOT / "out"
+# Cargo's target directory: CARGO_TARGET_DIR (relative to the root, as cargo run from it takes it)
+# or target/.
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 
 pytest_plugins = ["fmu_fixtures"]
 
@@ -79,7 +83,7 @@ def rust_test_build() -> pathlib.Path:
         subprocess.run(["cargo", "test", "--quiet", "--workspace", "--exclude", "cosim-py", "--no-run"],
                        cwd=ROOT, check=True, timeout=900)
         _test_build_done = True
-    return ROOT / "target" / "debug"
+    return TARGET / "debug"
 
 
 def master_binary() -> pathlib.Path:
@@ -199,3 +203,57 @@ def refused(messages, text, call, *args, **kwargs):
     assert e.value.status == 3, f"status {e.value.status}"
     new = [m for s, m in messages[n:] if s == 3]
     assert any(text in m for m in new), f"expected a logged error with {text!r}, got {new}"
+
+
+# Which importer ran which FMU with which result: a test marked `@pytest.mark.importer(NAME,
+# *FMUS)` runs FMUS (or, when it names none, the FMU of its `fmu`/`row` parameter, a manifest row)
+# through the importer NAME. The outcomes of a run are written to out/compatibility.json (by the
+# controlling process under pytest-xdist), from which scripts/compatibility.py writes
+# docs/compatibility.md.
+COMPATIBILITY = OUT / "compatibility.json"
+_compat_results = []
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "importer(name, *fmus): the test runs FMUS through the "
+                            "importer NAME (recorded in out/compatibility.json)")
+
+
+def pytest_runtest_setup(item):
+    for mark in item.iter_markers("importer"):
+        fmus = list(mark.args[1:])
+        if not fmus:
+            params = getattr(item, "callspec", None)
+            row = params and next((params.params[k] for k in ("fmu", "row", "name")
+                                   if k in params.params), None)
+            fmus = [row["model_identifier"] if isinstance(row, dict) else row] if row else []
+        item.user_properties.append(("importer", [mark.args[0], fmus]))
+
+
+def pytest_runtest_logreport(report):
+    entries = [v for k, v in report.user_properties if k == "importer"]
+    if not entries or (report.when != "call" and report.outcome == "passed"):
+        return
+    for importer, fmus in entries:
+        for fmu in fmus:
+            _compat_results.append({"importer": importer, "fmu": fmu, "test": report.nodeid,
+                                    "outcome": report.outcome})
+
+
+def pytest_sessionfinish(session):
+    if hasattr(session.config, "workerinput") or not _compat_results:
+        return
+    import datetime
+    import json
+    OUT.mkdir(exist_ok=True)
+    # A run of some tests updates their entries and keeps the others' from earlier runs, so that a
+    # partial run does not shrink the record to what it ran.
+    ran = {r["test"] for r in _compat_results}
+    try:
+        kept = [r for r in json.loads(COMPATIBILITY.read_text())["results"] if r["test"] not in ran]
+    except (OSError, ValueError, KeyError, TypeError):
+        kept = []
+    COMPATIBILITY.write_text(json.dumps({
+        "date": datetime.date.today().isoformat(),
+        "results": sorted(kept + _compat_results, key=lambda r: (r["importer"], r["fmu"], r["test"]))},
+        indent=1) + "\n")

@@ -27,3 +27,8 @@ def controller_fmu() -> pathlib.Path:
 @pytest.fixture(scope="session")
 def ocean_fmu() -> pathlib.Path:
     return fmu_path("HauvOcean")
+
+
+@pytest.fixture(scope="session")
+def pendulum_fmu() -> pathlib.Path:
+    return fmu_path("Pendulum")

@@ -1,4 +1,4 @@
-"""Issue 18 through fmpy on the packaged FMUs: an adversarial host's reproducers, and a sweep of every
+"""The export layer's defences through fmpy on the packaged FMUs: an adversarial host's reproducers, and a sweep of every
 Real input and parameter over its declared range and beyond. No call may return fmi2OK with a
 non-finite Real; a value the FMU cannot take is refused with fmi2Error and a logged reason.
 """
@@ -187,7 +187,7 @@ except Exception as e:
 
 
 def test_a_panic_reaches_the_logger_only(oscillator_fmu):
-    """A panic inside the FMU prints nothing of Rust's own on the host's stderr (issue 18)."""
+    """A panic inside the FMU prints nothing of Rust's own on the host's stderr."""
     r = subprocess.run([sys.executable, "-c", PANIC_SCRIPT, str(oscillator_fmu)], capture_output=True,
                        text=True, timeout=120, env={"RUST_BACKTRACE": "1", "PATH": "/usr/bin:/bin"})
     assert "status 4" in r.stdout, r.stdout + r.stderr

@@ -1,10 +1,10 @@
-"""The paper's claims (spec section 15, C1-C9) as assertions on the packaged FMUs run through fmpy
-(issue 6). Each check prints the measured numbers, so that a failure says by how much. The spec's
+"""The paper's claims (docs/model.md §15, C1-C9) as assertions on the packaged FMUs run through fmpy.
+Each check prints the measured numbers, so that a failure says by how much. The spec's
 [PROTO] magnitudes are allowed +-30 %.
 
 The spec computed its [PROTO] numbers with its own gains. The controller's defaults differ from them
 in the position observer L1, L2, the vertical reaching gain K_z, the attitude filter's rate law and
-the leak of the adaptive gain while the attitude lags (README, deviations 4, 8 and 9, issue 11), which make the proposed controller more accurate than
+the leak of the adaptive gain while the attitude lags (docs/deviations.md, deviations 4, 8 and 9), which make the proposed controller more accurate than
 [PROTO]: with the defaults the claims' inequalities are checked and, for the magnitudes that moved,
 only the bound that says "no worse"; with the spec's values (SPEC_GAINS) every [PROTO] magnitude is
 checked within +-30 % as before."""
@@ -27,7 +27,7 @@ RECORD = {
 }
 
 
-# The spec's values of what issue 11 retuned (the baseline uses none of them).
+# The spec's values of what the retuning for holding points changed (the baseline uses none of them).
 SPEC_GAINS = {"L1": 8.0, "L2": 40.0, "k_z": 2.0, "att_braking": False, "rho_leak_lag": 4.0}
 
 
@@ -178,7 +178,7 @@ def test_c6_tilt_large_underwater_small_in_air(m):
 def test_c7_attitude_error_small_and_smaller_than_baseline(m):
     p, b = m[(1, 1)]["att_rms_deg"], m[(1, 3)]["att_rms_deg"]
     print(f"case 1: Euler-error RMS after 5 s, proposed {[round(x, 2) for x in p]} deg, baseline {[round(x, 2) for x in b]} deg")
-    # The proposed controller tracks the command-filtered attitude (README, deviation 4), so its
+    # The proposed controller tracks the command-filtered attitude (docs/deviations.md, deviation 4), so its
     # error is below the [PROTO] 0.3-0.6 deg: only the upper bound applies to it.
     assert max(p) < 0.6 * 1.3 and max(p) < min(b)
     assert 4.0 * 0.7 < min(b) and max(b) < 5.6 * 1.3

@@ -1,4 +1,4 @@
-"""The packaged HauvController FMU, alone and in the loop with HauvPlant, through fmpy (issue 4)."""
+"""The packaged HauvController FMU, alone and in the loop with HauvPlant, through fmpy."""
 import sys
 
 import numpy as np
@@ -89,9 +89,9 @@ def test_external_reference_mode_holds_a_point_in_air(plant_fmu, controller_fmu)
     assert err[0] > 0.5 and err[-1] < 0.01
 
 
-def test_issue_11_external_reference_mode_holds_a_point_underwater(plant_fmu, controller_fmu):
-    # Was a strict xfail: with the first version of spec section 10 the vehicle tilted past 90 degrees
-    # within 3 s and climbed out of the water. With the revised decomposition it holds the point.
+def test_external_reference_mode_holds_a_point_underwater(plant_fmu, controller_fmu):
+    # A hold below the surface: the decomposition of the virtual control (model §10) must keep the
+    # tilt small so that the vehicle neither tips over nor climbs out of the water.
     err = _hold(plant_fmu, controller_fmu, (1.0, -1.0, -3.0), (0.5, -0.5, -3.5))
     res, _ = run(plant_fmu, controller_fmu, case=1, algorithm=1, stop=20.0,
                  controller_start={"trajectory": 0, "x_ref": 1.0, "y_ref": -1.0, "z_ref": -3.0},

@@ -1,4 +1,4 @@
-"""The Rust master (cosim) against a plain fmpy loop and against libcosim (issue 5)."""
+"""The Rust master (cosim) against a plain fmpy loop and against libcosim."""
 import csv
 import pathlib
 import re
@@ -29,6 +29,8 @@ def read_csv(path):
     return {h: data[:, i] for i, h in enumerate(header)}
 
 
+@pytest.mark.importer("the master (cosim), Gauss-Seidel", "HauvPlant", "HauvController")
+@pytest.mark.importer("a plain fmpy loop (FMU2Slave)", "HauvPlant", "HauvController")
 @pytest.mark.parametrize("case", [1, 2])
 def test_master_equals_a_plain_fmpy_loop(plant_fmu, controller_fmu, tmp_path, case):
     out = tmp_path / f"case{case}.csv"
@@ -91,6 +93,8 @@ def libcosim_jacobi(plant_fmu, controller_fmu, stop, step, p0, ctrl_params, name
     return rows
 
 
+@pytest.mark.importer("libcosim (libcosimpy)", "HauvPlant", "HauvController")
+@pytest.mark.importer("the master (cosim), Jacobi", "HauvPlant", "HauvController")
 @pytest.mark.parametrize("case,stop", [(1, 50.0), (2, 30.0)])
 def test_master_jacobi_agrees_with_libcosim(plant_fmu, controller_fmu, tmp_path, case, stop):
     # libcosim counts time in integer nanoseconds and passes t_n = n * step_ns / 1e9 with the step
@@ -163,6 +167,8 @@ def test_cli_errors_are_clear_and_exit_non_zero(tmp_path):
     ("HauvOcean", ["wave_model", "2", "gust_model", "2", "z", "-0.4", "q1", "0.2"],
      ["f_ext_x", "f_ext_z", "tau_ext_y", "wind_x", "wave_elevation"]),
 ])
+@pytest.mark.importer("fmpy simulate (command line)")
+@pytest.mark.importer("the master (cosim), one FMU")
 def test_each_fmu_alone_in_the_fmpy_cli_equals_the_master(tmp_path, fmu, start, outputs):
     """`fmpy simulate` from the command line against the Rust master (Jacobi; one FMU alone)."""
     path = ROOT / "out" / f"{fmu}.fmu"
@@ -188,6 +194,7 @@ def test_each_fmu_alone_in_the_fmpy_cli_equals_the_master(tmp_path, fmu, start, 
     assert worst < 1e-9
 
 
+@pytest.mark.importer("fmpy SSP runner", "HauvPlant", "HauvController")
 def test_fmpys_ssp_runner_runs_the_system_archive(tmp_path):
     """fmpy.ssp steps every FMU once before it passes outputs on (the controller forgives the zero
     quaternion of that first step) and then moves values like Jacobi; it labels each row with the
@@ -229,6 +236,7 @@ def test_the_ssp_carries_omsimulators_system_annotation():
     assert [c.tag.split("}")[1] for c in system] == ["Elements", "Connections", "Annotations"]
 
 
+@pytest.mark.importer("libcosim (libcosimpy), OSP-IS files", "HauvPlant", "HauvController")
 def test_libcosim_runs_the_system_from_its_osp_is_files(plant_fmu, controller_fmu, tmp_path):
     """build-fmu writes OspSystemStructure.xml (simulators, initial values, group connections) and
     the FMUs' OSP model descriptions beside them; libcosim builds the execution from those files

@@ -1,4 +1,4 @@
-"""Sweeps on a Dask cluster (hauv-sweep, issue 17): a real scheduler and two workers started here as
+"""Sweeps on a Dask cluster (hauv-sweep): a real scheduler and two workers started here as
 separate processes on 127.0.0.1, against `cosim sweep`; a worker killed mid-sweep; an invalid
 value; a scheduler that is not there. Every process a test starts is ended by its PID."""
 import csv

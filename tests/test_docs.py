@@ -236,3 +236,180 @@ def test_citation_cff_parses_and_has_the_required_keys():
     assert paper["journal"] == "Applied Sciences"
     assert (paper["year"], paper["volume"], paper["issue"], paper["start"]) == (2025, 15, 2, 703)
     assert paper["authors"][0] == {"family-names": "Lu", "given-names": "M."}
+
+
+# The README is the front door: what the project is, the two commands, three uses, the contract,
+# the crates, the limitations and the links into docs/. Everything else lives in docs/.
+README_BUDGET = 200
+
+
+def test_the_readme_stays_within_its_budget():
+    n = len((ROOT / "README.md").read_text().splitlines())
+    assert n <= README_BUDGET, (
+        f"README.md has {n} lines, more than its {README_BUDGET}: move the detail into docs/")
+
+
+def test_the_readme_opens_with_the_two_commands_and_ci_runs_the_test_command():
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"```sh\n(.*?)```", text, re.S)
+    assert block and text.index(block.group(0)) < 300, "the README opens with its two commands"
+    commands = [line.split("#")[0].strip() for line in block.group(1).splitlines()]
+    assert commands == ["scripts/run.sh", "scripts/test.sh"], commands
+    ci = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()
+          if not line.lstrip().startswith("#")]
+    assert commands[1] in ci, ".ci/run must run the README's test command"
+
+
+def slug(heading):
+    """The anchor a code host gives a Markdown heading: lower case, punctuation dropped but for
+    hyphens and underscores, spaces as hyphens."""
+    text = re.sub(r"[`*]", "", heading.strip().lower())
+    text = re.sub(r"[^\w\- ]", "", text)
+    return text.replace(" ", "-")
+
+
+def anchors(path):
+    text = re.sub(r"```.*?```", "", path.read_text(), flags=re.S)
+    return {slug(m.group(1)) for m in re.finditer(r"^#{1,6}\s+(.+?)\s*$", text, re.M)}
+
+
+def documentation_pages():
+    # git's pathspec lets `*` match "/": docs/*.md is every page under docs/.
+    return [ROOT / "README.md", ROOT / "CHANGELOG.md", *sorted(set(tracked("docs/*.md")))]
+
+
+def broken_links(files):
+    bad = []
+    for f in files:
+        text = re.sub(r"```.*?```", lambda m: "\n" * m.group(0).count("\n"), f.read_text(),
+                      flags=re.S)
+        text = re.sub(r"`[^`\n]*`", "", text)
+        for m in LINK.finditer(text):
+            target = m.group(1)
+            if re.match(r"^[a-z][a-z0-9+.-]*:", target):
+                continue
+            line = text.count("\n", 0, m.start()) + 1
+            path, _, anchor = target.partition("#")
+            dest = (f.parent / path).resolve() if path else f
+            if not dest.exists():
+                bad.append(f"{f.relative_to(ROOT)}:{line}: {target} (no such file)")
+            elif ROOT not in dest.parents and dest != ROOT:
+                bad.append(f"{f.relative_to(ROOT)}:{line}: {target} (outside the repository)")
+            elif anchor and dest.suffix == ".md" and anchor not in anchors(dest):
+                bad.append(f"{f.relative_to(ROOT)}:{line}: {target} (no such heading)")
+    return bad
+
+
+def test_every_link_of_the_readme_and_the_docs_resolves():
+    files = documentation_pages()
+    assert len(files) >= 10, files
+    bad = broken_links(files)
+    assert not bad, "broken links:\n" + "\n".join(bad)
+
+
+def test_a_broken_link_or_anchor_is_caught(tmp_path, monkeypatch):
+    page = ROOT / "docs" / "master.md"
+    f = tmp_path / "x.md"
+    f.write_text(f"[a]({page}#exit-codes) [b]({page}#no-such-heading) [c](missing.md)\n")
+    monkeypatch.setattr(__import__(__name__), "ROOT", pathlib.Path("/"))
+    bad = broken_links([f])
+    assert [b.rsplit("(", 1)[1] for b in bad] == ["no such heading)", "no such file)"], bad
+    assert slug("## `cosim check`".lstrip("# ")) == "cosim-check"
+    assert slug("The master in Python (`hauv_cosim`) and sweeps on Dask") == (
+        "the-master-in-python-hauv_cosim-and-sweeps-on-dask")
+
+
+def load_script(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_fmu_pages_are_those_of_the_packaged_fmus():
+    """docs/fmus/ is what scripts/fmu_pages.py writes from the FMUs in out/ (packaged by the test
+    command before pytest): a page per manifest row and the index, nothing else."""
+    fp = load_script("fmu_pages")
+    pages = fp.render(ROOT / "out")
+    on_disk = set(fp.PAGES.glob("*.md"))
+    assert on_disk == set(pages), sorted(p.name for p in on_disk ^ set(pages))
+    stale = [p.name for p, text in pages.items() if p.read_text() != text]
+    assert not stale, f"stale pages {stale}: run python3 scripts/fmu_pages.py"
+
+
+def test_a_variable_added_to_a_description_shows_up_on_its_page():
+    import xml.etree.ElementTree as ET
+    import zipfile
+    fp = load_script("fmu_pages")
+    ident = fp.model_identifiers()[0]
+    with zipfile.ZipFile(ROOT / "out" / f"{ident}.fmu") as z:
+        md = ET.fromstring(z.read("modelDescription.xml"))
+    before = fp.page(md)
+    sv = ET.SubElement(md.find("ModelVariables"), "ScalarVariable", name="added_here",
+                       valueReference="999999", causality="output", variability="continuous",
+                       description="a new | output")
+    ET.SubElement(sv, "Real", unit="m", min="0")
+    after = fp.page(md)
+    assert "added_here" not in before
+    assert "| `added_here` | Real | m |  | [0, ∞] | continuous | a new \\| output |" in after
+
+
+def test_the_compatibility_page_is_rendered_from_test_results():
+    comp = load_script("compatibility")
+    data = {"date": "2026-01-01", "results": [
+        {"importer": "fmpy", "fmu": "A", "test": "tests/test_x.py::t[A]", "outcome": "passed"},
+        {"importer": "fmpy", "fmu": "A", "test": "tests/test_y.py::u", "outcome": "failed"},
+        {"importer": "libcosim", "fmu": "B", "test": "tests/test_x.py::v", "outcome": "passed"}]}
+    page = comp.render(data)
+    assert "| fmpy | A | **failed** (1 of 2) | `test_x.py`, `test_y.py` |" in page
+    assert "| libcosim | B | passed (1 of 1) | `test_x.py` |" in page
+    assert "from the test run of 2026-01-01" in page
+
+
+def test_the_compatibility_page_covers_every_fmu_of_the_manifest():
+    """docs/compatibility.md is written by scripts/compatibility.py after a run of the test
+    command; every FMU of the manifest has a row in it (a new FMU shows up after the next run)."""
+    page = (ROOT / "docs" / "compatibility.md").read_text()
+    assert "Generated by `scripts/compatibility.py` from the test run of" in page
+    import tomllib
+    with open(ROOT / "Cargo.toml", "rb") as f:
+        rows = tomllib.load(f)["workspace"]["metadata"]["fmu"]
+    missing = [r["model_identifier"] for r in rows
+               if f"| {r['model_identifier']} |" not in page]
+    assert not missing, f"not in docs/compatibility.md: {missing} (run scripts/compatibility.py)"
+
+
+# A citation of the specification outside the repository: its sections ("spec §10", "spec section
+# 10", "spec 10", "&sect;" after "spec"), or its files by name. The code and the shipped texts cite
+# docs/model.md ("model §10") instead; "the spec's value" (what the reconstruction said, which
+# docs/model.md gives beside every deviation) is not a citation.
+OUT_OF_TREE = re.compile(r"\bspec\s*(?:§|&sect;|section\s*\d|\d)|\bspec's\s*(?:§|&sect;|section\s*\d)|"
+                         r"\binterface\.md\b|"
+                         r"\bpaper-model\.md\b|\bseed-paper\.txt\b", re.I)
+
+
+def out_of_tree_citations(files):
+    found = []
+    for f in files:
+        for n, line in enumerate((ROOT / f).read_text().splitlines(), 1):
+            if OUT_OF_TREE.search(line):
+                found.append(f"{f}:{n}: {line.strip()[:100]}")
+    return found
+
+
+def test_nothing_cites_the_specification_outside_the_repository():
+    files = [f for f in subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "*.rs", "*.py",
+                                        "*.html", "*.md", "*.toml", "*.sh"],
+                                       cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+             if f != "CHANGELOG.md" and f != "tests/test_docs.py"]
+    assert len(files) > 100
+    found = out_of_tree_citations(files)
+    assert not found, "cite docs/model.md instead:\n" + "\n".join(found)
+
+
+def test_the_out_of_tree_rule_catches_each_form():
+    hits = ["(spec section 16)", "of spec 10,", "spec §7.1", "the spec's §7.5", "spec &sect;3",
+            "see interface.md", "the project's paper-model.md"]
+    misses = ["the spec's 2.0, retuned", "model §10", "the spec's guard", "specs 3"]
+    assert all(OUT_OF_TREE.search(t) for t in hits), [t for t in hits if not OUT_OF_TREE.search(t)]
+    assert not any(OUT_OF_TREE.search(t) for t in misses), [t for t in misses if OUT_OF_TREE.search(t)]

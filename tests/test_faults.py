@@ -1,4 +1,4 @@
-"""Faults, rollback, load and determinism of the packaged HAUV FMUs through fmpy (issue 7)."""
+"""Faults, rollback, load and determinism of the packaged HAUV FMUs through fmpy."""
 import shutil
 import sys
 

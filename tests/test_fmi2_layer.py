@@ -4,6 +4,7 @@ import shutil
 import tempfile
 
 import numpy as np
+import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
@@ -78,3 +79,31 @@ def test_many_load_step_free_unload_cycles_do_not_crash_or_leak(oscillator_fmu):
         assert growth < 4.0
     finally:
         shutil.rmtree(unzipdir, ignore_errors=True)
+
+
+@pytest.mark.importer("fmpy simulate_fmu (ME, CVODE and Euler)", "Oscillator")
+def test_model_exchange_under_fmpys_solvers_matches_the_analytic_solution(oscillator_fmu):
+    """The same binary as a Model Exchange FMU: one <ModelExchange> beside <CoSimulation> with the
+    same modelIdentifier, the derivatives pointing at their states, and fmpy's CVODE and Euler
+    following x = cos 2t (CVODE to its tolerance, Euler to first order in its step)."""
+    md = read_model_description(str(oscillator_fmu))
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier == "Oscillator"
+    assert md.numberOfEventIndicators == 0 and md.numberOfContinuousStates == 2
+    ders = {v.name: v.derivative.name for v in md.modelVariables if v.derivative is not None}
+    assert ders == {"der(x)": "x", "der(v)": "v"}
+    assert [d.variable.name for d in md.derivatives] == ["der(x)", "der(v)"]
+    r = simulate_fmu(str(oscillator_fmu), fmi_type="ModelExchange", stop_time=3.0,
+                     output_interval=0.01, relative_tolerance=1e-10, start_values={"c": 0.0},
+                     output=["x", "energy"])
+    err = np.max(np.abs(r["x"] - np.cos(2.0 * r["time"])))
+    drift = np.max(np.abs(r["energy"] - 2.0))
+    print(f"CVODE: max |x - cos 2t| = {err:.2e}, energy drift {drift:.2e}")
+    assert err < 1e-6 and drift < 1e-6
+    errors = []
+    for h in (1e-3, 2.5e-4):
+        # fmpy's Euler takes one step per output interval, whatever step_size says.
+        r = simulate_fmu(str(oscillator_fmu), fmi_type="ModelExchange", solver="Euler", step_size=h,
+                         stop_time=1.0, output_interval=h, start_values={"c": 0.0}, output=["x"])
+        errors.append(np.max(np.abs(r["x"] - np.cos(2.0 * r["time"]))))
+    print(f"Euler: max |x - cos 2t| at h = 1 ms and 0.25 ms: {errors}")
+    assert 3.0 < errors[0] / errors[1] < 5.0, "first order"

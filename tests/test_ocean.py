@@ -1,4 +1,4 @@
-"""HauvOcean, the environment as its own component (issue 15), through the packaged FMUs: the
+"""HauvOcean, the environment as its own component, through the packaged FMUs: the
 validators, the three-FMU system in the master, fmpy, libcosim and from its SSP against the plant's
 built-in environment, zero external inputs against the two-FMU system, and the sea, wind and current
 the ocean makes against their spectra and formulas."""
@@ -64,6 +64,7 @@ def test_the_ocean_with_its_defaults_reproduces_the_plants_built_in_environment(
     assert np.max(np.abs(a["plant.wave_elevation"] - b["ocean.wave_elevation"])) < 1e-3
 
 
+@pytest.mark.importer("a plain fmpy loop (FMU2Slave)", "HauvPlant", "HauvController", "HauvOcean")
 @pytest.mark.parametrize("case", [1, 2])
 def test_fmpy_runs_the_three_fmu_system_like_the_master(plant_fmu, controller_fmu, ocean_fmu, tmp_path, case):
     out = tmp_path / "master.csv"
@@ -113,6 +114,7 @@ def test_the_ssp_of_the_three_fmu_system_runs_like_its_system_file(tmp_path):
         assert np.array_equal(x[c], y[c]), c
 
 
+@pytest.mark.importer("libcosim (libcosimpy), SSP", "HauvPlant", "HauvController", "HauvOcean")
 def test_libcosim_runs_the_three_fmu_system_from_its_ssp_like_the_master(plant_fmu, ocean_fmu, tmp_path):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level

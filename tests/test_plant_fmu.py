@@ -1,4 +1,4 @@
-"""The packaged HauvPlant FMU through fmpy and the validators (issue 3)."""
+"""The packaged HauvPlant FMU through fmpy and the validators."""
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu

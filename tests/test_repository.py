@@ -1,11 +1,13 @@
 """Rules of the repository's layout that a change can break without any other test noticing."""
 import pathlib
+import re
 import subprocess
+
+import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
-# Issue 13: the largest Rust source file stays under 900 lines (controller.rs had grown past it
-# with the tests of issue 11 before this test existed).
+# The largest Rust source file stays under 900 lines, so that a file keeps to one subject.
 MAX_LINES = 900
 
 
@@ -39,14 +41,18 @@ NAMES_ALLOWED = {
     # ocean's seas, the test FMU's fault injection, the master with them) and their fixtures.
     "tests/fmu_fixtures.py": "the fixtures of the FMUs tested by name",
     "tests/test_plant_fmu.py": "tests of that FMU's behaviour",
+    "tests/test_plant_me.py": "tests of that FMU as Model Exchange",
     "tests/test_controller_fmu.py": "tests of that FMU's behaviour",
     "tests/test_ocean.py": "tests of that FMU's behaviour",
     "tests/test_fmi2_layer.py": "tests of the export layer through its test FMU",
+    "tests/test_pendulum.py": "tests of the worked example of exporting your own model",
     "tests/test_adversarial.py": "tests of the export layer through its test FMU",
     "tests/test_cosim.py": "tests of the master with particular FMUs",
     "tests/test_cosim_py.py": "tests of the master's Python package with particular FMUs",
     "tests/test_cli.py": "tests of the master's command line with particular FMUs",
+    "tests/test_master_me.py": "tests of the master's Model Exchange instances with particular FMUs",
     "tests/test_swap.py": "tests of swapping the HAUV controller for a Python-written one",
+    "tests/test_ecos.py": "tests of a third-party importer (Ecos) with the HAUV FMUs and their SSPs",
 }
 
 
@@ -129,3 +135,87 @@ def test_no_file_names_an_fmu_but_its_crate_and_the_manifest():
     manifest_hits = [x for x in lines_naming_fmus(["Cargo.toml"], names) if x[1] in cargo_toml]
     assert len(manifest_hits) >= len(names) // 3 * 2, manifest_hits
     assert lines_naming_fmus(["tests/fmu_fixtures.py"], names)
+
+
+# History belongs in CHANGELOG.md and the commit messages, not in the code and the documentation.
+# The rule: the word "issue" or "session" (any case, also as "issues"/"sessions"), whitespace or
+# underscores (a test named after an issue), an optional "#", then a number (the word "issue", a
+# space and 11, say). References to upstream trackers
+# are written the way their hosts write them and do not match: "FMPy#642", "libcosim#533", an
+# address ".../issues/123", and so does the word without a number ("an open issue").
+HISTORY = re.compile(r"(?:\b|_)(?:issue|session)s?[\s_]+#?\d", re.I)
+HISTORY_ALLOWED = {"CHANGELOG.md"}
+
+
+def history_mentions(files):
+    found = []
+    for f in files:
+        try:
+            text = (ROOT / f).read_text()
+        except (UnicodeDecodeError, FileNotFoundError, IsADirectoryError):
+            continue
+        for i, line in enumerate(text.splitlines(), 1):
+            if HISTORY.search(line):
+                found.append(f"{f}:{i}: {line.strip()[:100]}")
+    return found
+
+
+def test_no_tracked_file_but_the_changelog_names_an_issue_or_a_session_number():
+    """A comment or a page says what the code does and why, not which issue or session changed it:
+    no tracked file other than CHANGELOG.md matches HISTORY (see its comment for the rule and for
+    the upstream references it lets through). A measurement goes to docs/, a story to the
+    changelog or the commit body."""
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT,
+                           capture_output=True, text=True, check=True).stdout.splitlines()
+    assert len(files) > 100, files
+    found = history_mentions([f for f in files if f not in HISTORY_ALLOWED])
+    assert not found, "history in tracked files (move it to CHANGELOG.md):\n" + "\n".join(found)
+
+
+def test_the_history_rule_catches_numbers_and_lets_upstream_references_pass():
+    # Built from parts, so that this file does not break its own rule.
+    hits = [w + n for w, n in [("issue ", "11"), ("Session ", "9's run"), ("ISSUE #", "4"),
+                               ("sessions ", "8 and 9"), ("(issue ", "17)"),
+                               ("def test_issue_", "11_holds"), ("session_", "4")]]
+    misses = ["FMPy#642", "libcosim#533", "https://github.com/x/y/issues/123", "an open issue",
+              "the issue's bound", "issue: 2", "tissue 3"]
+    assert all(HISTORY.search(t) for t in hits), [t for t in hits if not HISTORY.search(t)]
+    assert not any(HISTORY.search(t) for t in misses), [t for t in misses if HISTORY.search(t)]
+
+
+# The commit that began the rule of short subjects (the README's move into docs/), by its parent:
+# every commit that this one's parent does not contain is held to the rule. Recorded by hash, which
+# a merge keeps; a clone without that commit (shallow, or another history) skips the test.
+SUBJECT_RULE_BASE = "b509078"
+SUBJECT_MAX = 72
+
+
+def git(*args):
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def long_subjects(revision_range):
+    out = git("log", "--format=%h %s", revision_range)
+    assert out.returncode == 0, out.stderr
+    return [line for line in out.stdout.splitlines() if len(line.split(" ", 1)[1]) > SUBJECT_MAX]
+
+
+def test_every_commit_subject_since_the_rule_is_at_most_72_characters():
+    """Since this project asked for readable history (subject, blank line, body), every commit
+    after SUBJECT_RULE_BASE has a subject of at most 72 characters. Skipped outside a git checkout
+    or where that commit is not in the history."""
+    if git("rev-parse", "--git-dir").returncode != 0:
+        pytest.skip("not a git checkout")
+    if git("cat-file", "-e", SUBJECT_RULE_BASE + "^{commit}").returncode != 0:
+        pytest.skip(f"commit {SUBJECT_RULE_BASE} is not in this clone's history")
+    assert git("rev-list", "--count", f"{SUBJECT_RULE_BASE}..HEAD").stdout.strip() != "0", (
+        "no commit after the base: the rule has nothing to check")
+    bad = long_subjects(f"{SUBJECT_RULE_BASE}..HEAD")
+    assert not bad, f"commit subjects over {SUBJECT_MAX} characters:\n" + "\n".join(bad)
+
+
+def test_the_subject_rule_would_catch_the_long_subjects_before_it():
+    """The commits before the rule have long subjects: the same check on them finds some."""
+    if git("cat-file", "-e", SUBJECT_RULE_BASE + "^{commit}").returncode != 0:
+        pytest.skip(f"commit {SUBJECT_RULE_BASE} is not in this clone's history")
+    assert long_subjects(f"{SUBJECT_RULE_BASE}~20..{SUBJECT_RULE_BASE}")

@@ -1,4 +1,4 @@
-"""Issue 11 through the packaged FMUs: the controller holds points, steps, dives, climbs and follows
+"""The controller as a component, through the packaged FMUs: it holds points, steps, dives, climbs and follows
 a guided path with the external reference, in fmpy and in the Rust master.
 
 The scenarios come from the control crate (`scenarios --list`), so the FMI-free tests
@@ -129,7 +129,7 @@ def test_underwater_hold_and_ranking_through_fmpy(plant_fmu, controller_fmu):
         out[alg] = measures(spec, run_scenario(plant_fmu, controller_fmu, spec, alg))
         print(f"algorithm {alg}: rms {out[alg][0]:.4f} m, max {out[alg][1]:.4f} m, tilt {out[alg][2]:.1f} deg")
         assert out[alg][2] < 75.0, "tumbled"
-    # Issue 11: RMS of |e| over 10-60 s at most 1 cm, its max after 10 s at most 3 cm.
+    # The target: RMS of |e| over 10-60 s at most 1 cm, its max after 10 s at most 3 cm.
     assert out[1][0] <= 0.010 and out[1][1] <= 0.030
     assert out[1][0] < out[2][0] < out[3][0]
 

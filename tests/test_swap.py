@@ -41,6 +41,7 @@ def last_z(rows):
     return float(rows[-1]["plant.z"])
 
 
+@pytest.mark.importer("the master (cosim), a PythonFMU export", "PDController")
 def test_a_pythonfmu_controller_holds_the_altitude_through_the_cli(pd_fmu, tmp_path):
     swap = f"controller={pd_fmu}"
     r = cosim("check", HOVER, "--fmu", swap)
@@ -64,6 +65,7 @@ def test_a_pythonfmu_controller_holds_the_altitude_through_the_cli(pd_fmu, tmp_p
     assert r.returncode == 0, r.stderr
 
 
+@pytest.mark.importer("the master's Python package (hauv_cosim), a PythonFMU export", "PDController")
 def test_the_same_swap_through_the_python_package(pd_fmu):
     import hauv_cosim
 

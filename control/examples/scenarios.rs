@@ -1,4 +1,4 @@
-//! The scenarios of `control::scenarios` (issue 11), FMI-free:
+//! The scenarios of `control::scenarios`, FMI-free:
 //!
 //! - `scenarios [NAME ...]`: run them with the three algorithms and print what each shows;
 //! - `scenarios --paper`: the RMS errors of the paper's two cases (trajectories 1 and 2);

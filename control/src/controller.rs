@@ -462,11 +462,11 @@ impl Controller {
         self.w_hat += dt * (cmd.dw_nominal + self.d_hat_w + g.l1q * ew);
         self.d_hat_w += dt * g.l2q * ew;
         // Anti-windup (§10): ρ̂ does not integrate while the force is limited or T clamped.
-        // [RECON, issue 11] While the filtered thrust direction is more than `rho_leak_lag` from
+        // [RECON] While the filtered thrust direction is more than `rho_leak_lag` from
         // the demanded one, the force asked for is not being delivered either; ρ̂ then only leaks
         // (the σ term), also while the force is limited, so that a gain grown in a transient
-        // cannot keep feeding an oscillation through the attitude's rate limit (README,
-        // deviation 9). Without the attitude filter the lag is 0 and this never acts.
+        // cannot keep feeding an oscillation through the attitude's rate limit
+        // (docs/deviations.md, deviation 9). Without the attitude filter the lag is 0 and this never acts.
         if self.algorithm != Algorithm::Baseline {
             if des.lag > g.rho_leak_lag {
                 for i in 0..3 {

@@ -1,4 +1,4 @@
-//! The plant–controller contract of `interface.md`: the signals both FMUs carry under the same
+//! The plant–controller contract (README, "The contract"): the signals both FMUs carry under the same
 //! names. The one Rust list of them; the FMU crates' tests check their variable tables against it
 //! and `tests/system_files.rs` the connections of the system files.
 

@@ -63,7 +63,7 @@ pub struct Decomposition {
     pub limited: bool,
 }
 
-/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d (model §10, revised 2026-12-14).
+/// Virtual control U → (T, φ_d, θ_d) for the desired yaw ψ_d (model §10).
 ///
 /// The vertical component is floored at `uz_min` > 0 (never ask for a downward push: the rotors
 /// cannot give one, and a pitch beyond 90° would follow); the horizontal part is scaled down, keeping

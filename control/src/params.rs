@@ -8,7 +8,7 @@ use nalgebra::{Vector3, Vector4};
 use parameters::{Param, apply_defaults, check, default_of};
 use serde::{Deserialize, Serialize};
 
-/// Which control law runs (interface.md: Integer `algorithm`).
+/// Which control law runs (the controller's Integer parameter `algorithm`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Algorithm {
     /// 1: DO-enhanced adaptive terminal SMC + quaternion feedforward PD (the paper's controller).
@@ -179,12 +179,12 @@ pub const GAINS: &[GainRow] = &[
     GainRow::real("b_w", "s", 1.0, |x| &mut x.b_w).min(0.0).doc("attitude learning-rate weight of |omega_e|").recon(),
     GainRow::real("L1q", "1/s", 15.0, |x| &mut x.l1q).min(1e-09).doc("attitude disturbance-observer gain L1q").recon(),
     GainRow::real("L2q", "1/s2", 80.0, |x| &mut x.l2q).min(1e-09).doc("attitude disturbance-observer gain L2q").recon(),
-    GainRow::real("tau_f", "s", 0.05, |x| &mut x.tau_f).min(1e-09).doc("time constant of the desired-rate filters of spec 10, used when attitude_filter is false").recon(),
+    GainRow::real("tau_f", "s", 0.05, |x| &mut x.tau_f).min(1e-09).doc("time constant of the desired-rate filters of model §10, used when attitude_filter is false").recon(),
     GainRow::real("thrust_max", "N", default_of(VEHICLE_LIMITS, "thrust_max"), |x| &mut x.thrust_max).min(1e-09).doc("thrust limit T_max").recon(),
     GainRow::real("torque_max_x", "N.m", default_of(VEHICLE_LIMITS, "torque_max_xy"), |x| &mut x.torque_max[0]).min(0.0).doc("torque limit, body x").recon(),
     GainRow::real("torque_max_y", "N.m", default_of(VEHICLE_LIMITS, "torque_max_xy"), |x| &mut x.torque_max[1]).min(0.0).doc("torque limit, body y").recon(),
     GainRow::real("torque_max_z", "N.m", default_of(VEHICLE_LIMITS, "torque_max_z"), |x| &mut x.torque_max[2]).min(0.0).doc("torque limit, body z").recon(),
-    GainRow::real("tilt_max", "rad", std::f64::consts::FRAC_PI_3, |x| &mut x.tilt_max).display("deg").min(1e-06).max(1.4).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction").source("RECON 60 deg, spec 10 revised"),
+    GainRow::real("tilt_max", "rad", std::f64::consts::FRAC_PI_3, |x| &mut x.tilt_max).display("deg").min(1e-06).max(1.4).doc("limit on the total tilt of the desired thrust direction; the horizontal force is scaled down, keeping its direction").source("RECON 60 deg, model §10"),
     GainRow::real("pid_kp_x", "1/s2", 1.2, |x| &mut x.pid_kp[0]).min(0.0).doc("baseline PID proportional gain, x").recon(),
     GainRow::real("pid_kp_y", "1/s2", 1.2, |x| &mut x.pid_kp[1]).min(0.0).doc("baseline PID proportional gain, y").recon(),
     GainRow::real("pid_kp_z", "1/s2", 2.0, |x| &mut x.pid_kp[2]).min(0.0).doc("baseline PID proportional gain, z").recon(),
@@ -194,7 +194,7 @@ pub const GAINS: &[GainRow] = &[
     GainRow::real("pid_ki_x", "1/s3", 0.1, |x| &mut x.pid_ki[0]).min(0.0).doc("baseline PID integral gain, x").recon(),
     GainRow::real("pid_ki_y", "1/s3", 0.1, |x| &mut x.pid_ki[1]).min(0.0).doc("baseline PID integral gain, y").recon(),
     GainRow::real("pid_ki_z", "1/s3", 0.2, |x| &mut x.pid_ki[2]).min(0.0).doc("baseline PID integral gain, z").recon(),
-    GainRow::real("uz_min", "N", 0.2, |x| &mut x.uz_min).min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg").source("RECON, spec 10 revised"),
+    GainRow::real("uz_min", "N", 0.2, |x| &mut x.uz_min).min(1e-06).max(10.0).doc("floor on the vertical component of the virtual force: the rotors never push down, so the desired tilt stays below 90 deg").source("RECON, model §10"),
     GainRow::real("tilt_max_water", "rad", std::f64::consts::FRAC_PI_3, |x| &mut x.tilt_max_water).display("deg").min(1e-06).max(1.4).doc("limit on the total desired tilt fully underwater, blended with tilt_max by the submersion").source("RECON 60 deg"),
     GainRow::real("kp_water_factor", "1", 3.0, |x| &mut x.water_attitude_gain[0]).min(0.01).max(100.0).doc("factor on Kp0 fully underwater, blended with 1 by the submersion (the added inertia makes the vehicle 1.7 times as heavy to turn)").recon(),
     GainRow::real("kd_water_factor", "1", 2.0, |x| &mut x.water_attitude_gain[1]).min(0.01).max(100.0).doc("factor on Kd fully underwater, blended with 1 by the submersion").recon(),
@@ -233,7 +233,7 @@ pub struct AttitudeFilter {
 /// The attitude command filter's parameters.
 #[rustfmt::skip]
 pub const ATTITUDE_FILTER: &[FilterRow] = &[
-    FilterRow::flag("attitude_filter", true, |x| &mut x.enabled).doc("track a second-order filtered desired attitude with bounded rate and angular acceleration (its exact derivatives as feed-forward) instead of the spec's low-passed finite difference of q_d").source("RECON, deviation from spec 10"),
+    FilterRow::flag("attitude_filter", true, |x| &mut x.enabled).doc("track a second-order filtered desired attitude with bounded rate and angular acceleration (its exact derivatives as feed-forward) instead of the spec's low-passed finite difference of q_d").source("RECON, a deviation: model §10, deviations.md 4"),
     FilterRow::real("att_k_q", "1/s", 40.0, |x| &mut x.k_q).min(0.01).max(200.0).doc("attitude filter gain on the attitude error").recon(),
     FilterRow::real("att_k_w", "1/s", 100.0, |x| &mut x.k_w).min(0.01).max(400.0).doc("attitude filter gain on the rate error (keep att_k_w * step below 1)").recon(),
     FilterRow::real("att_rate_max_water", "rad/s", 3.0, |x| &mut x.rate_max[0]).min(0.01).max(50.0).doc("largest filtered desired rate underwater").recon(),
@@ -278,8 +278,8 @@ const SQRT_MARGIN: f64 = 0.8;
 /// the full 3 rad/s until 4° from the target, but braking from 3 rad/s at 20 rad/s² takes 13°: every
 /// large swing of the desired tilt overshot by about 10° (to 71° against the 60° limit, holding a
 /// point at 3 m depth), and the overshoot excited the position loop. The square-root law is the
-/// classic time-optimal approach with bounded deceleration; measured on that hold: RMS error
-/// 28.6 → 17.7 mm, peak tilt 71.1° → 64.7°, the paper's cases within 0.06 mm.
+/// classic time-optimal approach with bounded deceleration: it brakes in time, so the tilt stays
+/// near its limit (the figures of that hold: CHANGELOG.md).
 fn sqrt_gain(a: f64, k_q: f64, alpha: f64) -> f64 {
     let a_lin = alpha / (k_q * k_q);
     if a <= a_lin {

@@ -1,4 +1,4 @@
-//! The scenarios a user of the controller expects to work beyond the paper's two climbs (issue 11):
+//! The scenarios a user of the controller expects to work beyond the paper's two climbs:
 //! hold points at several depths and in air, steps underwater and in air, a dive through the surface,
 //! a climb to a hover, and guided circles with and without feed-forward. Each has its external
 //! reference as a function of time, and [`Metrics`] measure a run against that reference (the
@@ -92,7 +92,7 @@ impl Path {
     }
 }
 
-/// Every scenario of issue 11 (the FMU tests use the same list, written out in Python).
+/// Every scenario (the FMU tests use the same list, written out in Python).
 pub const SCENARIOS: &[Spec] = &[
     Spec {
         name: "hold_underwater",

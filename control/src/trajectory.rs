@@ -156,11 +156,11 @@ impl Shaper {
     }
 }
 
-/// Which reference the controller follows (interface.md: Integer `trajectory`).
+/// Which reference the controller follows (the controller's Integer parameter `trajectory`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Trajectory {
     /// 0: the external inputs x_ref, y_ref, z_ref, yaw_ref with their optional feed-forward
-    /// vx_ref .. az_ref (interface.md); see [`Shaper`] for what the controller makes of them.
+    /// vx_ref .. az_ref (the controller's reference inputs); see [`Shaper`] for what the controller makes of them.
     External,
     /// 1: case 1, spiral climb p_d = [2 cos(πt/20), 2 sin(πt/20), −5 + 0.25 t].
     Spiral,

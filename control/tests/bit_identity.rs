@@ -1,9 +1,9 @@
-//! Issue 15: the plant's external environment inputs, at zero, change nothing. The closed loops of
+//! The plant's external environment inputs, at zero, change nothing. The closed loops of
 //! both cases with all three controllers, and a free flight across the surface with every one of
 //! the 16 combinations of the environment switches, hashed sample by sample (FNV-1a over the bits
 //! of every state and command value), against the hashes printed by the code before the inputs
 //! existed (commit fc01a87, `Input { thrust, torque }`; x86_64 Linux). The closed loops run the
-//! controller with the gains of that code (`gains_before`: issue 11 later retuned the observer, K_z,
+//! controller with the gains of that code (`gains_before`: the defaults were later retuned: the observer, K_z,
 //! the attitude filter's rate law and the adaptation's leak), so that what is compared is the plant.
 //!
 //! The hashes hold for the C library they were printed with (glibc's exp, sin, pow on x86_64
@@ -36,7 +36,7 @@ fn hash_state(h: &mut u64, s: &State) {
     }
 }
 
-/// The controller's defaults before issue 11's retuning.
+/// The controller's defaults before the retuning for holding points (docs/deviations.md, 4, 8, 9).
 fn gains_before() -> Gains {
     let defaults = Gains::default();
     Gains {

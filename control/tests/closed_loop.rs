@@ -54,7 +54,7 @@ fn ranking_thrust_and_saturation_in_both_cases() {
             assert!(s.iter().all(|x| x.state.is_finite()));
             // Saturation is confined to the initial transient, apart from clamps of a few samples
             // when the desired tilt swings fast underwater (the attitude filter lets the feed-forward
-            // use most of the ±3 N·m, issue 11): in all less than a second, and after 1.5 s no
+            // use most of the ±3 N·m): in all less than a second, and after 1.5 s no
             // unbroken stretch longer than 50 ms. (The spiral's transient reaches 1.3 s: at t ≈ 1 s
             // the vertical thrust underwater falls to ≈ 0.6 N, so the direction of U, and with it
             // the desired attitude, swings fast.)
@@ -95,7 +95,7 @@ fn ranking_thrust_and_saturation_in_both_cases() {
     }
 }
 
-/// Issue 12: the learning rates change the control. With η_max = 0 (β = β0, Kp = Kp0) the initial
+/// The learning rates change the control. With η_max = 0 (β = β0, Kp = Kp0) the initial
 /// transient of both cases is slower: the paper's reason for the learning-rate gains.
 #[test]
 fn the_learning_rates_speed_up_the_initial_transient() {

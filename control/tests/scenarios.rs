@@ -1,4 +1,4 @@
-//! Issue 11: the controller as a general component, FMI-free. Every scenario of
+//! The controller as a general component, FMI-free. Every scenario of
 //! `control::scenarios` with all three algorithms: never tumble, no lasting saturation, and the
 //! accuracy each scenario asks for. The same scenarios run through the packaged FMUs in
 //! `tests/test_scenarios.py`.
@@ -79,8 +79,8 @@ fn scenarios_never_tumble_and_meet_their_tolerances() {
     }
     let p = |name: &str| get(name, Algorithm::Proposed);
     // (scenario, RMS bound, max bound) for the proposed controller, from `settle` on. The hold at
-    // 3 m depth has issue 11's bounds (1 cm RMS, 3 cm max after 10 s); the others about 1.5–2 times
-    // what the defaults give (README, scenario table).
+    // 3 m depth has the bounds asked of the controller as a component (1 cm RMS, 3 cm max after 10 s); the others about 1.5–2 times
+    // what the defaults give (docs/scenarios.md, the scenario table).
     for (name, rms, max) in [
         ("hold_underwater", 0.010, 0.030),
         ("hold_below_waves", 0.15, 0.40),
@@ -136,7 +136,7 @@ fn an_external_spiral_with_feed_forward_tracks_as_trajectory_1_does() {
 
 /// In calm water (no current, waves, uncertainty or wind) the proposed controller comes to rest on
 /// the points underwater and after the step: the transient from the start must not leave a limit
-/// cycle behind (before the adaptive gain's leak, issue 11, it left one of 1.4 cm RMS at 3 and
+/// cycle behind (before the adaptive gain's leak it left one of 1.4 cm RMS at 3 and
 /// 20 m depth and after the step).
 #[test]
 fn in_calm_water_the_holds_come_to_rest() {

@@ -1,6 +1,6 @@
 //! `HauvController`: the HAUV cascade controller of `control` as an FMI 2.0 Co-Simulation FMU.
 //!
-//! The variable table (the contract of `interface.md`, every gain and limit, the nominal model) and a
+//! The variable table (the contract of the README, every gain and limit, the nominal model) and a
 //! thin [`fmi2::Model`] over [`control::Controller`].
 //!
 //! Timing: `fmi2DoStep(t, h)` reads the inputs (the plant's outputs at t), computes the command at t,

@@ -1,4 +1,4 @@
-//! `HauvOcean`: the HAUV's environment as its own FMI 2.0 Co-Simulation FMU (interface.md).
+//! `HauvOcean`: the HAUV's environment as its own FMI 2.0 Co-Simulation FMU.
 //!
 //! Inputs are the plant's position and attitude; outputs are named as the plant's external inputs
 //! (`wind_*`, `current_*`, `f_ext_*`, `tau_ext_*`) so a master wires them by name, plus the wave
@@ -27,7 +27,7 @@ fmi2::variable_table! {
         Q3 = VarDef::real("q3", 0.0).input().unit("1").min(-1.5).max(1.5).doc("attitude quaternion, z part"),
         WindX = VarDef::real("wind_x", 0.0).output().feedthrough().unit("m/s").doc("wind velocity at the vehicle along inertial x (mean plus gusts)"),
         WindY = VarDef::real("wind_y", 0.0).output().feedthrough().unit("m/s").doc("wind velocity at the vehicle along inertial y"),
-        WindZ = VarDef::real("wind_z", 0.0).output().feedthrough().unit("m/s").doc("wind velocity at the vehicle along inertial z (0: no vertical gusts, spec 7.1)"),
+        WindZ = VarDef::real("wind_z", 0.0).output().feedthrough().unit("m/s").doc("wind velocity at the vehicle along inertial z (0: no vertical gusts, model §7.1)"),
         CurrentX = VarDef::real("current_x", 0.0).output().feedthrough().unit("m/s").doc("current velocity at the vehicle's depth along inertial x"),
         CurrentY = VarDef::real("current_y", 0.0).output().feedthrough().unit("m/s").doc("current velocity at the vehicle's depth along inertial y"),
         CurrentZ = VarDef::real("current_z", 0.0).output().feedthrough().unit("m/s").doc("current velocity along inertial z (0)"),
@@ -38,10 +38,10 @@ fmi2::variable_table! {
         TauExtY = VarDef::real("tau_ext_y", 0.0).output().feedthrough().unit("N.m").doc("moment of the wave force, body y"),
         TauExtZ = VarDef::real("tau_ext_z", 0.0).output().feedthrough().unit("N.m").doc("moment of the wave force, body z"),
         WaveElevation = VarDef::real("wave_elevation", 0.0).output().feedthrough().unit("m").doc("water surface height at the vehicle's horizontal position"),
-        WaveModelP = VarDef::integer("wave_model", 1).parameter().min(0.0).max(2.0).doc("0 calm, 1 the spec's regular waves (section 7.3, the parameters wave_x_*, wave_y_*), 2 an irregular long-crested sea from a JONSWAP spectrum (hs, tp, gamma, wave_direction, wave_components, wave_seed)"),
+        WaveModelP = VarDef::integer("wave_model", 1).parameter().min(0.0).max(2.0).doc("0 calm, 1 the spec's regular waves (model §7.3, the parameters wave_x_*, wave_y_*), 2 an irregular long-crested sea from a JONSWAP spectrum (hs, tp, gamma, wave_direction, wave_components, wave_seed)"),
         WaveComponents = VarDef::integer("wave_components", dynamics::ocean::DEFAULT_COMPONENTS as i32).parameter().min(1.0).max(4096.0).doc("spectral components of the irregular sea: equal bins over [0.5, 4] times the peak frequency, one harmonic per bin at a frequency drawn within it"),
         WaveSeed = VarDef::integer("wave_seed", dynamics::ocean::DEFAULT_REALISATION_SEED as i32).parameter().min(0.0).doc("seed of the irregular sea's frequencies and random phases"),
-        GustModelP = VarDef::integer("gust_model", 1).parameter().min(0.0).max(2.0).doc("0 steady wind, 1 the spec's sinusoidal gusts along inertial x and y (section 7.1, gust_*_1..3), 2 a seeded realisation of the Kaimal spectrum along and across the mean wind (IEC 61400-1 ed. 3, annex B)"),
+        GustModelP = VarDef::integer("gust_model", 1).parameter().min(0.0).max(2.0).doc("0 steady wind, 1 the spec's sinusoidal gusts along inertial x and y (model §7.1, gust_*_1..3), 2 a seeded realisation of the Kaimal spectrum along and across the mean wind (IEC 61400-1 ed. 3, annex B)"),
         GustSeed = VarDef::integer("gust_seed", dynamics::ocean::DEFAULT_REALISATION_SEED as i32).parameter().min(0.0).doc("seed of the Kaimal realisation's frequencies and phases (gust_model 2)"),
         GustComponents = VarDef::integer("gust_components", dynamics::ocean::DEFAULT_COMPONENTS as i32).parameter().min(1.0).max(4096.0).doc("harmonics per axis of the Kaimal realisation: logarithmically equal bins from 1/600 Hz to 2 Hz (gust_model 2)"),
         CurrentProfileP = VarDef::integer("current_profile", 0).parameter().min(0.0).max(1.0).doc("0 uniform with depth, 1 the power law v(z) = current_speed ((d + z)/d)^current_exponent of DNV-RP-C205 (2010) 4.1.4, zero below the sea floor z = -d"),

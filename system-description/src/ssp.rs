@@ -140,10 +140,25 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                         let source = a
                             .get("source")
                             .ok_or_else(|| err(format!("Component \"{name}\" has no source")))?;
+                        // SSP 1.0's `implementation`: which interface of the FMU to use;
+                        // "any" (the default) leaves the choice to the master.
+                        let interface = match a.get("implementation").map(String::as_str) {
+                            None | Some("any") => None,
+                            Some("CoSimulation") => Some("cs".to_owned()),
+                            Some("ModelExchange") => Some("me".to_owned()),
+                            Some(other) => {
+                                return Err(err(format!(
+                                    "Component \"{name}\": implementation=\"{other}\" is not \
+                                     one this master runs (any, CoSimulation, ModelExchange)"
+                                )));
+                            }
+                        };
                         instances.push(InstanceSpec {
                             name,
                             fmu: dir.path().join(source),
                             parameters: BTreeMap::new(),
+                            interface,
+                            solver: None,
                         });
                         depth_in_component = true;
                     }
@@ -477,5 +492,35 @@ mod tests {
         };
         assert!(e.contains("give one with --step"), "{e}");
         assert_eq!(read(&stripped, Some(0.002)).unwrap().system.step, 0.002);
+    }
+
+    #[test]
+    fn a_components_implementation_chooses_its_interface() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.ssp");
+        write_sample(&path, 0.004);
+        assert_eq!(
+            read(&path, None).unwrap().system.instances[0].interface,
+            None
+        );
+        let with = |implementation: &str| {
+            let dst = dir.path().join("implementation.ssp");
+            edit_ssd(&path, &dst, |text| {
+                text.replacen(
+                    "<ssd:Component ",
+                    &format!("<ssd:Component implementation=\"{implementation}\" "),
+                    1,
+                )
+            });
+            read(&dst, None).map(|s| s.system.instances[0].interface.clone())
+        };
+        assert_eq!(with("ModelExchange").unwrap().as_deref(), Some("me"));
+        assert_eq!(with("CoSimulation").unwrap().as_deref(), Some("cs"));
+        assert_eq!(with("any").unwrap(), None);
+        let e = with("ScheduledExecution").unwrap_err().to_string();
+        assert!(
+            e.contains("ScheduledExecution") && e.contains("ModelExchange"),
+            "{e}"
+        );
     }
 }

@@ -59,6 +59,33 @@ pub struct InstanceSpec {
     pub fmu: PathBuf,
     /// Start and parameter values, set before initialization.
     pub parameters: BTreeMap<String, Value>,
+    /// The FMI interface asked for: `"cs"` or `"me"`; `None` takes Co-Simulation when the FMU
+    /// offers it, Model Exchange otherwise.
+    pub interface: Option<String>,
+    /// How a Model Exchange instance is integrated; `None` takes the master's defaults.
+    pub solver: Option<SolverSpec>,
+}
+
+/// The integration of a Model Exchange instance, as a system file gives it (`[instance.solver]`);
+/// every field optional, the master fills in its defaults and checks the values.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// `"bdf"` or `"adams"`.
+    #[serde(default)]
+    pub method: Option<String>,
+    /// Relative tolerance.
+    #[serde(default)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance (scaled by each state's nominal).
+    #[serde(default)]
+    pub atol: Option<f64>,
+    /// The largest internal step, s.
+    #[serde(default)]
+    pub max_step: Option<f64>,
+    /// `"auto"`, `"directional"` or `"finite-differences"`.
+    #[serde(default)]
+    pub jacobian: Option<String>,
 }
 
 /// A variable of an instance, `instance.variable`.
@@ -154,6 +181,10 @@ struct FileInstance {
     fmu: PathBuf,
     #[serde(default)]
     parameters: BTreeMap<String, Value>,
+    #[serde(default)]
+    interface: Option<String>,
+    #[serde(default)]
+    solver: Option<SolverSpec>,
 }
 
 #[derive(Deserialize)]
@@ -263,6 +294,8 @@ impl System {
                     name: i.name,
                     fmu: base.join(i.fmu),
                     parameters: i.parameters,
+                    interface: i.interface,
+                    solver: i.solver,
                 })
                 .collect(),
             connections,
@@ -320,6 +353,25 @@ impl System {
                 "stop = {} must be a finite time at or after start = {}",
                 self.stop, self.start
             )));
+        }
+        for i in &self.instances {
+            if let Some(k) = &i.interface
+                && k != "cs"
+                && k != "me"
+            {
+                return Err(Error::System(format!(
+                    "instance \"{}\": interface = \"{k}\" is not one of: cs (Co-Simulation), \
+                     me (Model Exchange, integrated by the master)",
+                    i.name
+                )));
+            }
+            if i.solver.is_some() && i.interface.as_deref() == Some("cs") {
+                return Err(Error::System(format!(
+                    "instance \"{}\": a solver is given, but interface = \"cs\": a Co-Simulation \
+                     FMU integrates itself",
+                    i.name
+                )));
+            }
         }
         if let Some(tol) = self.tolerance
             && !(tol.is_finite() && tol > 0.0)

@@ -52,7 +52,7 @@ proptest! {
         let b = Vector3::new(bx, by, bz + 1e-3).normalize();
         let d = decompose(&u, yaw, &b, 54.0, tilt_max, uz_min);
         // The desired thrust direction points up and within the tilt limit: no pitch beyond
-        // 90 degrees, so no sign flip of the clamped angle with U_x or U_y (issue 11).
+        // 90 degrees, so no sign flip of the clamped angle with U_x or U_y.
         let dir = rquat(&euler2q(d.roll, d.pitch, yaw)) * Vector3::z();
         prop_assert!(dir.z >= tilt_max.cos() - 1e-9, "tilt {}", dir.z.acos());
         prop_assert!(d.force.z >= uz_min && d.force.z >= u.z);
@@ -75,7 +75,7 @@ proptest! {
 
 #[test]
 fn a_wish_to_go_down_underwater_keeps_the_vehicle_upright() {
-    // Issue 11: U_z = -0.21 N with a small U_x. The first §10 gave a pitch beyond 90 degrees,
+    // U_z = -0.21 N with a small U_x. The first §10 gave a pitch beyond 90 degrees,
     // clamped to ±60 and flipping sign with U_x; the revision floors U_z and keeps the tilt.
     for ux in [1e-3, -1e-3, 0.05, -0.05] {
         let d = decompose(
