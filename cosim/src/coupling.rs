@@ -61,6 +61,9 @@ pub struct Transfer {
     pub src_vr: Vec<u32>,
     /// Value references of the inputs, in the same order.
     pub dst_vr: Vec<u32>,
+    /// Each Real connection's (factor, offset): input = factor · output + offset; empty when
+    /// every connection passes its value unchanged.
+    linear: Vec<(f64, f64)>,
     reals: Vec<f64>,
     ints: Vec<i32>,
     strings: Vec<String>,
@@ -76,17 +79,49 @@ impl Transfer {
             ty,
             src_vr,
             dst_vr,
+            linear: Vec::new(),
             reals: vec![0.0; n],
             ints: vec![0; n],
             strings: vec![String::new(); n],
         }
     }
 
-    /// Read the source's outputs into the buffer.
+    /// The same transfer with each connection's value taken through `factor · value + offset`
+    /// (one pair per connection, in order). Pairs that all are (1, 0) are dropped, so that the
+    /// values pass bit for bit.
+    ///
+    /// # Panics
+    /// When the number of pairs differs from the number of connections, or the transfer is not
+    /// of Reals while a pair is not (1, 0).
+    pub fn with_linear(mut self, linear: Vec<(f64, f64)>) -> Self {
+        assert_eq!(
+            linear.len(),
+            self.src_vr.len(),
+            "one (factor, offset) per connection"
+        );
+        if linear.iter().all(|&p| p == (1.0, 0.0)) {
+            return self;
+        }
+        assert_eq!(
+            self.ty,
+            BaseType::Real,
+            "a linear transformation takes Reals"
+        );
+        self.linear = linear;
+        self
+    }
+
+    /// Read the source's outputs into the buffer, through the transformations.
     fn read(&mut self, slaves: &mut dyn Slaves) -> Result<(), Error> {
         let s = slaves.at(self.src);
         match self.ty {
-            BaseType::Real => s.get_real(&self.src_vr, &mut self.reals),
+            BaseType::Real => {
+                s.get_real(&self.src_vr, &mut self.reals)?;
+                for (x, (factor, offset)) in self.reals.iter_mut().zip(&self.linear) {
+                    *x = factor * *x + offset;
+                }
+                Ok(())
+            }
             BaseType::Boolean => s.get_boolean(&self.src_vr, &mut self.ints),
             BaseType::String => {
                 for (vr, v) in self.src_vr.iter().zip(self.strings.iter_mut()) {
@@ -649,6 +684,53 @@ mod tests {
         assert_eq!(d.bools.get(&30), Some(&1));
         assert_eq!(d.strings.get(&40).map(String::as_str), Some("hello"));
         assert!(!d.ints.contains_key(&30) && !d.reals.contains_key(&20));
+    }
+
+    #[test]
+    fn every_scheme_takes_reals_through_their_linear_transformations() {
+        use super::mock::Store;
+        for entry in crate::algorithm::REGISTRY {
+            let mut src = Store::default();
+            src.reals.insert(1, 0.25);
+            src.reals.insert(2, -3.0);
+            let mut slaves = vec![src, Store::default()];
+            let transfer = Transfer::new(0, 1, BaseType::Real, vec![1, 2], vec![10, 11])
+                .with_linear(vec![(4.0, 1.0), (1.0, 0.0)]);
+            let mut c = Coupling {
+                scheme: (entry.new)(),
+                order: vec![0, 1],
+                transfers: vec![transfer],
+                inputs: Vec::new(),
+            };
+            c.initialize(&mut slaves, 0.0).unwrap();
+            let d = &slaves[1];
+            let at = |vr| d.reals.get(&vr).copied();
+            assert_eq!(
+                (at(10), at(11)),
+                (Some(2.0), Some(-3.0)),
+                "{}: at initialization",
+                entry.name
+            );
+            slaves[0].reals.insert(1, -0.5);
+            c.step(&mut slaves, 0.0, 0.5).unwrap();
+            assert_eq!(
+                slaves[1].reals.get(&10),
+                Some(&-1.0),
+                "{}: in a step",
+                entry.name
+            );
+        }
+        // Pairs that change nothing are dropped: the values pass bit for bit (-0.0 stays -0.0).
+        let plain =
+            Transfer::new(0, 1, BaseType::Real, vec![1], vec![10]).with_linear(vec![(1.0, 0.0)]);
+        assert!(plain.linear.is_empty());
+    }
+
+    #[test]
+    #[should_panic(expected = "a linear transformation takes Reals")]
+    fn a_linear_transformation_of_integers_is_a_bug() {
+        let _ =
+            Transfer::new(0, 1, BaseType::Integer, vec![1], vec![10]).with_linear(vec![(2.0, 0.0)]);
     }
 
     #[test]

@@ -16,7 +16,7 @@ use std::sync::Arc;
 pub enum Severity {
     /// The system cannot run.
     Error,
-    /// It runs, but probably not as meant (a unit mismatch); an error with `check --strict`.
+    /// It runs, but probably not as meant (an end without a unit against one with a unit); an error with `check --strict`.
     Warning,
 }
 

@@ -69,7 +69,7 @@ enum Cmd {
     Check {
         #[command(flatten)]
         common: Common,
-        /// Refuse warnings too (a unit mismatch, a unitless end against one with a unit).
+        /// Refuse warnings too (a unitless end against one with a unit).
         #[arg(long)]
         strict: bool,
     },

@@ -5,7 +5,7 @@ use crate::coupling::Transfer;
 use crate::execution::{Plan, Recorder};
 use crate::fmu::Fmu;
 use crate::input::{InputTable, TableFeed};
-use crate::system::{Port, System, Value};
+use crate::system::{Port, System, Transformation, Value};
 use crate::time::Grid;
 use model_description::{BaseType, Causality, Initial, ScalarVariable, Variability, VariableKind};
 use std::collections::{BTreeMap, HashMap};
@@ -64,8 +64,9 @@ fn api_type(b: BaseType) -> BaseType {
 
 /// A variable of an instance: (instance index, position in its ModelVariables).
 type VarRef = (usize, usize);
-/// Connections grouped by (source, destination, type): source and destination value references.
-type Groups = BTreeMap<(usize, usize, u8), (Vec<u32>, Vec<u32>, BaseType)>;
+/// Connections grouped by (source, destination, type): source and destination value references,
+/// the type, and each connection's (factor, offset), (1, 0) when it has no transformation.
+type Groups = BTreeMap<(usize, usize, u8), (Vec<u32>, Vec<u32>, BaseType, Vec<(f64, f64)>)>;
 
 /// A parameter or start value to set before initialization: value reference, type, value, name.
 pub(crate) type Assignment = (u32, BaseType, Value, String);
@@ -157,7 +158,9 @@ pub fn plan(sys: &System, fmus: &HashMap<PathBuf, Arc<Fmu>>) -> Result<Plan, Err
     }
     let transfers = groups
         .into_iter()
-        .map(|((src, dst, _), (s, d, ty))| Transfer::new(src, dst, ty, s, d))
+        .map(|((src, dst, _), (s, d, ty, linear))| {
+            Transfer::new(src, dst, ty, s, d).with_linear(linear)
+        })
         .collect();
     let (record, columns, left_out) = recorded(sys, &fmu_of)?;
     let grid = Grid::new(sys.start, sys.step, sys.stop)?;
@@ -347,9 +350,13 @@ fn connections(
         }
         let g = groups
             .entry((a, b, ty as u8))
-            .or_insert_with(|| (Vec::new(), Vec::new(), ty));
+            .or_insert_with(|| (Vec::new(), Vec::new(), ty, Vec::new()));
         g.0.push(vf.value_reference);
         g.1.push(vt.value_reference);
+        g.3.push(match c.transformation {
+            Some(Transformation::Linear { factor, offset }) => (factor, offset),
+            None => (1.0, 0.0),
+        });
         edges.push(((a, pf), (b, pt)));
     }
     Ok((groups, edges, connected))
@@ -461,11 +468,27 @@ pub(crate) fn check_connection(
             "{what}: type mismatch, {tf:?} -> {tt:?}"
         )));
     }
+    match (&c.transformation, vf.unit(), vt.unit()) {
+        (Some(t @ Transformation::Linear { .. }), _, _) if tf != BaseType::Real => {
+            return Err(Error::System(format!(
+                "{what}: its {t} transformation needs Real ends, these are {tf:?}"
+            )));
+        }
+        (None, Some(uf), Some(ut)) if uf != ut => {
+            return Err(Error::System(format!(
+                "{what}: unit mismatch, \"{uf}\" -> \"{ut}\": the value would pass unconverted; \
+                 give the connection a transformation that converts it (factor and offset in a \
+                 system file, a LinearTransformation in an SSP)"
+            )));
+        }
+        _ => {}
+    }
     Ok(tf)
 }
 
-/// The warning for a connection whose ends' units differ, or where one end has a unit and the
-/// other none (the values pass unconverted either way).
+/// The warning for a connection where one end has a unit and the other none (the value passes
+/// as it is, or through the connection's transformation); ends with two different units are
+/// refused by [`check_connection`] unless a transformation converts them.
 pub(crate) fn unit_warning(
     c: &crate::system::Connection,
     vf: &ScalarVariable,
@@ -473,9 +496,6 @@ pub(crate) fn unit_warning(
 ) -> Option<String> {
     let what = format!("connection {} -> {}", c.from, c.to);
     match (vf.unit(), vt.unit()) {
-        (Some(uf), Some(ut)) if uf != ut => {
-            Some(format!("{what}: unit mismatch, \"{uf}\" -> \"{ut}\""))
-        }
         (Some(u), None) => Some(format!(
             "{what}: {} has the unit \"{u}\", {} has none",
             c.from, c.to

@@ -247,24 +247,13 @@ fn bad_systems_are_refused_with_a_message_that_names_the_problem() {
         let f = open_fmus(&s)?;
         plan(&s, &f).map(|_| ())
     };
-    // Unit mismatch: position (m) into a force input (N). The values pass unconverted: a warning
-    // (`cosim check --strict` refuses it).
-    let s = System::from_toml(
-        "stop = 1.0\nstep = 0.01\n[[instance]]\nname = \"a\"\nfmu = \"Oscillator.fmu\"\n\
-         [[instance]]\nname = \"b\"\nfmu = \"HauvPlant.fmu\"\n\
-         [[connection]]\nfrom = \"b.x\"\nto = \"a.force\"",
-        &out_dir(),
-    )
-    .unwrap();
-    let p = plan(&s, &open_fmus(&s).unwrap()).unwrap();
-    assert!(
-        p.warnings
-            .iter()
-            .any(|w| w.contains("unit mismatch, \"m\" -> \"N\"")),
-        "{:?}",
-        p.warnings
-    );
     let cases: Vec<(Result<(), Error>, &str)> = vec![
+        // Unit mismatch: position (m) into a force input (N), refused with both units named
+        // unless a transformation converts the value (tests/transformations.rs).
+        (
+            osc_sys("[[connection]]\nfrom = \"b.x\"\nto = \"a.force\""),
+            "unit mismatch, \"m\" -> \"N\"",
+        ),
         // Type mismatch: an Integer output into a Real input.
         (
             osc_sys("[[connection]]\nfrom = \"a.steps\"\nto = \"b.thrust\""),

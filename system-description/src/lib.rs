@@ -17,7 +17,7 @@ pub mod osp;
 pub mod ssp;
 pub mod system;
 
-pub use system::{Connection, InstanceSpec, Port, SolverSpec, System, Value};
+pub use system::{Connection, InstanceSpec, Port, SolverSpec, System, Transformation, Value};
 
 use std::path::PathBuf;
 

@@ -144,6 +144,15 @@ pub fn system_structure_xml(
     groups: &BTreeMap<String, Vec<Group>>,
     type_of: &TypeOf,
 ) -> Result<String, String> {
+    // OSP-IS expresses transformations as functions between simulators, which this writer
+    // does not write: refuse rather than drop one.
+    if let Some(c) = sys.connections.iter().find(|c| c.transformation.is_some()) {
+        return Err(format!(
+            "connection {} -> {} has a transformation, which this OSP-IS writer does not write \
+             (an SSP carries it)",
+            c.from, c.to
+        ));
+    }
     let mut xml = format!(
         "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<OspSystemStructure xmlns=\"{NS_SYSTEM}\" version=\"0.1\">\n  <StartTime>{}</StartTime>\n  <BaseStepSize>{}</BaseStepSize>\n  <Algorithm>fixedStep</Algorithm>\n  <Simulators>\n",
         sys.start, sys.step
@@ -282,6 +291,7 @@ mod tests {
                 instance: b.into(),
                 variable: vb.into(),
             },
+            transformation: None,
         }
     }
 

@@ -3,7 +3,9 @@
 
 use crate::Error;
 use crate::archive::{Limits, extract};
-use crate::system::{Connection, DEFAULT_ALGORITHM, InstanceSpec, Port, System, Value};
+use crate::system::{
+    Connection, DEFAULT_ALGORITHM, InstanceSpec, Port, System, Transformation, Value,
+};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -127,11 +129,14 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
     // Whether the reader is inside an annotation of ANNOTATION_TYPE.
     let mut in_ours = false;
     let mut depth_in_component = false;
+    // Whether the reader is inside a Connection element (which may hold a transformation).
+    let mut in_connection = false;
     loop {
-        match r.read_event().map_err(|e| err(e.to_string()))? {
+        let ev = r.read_event().map_err(|e| err(e.to_string()))?;
+        match &ev {
             Event::Start(e) | Event::Empty(e) => {
-                let a = attrs(&e).map_err(err)?;
-                match local(&e).as_str() {
+                let a = attrs(e).map_err(err)?;
+                match local(e).as_str() {
                     "Component" => {
                         let name = a
                             .get("name")
@@ -181,7 +186,38 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                                 instance: get("endElement")?,
                                 variable: get("endConnector")?,
                             },
+                            transformation: None,
                         });
+                        in_connection = matches!(ev, Event::Start(_));
+                    }
+                    // SSP 1.0: the value of the end connector is factor · start + offset.
+                    "LinearTransformation" if in_connection => {
+                        let number = |k: &str, default: f64| match a.get(k) {
+                            None => Ok(default),
+                            Some(s) => s.parse::<f64>().map_err(|_| {
+                                err(format!("LinearTransformation {k} \"{s}\" is not a number"))
+                            }),
+                        };
+                        let t =
+                            Transformation::linear(number("factor", 1.0)?, number("offset", 0.0)?)
+                                .map_err(|e| err(e.to_string()))?;
+                        if let Some(c) = connections.last_mut() {
+                            c.transformation = Some(t);
+                        }
+                    }
+                    other @ ("BooleanMappingTransformation"
+                    | "IntegerMappingTransformation"
+                    | "EnumerationMappingTransformation")
+                        if in_connection =>
+                    {
+                        let c = connections
+                            .last()
+                            .map(|c| format!("{} -> {}", c.from, c.to));
+                        return Err(err(format!(
+                            "connection {}: its {other} is not one this master applies (it \
+                             applies LinearTransformation)",
+                            c.unwrap_or_default()
+                        )));
                     }
                     "Annotation" => in_ours = a.get("type").is_some_and(|t| t == ANNOTATION_TYPE),
                     "CouplingScheme" if in_ours => {
@@ -214,6 +250,7 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                 }
             }
             Event::End(e) if e.local_name().as_ref() == "Component" => depth_in_component = false,
+            Event::End(e) if e.local_name().as_ref() == "Connection" => in_connection = false,
             Event::End(e) if e.local_name().as_ref() == "Annotation" => in_ours = false,
             Event::Eof => break,
             _ => {}
@@ -356,17 +393,34 @@ pub fn write(
             context: c.fmu.display().to_string(),
             source,
         })?;
-        files.push((format!("resources/{file}"), bytes));
+        // Instances of one FMU share its file in the archive.
+        let entry = format!("resources/{file}");
+        match files.iter().find(|(n, _)| *n == entry) {
+            None => files.push((entry, bytes)),
+            Some((_, same)) if *same == bytes => {}
+            Some(_) => {
+                return Err(Error::System(format!(
+                    "{}: two different FMUs are named {file}; an SSP keeps one file of that name",
+                    path.display()
+                )));
+            }
+        }
     }
     ssd.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
     for c in connections {
-        ssd.push_str(&format!(
-            "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"/>\n",
+        let ends = format!(
+            "startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"",
             esc(&c.from.instance),
             esc(&c.from.variable),
             esc(&c.to.instance),
             esc(&c.to.variable)
-        ));
+        );
+        match &c.transformation {
+            None => ssd.push_str(&format!("      <ssd:Connection {ends}/>\n")),
+            Some(Transformation::Linear { factor, offset }) => ssd.push_str(&format!(
+                "      <ssd:Connection {ends}>\n        <ssc:LinearTransformation factor=\"{factor:?}\" offset=\"{offset:?}\"/>\n      </ssd:Connection>\n"
+            )),
+        }
     }
     ssd.push_str("    </ssd:Connections>\n");
     ssd.push_str(&oms_annotation(step));
@@ -492,6 +546,131 @@ mod tests {
         };
         assert!(e.contains("give one with --step"), "{e}");
         assert_eq!(read(&stripped, Some(0.002)).unwrap().system.step, 0.002);
+    }
+
+    /// Two components, `a.y -> b.u` through `transformation`, written and read back.
+    fn connected(dir: &Path, transformation: Option<Transformation>) -> (PathBuf, System) {
+        let fmu = dir.join("A.fmu");
+        std::fs::write(&fmu, b"not read by the writer's test").unwrap();
+        let component = |name: &str, connector: (&str, &str)| ComponentOut {
+            name: name.into(),
+            fmu: fmu.clone(),
+            connectors: vec![(connector.0.into(), connector.1.into(), "Real".into())],
+            parameters: Vec::new(),
+        };
+        let port = |instance: &str, variable: &str| Port {
+            instance: instance.into(),
+            variable: variable.into(),
+        };
+        let c = Connection {
+            from: port("a", "y"),
+            to: port("b", "u"),
+            transformation,
+        };
+        let path = dir.join("connected.ssp");
+        let components = [
+            component("a", ("y", "output")),
+            component("b", ("u", "input")),
+        ];
+        write(&path, "S", &components, &[c], 0.0, 1.0, 0.1).unwrap();
+        let system = read(&path, None).unwrap().system;
+        (path, system)
+    }
+
+    #[test]
+    fn a_linear_transformation_travels_on_its_connection() {
+        let dir = tempfile::tempdir().unwrap();
+        let (_, plain) = connected(dir.path(), None);
+        assert_eq!(plain.connections[0].transformation, None);
+        let t = Transformation::linear(0.017453292519943295, -1e-300).unwrap();
+        let (path, sys) = connected(dir.path(), Some(t));
+        assert_eq!(sys.connections.len(), 1);
+        assert_eq!(sys.connections[0].transformation, Some(t), "bit for bit");
+        let with = |element: &str| {
+            let dst = dir.path().join("edited.ssp");
+            edit_ssd(&path, &dst, |text| {
+                let (a, rest) = text.split_once("<ssc:LinearTransformation").unwrap();
+                let (_, b) = rest.split_once("/>").unwrap();
+                format!("{a}{element}{b}")
+            });
+            read(&dst, None).map(|s| s.system.connections[0].transformation)
+        };
+        // SSP's defaults: factor 1, offset 0.
+        assert_eq!(
+            with("<ssc:LinearTransformation factor=\"3\"/>").unwrap(),
+            Some(Transformation::Linear {
+                factor: 3.0,
+                offset: 0.0
+            })
+        );
+        assert_eq!(
+            with("<ssc:LinearTransformation offset=\"-2.5\"/>").unwrap(),
+            Some(Transformation::Linear {
+                factor: 1.0,
+                offset: -2.5
+            })
+        );
+        for (element, says) in [
+            (
+                "<ssc:LinearTransformation factor=\"x\"/>",
+                "factor \"x\" is not a number",
+            ),
+            (
+                "<ssc:LinearTransformation offset=\"INF\"/>",
+                "finite factor and offset",
+            ),
+            (
+                "<ssc:IntegerMappingTransformation><ssc:MapEntry source=\"1\" target=\"2\"/></ssc:IntegerMappingTransformation>",
+                "connection a.y -> b.u: its IntegerMappingTransformation is not one this master applies",
+            ),
+            (
+                "<ssc:BooleanMappingTransformation/>",
+                "BooleanMappingTransformation",
+            ),
+        ] {
+            let e = with(element).unwrap_err().to_string();
+            assert!(e.contains(says), "{element}: {e}");
+        }
+    }
+
+    #[test]
+    fn instances_of_one_fmu_share_its_file_and_two_fmus_of_one_name_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        // `connected` writes two components of one FMU file: one entry in the archive.
+        let (path, _) = connected(dir.path(), None);
+        let z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let names: Vec<String> = (0..z.len())
+            .map(|i| z.name_for_index(i).unwrap().unwrap().into_owned())
+            .collect();
+        assert_eq!(
+            names.iter().filter(|n| *n == "resources/A.fmu").count(),
+            1,
+            "{names:?}"
+        );
+        let other = dir.path().join("other");
+        std::fs::create_dir(&other).unwrap();
+        std::fs::write(other.join("A.fmu"), b"another FMU").unwrap();
+        let component = |name: &str, fmu: PathBuf| ComponentOut {
+            name: name.into(),
+            fmu,
+            connectors: Vec::new(),
+            parameters: Vec::new(),
+        };
+        let components = [
+            component("a", dir.path().join("A.fmu")),
+            component("b", other.join("A.fmu")),
+        ];
+        let e = write(
+            &dir.path().join("two.ssp"),
+            "S",
+            &components,
+            &[],
+            0.0,
+            1.0,
+            0.1,
+        );
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("two different FMUs are named A.fmu"), "{e}");
     }
 
     #[test]

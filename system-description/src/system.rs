@@ -128,6 +128,55 @@ pub struct Connection {
     pub from: Port,
     /// The input.
     pub to: Port,
+    /// What the value goes through on its way; `None` passes it unchanged.
+    pub transformation: Option<Transformation>,
+}
+
+impl Connection {
+    /// A connection that passes the value unchanged.
+    pub fn plain(from: Port, to: Port) -> Connection {
+        Connection {
+            from,
+            to,
+            transformation: None,
+        }
+    }
+}
+
+/// A change of a value between output and input: SSP 1.0's `LinearTransformation` on a
+/// connection, or `factor` and `offset` of a connection in a system file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Transformation {
+    /// input = factor · output + offset, for Real connections (a unit conversion, a gain).
+    Linear {
+        /// The factor.
+        factor: f64,
+        /// The offset, in the input's unit.
+        offset: f64,
+    },
+}
+
+impl Transformation {
+    /// A linear transformation, checked: both numbers finite.
+    pub fn linear(factor: f64, offset: f64) -> Result<Transformation, Error> {
+        if !(factor.is_finite() && offset.is_finite()) {
+            return Err(Error::System(format!(
+                "a linear transformation needs a finite factor and offset, not factor = \
+                 {factor}, offset = {offset}"
+            )));
+        }
+        Ok(Transformation::Linear { factor, offset })
+    }
+}
+
+impl std::fmt::Display for Transformation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Transformation::Linear { factor, offset } => {
+                write!(f, "linear (factor {factor}, offset {offset})")
+            }
+        }
+    }
 }
 
 /// A table of signals that drives unconnected inputs (see the master's `input` module).
@@ -196,6 +245,11 @@ struct FileConnection {
     /// the variable of the same name.
     #[serde(default)]
     variables: Option<Vec<String>>,
+    /// input = factor · output + offset (both optional: factor 1, offset 0).
+    #[serde(default)]
+    factor: Option<f64>,
+    #[serde(default)]
+    offset: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -260,6 +314,14 @@ impl System {
         let f: File = toml::from_str(text).map_err(|source| Error::Toml { file: None, source })?;
         let mut connections = Vec::new();
         for c in f.connections {
+            let transformation = match (c.factor, c.offset) {
+                (None, None) => None,
+                (factor, offset) => Some(
+                    Transformation::linear(factor.unwrap_or(1.0), offset.unwrap_or(0.0)).map_err(
+                        |e| Error::System(format!("connection {} -> {}: {e}", c.from, c.to)),
+                    )?,
+                ),
+            };
             match c.variables {
                 Some(vars) => {
                     for v in vars {
@@ -272,12 +334,14 @@ impl System {
                                 instance: c.to.clone(),
                                 variable: v,
                             },
+                            transformation,
                         });
                     }
                 }
                 None => connections.push(Connection {
                     from: Port::parse(&c.from)?,
                     to: Port::parse(&c.to)?,
+                    transformation,
                 }),
             }
         }
@@ -458,5 +522,44 @@ impl System {
         inst.parameters
             .insert(port.variable, Value::parse(rhs.trim()));
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(connection: &str) -> Result<System, Error> {
+        let text = format!(
+            "stop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"A.fmu\"\n\
+             [[instance]]\nname = \"b\"\nfmu = \"B.fmu\"\n[[connection]]\n{connection}"
+        );
+        System::from_toml(&text, Path::new("."))
+    }
+
+    #[test]
+    fn factor_and_offset_make_a_linear_transformation_of_each_connection() {
+        let linear = |factor, offset| Some(Transformation::Linear { factor, offset });
+        let one = system("from = \"a.y\"\nto = \"b.u\"").unwrap();
+        assert_eq!(one.connections[0].transformation, None);
+        let s = system("from = \"a.y\"\nto = \"b.u\"\nfactor = 2.5\noffset = -1").unwrap();
+        assert_eq!(s.connections[0].transformation, linear(2.5, -1.0));
+        let s = system("from = \"a.y\"\nto = \"b.u\"\noffset = 0.5").unwrap();
+        assert_eq!(s.connections[0].transformation, linear(1.0, 0.5));
+        let s = system("from = \"a\"\nto = \"b\"\nvariables = [\"p\", \"q\"]\nfactor = 3").unwrap();
+        assert_eq!(s.connections.len(), 2);
+        assert!(
+            s.connections
+                .iter()
+                .all(|c| c.transformation == linear(3.0, 0.0))
+        );
+        for bad in ["factor = inf", "offset = nan"] {
+            let e = system(&format!("from = \"a.y\"\nto = \"b.u\"\n{bad}")).unwrap_err();
+            let e = e.to_string();
+            assert!(
+                e.contains("connection a.y -> b.u: a linear transformation needs a finite"),
+                "{bad}: {e}"
+            );
+        }
     }
 }
