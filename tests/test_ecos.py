@@ -18,9 +18,10 @@ What Ecos does, as measured with ecospy 0.7.2, and what the tests below hold it 
   would not pass.
 - SSP parameters: Ecos reads each ParameterBinding's .ssv as a parameter set named by the file's
   ssv:ParameterSet name, applies none of them unless init() is given a name, and applies one name
-  per init(). The packager names each set after its component, so one init() applies the plant's
-  set alone; the tests apply "plant" and check that every value the archive binds is then the
-  instance's value (the controller's set holds its FMU's defaults).
+  per init(), to every instance that has a set of that name. The packager gives every component
+  a set named "default" (the system file's values) and one per named parameter set of the system
+  file, complete; the tests apply "default", and "case2" for the named set, and check that every
+  value of the applied set is then the instance's value.
 """
 import functools
 import sys
@@ -229,8 +230,9 @@ def test_ecos_runs_case_1_like_a_jacobi_loop(plant_fmu, controller_fmu, ecos_log
     assert pos[0, 2] == -5.5 and pos[:, 2].max() > 0
 
 
-def bound_parameters(ssp):
-    """Every parameter value the archive binds to a component (its ParameterBindings' ssv files):
+def bound_parameters(ssp, parameter_set):
+    """Every parameter value the archive binds to a component in the parameter set of that name
+    (its ParameterBindings' ssv files of that ssv:ParameterSet name):
     {(component, parameter): (type, value as written)}."""
     ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
           "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
@@ -240,15 +242,17 @@ def bound_parameters(ssp):
         for comp in ssd.iterfind(".//ssd:Component", ns):
             for binding in comp.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", ns):
                 ssv = ET.fromstring(z.read(binding.get("source")))
+                if ssv.get("name") != parameter_set:
+                    continue
                 for p in ssv.iterfind(".//ssv:Parameter", ns):
                     (v,) = list(p)
                     out[(comp.get("name"), p.get("name"))] = (v.tag.split("}")[1], v.get("value"))
     return out
 
 
-def check_bound_parameters(sim, ssp):
-    """After init: each instance's value of each parameter its ssv binds is the archive's."""
-    bound = bound_parameters(ssp)
+def check_bound_parameters(sim, ssp, parameter_set):
+    """After init: each instance's value of each parameter the set binds is the archive's."""
+    bound = bound_parameters(ssp, parameter_set)
     assert bound
     for (inst, name), (kind, text) in bound.items():
         ident = f"{inst}::{name}"
@@ -263,14 +267,14 @@ def check_bound_parameters(sim, ssp):
     return bound
 
 
-def ssp_run(ssp, steps=STEPS):
-    """The archive in Ecos with the plant's parameter set applied (see the module's docstring)."""
+def ssp_run(ssp, steps=STEPS, parameter_set="default"):
+    """The archive in Ecos with the named parameter set applied (see the module's docstring)."""
     sim = EcosSimulation(step_size=STEP, ssp_path=str(ssp))
     try:
         rec = Recorder(sim, [f"plant::{v}" for v in POSITION])
         sim.add_listener("positions", rec)
-        assert sim.init(parameter_set="plant"), EcosLib.get_last_error()
-        bound = check_bound_parameters(sim, ssp)
+        assert sim.init(parameter_set=parameter_set), EcosLib.get_last_error()
+        bound = check_bound_parameters(sim, ssp, parameter_set)
         rec.sample()
         sim.step(steps)
         end = sim.get_time()
@@ -286,7 +290,7 @@ def test_ecos_runs_the_system_archive_like_the_structure(plant_fmu, controller_f
     assert ssp.exists(), "build-fmu writes out/HauvSystem.ssp"
     pos, clock, end, bound = ssp_run(ssp)
     log = no_fmu_errors(ecos_log)
-    assert "Parameterset 'plant' applied to 1 instances" in log, log
+    assert "Parameterset 'default' applied to 2 instances" in log, log
     assert bound[("plant", "z0")] == ("Real", "-5.5")
     assert end == clock[-1] and np.array_equal(clock, ecos_clock(STEPS))
     ref, _ = structure_run(plant_fmu, controller_fmu)
@@ -312,3 +316,20 @@ def test_ecos_runs_the_ocean_system_archive(plant_fmu, controller_fmu, ocean_fmu
     d = worst(pos, gs)
     print(f"case 1 with the ocean: Ecos = Jacobi loop bit for bit; max |Ecos - Gauss-Seidel| = {d:.2e} m")
     assert d < JACOBI_VS_GAUSS_SEIDEL
+
+
+@pytest.mark.importer("Ecos (ecospy)", "HauvPlant", "HauvController")
+def test_ecos_applies_a_named_parameter_set_of_the_archive_as_its_system_file_sets_it(
+        plant_fmu, controller_fmu, ecos_log):
+    """The archive's "case2" set (examples/systems/case1.toml's [parameter_sets.case2]) in Ecos
+    equals the Jacobi loop of case2.toml, which sets the same values: the set reached both
+    instances, complete."""
+    ssp = OUT / "HauvSystem.ssp"
+    steps = 2500
+    pos, clock, end, bound = ssp_run(ssp, steps=steps, parameter_set="case2")
+    log = no_fmu_errors(ecos_log)
+    assert "Parameterset 'case2' applied to 2 instances" in log, log
+    assert bound[("controller", "trajectory")] == ("Integer", "2")
+    assert bound[("plant", "z0")] == ("Real", "-5.2")
+    jac = jacobi_loop({"plant": plant_fmu, "controller": controller_fmu}, system("case2"), steps=steps)
+    assert np.array_equal(pos, jac), f"max |Ecos case2 - Jacobi loop of case2.toml| = {worst(pos, jac):.2e} m"

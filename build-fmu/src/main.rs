@@ -12,6 +12,7 @@ use model_description::ModelDescription;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use system_description::Value as SysValue;
 
 mod manifest;
 mod platforms;
@@ -396,15 +397,13 @@ fn write_system_ssp(out: &Path, system_file: &Path, name: &str) -> Result<PathBu
                 .ok_or_else(|| anyhow!("instance \"{}\" names no FMU file", inst.name))?;
             let fmu = out.join(file);
             let md = read_md(&fmu)?;
+            let (parameters, parameter_sets) = component_sets(&sys, &inst.name, &md)?;
             Ok(ComponentOut {
                 name: inst.name.clone(),
                 fmu,
                 connectors: connectors(&md),
-                parameters: inst
-                    .parameters
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.clone()))
-                    .collect(),
+                parameters,
+                parameter_sets,
             })
         })
         .collect::<Result<Vec<_>>>()?;
@@ -500,6 +499,65 @@ fn instance_names(sys: &system_description::System) -> String {
 }
 
 /// The SSP connectors of an FMU: its inputs and outputs as (name, kind, type).
+/// An instance's values as an SSP carries them: the default set (the system's values, and the
+/// FMU's start value of every variable a named set changes, so that the default set restores
+/// it) and each named set of the system, complete (the default values with the set's on top),
+/// since libcosim and Ecos apply a named set in place of the default one.
+#[allow(clippy::type_complexity)]
+fn component_sets(
+    sys: &system_description::System,
+    instance: &str,
+    md: &ModelDescription,
+) -> Result<(
+    Vec<(String, SysValue)>,
+    Vec<(String, Vec<(String, SysValue)>)>,
+)> {
+    use model_description::VariableKind;
+    use system_description::Value;
+    let inst = sys
+        .instances
+        .iter()
+        .find(|i| i.name == instance)
+        .ok_or_else(|| anyhow!("no instance \"{instance}\""))?;
+    let mut base = inst.parameters.clone();
+    for set in sys.parameter_sets.values() {
+        for name in set.get(instance).into_iter().flat_map(|v| v.keys()) {
+            if base.contains_key(name) {
+                continue;
+            }
+            let v = md
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| &v.name == name)
+                .ok_or_else(|| anyhow!("{instance}.{name}: no such variable in its FMU"))?;
+            let start = match &v.kind {
+                VariableKind::Real(r) => r.start.map(Value::Real),
+                VariableKind::Integer(i) => i.start.map(|x| Value::Integer(x.into())),
+                VariableKind::Enumeration(e) => e.start.map(|x| Value::Integer(x.into())),
+                VariableKind::Boolean(b) => b.start.map(Value::Boolean),
+                VariableKind::String(s) => s.start.clone().map(Value::String),
+            };
+            let start = start.ok_or_else(|| {
+                anyhow!("{instance}.{name}: a parameter set changes it, but it has no start value")
+            })?;
+            base.insert(name.clone(), start);
+        }
+    }
+    let sets = sys
+        .parameter_sets
+        .iter()
+        .map(|(set, values)| {
+            let mut all = base.clone();
+            if let Some(v) = values.get(instance) {
+                all.extend(v.iter().map(|(k, v)| (k.clone(), v.clone())));
+            }
+            (set.clone(), all.into_iter().collect())
+        })
+        .collect();
+    Ok((base.into_iter().collect(), sets))
+}
+
 fn connectors(md: &ModelDescription) -> Vec<(String, String, String)> {
     use model_description::{BaseType, Causality};
     md.model_variables

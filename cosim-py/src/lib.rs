@@ -451,7 +451,7 @@ impl PySystem {
     /// (instance name -> FMU path: the CLI's `--fmu`, which drops the parameter values and record
     /// entries the new FMU lacks) and `preload` (shared libraries to load globally first).
     #[new]
-    #[pyo3(signature = (path, *, set=Vec::new(), algorithm=None, step=None, stop=None, all_outputs=false, inputs=Vec::new(), tolerance=None, fmus=BTreeMap::new(), preload=Vec::new()))]
+    #[pyo3(signature = (path, *, set=Vec::new(), algorithm=None, step=None, stop=None, all_outputs=false, inputs=Vec::new(), tolerance=None, fmus=BTreeMap::new(), preload=Vec::new(), parameter_set=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -465,6 +465,7 @@ impl PySystem {
         tolerance: Option<f64>,
         fmus: BTreeMap<String, PathBuf>,
         preload: Vec<PathBuf>,
+        parameter_set: Option<String>,
     ) -> PyResult<Self> {
         let read = || -> Result<_, Error> {
             let mut o = overrides(set, stop, algorithm.as_deref(), all_outputs)?;
@@ -476,6 +477,7 @@ impl PySystem {
                 .map(|(k, v)| format!("{k}={}", v.display()))
                 .collect();
             o.preload = preload;
+            o.parameter_set = parameter_set;
             cosim::load::load(&path, &o)
         };
         let (mut system, ssp) = read().map_err(|e| to_py(py, &e, None))?;

@@ -33,6 +33,8 @@ pub struct Overrides {
     /// `[instance.]key=value`: a solver option of a Model Exchange instance (without a name, of
     /// every one): `method`, `rtol`, `atol`, `max_step`, `jacobian`; applied in order.
     pub solver: Vec<String>,
+    /// A named parameter set of the system, applied on top of its values before `set`.
+    pub parameter_set: Option<String>,
 }
 
 /// A coupling scheme's name checked against the registry (see [`crate::algorithm::lookup`]: an
@@ -50,6 +52,11 @@ pub fn load(path: &Path, o: &Overrides) -> Result<(System, Option<crate::ssp::Ss
         .is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
     let (mut sys, keep) = if is_ssp {
         let ssp = crate::ssp::read(path, o.step)?;
+        if o.parameter_set.is_none() {
+            for note in &ssp.notes {
+                eprintln!("note: {}: {note}", path.display());
+            }
+        }
         (ssp.system.clone(), Some(ssp))
     } else {
         crate::host::add_search_root(path.parent().unwrap_or(Path::new(".")));
@@ -83,6 +90,10 @@ pub fn apply(sys: &mut System, o: &Overrides) -> Result<(), Error> {
     // The file's name as well as an override's: a system that names no registered scheme is
     // refused here, before any FMU is opened.
     crate::algorithm::lookup(&sys.algorithm)?;
+    // Before a swap, which drops the values the new FMU lacks, the set's among them.
+    if let Some(name) = &o.parameter_set {
+        sys.use_parameter_set(name)?;
+    }
     for f in &o.fmus {
         for note in swap(sys, f)? {
             eprintln!("note: {note}");

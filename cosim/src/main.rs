@@ -23,6 +23,10 @@ struct Common {
     /// Override a parameter or start value: instance.variable=value (repeatable).
     #[arg(long = "set", value_name = "INST.VAR=VALUE")]
     set: Vec<String>,
+    /// Apply a named parameter set of the system (an SSP's parameter bindings of that name, a
+    /// system file's [parameter_sets.NAME]) before the --set values.
+    #[arg(long, value_name = "NAME")]
+    parameter_set: Option<String>,
     /// Coupling scheme by name (overrides the file); `cosim algorithms` lists them.
     #[arg(long, value_name = "NAME")]
     algorithm: Option<String>,
@@ -124,6 +128,7 @@ impl Common {
             preload: self.preload.clone(),
             interfaces: self.interfaces.clone(),
             solver: self.solver.clone(),
+            parameter_set: self.parameter_set.clone(),
         })
     }
 }

@@ -220,6 +220,7 @@ pub fn fmu_system(path: &Path) -> Result<System, Error> {
         tolerance: None,
         inputs: vec![],
         preload: vec![],
+        parameter_sets: Default::default(),
     })
 }
 
@@ -241,6 +242,7 @@ mod tests {
             tolerance: None,
             inputs: vec![],
             preload: vec![],
+            parameter_sets: Default::default(),
         }
     }
 

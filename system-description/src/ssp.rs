@@ -36,14 +36,15 @@ fn local(e: &BytesStart) -> String {
     e.local_name().as_ref().to_owned()
 }
 
-/// Parameter values of an `.ssv` file.
-fn read_ssv(path: &Path) -> Result<BTreeMap<String, Value>, Error> {
+/// The name of an `.ssv` file's ParameterSet and its parameter values.
+fn read_ssv(path: &Path) -> Result<(String, BTreeMap<String, Value>), Error> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })?;
     let mut r = quick_xml::Reader::from_str(&text);
     let mut out = BTreeMap::new();
+    let mut set_name = String::new();
     let mut current: Option<String> = None;
     loop {
         let ev = r.read_event().map_err(|source| Error::Xml {
@@ -55,6 +56,7 @@ fn read_ssv(path: &Path) -> Result<BTreeMap<String, Value>, Error> {
                 let a = attrs(&e).map_err(|m| Error::System(format!("{}: {m}", path.display())))?;
                 let name = local(&e);
                 match name.as_str() {
+                    "ParameterSet" => set_name = a.get("name").cloned().unwrap_or_default(),
                     "Parameter" => current = a.get("name").cloned(),
                     "Real" | "Integer" | "Boolean" | "String" | "Enumeration" => {
                         if let (Some(p), Some(v)) = (&current, a.get("value")) {
@@ -85,7 +87,7 @@ fn read_ssv(path: &Path) -> Result<BTreeMap<String, Value>, Error> {
             _ => {}
         }
     }
-    Ok(out)
+    Ok((set_name, out))
 }
 
 /// An SSP unpacked into a temporary folder, and the system it describes. Keep it alive while the
@@ -93,6 +95,9 @@ fn read_ssv(path: &Path) -> Result<BTreeMap<String, Value>, Error> {
 pub struct Ssp {
     /// The system (Gauss–Seidel order = order of the components in the file).
     pub system: System,
+    /// What a user should know of how the archive was read (a component with several parameter
+    /// bindings, of which the first applies unless a parameter set is named).
+    pub notes: Vec<String>,
     _dir: tempfile::TempDir,
 }
 
@@ -131,6 +136,9 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
     let mut depth_in_component = false;
     // Whether the reader is inside a Connection element (which may hold a transformation).
     let mut in_connection = false;
+    let mut parameter_sets = crate::system::ParameterSets::new();
+    // Component → the names of its bindings' parameter sets, in order.
+    let mut bound: BTreeMap<String, Vec<String>> = BTreeMap::new();
     loop {
         let ev = r.read_event().map_err(|e| err(e.to_string()))?;
         match &ev {
@@ -167,10 +175,23 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                         });
                         depth_in_component = true;
                     }
+                    // Named parameter sets as libcosim and Ecos read them: each binding's
+                    // ParameterSet is one set of that name; a component's first binding gives
+                    // its values, `--parameter-set NAME` those of its bindings named NAME.
                     "ParameterBinding" if depth_in_component => {
                         if let (Some(src), Some(inst)) = (a.get("source"), instances.last_mut()) {
-                            let values = read_ssv(&dir.path().join(src))?;
-                            inst.parameters.extend(values);
+                            let (set, values) = read_ssv(&dir.path().join(src))?;
+                            let bindings = bound.entry(inst.name.clone()).or_default();
+                            if bindings.is_empty() {
+                                inst.parameters.extend(values.clone());
+                            }
+                            bindings.push(set.clone());
+                            parameter_sets
+                                .entry(set)
+                                .or_default()
+                                .entry(inst.name.clone())
+                                .or_default()
+                                .extend(values);
                         }
                     }
                     "Connection" => {
@@ -278,9 +299,28 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
         tolerance: None,
         inputs: Vec::new(),
         preload: Vec::new(),
+        parameter_sets,
     };
     system.check_shape()?;
-    Ok(Ssp { system, _dir: dir })
+    let notes = bound
+        .iter()
+        // An archive that names its first set the default (as `write` does) says how it is
+        // meant; only others get the note.
+        .filter(|(_, sets)| sets.len() > 1 && sets[0] != DEFAULT_SET)
+        .map(|(component, sets)| {
+            format!(
+                "component \"{component}\" has {} parameter bindings ({}): the first applies, \
+                 as in libcosim; --parameter-set NAME applies the ones named NAME",
+                sets.len(),
+                sets.join(", ")
+            )
+        })
+        .collect();
+    Ok(Ssp {
+        system,
+        notes,
+        _dir: dir,
+    })
 }
 
 /// Text escaped for an XML attribute or element.
@@ -300,8 +340,34 @@ pub struct ComponentOut {
     pub fmu: PathBuf,
     /// (name, "input" | "output" | "parameter", "Real" | "Integer" | "Boolean" | "String").
     pub connectors: Vec<(String, String, String)>,
-    /// Parameter values, written to `resources/<name>.ssv`.
+    /// Parameter values, written to `resources/<name>.ssv` as the parameter set named
+    /// [`DEFAULT_SET`], the component's first binding.
     pub parameters: Vec<(String, Value)>,
+    /// Named parameter sets (name, every value of the component in that set), each written to
+    /// `resources/<name>.<set>.ssv` as a further binding, the ParameterSet named after the set.
+    pub parameter_sets: Vec<(String, Vec<(String, Value)>)>,
+}
+
+/// The name of the parameter set of each component's first binding as [`write()`] writes it:
+/// the values a run takes when it names no set (libcosim's default set), and the set that Ecos
+/// applies to every component when `init()` is given this name.
+pub const DEFAULT_SET: &str = "default";
+
+/// An `.ssv` file: the parameter set `name` with `values`.
+fn ssv_xml(name: &str, values: &[(String, Value)]) -> String {
+    let mut ssv = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssv:ParameterSet xmlns:ssc=\"{NS_SSC}\" xmlns:ssv=\"{NS_SSV}\" version=\"1.0\" name=\"{}\">\n  <ssv:Parameters>\n",
+        esc(name)
+    );
+    for (pn, v) in values {
+        ssv.push_str(&format!(
+            "    <ssv:Parameter name=\"{}\">{}</ssv:Parameter>\n",
+            esc(pn),
+            value_xml(v)
+        ));
+    }
+    ssv.push_str("  </ssv:Parameters>\n</ssv:ParameterSet>\n");
+    ssv
 }
 
 fn value_xml(v: &Value) -> String {
@@ -368,26 +434,48 @@ pub fn write(
             ));
         }
         ssd.push_str("        </ssd:Connectors>\n");
+        let mut bindings = Vec::new();
         if !c.parameters.is_empty() {
-            let ssv_name = format!("resources/{}.ssv", c.name);
-            ssd.push_str(&format!(
-                "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding source=\"{}\"/>\n        </ssd:ParameterBindings>\n",
-                esc(&ssv_name)
+            bindings.push((
+                format!("resources/{}.ssv", c.name),
+                ssv_xml(DEFAULT_SET, &c.parameters),
             ));
-            let mut ssv = format!(
-                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssv:ParameterSet xmlns:ssc=\"{NS_SSC}\" xmlns:ssv=\"{NS_SSV}\" version=\"1.0\" name=\"{}\">\n  <ssv:Parameters>\n",
-                esc(&c.name)
-            );
-            for (pn, v) in &c.parameters {
-                ssv.push_str(&format!(
-                    "    <ssv:Parameter name=\"{}\">{}</ssv:Parameter>\n",
-                    esc(pn),
-                    value_xml(v)
+        }
+        for (set, values) in &c.parameter_sets {
+            if set == DEFAULT_SET
+                || set.is_empty()
+                || !set
+                    .chars()
+                    .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_')
+            {
+                return Err(Error::System(format!(
+                    "parameter set \"{set}\": a set's name is letters, digits, '-' and '_', and \
+                     not \"{DEFAULT_SET}\" (the name of the values every run takes)"
+                )));
+            }
+            if c.parameters.is_empty() {
+                return Err(Error::System(format!(
+                    "component \"{}\": parameter set \"{set}\" without default values (the \
+                     first binding is the default set, in libcosim)",
+                    c.name
+                )));
+            }
+            bindings.push((
+                format!("resources/{}.{set}.ssv", c.name),
+                ssv_xml(set, values),
+            ));
+        }
+        if !bindings.is_empty() {
+            ssd.push_str("        <ssd:ParameterBindings>\n");
+            for (file, _) in &bindings {
+                ssd.push_str(&format!(
+                    "          <ssd:ParameterBinding source=\"{}\"/>\n",
+                    esc(file)
                 ));
             }
-            ssv.push_str("  </ssv:Parameters>\n</ssv:ParameterSet>\n");
-            files.push((ssv_name, ssv.into_bytes()));
+            ssd.push_str("        </ssd:ParameterBindings>\n");
         }
+        files.extend(bindings.into_iter().map(|(f, x)| (f, x.into_bytes())));
         ssd.push_str("      </ssd:Component>\n");
         let bytes = std::fs::read(&c.fmu).map_err(|source| Error::Io {
             context: c.fmu.display().to_string(),
@@ -456,6 +544,7 @@ mod tests {
             fmu,
             connectors: vec![("u".into(), "input".into(), "Real".into())],
             parameters: vec![("k".into(), Value::Real(2.5))],
+            parameter_sets: Vec::new(),
         }];
         write(path, "S", &components, &[], 0.0, 3.0, step).unwrap();
     }
@@ -557,6 +646,7 @@ mod tests {
             fmu: fmu.clone(),
             connectors: vec![(connector.0.into(), connector.1.into(), "Real".into())],
             parameters: Vec::new(),
+            parameter_sets: Vec::new(),
         };
         let port = |instance: &str, variable: &str| Port {
             instance: instance.into(),
@@ -655,6 +745,7 @@ mod tests {
             fmu,
             connectors: Vec::new(),
             parameters: Vec::new(),
+            parameter_sets: Vec::new(),
         };
         let components = [
             component("a", dir.path().join("A.fmu")),
@@ -671,6 +762,96 @@ mod tests {
         );
         let e = e.unwrap_err().to_string();
         assert!(e.contains("two different FMUs are named A.fmu"), "{e}");
+    }
+
+    #[test]
+    fn named_parameter_sets_travel_as_bindings_of_their_name_the_default_first() {
+        let dir = tempfile::tempdir().unwrap();
+        let fmu = dir.path().join("A.fmu");
+        std::fs::write(&fmu, b"not read by the writer's test").unwrap();
+        let values = |k: f64, n: i64| {
+            vec![
+                ("k".into(), Value::Real(k)),
+                ("n".into(), Value::Integer(n)),
+            ]
+        };
+        let component = |sets: Vec<(String, Vec<(String, Value)>)>| ComponentOut {
+            name: "a".into(),
+            fmu: fmu.clone(),
+            connectors: Vec::new(),
+            parameters: values(1.0, 1),
+            parameter_sets: sets,
+        };
+        let path = dir.path().join("sets.ssp");
+        let sets = vec![
+            ("fast".into(), values(2.0, 1)),
+            ("slow".into(), values(0.5, 3)),
+        ];
+        write(&path, "S", &[component(sets)], &[], 0.0, 1.0, 0.1).unwrap();
+        let ssp = read(&path, None).unwrap();
+        let mut sys = ssp.system.clone();
+        // Without a name: the first binding, the default set.
+        assert_eq!(
+            sys.instances[0].parameters,
+            values(1.0, 1).into_iter().collect()
+        );
+        assert_eq!(
+            sys.parameter_sets.keys().collect::<Vec<_>>(),
+            [DEFAULT_SET, "fast", "slow"]
+        );
+        assert!(
+            ssp.notes.is_empty(),
+            "the default set comes first: {:?}",
+            ssp.notes
+        );
+        // An archive whose first binding is another set: its values, and a note that says so.
+        let other = dir.path().join("other.ssp");
+        edit_ssd(&path, &other, |text| {
+            text.replacen("<ssd:ParameterBinding source=\"resources/a.ssv\"/>", "", 1)
+        });
+        let o = read(&other, None).unwrap();
+        assert_eq!(
+            o.system.instances[0].parameters,
+            values(2.0, 1).into_iter().collect()
+        );
+        assert_eq!(o.notes.len(), 1);
+        assert!(
+            o.notes[0].contains("2 parameter bindings (fast, slow)"),
+            "{:?}",
+            o.notes
+        );
+        sys.use_parameter_set("slow").unwrap();
+        assert_eq!(
+            sys.instances[0].parameters,
+            values(0.5, 3).into_iter().collect()
+        );
+        // Names that cannot be a file's or that would hide the default set are refused.
+        for bad in [DEFAULT_SET, "", "a b", "x/y"] {
+            let e = write(
+                &path,
+                "S",
+                &[component(vec![(bad.into(), values(0.0, 0))])],
+                &[],
+                0.0,
+                1.0,
+                0.1,
+            );
+            assert!(
+                e.unwrap_err()
+                    .to_string()
+                    .contains("a set's name is letters"),
+                "{bad:?}"
+            );
+        }
+        let mut no_default = component(vec![("fast".into(), values(2.0, 1))]);
+        no_default.parameters.clear();
+        let e = write(&path, "S", &[no_default], &[], 0.0, 1.0, 0.1)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("without default values"), "{e}");
+        // One binding: no note.
+        write_sample(&path, 0.1);
+        assert!(read(&path, None).unwrap().notes.is_empty());
     }
 
     #[test]

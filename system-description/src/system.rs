@@ -221,7 +221,13 @@ pub struct System {
     /// expects its host process to provide (a system file's `preload`; a path with a folder is
     /// relative to the file's folder, a bare name is looked for by the dynamic loader).
     pub preload: Vec<PathBuf>,
+    /// Named parameter sets: set name → instance → variable → value. A set is applied on top of
+    /// the instances' parameters by [`System::use_parameter_set`] (`--parameter-set NAME`).
+    pub parameter_sets: ParameterSets,
 }
+
+/// Named parameter sets of a system: set name → instance name → variable → value.
+pub type ParameterSets = BTreeMap<String, BTreeMap<String, BTreeMap<String, Value>>>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -285,6 +291,9 @@ struct File {
     inputs: Vec<FileInput>,
     #[serde(default)]
     preload: Vec<PathBuf>,
+    /// `[parameter_sets.NAME.INSTANCE]` tables of `variable = value`.
+    #[serde(default)]
+    parameter_sets: ParameterSets,
 }
 
 fn default_algorithm() -> String {
@@ -390,6 +399,7 @@ impl System {
                     }
                 })
                 .collect(),
+            parameter_sets: f.parameter_sets,
         };
         sys.check_shape()?;
         Ok(sys)
@@ -434,6 +444,16 @@ impl System {
                     "instance \"{}\": a solver is given, but interface = \"cs\": a Co-Simulation \
                      FMU integrates itself",
                     i.name
+                )));
+            }
+        }
+        for (set, instances) in &self.parameter_sets {
+            if let Some(unknown) = instances
+                .keys()
+                .find(|n| !self.instances.iter().any(|i| &i.name == *n))
+            {
+                return Err(Error::System(format!(
+                    "parameter set \"{set}\" names no instance of the system: \"{unknown}\""
                 )));
             }
         }
@@ -501,6 +521,36 @@ impl System {
         Ok(())
     }
 
+    /// Apply the named parameter set `name` on top of the instances' parameters: each value it
+    /// holds replaces or adds the instance's. An unknown name is refused with the known ones.
+    pub fn use_parameter_set(&mut self, name: &str) -> Result<(), Error> {
+        let Some(set) = self.parameter_sets.get(name) else {
+            let known: Vec<&str> = self.parameter_sets.keys().map(String::as_str).collect();
+            return Err(Error::System(if known.is_empty() {
+                format!("no parameter set \"{name}\": the system has no named parameter sets")
+            } else {
+                format!(
+                    "no parameter set \"{name}\"; the system has: {}",
+                    known.join(", ")
+                )
+            }));
+        };
+        for (instance, values) in set {
+            let inst = self
+                .instances
+                .iter_mut()
+                .find(|i| &i.name == instance)
+                .ok_or_else(|| {
+                    Error::System(format!(
+                        "parameter set \"{name}\" names no instance of the system: \"{instance}\""
+                    ))
+                })?;
+            inst.parameters
+                .extend(values.iter().map(|(k, v)| (k.clone(), v.clone())));
+        }
+        Ok(())
+    }
+
     /// Apply `instance.variable=value` overrides (from `--set`).
     pub fn set(&mut self, assignment: &str) -> Result<(), Error> {
         let (lhs, rhs) = assignment.split_once('=').ok_or_else(|| {
@@ -535,6 +585,51 @@ mod tests {
              [[instance]]\nname = \"b\"\nfmu = \"B.fmu\"\n[[connection]]\n{connection}"
         );
         System::from_toml(&text, Path::new("."))
+    }
+
+    #[test]
+    fn a_named_parameter_set_goes_on_top_of_the_instances_values() {
+        let text = "stop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"A.fmu\"\n\
+                    parameters = { k = 1.5, n = 2 }\n[[instance]]\nname = \"b\"\nfmu = \"B.fmu\"\n\
+                    [parameter_sets.two]\na = { k = 3.0 }\nb = { on = false }\n\
+                    [parameter_sets.empty]\n";
+        let sys = System::from_toml(text, Path::new(".")).unwrap();
+        assert_eq!(sys.parameter_sets.len(), 2);
+        let mut two = sys.clone();
+        two.use_parameter_set("two").unwrap();
+        let a = &two.instances[0].parameters;
+        assert_eq!(
+            (a["k"].clone(), a["n"].clone()),
+            (Value::Real(3.0), Value::Integer(2))
+        );
+        assert_eq!(two.instances[1].parameters["on"], Value::Boolean(false));
+        let mut empty = sys.clone();
+        empty.use_parameter_set("empty").unwrap();
+        assert_eq!(empty.instances, sys.instances);
+        let e = sys
+            .clone()
+            .use_parameter_set("three")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "no parameter set \"three\"; the system has: empty, two");
+        let bare = System::from_toml(
+            "stop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"A.fmu\"\n",
+            Path::new("."),
+        )
+        .unwrap();
+        let e = bare
+            .clone()
+            .use_parameter_set("two")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("the system has no named parameter sets"), "{e}");
+        let e = System::from_toml(&text.replace("b = { on", "c = { on"), Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("parameter set \"two\" names no instance of the system: \"c\""),
+            "{e}"
+        );
     }
 
     #[test]

@@ -120,8 +120,10 @@ class System(_native.System):
     """A system of FMU instances read from a ``.toml`` system file or an ``.ssp`` archive.
 
     ``System(path, *, set=[], algorithm=None, step=None, stop=None, all_outputs=False,
-    inputs=[], tolerance=None)`` reads it with the same overrides as the ``cosim`` command line:
-    ``set`` is a list of ``"instance.variable=value"`` (parameters and start values),
+    inputs=[], tolerance=None, parameter_set=None)`` reads it with the same overrides as the
+    ``cosim`` command line: ``parameter_set`` names one of the system's named parameter sets
+    (``"case2"``), applied before ``set``, a list of ``"instance.variable=value"`` (parameters
+    and start values),
     ``algorithm`` is a coupling scheme's name (``"gauss-seidel"``, ``"jacobi"``, …: see
     :func:`algorithms`), ``inputs`` are CSV tables that drive
     unconnected inputs. ``fmus`` (``{"controller": "PDController.fmu"}``) replaces instances'
@@ -172,8 +174,8 @@ class System(_native.System):
 def run(path: PathLike, **kwargs) -> Run:
     """Read the system at ``path`` and run it once: ``run(path, stop=10, set={...})``.
 
-    Keyword arguments of :meth:`System.run` go to the run; ``step``, ``inputs`` and
-    ``tolerance`` to :class:`System`.
+    Keyword arguments of :meth:`System.run` go to the run; ``step``, ``inputs``, ``tolerance``
+    and ``parameter_set`` to :class:`System`.
     """
-    load = {k: kwargs.pop(k) for k in ("step", "inputs", "tolerance") if k in kwargs}
+    load = {k: kwargs.pop(k) for k in ("step", "inputs", "tolerance", "parameter_set") if k in kwargs}
     return System(os.fspath(path), **load).run(**kwargs)

@@ -49,6 +49,7 @@ class System:
         tolerance: Optional[float] = ...,
         fmus: Mapping[str, _Path] = ...,
         preload: Sequence[_Path] = ...,
+        parameter_set: Optional[str] = ...,
     ) -> "System": ...
     @property
     def path(self) -> pathlib.Path: ...
