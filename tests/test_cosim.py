@@ -236,6 +236,60 @@ def test_the_ssp_carries_omsimulators_system_annotation():
     assert [c.tag.split("}")[1] for c in system] == ["Elements", "Connections", "Annotations"]
 
 
+@pytest.mark.parametrize("archive", ["HauvSystem.ssp", "HauvOceanSystem.ssp"])
+def test_every_ssd_and_ssv_of_the_shipped_ssps_is_valid_against_the_ssp_schemas(archive):
+    """The SSP 1.0 schemas as fmpy ships them (fmpy/ssp/schema), through lxml."""
+    import zipfile
+
+    from fmpy.ssp.ssd import validate_tree
+    from lxml import etree
+
+    with zipfile.ZipFile(ROOT / "out" / archive) as z:
+        names = [n for n in z.namelist() if n.endswith((".ssd", ".ssv", ".ssm"))]
+        assert "SystemStructure.ssd" in names and any(n.endswith(".ssv") for n in names), names
+        for n in names:
+            schema = {".ssd": "SystemStructureDescription.xsd", ".ssv": "SystemStructureParameterValues.xsd",
+                      ".ssm": "SystemStructureParameterMapping.xsd"}[n[n.rindex("."):]]
+            validate_tree(etree.fromstring(z.read(n)), schema)
+
+
+@pytest.mark.parametrize("archive", ["HauvSystem.ssp", "HauvOceanSystem.ssp"])
+def test_every_connector_of_the_ssp_carries_its_variables_unit_defined_as_the_fmu_does(archive):
+    """Each connector of a Real with a unit names it (ssc:Real unit=...), and ssd:Units defines
+    each name once with the BaseUnit of the FMU's own UnitDefinitions; read here from the FMUs'
+    modelDescription.xml by fmpy, not by the packager's code."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    from fmpy import read_model_description
+
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+          "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
+    with zipfile.ZipFile(ROOT / "out" / archive) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    defined = {u.get("name"): u.find("ssc:BaseUnit", ns).attrib for u in root.findall("ssd:Units/ssc:Unit", ns)}
+    assert [c.tag.split("}")[1] for c in root][-2:] == ["Units", "DefaultExperiment"]
+    used = set()
+    for comp in root.iterfind(".//ssd:Component", ns):
+        md = read_model_description(str(ROOT / "out" / comp.get("source").split("/")[-1]))
+        variables = {v.name: v for v in md.modelVariables}
+        fmu_units = {u.name: u.baseUnit for u in md.unitDefinitions}
+        for conn in comp.iterfind("ssd:Connectors/ssd:Connector", ns):
+            v = variables[conn.get("name")]
+            (ty,) = list(conn)
+            unit = ty.get("unit")
+            want = v.declaredType.unit if v.unit is None and v.declaredType is not None else v.unit
+            assert unit == (want if v.type == "Real" else None), (comp.get("name"), v.name)
+            if unit is None:
+                continue
+            used.add(unit)
+            b = fmu_units[unit]
+            exps = {k: str(getattr(b, k)) for k in ["kg", "m", "s", "A", "K", "mol", "cd", "rad"]
+                    if getattr(b, k)} if b is not None else {}
+            assert defined[unit] == exps, (unit, defined[unit], exps)
+    assert used == set(defined) and len(used) >= 8, sorted(defined)
+
+
 @pytest.mark.importer("libcosim (libcosimpy), OSP-IS files", "HauvPlant", "HauvController")
 def test_libcosim_runs_the_system_from_its_osp_is_files(plant_fmu, controller_fmu, tmp_path):
     """build-fmu writes OspSystemStructure.xml (simulators, initial values, group connections) and

@@ -398,10 +398,12 @@ fn write_system_ssp(out: &Path, system_file: &Path, name: &str) -> Result<PathBu
             let fmu = out.join(file);
             let md = read_md(&fmu)?;
             let (parameters, parameter_sets) = component_sets(&sys, &inst.name, &md)?;
+            let (connectors, units) = connectors(&md)?;
             Ok(ComponentOut {
                 name: inst.name.clone(),
                 fmu,
-                connectors: connectors(&md),
+                connectors,
+                units,
                 parameters,
                 parameter_sets,
             })
@@ -498,7 +500,6 @@ fn instance_names(sys: &system_description::System) -> String {
         .join(" + ")
 }
 
-/// The SSP connectors of an FMU: its inputs and outputs as (name, kind, type).
 /// An instance's values as an SSP carries them: the default set (the system's values, and the
 /// FMU's start value of every variable a named set changes, so that the default set restores
 /// it) and each named set of the system, complete (the default values with the set's on top),
@@ -558,27 +559,70 @@ fn component_sets(
     Ok((base.into_iter().collect(), sets))
 }
 
-fn connectors(md: &ModelDescription) -> Vec<(String, String, String)> {
+/// The SSP connectors of an FMU (its inputs and outputs, a Real's with its unit) and the
+/// definitions of the units they name, from the FMU's UnitDefinitions.
+fn connectors(
+    md: &ModelDescription,
+) -> Result<(
+    Vec<system_description::ssp::ConnectorOut>,
+    Vec<system_description::ssp::UnitOut>,
+)> {
     use model_description::{BaseType, Causality};
-    md.model_variables
-        .variables
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Input | Causality::Output))
-        .map(|v| {
-            let kind = if v.causality == Causality::Input {
-                "input"
-            } else {
-                "output"
-            };
-            let ty = match v.base_type() {
-                BaseType::Real => "Real",
-                BaseType::Boolean => "Boolean",
-                BaseType::String => "String",
-                _ => "Integer",
-            };
-            (v.name.clone(), kind.to_string(), ty.to_string())
-        })
-        .collect()
+    use system_description::ssp::{ConnectorOut, UnitOut};
+    let mut connectors = Vec::new();
+    let mut units: Vec<UnitOut> = Vec::new();
+    for v in &md.model_variables.variables {
+        let kind = match v.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            _ => continue,
+        };
+        let ty = match v.base_type() {
+            BaseType::Real => "Real",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
+            _ => "Integer",
+        };
+        let unit = v.unit().map(str::to_owned);
+        if let Some(u) = &unit
+            && !units.iter().any(|d| &d.name == u)
+        {
+            let def = md
+                .unit_definitions
+                .iter()
+                .flat_map(|d| &d.units)
+                .find(|d| &d.name == u)
+                .ok_or_else(|| anyhow!("{}: the unit \"{u}\" is not in UnitDefinitions", v.name))?;
+            let b = def.base_unit.clone().unwrap_or_default();
+            let mut base: Vec<(String, String)> = [
+                ("kg", b.kg),
+                ("m", b.m),
+                ("s", b.s),
+                ("A", b.A),
+                ("K", b.K),
+                ("mol", b.mol),
+                ("cd", b.cd),
+                ("rad", b.rad),
+            ]
+            .into_iter()
+            .filter(|(_, e)| *e != 0)
+            .map(|(k, e)| (k.to_owned(), e.to_string()))
+            .collect();
+            base.extend(b.factor.map(|f| ("factor".to_owned(), format!("{f:?}"))));
+            base.extend(b.offset.map(|o| ("offset".to_owned(), format!("{o:?}"))));
+            units.push(UnitOut {
+                name: u.clone(),
+                base,
+            });
+        }
+        connectors.push(ConnectorOut {
+            name: v.name.clone(),
+            kind: kind.to_owned(),
+            ty: ty.to_owned(),
+            unit,
+        });
+    }
+    Ok((connectors, units))
 }
 
 /// Whether every FMU a system file names has been packaged into `out`.

@@ -331,21 +331,69 @@ pub(crate) fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// One component of an SSP to write: name, the .fmu file, its connectors (name, kind, type) and
-/// parameter values.
+/// One connector of a component: a variable of its FMU.
+pub struct ConnectorOut {
+    /// The variable's name.
+    pub name: String,
+    /// "input", "output" or "parameter".
+    pub kind: String,
+    /// "Real", "Integer", "Boolean" or "String".
+    pub ty: String,
+    /// A Real's unit, by name; each one used is defined by a [`UnitOut`] of its component.
+    pub unit: Option<String>,
+}
+
+/// A unit an SSP defines for its connectors (`ssc:Unit` under `ssd:Units`), as the FMU defines
+/// it: the name and the `ssc:BaseUnit` attributes (the exponents kg, m, s, A, K, mol, cd, rad
+/// that are not zero, and factor and offset when given), in the FMU's words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitOut {
+    /// The unit's name ("N.m").
+    pub name: String,
+    /// Attribute name and value of its BaseUnit (`("kg", "1")`, `("m", "2")`, `("s", "-2")`).
+    pub base: Vec<(String, String)>,
+}
+
+/// One component of an SSP to write: name, the .fmu file, its connectors, the units they use and
+/// its parameter values.
 pub struct ComponentOut {
     /// Instance name.
     pub name: String,
     /// The .fmu to embed.
     pub fmu: PathBuf,
-    /// (name, "input" | "output" | "parameter", "Real" | "Integer" | "Boolean" | "String").
-    pub connectors: Vec<(String, String, String)>,
+    /// The connectors: the FMU's inputs and outputs.
+    pub connectors: Vec<ConnectorOut>,
+    /// The definitions of the units the connectors name.
+    pub units: Vec<UnitOut>,
     /// Parameter values, written to `resources/<name>.ssv` as the parameter set named
     /// [`DEFAULT_SET`], the component's first binding.
     pub parameters: Vec<(String, Value)>,
     /// Named parameter sets (name, every value of the component in that set), each written to
     /// `resources/<name>.<set>.ssv` as a further binding, the ParameterSet named after the set.
     pub parameter_sets: Vec<(String, Vec<(String, Value)>)>,
+}
+
+/// `ssd:Units` with each unit's `ssc:Unit`, sorted by name; empty without units.
+fn units_xml(units: &[UnitOut]) -> String {
+    if units.is_empty() {
+        return String::new();
+    }
+    let mut sorted: Vec<&UnitOut> = units.iter().collect();
+    sorted.sort_by(|a, b| a.name.cmp(&b.name));
+    let mut xml = String::from("  <ssd:Units>\n");
+    for u in sorted {
+        let attrs: String = u
+            .base
+            .iter()
+            .map(|(k, v)| format!(" {k}=\"{}\"", esc(v)))
+            .collect();
+        xml.push_str(&format!(
+            "    <ssc:Unit name=\"{}\"><ssc:BaseUnit{attrs}/></ssc:Unit>\n",
+            esc(&u.name)
+        ));
+    }
+    xml.push_str("  </ssd:Units>\n");
+    xml
 }
 
 /// The name of the parameter set of each component's first binding as [`write()`] writes it:
@@ -416,6 +464,7 @@ pub fn write(
         n = esc(name)
     );
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut units: Vec<UnitOut> = Vec::new();
     for c in components {
         let file = c
             .fmu
@@ -427,10 +476,35 @@ pub fn write(
             esc(&c.name),
             esc(&file)
         ));
-        for (cn, kind, ty) in &c.connectors {
+        for k in &c.connectors {
+            let unit = match &k.unit {
+                Some(u) => {
+                    let def = c.units.iter().find(|d| &d.name == u).ok_or_else(|| {
+                        Error::System(format!(
+                            "{}.{}: the unit \"{u}\" has no definition",
+                            c.name, k.name
+                        ))
+                    })?;
+                    match units.iter().find(|d| d.name == def.name) {
+                        None => units.push(def.clone()),
+                        Some(same) if same == def => {}
+                        Some(other) => {
+                            return Err(Error::System(format!(
+                                "the unit \"{u}\" is defined in two ways ({:?} and {:?}); an \
+                                 SSP defines each name once",
+                                other.base, def.base
+                            )));
+                        }
+                    }
+                    format!(" unit=\"{}\"", esc(u))
+                }
+                None => String::new(),
+            };
             ssd.push_str(&format!(
-                "          <ssd:Connector name=\"{}\" kind=\"{kind}\"><ssc:{ty}/></ssd:Connector>\n",
-                esc(cn)
+                "          <ssd:Connector name=\"{}\" kind=\"{}\"><ssc:{}{unit}/></ssd:Connector>\n",
+                esc(&k.name),
+                k.kind,
+                k.ty
             ));
         }
         ssd.push_str("        </ssd:Connectors>\n");
@@ -513,7 +587,8 @@ pub fn write(
     ssd.push_str("    </ssd:Connections>\n");
     ssd.push_str(&oms_annotation(step));
     ssd.push_str(&format!(
-        "  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n"
+        "  </ssd:System>\n{}  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n",
+        units_xml(&units)
     ));
     files.insert(0, ("SystemStructure.ssd".into(), ssd.into_bytes()));
     let tmp = path.with_extension("ssp.partial");
@@ -532,355 +607,4 @@ pub fn write(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn write_sample(path: &Path, step: f64) {
-        let dir = path.parent().unwrap_or(Path::new("."));
-        let fmu = dir.join("A.fmu");
-        std::fs::write(&fmu, b"not read by the writer's test").unwrap();
-        let components = [ComponentOut {
-            name: "a".into(),
-            fmu,
-            connectors: vec![("u".into(), "input".into(), "Real".into())],
-            parameters: vec![("k".into(), Value::Real(2.5))],
-            parameter_sets: Vec::new(),
-        }];
-        write(path, "S", &components, &[], 0.0, 3.0, step).unwrap();
-    }
-
-    /// A copy of the archive `src` at `dst` with its SystemStructure.ssd edited.
-    fn edit_ssd(src: &Path, dst: &Path, edit: impl Fn(&str) -> String) {
-        let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-        let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
-        for i in 0..zin.len() {
-            let mut e = zin.by_index(i).unwrap();
-            let name = e.name().unwrap().into_owned();
-            let mut data = Vec::new();
-            std::io::Read::read_to_end(&mut e, &mut data).unwrap();
-            if name == "SystemStructure.ssd" {
-                data = edit(&String::from_utf8(data).unwrap()).into_bytes();
-            }
-            zout.start_file(name.as_str(), zip::write::SimpleFileOptions::default())
-                .unwrap();
-            zout.write_all(&data).unwrap();
-        }
-        zout.finish().unwrap();
-    }
-
-    #[test]
-    fn the_coupling_scheme_travels_in_the_masters_own_annotation() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("s.ssp");
-        write_sample(&path, 0.004);
-        let with = |annotation: &str| {
-            let dst = dir.path().join("annotated.ssp");
-            edit_ssd(&path, &dst, |text| {
-                text.replacen(
-                    "    <ssd:Annotations>\n",
-                    &format!("    <ssd:Annotations>\n{annotation}\n"),
-                    1,
-                )
-            });
-            read(&dst, None).map(|s| s.system.algorithm)
-        };
-        let ours = |body: &str| {
-            format!("      <ssc:Annotation type=\"{ANNOTATION_TYPE}\">{body}</ssc:Annotation>")
-        };
-        assert_eq!(
-            with(&ours("<CouplingScheme name=\"jacobi\"/>")).unwrap(),
-            "jacobi"
-        );
-        // Kept as written: the master checks it against its schemes.
-        assert_eq!(
-            with(&ours("<CouplingScheme name=\"nope\"/>")).unwrap(),
-            "nope"
-        );
-        // Another tool's element of that name is not ours.
-        let other =
-            "      <ssc:Annotation type=\"x.y\"><CouplingScheme name=\"jacobi\"/></ssc:Annotation>";
-        assert_eq!(with(other).unwrap(), DEFAULT_ALGORITHM);
-        let e = with(&ours("<CouplingScheme/>")).unwrap_err();
-        assert!(
-            e.to_string()
-                .contains("CouplingScheme annotation has no name"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    fn the_step_travels_in_omsimulators_annotation_and_without_one_must_be_given() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("s.ssp");
-        write_sample(&path, 0.004);
-        let ssp = read(&path, None).unwrap();
-        assert_eq!((ssp.system.step, ssp.system.stop), (0.004, 3.0));
-        assert_eq!(ssp.system.instances[0].parameters["k"], Value::Real(2.5));
-        assert_eq!(
-            read(&path, Some(0.01)).unwrap().system.step,
-            0.01,
-            "--step wins"
-        );
-        assert_eq!(ssp.system.algorithm, DEFAULT_ALGORITHM);
-        // The same archive without the annotation: no step unless one is given.
-        let stripped = dir.path().join("bare.ssp");
-        edit_ssd(&path, &stripped, |text| {
-            let (a, rest) = text.split_once("    <ssd:Annotations>").unwrap();
-            let (_, b) = rest.split_once("</ssd:Annotations>\n").unwrap();
-            format!("{a}{b}")
-        });
-        let e = match read(&stripped, None) {
-            Ok(_) => panic!("read without a step"),
-            Err(e) => e.to_string(),
-        };
-        assert!(e.contains("give one with --step"), "{e}");
-        assert_eq!(read(&stripped, Some(0.002)).unwrap().system.step, 0.002);
-    }
-
-    /// Two components, `a.y -> b.u` through `transformation`, written and read back.
-    fn connected(dir: &Path, transformation: Option<Transformation>) -> (PathBuf, System) {
-        let fmu = dir.join("A.fmu");
-        std::fs::write(&fmu, b"not read by the writer's test").unwrap();
-        let component = |name: &str, connector: (&str, &str)| ComponentOut {
-            name: name.into(),
-            fmu: fmu.clone(),
-            connectors: vec![(connector.0.into(), connector.1.into(), "Real".into())],
-            parameters: Vec::new(),
-            parameter_sets: Vec::new(),
-        };
-        let port = |instance: &str, variable: &str| Port {
-            instance: instance.into(),
-            variable: variable.into(),
-        };
-        let c = Connection {
-            from: port("a", "y"),
-            to: port("b", "u"),
-            transformation,
-        };
-        let path = dir.join("connected.ssp");
-        let components = [
-            component("a", ("y", "output")),
-            component("b", ("u", "input")),
-        ];
-        write(&path, "S", &components, &[c], 0.0, 1.0, 0.1).unwrap();
-        let system = read(&path, None).unwrap().system;
-        (path, system)
-    }
-
-    #[test]
-    fn a_linear_transformation_travels_on_its_connection() {
-        let dir = tempfile::tempdir().unwrap();
-        let (_, plain) = connected(dir.path(), None);
-        assert_eq!(plain.connections[0].transformation, None);
-        let t = Transformation::linear(0.017453292519943295, -1e-300).unwrap();
-        let (path, sys) = connected(dir.path(), Some(t));
-        assert_eq!(sys.connections.len(), 1);
-        assert_eq!(sys.connections[0].transformation, Some(t), "bit for bit");
-        let with = |element: &str| {
-            let dst = dir.path().join("edited.ssp");
-            edit_ssd(&path, &dst, |text| {
-                let (a, rest) = text.split_once("<ssc:LinearTransformation").unwrap();
-                let (_, b) = rest.split_once("/>").unwrap();
-                format!("{a}{element}{b}")
-            });
-            read(&dst, None).map(|s| s.system.connections[0].transformation)
-        };
-        // SSP's defaults: factor 1, offset 0.
-        assert_eq!(
-            with("<ssc:LinearTransformation factor=\"3\"/>").unwrap(),
-            Some(Transformation::Linear {
-                factor: 3.0,
-                offset: 0.0
-            })
-        );
-        assert_eq!(
-            with("<ssc:LinearTransformation offset=\"-2.5\"/>").unwrap(),
-            Some(Transformation::Linear {
-                factor: 1.0,
-                offset: -2.5
-            })
-        );
-        for (element, says) in [
-            (
-                "<ssc:LinearTransformation factor=\"x\"/>",
-                "factor \"x\" is not a number",
-            ),
-            (
-                "<ssc:LinearTransformation offset=\"INF\"/>",
-                "finite factor and offset",
-            ),
-            (
-                "<ssc:IntegerMappingTransformation><ssc:MapEntry source=\"1\" target=\"2\"/></ssc:IntegerMappingTransformation>",
-                "connection a.y -> b.u: its IntegerMappingTransformation is not one this master applies",
-            ),
-            (
-                "<ssc:BooleanMappingTransformation/>",
-                "BooleanMappingTransformation",
-            ),
-        ] {
-            let e = with(element).unwrap_err().to_string();
-            assert!(e.contains(says), "{element}: {e}");
-        }
-    }
-
-    #[test]
-    fn instances_of_one_fmu_share_its_file_and_two_fmus_of_one_name_are_refused() {
-        let dir = tempfile::tempdir().unwrap();
-        // `connected` writes two components of one FMU file: one entry in the archive.
-        let (path, _) = connected(dir.path(), None);
-        let z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
-        let names: Vec<String> = (0..z.len())
-            .map(|i| z.name_for_index(i).unwrap().unwrap().into_owned())
-            .collect();
-        assert_eq!(
-            names.iter().filter(|n| *n == "resources/A.fmu").count(),
-            1,
-            "{names:?}"
-        );
-        let other = dir.path().join("other");
-        std::fs::create_dir(&other).unwrap();
-        std::fs::write(other.join("A.fmu"), b"another FMU").unwrap();
-        let component = |name: &str, fmu: PathBuf| ComponentOut {
-            name: name.into(),
-            fmu,
-            connectors: Vec::new(),
-            parameters: Vec::new(),
-            parameter_sets: Vec::new(),
-        };
-        let components = [
-            component("a", dir.path().join("A.fmu")),
-            component("b", other.join("A.fmu")),
-        ];
-        let e = write(
-            &dir.path().join("two.ssp"),
-            "S",
-            &components,
-            &[],
-            0.0,
-            1.0,
-            0.1,
-        );
-        let e = e.unwrap_err().to_string();
-        assert!(e.contains("two different FMUs are named A.fmu"), "{e}");
-    }
-
-    #[test]
-    fn named_parameter_sets_travel_as_bindings_of_their_name_the_default_first() {
-        let dir = tempfile::tempdir().unwrap();
-        let fmu = dir.path().join("A.fmu");
-        std::fs::write(&fmu, b"not read by the writer's test").unwrap();
-        let values = |k: f64, n: i64| {
-            vec![
-                ("k".into(), Value::Real(k)),
-                ("n".into(), Value::Integer(n)),
-            ]
-        };
-        let component = |sets: Vec<(String, Vec<(String, Value)>)>| ComponentOut {
-            name: "a".into(),
-            fmu: fmu.clone(),
-            connectors: Vec::new(),
-            parameters: values(1.0, 1),
-            parameter_sets: sets,
-        };
-        let path = dir.path().join("sets.ssp");
-        let sets = vec![
-            ("fast".into(), values(2.0, 1)),
-            ("slow".into(), values(0.5, 3)),
-        ];
-        write(&path, "S", &[component(sets)], &[], 0.0, 1.0, 0.1).unwrap();
-        let ssp = read(&path, None).unwrap();
-        let mut sys = ssp.system.clone();
-        // Without a name: the first binding, the default set.
-        assert_eq!(
-            sys.instances[0].parameters,
-            values(1.0, 1).into_iter().collect()
-        );
-        assert_eq!(
-            sys.parameter_sets.keys().collect::<Vec<_>>(),
-            [DEFAULT_SET, "fast", "slow"]
-        );
-        assert!(
-            ssp.notes.is_empty(),
-            "the default set comes first: {:?}",
-            ssp.notes
-        );
-        // An archive whose first binding is another set: its values, and a note that says so.
-        let other = dir.path().join("other.ssp");
-        edit_ssd(&path, &other, |text| {
-            text.replacen("<ssd:ParameterBinding source=\"resources/a.ssv\"/>", "", 1)
-        });
-        let o = read(&other, None).unwrap();
-        assert_eq!(
-            o.system.instances[0].parameters,
-            values(2.0, 1).into_iter().collect()
-        );
-        assert_eq!(o.notes.len(), 1);
-        assert!(
-            o.notes[0].contains("2 parameter bindings (fast, slow)"),
-            "{:?}",
-            o.notes
-        );
-        sys.use_parameter_set("slow").unwrap();
-        assert_eq!(
-            sys.instances[0].parameters,
-            values(0.5, 3).into_iter().collect()
-        );
-        // Names that cannot be a file's or that would hide the default set are refused.
-        for bad in [DEFAULT_SET, "", "a b", "x/y"] {
-            let e = write(
-                &path,
-                "S",
-                &[component(vec![(bad.into(), values(0.0, 0))])],
-                &[],
-                0.0,
-                1.0,
-                0.1,
-            );
-            assert!(
-                e.unwrap_err()
-                    .to_string()
-                    .contains("a set's name is letters"),
-                "{bad:?}"
-            );
-        }
-        let mut no_default = component(vec![("fast".into(), values(2.0, 1))]);
-        no_default.parameters.clear();
-        let e = write(&path, "S", &[no_default], &[], 0.0, 1.0, 0.1)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("without default values"), "{e}");
-        // One binding: no note.
-        write_sample(&path, 0.1);
-        assert!(read(&path, None).unwrap().notes.is_empty());
-    }
-
-    #[test]
-    fn a_components_implementation_chooses_its_interface() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("s.ssp");
-        write_sample(&path, 0.004);
-        assert_eq!(
-            read(&path, None).unwrap().system.instances[0].interface,
-            None
-        );
-        let with = |implementation: &str| {
-            let dst = dir.path().join("implementation.ssp");
-            edit_ssd(&path, &dst, |text| {
-                text.replacen(
-                    "<ssd:Component ",
-                    &format!("<ssd:Component implementation=\"{implementation}\" "),
-                    1,
-                )
-            });
-            read(&dst, None).map(|s| s.system.instances[0].interface.clone())
-        };
-        assert_eq!(with("ModelExchange").unwrap().as_deref(), Some("me"));
-        assert_eq!(with("CoSimulation").unwrap().as_deref(), Some("cs"));
-        assert_eq!(with("any").unwrap(), None);
-        let e = with("ScheduledExecution").unwrap_err().to_string();
-        assert!(
-            e.contains("ScheduledExecution") && e.contains("ModelExchange"),
-            "{e}"
-        );
-    }
-}
+mod tests;

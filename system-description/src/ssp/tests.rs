@@ -1,0 +1,419 @@
+//! The SSP reader and writer: what travels through an archive and what is refused.
+
+use super::*;
+
+fn write_sample(path: &Path, step: f64) {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let fmu = dir.join("A.fmu");
+    std::fs::write(&fmu, b"not read by the writer's test").unwrap();
+    let components = [ComponentOut {
+        name: "a".into(),
+        fmu,
+        connectors: vec![ConnectorOut {
+            name: "u".into(),
+            kind: "input".into(),
+            ty: "Real".into(),
+            unit: Some("m/s".into()),
+        }],
+        units: vec![UnitOut {
+            name: "m/s".into(),
+            base: vec![("m".into(), "1".into()), ("s".into(), "-1".into())],
+        }],
+        parameters: vec![("k".into(), Value::Real(2.5))],
+        parameter_sets: Vec::new(),
+    }];
+    write(path, "S", &components, &[], 0.0, 3.0, step).unwrap();
+}
+
+/// A copy of the archive `src` at `dst` with its SystemStructure.ssd edited.
+fn edit_ssd(src: &Path, dst: &Path, edit: impl Fn(&str) -> String) {
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        let name = e.name().unwrap().into_owned();
+        let mut data = Vec::new();
+        std::io::Read::read_to_end(&mut e, &mut data).unwrap();
+        if name == "SystemStructure.ssd" {
+            data = edit(&String::from_utf8(data).unwrap()).into_bytes();
+        }
+        zout.start_file(name.as_str(), zip::write::SimpleFileOptions::default())
+            .unwrap();
+        zout.write_all(&data).unwrap();
+    }
+    zout.finish().unwrap();
+}
+
+#[test]
+fn the_coupling_scheme_travels_in_the_masters_own_annotation() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.ssp");
+    write_sample(&path, 0.004);
+    let with = |annotation: &str| {
+        let dst = dir.path().join("annotated.ssp");
+        edit_ssd(&path, &dst, |text| {
+            text.replacen(
+                "    <ssd:Annotations>\n",
+                &format!("    <ssd:Annotations>\n{annotation}\n"),
+                1,
+            )
+        });
+        read(&dst, None).map(|s| s.system.algorithm)
+    };
+    let ours = |body: &str| {
+        format!("      <ssc:Annotation type=\"{ANNOTATION_TYPE}\">{body}</ssc:Annotation>")
+    };
+    assert_eq!(
+        with(&ours("<CouplingScheme name=\"jacobi\"/>")).unwrap(),
+        "jacobi"
+    );
+    // Kept as written: the master checks it against its schemes.
+    assert_eq!(
+        with(&ours("<CouplingScheme name=\"nope\"/>")).unwrap(),
+        "nope"
+    );
+    // Another tool's element of that name is not ours.
+    let other =
+        "      <ssc:Annotation type=\"x.y\"><CouplingScheme name=\"jacobi\"/></ssc:Annotation>";
+    assert_eq!(with(other).unwrap(), DEFAULT_ALGORITHM);
+    let e = with(&ours("<CouplingScheme/>")).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("CouplingScheme annotation has no name"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_step_travels_in_omsimulators_annotation_and_without_one_must_be_given() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.ssp");
+    write_sample(&path, 0.004);
+    let ssp = read(&path, None).unwrap();
+    assert_eq!((ssp.system.step, ssp.system.stop), (0.004, 3.0));
+    assert_eq!(ssp.system.instances[0].parameters["k"], Value::Real(2.5));
+    assert_eq!(
+        read(&path, Some(0.01)).unwrap().system.step,
+        0.01,
+        "--step wins"
+    );
+    assert_eq!(ssp.system.algorithm, DEFAULT_ALGORITHM);
+    // The same archive without the annotation: no step unless one is given.
+    let stripped = dir.path().join("bare.ssp");
+    edit_ssd(&path, &stripped, |text| {
+        let (a, rest) = text.split_once("    <ssd:Annotations>").unwrap();
+        let (_, b) = rest.split_once("</ssd:Annotations>\n").unwrap();
+        format!("{a}{b}")
+    });
+    let e = match read(&stripped, None) {
+        Ok(_) => panic!("read without a step"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("give one with --step"), "{e}");
+    assert_eq!(read(&stripped, Some(0.002)).unwrap().system.step, 0.002);
+}
+
+/// Two components, `a.y -> b.u` through `transformation`, written and read back.
+fn connected(dir: &Path, transformation: Option<Transformation>) -> (PathBuf, System) {
+    let fmu = dir.join("A.fmu");
+    std::fs::write(&fmu, b"not read by the writer's test").unwrap();
+    let component = |name: &str, connector: (&str, &str)| ComponentOut {
+        name: name.into(),
+        fmu: fmu.clone(),
+        connectors: vec![ConnectorOut {
+            name: connector.0.into(),
+            kind: connector.1.into(),
+            ty: "Real".into(),
+            unit: None,
+        }],
+        units: Vec::new(),
+        parameters: Vec::new(),
+        parameter_sets: Vec::new(),
+    };
+    let port = |instance: &str, variable: &str| Port {
+        instance: instance.into(),
+        variable: variable.into(),
+    };
+    let c = Connection {
+        from: port("a", "y"),
+        to: port("b", "u"),
+        transformation,
+    };
+    let path = dir.join("connected.ssp");
+    let components = [
+        component("a", ("y", "output")),
+        component("b", ("u", "input")),
+    ];
+    write(&path, "S", &components, &[c], 0.0, 1.0, 0.1).unwrap();
+    let system = read(&path, None).unwrap().system;
+    (path, system)
+}
+
+#[test]
+fn a_linear_transformation_travels_on_its_connection() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, plain) = connected(dir.path(), None);
+    assert_eq!(plain.connections[0].transformation, None);
+    let t = Transformation::linear(0.017453292519943295, -1e-300).unwrap();
+    let (path, sys) = connected(dir.path(), Some(t));
+    assert_eq!(sys.connections.len(), 1);
+    assert_eq!(sys.connections[0].transformation, Some(t), "bit for bit");
+    let with = |element: &str| {
+        let dst = dir.path().join("edited.ssp");
+        edit_ssd(&path, &dst, |text| {
+            let (a, rest) = text.split_once("<ssc:LinearTransformation").unwrap();
+            let (_, b) = rest.split_once("/>").unwrap();
+            format!("{a}{element}{b}")
+        });
+        read(&dst, None).map(|s| s.system.connections[0].transformation)
+    };
+    // SSP's defaults: factor 1, offset 0.
+    assert_eq!(
+        with("<ssc:LinearTransformation factor=\"3\"/>").unwrap(),
+        Some(Transformation::Linear {
+            factor: 3.0,
+            offset: 0.0
+        })
+    );
+    assert_eq!(
+        with("<ssc:LinearTransformation offset=\"-2.5\"/>").unwrap(),
+        Some(Transformation::Linear {
+            factor: 1.0,
+            offset: -2.5
+        })
+    );
+    for (element, says) in [
+        (
+            "<ssc:LinearTransformation factor=\"x\"/>",
+            "factor \"x\" is not a number",
+        ),
+        (
+            "<ssc:LinearTransformation offset=\"INF\"/>",
+            "finite factor and offset",
+        ),
+        (
+            "<ssc:IntegerMappingTransformation><ssc:MapEntry source=\"1\" target=\"2\"/></ssc:IntegerMappingTransformation>",
+            "connection a.y -> b.u: its IntegerMappingTransformation is not one this master applies",
+        ),
+        (
+            "<ssc:BooleanMappingTransformation/>",
+            "BooleanMappingTransformation",
+        ),
+    ] {
+        let e = with(element).unwrap_err().to_string();
+        assert!(e.contains(says), "{element}: {e}");
+    }
+}
+
+#[test]
+fn instances_of_one_fmu_share_its_file_and_two_fmus_of_one_name_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    // `connected` writes two components of one FMU file: one entry in the archive.
+    let (path, _) = connected(dir.path(), None);
+    let z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+    let names: Vec<String> = (0..z.len())
+        .map(|i| z.name_for_index(i).unwrap().unwrap().into_owned())
+        .collect();
+    assert_eq!(
+        names.iter().filter(|n| *n == "resources/A.fmu").count(),
+        1,
+        "{names:?}"
+    );
+    let other = dir.path().join("other");
+    std::fs::create_dir(&other).unwrap();
+    std::fs::write(other.join("A.fmu"), b"another FMU").unwrap();
+    let component = |name: &str, fmu: PathBuf| ComponentOut {
+        name: name.into(),
+        fmu,
+        connectors: Vec::new(),
+        units: Vec::new(),
+        parameters: Vec::new(),
+        parameter_sets: Vec::new(),
+    };
+    let components = [
+        component("a", dir.path().join("A.fmu")),
+        component("b", other.join("A.fmu")),
+    ];
+    let e = write(
+        &dir.path().join("two.ssp"),
+        "S",
+        &components,
+        &[],
+        0.0,
+        1.0,
+        0.1,
+    );
+    let e = e.unwrap_err().to_string();
+    assert!(e.contains("two different FMUs are named A.fmu"), "{e}");
+}
+
+#[test]
+fn named_parameter_sets_travel_as_bindings_of_their_name_the_default_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = dir.path().join("A.fmu");
+    std::fs::write(&fmu, b"not read by the writer's test").unwrap();
+    let values = |k: f64, n: i64| {
+        vec![
+            ("k".into(), Value::Real(k)),
+            ("n".into(), Value::Integer(n)),
+        ]
+    };
+    let component = |sets: Vec<(String, Vec<(String, Value)>)>| ComponentOut {
+        name: "a".into(),
+        fmu: fmu.clone(),
+        connectors: Vec::new(),
+        units: Vec::new(),
+        parameters: values(1.0, 1),
+        parameter_sets: sets,
+    };
+    let path = dir.path().join("sets.ssp");
+    let sets = vec![
+        ("fast".into(), values(2.0, 1)),
+        ("slow".into(), values(0.5, 3)),
+    ];
+    write(&path, "S", &[component(sets)], &[], 0.0, 1.0, 0.1).unwrap();
+    let ssp = read(&path, None).unwrap();
+    let mut sys = ssp.system.clone();
+    // Without a name: the first binding, the default set.
+    assert_eq!(
+        sys.instances[0].parameters,
+        values(1.0, 1).into_iter().collect()
+    );
+    assert_eq!(
+        sys.parameter_sets.keys().collect::<Vec<_>>(),
+        [DEFAULT_SET, "fast", "slow"]
+    );
+    assert!(
+        ssp.notes.is_empty(),
+        "the default set comes first: {:?}",
+        ssp.notes
+    );
+    // An archive whose first binding is another set: its values, and a note that says so.
+    let other = dir.path().join("other.ssp");
+    edit_ssd(&path, &other, |text| {
+        text.replacen("<ssd:ParameterBinding source=\"resources/a.ssv\"/>", "", 1)
+    });
+    let o = read(&other, None).unwrap();
+    assert_eq!(
+        o.system.instances[0].parameters,
+        values(2.0, 1).into_iter().collect()
+    );
+    assert_eq!(o.notes.len(), 1);
+    assert!(
+        o.notes[0].contains("2 parameter bindings (fast, slow)"),
+        "{:?}",
+        o.notes
+    );
+    sys.use_parameter_set("slow").unwrap();
+    assert_eq!(
+        sys.instances[0].parameters,
+        values(0.5, 3).into_iter().collect()
+    );
+    // Names that cannot be a file's or that would hide the default set are refused.
+    for bad in [DEFAULT_SET, "", "a b", "x/y"] {
+        let e = write(
+            &path,
+            "S",
+            &[component(vec![(bad.into(), values(0.0, 0))])],
+            &[],
+            0.0,
+            1.0,
+            0.1,
+        );
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .contains("a set's name is letters"),
+            "{bad:?}"
+        );
+    }
+    let mut no_default = component(vec![("fast".into(), values(2.0, 1))]);
+    no_default.parameters.clear();
+    let e = write(&path, "S", &[no_default], &[], 0.0, 1.0, 0.1)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("without default values"), "{e}");
+    // One binding: no note.
+    write_sample(&path, 0.1);
+    assert!(read(&path, None).unwrap().notes.is_empty());
+}
+
+#[test]
+fn connectors_carry_their_units_each_defined_once_under_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.ssp");
+    write_sample(&path, 0.1);
+    let mut z = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+    let mut ssd = String::new();
+    std::io::Read::read_to_string(&mut z.by_name("SystemStructure.ssd").unwrap(), &mut ssd)
+        .unwrap();
+    assert!(
+        ssd.contains("<ssd:Connector name=\"u\" kind=\"input\"><ssc:Real unit=\"m/s\"/>"),
+        "{ssd}"
+    );
+    let units = "  <ssd:Units>\n    <ssc:Unit name=\"m/s\"><ssc:BaseUnit m=\"1\" s=\"-1\"/></ssc:Unit>\n  </ssd:Units>\n  <ssd:DefaultExperiment";
+    assert!(
+        ssd.contains(units),
+        "after the system, before the experiment: {ssd}"
+    );
+    let fmu = dir.path().join("A.fmu");
+    let component = |name: &str, unit: &str, base: &str| ComponentOut {
+        name: name.into(),
+        fmu: fmu.clone(),
+        connectors: vec![ConnectorOut {
+            name: "u".into(),
+            kind: "input".into(),
+            ty: "Real".into(),
+            unit: Some(unit.into()),
+        }],
+        units: vec![UnitOut {
+            name: "m".into(),
+            base: vec![("m".into(), base.into())],
+        }],
+        parameters: Vec::new(),
+        parameter_sets: Vec::new(),
+    };
+    let e = write(&path, "S", &[component("a", "N", "1")], &[], 0.0, 1.0, 0.1);
+    assert!(
+        e.unwrap_err()
+            .to_string()
+            .contains("a.u: the unit \"N\" has no definition")
+    );
+    let two = [component("a", "m", "1"), component("b", "m", "2")];
+    let e = write(&path, "S", &two, &[], 0.0, 1.0, 0.1)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the unit \"m\" is defined in two ways"), "{e}");
+    let same = [component("a", "m", "1"), component("b", "m", "1")];
+    write(&path, "S", &same, &[], 0.0, 1.0, 0.1).unwrap();
+}
+
+#[test]
+fn a_components_implementation_chooses_its_interface() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.ssp");
+    write_sample(&path, 0.004);
+    assert_eq!(
+        read(&path, None).unwrap().system.instances[0].interface,
+        None
+    );
+    let with = |implementation: &str| {
+        let dst = dir.path().join("implementation.ssp");
+        edit_ssd(&path, &dst, |text| {
+            text.replacen(
+                "<ssd:Component ",
+                &format!("<ssd:Component implementation=\"{implementation}\" "),
+                1,
+            )
+        });
+        read(&dst, None).map(|s| s.system.instances[0].interface.clone())
+    };
+    assert_eq!(with("ModelExchange").unwrap().as_deref(), Some("me"));
+    assert_eq!(with("CoSimulation").unwrap().as_deref(), Some("cs"));
+    assert_eq!(with("any").unwrap(), None);
+    let e = with("ScheduledExecution").unwrap_err().to_string();
+    assert!(
+        e.contains("ScheduledExecution") && e.contains("ModelExchange"),
+        "{e}"
+    );
+}
