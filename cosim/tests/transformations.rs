@@ -77,7 +77,7 @@ fn every_scheme_sets_factor_times_output_plus_offset_as_a_table_set_by_hand_woul
         std::fs::write(&table, csv).unwrap();
         let alone = rows(&format!(
             "stop = 2.0\nstep = 0.1\nrecord = [\"b.x\"]\n[[instance]]\nname = \"b\"\n\
-             fmu = \"Oscillator.fmu\"\nparameters = {{ x0 = -0.5 }}\n[[input]]\nfile = \"{}\"\n\
+             fmu = \"Oscillator.fmu\"\nparameters = {{ x0 = -0.5 }}\n[[input]]\nfile = '{}'\n\
              instance = \"b\"\n",
             table.display()
         ));
@@ -108,7 +108,13 @@ fn ends_of_different_units_need_a_transformation() {
         "{:?}",
         p.warnings
     );
-    // A transformation needs Real ends (the C test FMU with Integer outputs and inputs).
+}
+
+/// A transformation needs Real ends: the C test FMU with Integer outputs and inputs (built with
+/// the host's C compiler, which the win64 test run under wine has not).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_transformation_needs_real_ends() {
     let text = "stop = 1.0\nstep = 0.1\n[[instance]]\nname = \"f\"\nfmu = \"Feedthrough.fmu\"\n\
                 [[instance]]\nname = \"g\"\nfmu = \"Feedthrough.fmu\"\n\
                 [[connection]]\nfrom = \"f.i_out\"\nto = \"g.i_in\"\nfactor = 2.0\n";
