@@ -221,7 +221,8 @@ def test_the_ssp_carries_omsimulators_system_annotation():
 
     ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
           "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
-          "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"}
+          "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
+          "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations"}
     with zipfile.ZipFile(ROOT / "out" / "HauvSystem.ssp") as z:
         root = ET.fromstring(z.read("SystemStructure.ssd"))
     system = root.find("ssd:System", ns)
@@ -234,6 +235,16 @@ def test_the_ssp_carries_omsimulators_system_annotation():
     # The annotation is the system's last child, after Elements and Connections (the SSD schema's
     # order, which fmpy's reader checks).
     assert [c.tag.split("}")[1] for c in system] == ["Elements", "Connections", "Annotations"]
+    # Under the experiment: the step as libcosim reads it (osp: is the prefix it looks up), and
+    # OMSimulator's simulation information, where its own exports put it.
+    experiment = root.find("ssd:DefaultExperiment", ns)
+    by_type = {a.get("type"): a for a in experiment.findall("ssd:Annotations/ssc:Annotation", ns)}
+    assert set(by_type) == {"com.opensimulationplatform", "org.openmodelica"}
+    text = ET.tostring(by_type["com.opensimulationplatform"], encoding="unicode")
+    osp = by_type["com.opensimulationplatform"].find("osp:Algorithm/osp:FixedStepAlgorithm", ns)
+    assert osp is not None and float(osp.get("baseStepSize")) == 0.002, text
+    info = by_type["org.openmodelica"].find("oms:Annotations/oms:SimulationInformation", ns)
+    assert info is not None and info.get("resultFile") == "HauvSystem_res.mat"
 
 
 @pytest.mark.parametrize("archive", ["HauvSystem.ssp", "HauvOceanSystem.ssp"])

@@ -122,8 +122,9 @@ def test_libcosim_runs_the_three_fmu_system_from_its_ssp_like_the_master(plant_f
     log_output_level(CosimLogLevel.ERROR)
     ssp_dir = tmp_path / "ssp"
     shutil.unpack_archive(str(ROOT / "out" / "HauvOceanSystem.ssp"), str(ssp_dir), "zip")
-    # The SSD names the FMUs relative to itself (resources/); libcosim reads the unpacked folder.
-    ex = CosimExecution.from_ssp_file(str(ssp_dir), step_size=int(2e6))
+    # The SSD names the FMUs relative to itself (resources/); libcosim reads the unpacked folder,
+    # and its step from the archive's OSP annotation (no step given here).
+    ex = CosimExecution.from_ssp_file(str(ssp_dir))
     pi, oi = ex.slave_index_from_instance_name("plant"), ex.slave_index_from_instance_name("ocean")
     vr_p = {v.name: v.valueReference for v in read_model_description(str(plant_fmu)).modelVariables}
     vr_o = {v.name: v.valueReference for v in read_model_description(str(ocean_fmu)).modelVariables}

@@ -18,6 +18,10 @@ const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValue
 const NS_OMS: &str =
     "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 
+/// The namespace of the Open Simulation Platform's SSP annotations. libcosim looks the elements
+/// up by their prefix, `osp:`, which the writer therefore uses.
+const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
 fn attrs(e: &BytesStart) -> Result<BTreeMap<String, String>, String> {
     let mut m = BTreeMap::new();
     for a in e.attributes() {
@@ -246,6 +250,16 @@ pub fn read(path: &Path, step: Option<f64>) -> Result<Ssp, Error> {
                             err("a CouplingScheme annotation has no name".into())
                         })?);
                     }
+                    // The Open Simulation Platform's step (libcosim's), under the experiment.
+                    "FixedStepAlgorithm" if annotated.is_none() => {
+                        if let Some(h) = a.get("baseStepSize") {
+                            annotated = Some(h.parse().map_err(|_| {
+                                err(format!(
+                                    "FixedStepAlgorithm baseStepSize \"{h}\" is not a number"
+                                ))
+                            })?);
+                        }
+                    }
                     // OMSimulator's step annotation (as `write` writes it, or OMSimulator exports).
                     "FixedStepMaster" => {
                         if let Some(h) = a.get("stepSize") {
@@ -427,6 +441,17 @@ fn value_xml(v: &Value) -> String {
     }
 }
 
+/// The experiment's annotations: the step as libcosim reads it (an `osp:FixedStepAlgorithm`, so
+/// that libcosim runs the archive without being given a step), and OMSimulator's simulation
+/// information, which its exports write there and its import expects (without it OMSimulator
+/// warns that the archive holds "wrong/deprecated content").
+fn experiment_annotations(name: &str, step: f64) -> String {
+    format!(
+        "    <ssd:Annotations>\n      <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{step:?}\"/></osp:Algorithm>\n      </ssc:Annotation>\n      <ssc:Annotation type=\"org.openmodelica\">\n        <oms:Annotations>\n          <oms:SimulationInformation resultFile=\"{}_res.mat\" loggingInterval=\"0\" bufferSize=\"10\"/>\n        </oms:Annotations>\n      </ssc:Annotation>\n    </ssd:Annotations>\n",
+        esc(name)
+    )
+}
+
 /// The tool annotation that tells OMSimulator how to run the system: it takes a system's type only
 /// from its own annotation (`type="org.openmodelica"`), and without one refuses the import
 /// ("[NewSystem] internal error"). A weakly coupled co-simulation system is a `FixedStepMaster`
@@ -460,7 +485,7 @@ pub fn write(
         source,
     };
     let mut ssd = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" xmlns:oms=\"{NS_OMS}\" version=\"1.0\" name=\"{n}\">\n  <ssd:System name=\"{n}\">\n    <ssd:Elements>\n",
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" xmlns:oms=\"{NS_OMS}\" xmlns:osp=\"{NS_OSP}\" version=\"1.0\" name=\"{n}\">\n  <ssd:System name=\"{n}\">\n    <ssd:Elements>\n",
         n = esc(name)
     );
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
@@ -587,8 +612,9 @@ pub fn write(
     ssd.push_str("    </ssd:Connections>\n");
     ssd.push_str(&oms_annotation(step));
     ssd.push_str(&format!(
-        "  </ssd:System>\n{}  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\"/>\n</ssd:SystemStructureDescription>\n",
-        units_xml(&units)
+        "  </ssd:System>\n{}  <ssd:DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\">\n{}  </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n",
+        units_xml(&units),
+        experiment_annotations(name, step)
     ));
     files.insert(0, ("SystemStructure.ssd".into(), ssd.into_bytes()));
     let tmp = path.with_extension("ssp.partial");

@@ -98,13 +98,21 @@ fn the_step_travels_in_omsimulators_annotation_and_without_one_must_be_given() {
         "--step wins"
     );
     assert_eq!(ssp.system.algorithm, DEFAULT_ALGORITHM);
-    // The same archive without the annotation: no step unless one is given.
-    let stripped = dir.path().join("bare.ssp");
-    edit_ssd(&path, &stripped, |text| {
+    // Without OMSimulator's annotation (the system's), the step of the OSP annotation (the
+    // experiment's, libcosim's), with another value to tell them apart.
+    let strip = |text: &str| {
         let (a, rest) = text.split_once("    <ssd:Annotations>").unwrap();
         let (_, b) = rest.split_once("</ssd:Annotations>\n").unwrap();
         format!("{a}{b}")
+    };
+    let osp_only = dir.path().join("osp.ssp");
+    edit_ssd(&path, &osp_only, |text| {
+        strip(text).replace("baseStepSize=\"0.004\"", "baseStepSize=\"0.008\"")
     });
+    assert_eq!(read(&osp_only, None).unwrap().system.step, 0.008);
+    // The same archive without either annotation: no step unless one is given.
+    let stripped = dir.path().join("bare.ssp");
+    edit_ssd(&path, &stripped, |text| strip(&strip(text)));
     let e = match read(&stripped, None) {
         Ok(_) => panic!("read without a step"),
         Err(e) => e.to_string(),
