@@ -18,6 +18,7 @@ import pathlib
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 import numpy as np
 
@@ -29,11 +30,21 @@ TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 COSIM = TARGET / "release" / "cosim"
 SYSTEMS = ROOT / "examples" / "systems"
 
+
+
+def sea(name):
+    """The assignments of a named parameter set of case1_ocean.toml, {"ocean.hs": 0.5, ...}; both
+    cases run it as these assignments (case2_ocean.toml declares no sets of its own)."""
+    with open(SYSTEMS / "case1_ocean.toml", "rb") as f:
+        sets = tomllib.load(f)["parameter_sets"]
+    return {f"{inst}.{var}": value for inst, values in sets[name].items() for var, value in values.items()}
+
+
 SEAS = [
-    ("calm water", {"ocean.wave_model": 0}),
+    ("calm water", sea("calm")),
     ("the paper's regular sea", {}),
-    ("JONSWAP Hs 0.5 m, Tp 4 s", {"ocean.wave_model": 2, "ocean.hs": 0.5, "ocean.tp": 4.0}),
-    ("JONSWAP Hs 1.25 m, Tp 6 s", {"ocean.wave_model": 2, "ocean.hs": 1.25, "ocean.tp": 6.0}),
+    ("JONSWAP Hs 0.5 m, Tp 4 s", sea("jonswap-hs05-tp4")),
+    ("JONSWAP Hs 1.25 m, Tp 6 s", sea("jonswap-hs125-tp6")),
 ]
 ALGORITHMS = [(1, "proposed"), (2, "DO removed"), (3, "PID-PD baseline")]
 

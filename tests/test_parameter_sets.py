@@ -39,6 +39,19 @@ def test_a_controller_set_runs_as_the_assignment_it_names(tmp_path, name, algori
     same(named, run(tmp_path, "set", SYSTEMS / "case1.toml", "--set", f"controller.algorithm={algorithm}"))
 
 
+@pytest.mark.parametrize("name, assignments", [
+    ("calm", ["ocean.wave_model=0"]),
+    ("jonswap-hs05-tp4", ["ocean.wave_model=2", "ocean.hs=0.5", "ocean.tp=4"]),
+    ("jonswap-hs125-tp6", ["ocean.wave_model=2", "ocean.hs=1.25", "ocean.tp=6"]),
+])
+def test_a_sea_state_set_of_the_ocean_system_runs_as_its_assignments(tmp_path, name, assignments):
+    sets = [a for x in assignments for a in ("--set", x)]
+    by_hand = run(tmp_path, "set", SYSTEMS / "case1_ocean.toml", *sets)
+    for system in [OUT / "HauvOceanSystem.ssp", SYSTEMS / "case1_ocean.toml"]:
+        same(run(tmp_path, "named", system, "--parameter-set", name), by_hand)
+    assert not np.array_equal(by_hand["plant.x"], run(tmp_path, "plain", SYSTEMS / "case1_ocean.toml")["plant.x"])
+
+
 def test_the_python_package_takes_a_parameter_set(tmp_path):
     from hauv_cosim import System
     cli = run(tmp_path, "cli", OUT / "HauvSystem.ssp", "--parameter-set", "case2")
