@@ -22,6 +22,7 @@
 pub mod api;
 pub mod description;
 mod export;
+pub mod fmi3;
 mod logger;
 pub mod state;
 mod table;
@@ -32,6 +33,7 @@ mod vars;
 
 pub use description::{ModelInfo, documentation_html, guid, model_description};
 pub use fmi_sys::fmi2 as sys;
+pub use fmi_sys::fmi3 as sys3;
 #[doc(hidden)]
 pub use fmi2_abi as abi;
 pub use logger::{Category, LOG_CATEGORIES, Logger, Status};

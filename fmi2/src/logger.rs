@@ -1,6 +1,7 @@
-//! Logging through the host's `fmi2CallbackLogger`, filtered by loggingOn and the log categories.
+//! Logging through the host's logger (FMI 2.0's variadic `fmi2CallbackLogger` or FMI 3.0's
+//! `fmi3LogMessageCallback`), filtered by loggingOn and the log categories.
 
-use crate::sys;
+use crate::{sys, sys3};
 use std::ffi::{CStr, CString};
 
 /// The log categories every FMU of this layer declares, with their descriptions.
@@ -69,12 +70,32 @@ impl Status {
             Status::Fatal => sys::fmi2Status_fmi2Fatal,
         }
     }
+
+    /// The FMI 3.0 value.
+    pub fn to_c3(self) -> sys3::fmi3Status {
+        match self {
+            Status::Ok => sys3::fmi3Status_fmi3OK,
+            Status::Warning => sys3::fmi3Status_fmi3Warning,
+            Status::Discard => sys3::fmi3Status_fmi3Discard,
+            Status::Error => sys3::fmi3Status_fmi3Error,
+            Status::Fatal => sys3::fmi3Status_fmi3Fatal,
+        }
+    }
+}
+
+/// The host's callback, of one standard or the other.
+#[derive(Clone, Copy)]
+pub(crate) enum Callback {
+    /// FMI 2.0: variadic, with the instance name; '#' escapes value references.
+    Fmi2(sys::fmi2CallbackLogger),
+    /// FMI 3.0: the message as it is (the environment identifies the instance).
+    Fmi3(sys3::fmi3LogMessageCallback),
 }
 
 /// The host's logger with this instance's name and filter.
 pub struct Logger {
-    callback: sys::fmi2CallbackLogger,
-    environment: sys::fmi2ComponentEnvironment,
+    callback: Callback,
+    environment: *mut std::ffi::c_void,
     instance_name: CString,
     logging_on: bool,
     enabled: [bool; 5],
@@ -89,6 +110,21 @@ impl Logger {
     pub(crate) fn new(
         callback: sys::fmi2CallbackLogger,
         environment: sys::fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        Self::with_callback(
+            Callback::Fmi2(callback),
+            environment,
+            instance_name,
+            logging_on,
+        )
+    }
+
+    /// A logger for one instance, through either standard's callback.
+    pub(crate) fn with_callback(
+        callback: Callback,
+        environment: *mut std::ffi::c_void,
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
@@ -146,23 +182,42 @@ impl Logger {
         if !self.is_enabled(cat) {
             return;
         }
-        let Some(cb) = self.callback else { return };
-        // In FMI 2.0 logging '#' starts a value-reference escape (#r12#); user text (names, paths,
-        // numbers) is written with "##" so the host shows a '#'.
-        let msg = crate::vars::to_cstring(&message.replace('#', "##"));
         let cat_name = crate::vars::to_cstring(LOG_CATEGORIES[cat as usize].0);
-        // SAFETY: `cb` is the host's fmi2CallbackLogger given at instantiation; every pointer passed is
-        // a valid NUL-terminated string that lives for the call, and the format is the literal "%s"
-        // with exactly one string argument, so the host's printf-style formatting reads nothing else.
-        unsafe {
-            cb(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status.to_c(),
-                cat_name.as_ptr(),
-                c"%s".as_ptr(),
-                msg.as_ptr(),
-            );
+        // In FMI 2.0 and 3.0 logging alike '#' starts a value-reference escape (#r12# in 2.0,
+        // #12# in 3.0); user text (names, paths, numbers) is written with "##" so the host shows
+        // a '#'.
+        let msg = crate::vars::to_cstring(&message.replace('#', "##"));
+        match self.callback {
+            Callback::Fmi2(Some(cb)) => {
+                // SAFETY: `cb` is the host's fmi2CallbackLogger given at instantiation; every
+                // pointer passed is a valid NUL-terminated string that lives for the call, and the
+                // format is the literal "%s" with exactly one string argument, so the host's
+                // printf-style formatting reads nothing else.
+                unsafe {
+                    cb(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status.to_c(),
+                        cat_name.as_ptr(),
+                        c"%s".as_ptr(),
+                        msg.as_ptr(),
+                    );
+                }
+            }
+            Callback::Fmi3(Some(cb)) => {
+                // SAFETY: `cb` is the host's fmi3LogMessageCallback given at instantiation, with
+                // the environment it gave; both strings are NUL-terminated and live for the call
+                // (FMI 3.0 section 2.2: the host copies what it keeps).
+                unsafe {
+                    cb(
+                        self.environment,
+                        status.to_c3(),
+                        cat_name.as_ptr(),
+                        msg.as_ptr(),
+                    );
+                }
+            }
+            Callback::Fmi2(None) | Callback::Fmi3(None) => {}
         }
     }
 

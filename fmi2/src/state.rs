@@ -64,8 +64,84 @@ impl State {
         State::ContinuousTimeMode,
     ];
 
-    const fn bit(self) -> u16 {
+    pub(crate) const fn bit(self) -> u16 {
         1 << (self as u8)
+    }
+}
+
+/// The standard an instance was instantiated through, and a function belongs to: one binary
+/// serves both, and an instance answers only its own standard's functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Version {
+    /// FMI 2.0 (fmi2Instantiate).
+    Fmi2,
+    /// FMI 3.0 (fmi3InstantiateCoSimulation, fmi3InstantiateModelExchange).
+    Fmi3,
+}
+
+impl std::fmt::Display for Version {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Version::Fmi2 => "FMI 2.0",
+            Version::Fmi3 => "FMI 3.0",
+        })
+    }
+}
+
+/// A call of the host as the boundary checks and logs it: a function of one standard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Call {
+    /// An FMI 2.0 function.
+    Fmi2(Func),
+    /// An FMI 3.0 function.
+    Fmi3(crate::fmi3::Func3),
+}
+
+impl From<Func> for Call {
+    fn from(f: Func) -> Self {
+        Call::Fmi2(f)
+    }
+}
+
+impl Call {
+    /// The C name, for log messages.
+    pub fn c_name(self) -> &'static str {
+        match self {
+            Call::Fmi2(f) => f.c_name(),
+            Call::Fmi3(f) => f.c_name(),
+        }
+    }
+
+    /// The standard of the function.
+    pub fn version(self) -> Version {
+        match self {
+            Call::Fmi2(_) => Version::Fmi2,
+            Call::Fmi3(_) => Version::Fmi3,
+        }
+    }
+
+    /// Whether the function frees the instance (which then keeps no error state).
+    pub fn is_free(self) -> bool {
+        matches!(
+            self,
+            Call::Fmi2(Func::FreeInstance) | Call::Fmi3(crate::fmi3::Func3::FreeInstance)
+        )
+    }
+
+    /// The interface the function belongs to; `None` for a common function.
+    pub fn interface(self) -> Option<Interface> {
+        match self {
+            Call::Fmi2(f) => interface_of(f),
+            Call::Fmi3(f) => crate::fmi3::interface_of(f),
+        }
+    }
+
+    /// Whether the function may be called in state `s` of an instance of interface `i`.
+    pub fn allowed(self, s: State, i: Interface) -> bool {
+        match self {
+            Call::Fmi2(f) => allowed(f, s, i),
+            Call::Fmi3(f) => crate::fmi3::allowed(f, s, i),
+        }
     }
 }
 
@@ -105,7 +181,7 @@ fmi2_abi::with_functions!(functions_with_an_instance);
 
 use State as S;
 
-const fn mask(states: &[State]) -> u16 {
+pub(crate) const fn mask(states: &[State]) -> u16 {
     let mut m = 0;
     let mut i = 0;
     while i < states.len() {

@@ -24,6 +24,10 @@
 #![deny(unsafe_code)]
 
 pub use fmi_sys::fmi2 as sys;
+pub use fmi_sys::fmi3 as sys3;
+
+mod fmi3;
+pub use fmi3::FMI3_NAMES;
 
 /// Invoke `$callback! { extra global { entries } instance { entries } model_exchange { entries } }`
 /// with every FMI 2.0 function. See the crate documentation for the form of an entry. The callback is a macro name, or
@@ -305,7 +309,8 @@ pub fn host_platform() -> Option<(&'static str, &'static str)> {
 mod load;
 #[cfg(feature = "load")]
 pub use load::{
-    CoSimulationFunctions, CommonFunctions, Functions, MissingFunction, ModelExchangeFunctions,
+    CoSimulationFunctions, CommonFunctions, Fmi3CoSimulationFunctions, Fmi3Functions,
+    Fmi3ModelExchangeFunctions, Functions, MissingFunction, ModelExchangeFunctions,
 };
 
 #[cfg(test)]

@@ -128,3 +128,65 @@ where
         .and_then(|s| (*s).into())
         .ok_or(MissingFunction(name))
 }
+
+macro_rules! fmi3_functions {
+    (global { $($g:ident $gc:ident $gt:ident $gr:ident ($($ga:tt)*) -> $gret:ty;)* }
+     instance { $($i:ident $ic:ident $it:ident $ir:ident ($($ia:tt)*) -> $iret:ty;)* }
+     model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:tt)*) -> $mret:ty;)* }
+     co_simulation { $($c:ident $cc:ident $ct:ident $cr:ident ($($ca:tt)*) -> $cret:ty;)* }
+     scheduled_execution { $($x:tt)* }) => {
+        /// The FMI 3.0 functions every FMI 3.0 binary exports (those without an instance and the
+        /// common ones, FMI 3.0 section 2.3), as bare function pointers with the header's types;
+        /// valid while the library is loaded, as [`Functions`].
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct Fmi3Functions {
+            $(#[doc = concat!("`", stringify!($gc), "`")] pub $gc: <crate::sys3::$gt as FnOf>::F,)*
+            $(#[doc = concat!("`", stringify!($ic), "`")] pub $ic: <crate::sys3::$it as FnOf>::F,)*
+        }
+
+        impl Fmi3Functions {
+            /// Resolve every common FMI 3.0 function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<Fmi3Functions, MissingFunction> {
+                Ok(Fmi3Functions {
+                    $($gc: resolve::<crate::sys3::$gt>(lib, stringify!($gc))?,)*
+                    $($ic: resolve::<crate::sys3::$it>(lib, stringify!($ic))?,)*
+                })
+            }
+        }
+
+        /// The FMI 3.0 Co-Simulation functions (section 4.2), for an FMU that declares it.
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct Fmi3CoSimulationFunctions {
+            $(#[doc = concat!("`", stringify!($cc), "`")] pub $cc: <crate::sys3::$ct as FnOf>::F,)*
+        }
+
+        impl Fmi3CoSimulationFunctions {
+            /// Resolve every FMI 3.0 Co-Simulation function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<Self, MissingFunction> {
+                Ok(Fmi3CoSimulationFunctions {
+                    $($cc: resolve::<crate::sys3::$ct>(lib, stringify!($cc))?,)*
+                })
+            }
+        }
+
+        /// The FMI 3.0 Model Exchange functions (section 3.2), for an FMU that declares it.
+        #[allow(non_snake_case)]
+        #[derive(Clone, Copy)]
+        pub struct Fmi3ModelExchangeFunctions {
+            $(#[doc = concat!("`", stringify!($mc), "`")] pub $mc: <crate::sys3::$mt as FnOf>::F,)*
+        }
+
+        impl Fmi3ModelExchangeFunctions {
+            /// Resolve every FMI 3.0 Model Exchange function in `lib`.
+            pub fn load(lib: &libloading::Library) -> Result<Self, MissingFunction> {
+                Ok(Fmi3ModelExchangeFunctions {
+                    $($mc: resolve::<crate::sys3::$mt>(lib, stringify!($mc))?,)*
+                })
+            }
+        }
+    };
+}
+
+crate::with_fmi3_functions!(fmi3_functions);

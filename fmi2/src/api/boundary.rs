@@ -6,7 +6,7 @@
 use super::registry::lookup;
 use super::{Fail, INSTANCE_MAGIC, Instance, MAX_VALUE_REFERENCES, err};
 use crate::logger::{Category, Status};
-use crate::state::{Func, State, allowed};
+use crate::state::{Call, State};
 use crate::{Model, sys};
 use std::ffi::{CStr, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -20,7 +20,7 @@ pub(super) static PANIC_LOCATION: Mutex<Option<String>> = Mutex::new(None);
 /// this hook governs this library's panics only.
 /// Not under `cfg(fuzzing)`: a fuzzer links the FMU into its own binary and needs its own hook, which
 /// turns a panic (a finding) into an abort with the message.
-pub(super) fn install_panic_hook() {
+pub(crate) fn install_panic_hook() {
     if cfg!(fuzzing) {
         return;
     }
@@ -64,11 +64,12 @@ pub(super) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// before anything behind it is read. Sound only under the threading rule of the module (see
 /// [`crate::api`]): every public function that reaches it is `unsafe` with that contract, which is
 /// why this module-private function can be safe.
-pub(super) fn with_instance<M: Model>(
+pub(crate) fn with_instance<M: Model>(
     c: sys::fmi2Component,
-    f: Func,
+    f: impl Into<Call>,
     body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fail>,
 ) -> sys::fmi2Status {
+    let f: Call = f.into();
     // A handle that is not a live instance of this library has no logger to report to: the FMI
     // logger is part of the instance. It gets fmi2Error and nothing behind it is read.
     let Some(ptr) = lookup::<M>(c as usize) else {
@@ -84,8 +85,18 @@ pub(super) fn with_instance<M: Model>(
         // SAFETY: as above; the host calls one instance from one thread at a time (FMI 2.0 2.1.1),
         // so this is the only reference for the duration of the call.
         let inst = unsafe { &mut *ptr };
-        if !allowed(f, inst.cur.state, inst.cur.interface) {
-            let why = match crate::state::interface_of(f) {
+        if f.version() != inst.version {
+            return Err(Fail(
+                Status::Error,
+                format!(
+                    "this is an instance of the {} interface, not of {}",
+                    inst.version,
+                    f.version()
+                ),
+            ));
+        }
+        if !f.allowed(inst.cur.state, inst.cur.interface) {
+            let why = match f.interface() {
                 Some(i) if i != inst.cur.interface => {
                     format!(
                         " (a {i:?} function, and this is a {:?} instance)",
@@ -127,7 +138,7 @@ pub(super) fn with_instance<M: Model>(
         }
     };
     match status {
-        Status::Error if inst.cur.state != State::Fatal && f != Func::FreeInstance => {
+        Status::Error if inst.cur.state != State::Fatal && !f.is_free() => {
             inst.cur.state = State::Error
         }
         Status::Fatal => inst.cur.state = State::Fatal,
@@ -136,11 +147,26 @@ pub(super) fn with_instance<M: Model>(
     status.to_c()
 }
 
+/// Read the live instance behind `c` after a call (for the out-arguments FMI 3.0 returns beside
+/// the status); `None` for a handle that is not a live instance of `M`.
+///
+/// Sound under the threading rule of the module, as [`with_instance`].
+pub(crate) fn peek<M: Model, R>(
+    c: sys::fmi2Component,
+    f: impl FnOnce(&Instance<M>) -> R,
+) -> Option<R> {
+    let ptr = lookup::<M>(c as usize)?;
+    // SAFETY: the handle is in the live set, so `ptr` is an instance of `M` not yet freed, and
+    // the host calls an instance from one thread at a time (see `with_instance`).
+    let inst = unsafe { &*ptr };
+    (inst.magic == INSTANCE_MAGIC).then(|| f(inst))
+}
+
 /// A slice from a host pointer and count; `None` when the pointer is null but the count is not zero.
 ///
 /// # Safety
 /// When non-null, `p` must point to at least `n` readable elements.
-pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], Fail> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], Fail> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -160,7 +186,7 @@ pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], Fail
 ///
 /// # Safety
 /// When non-null, `p` must point to at least `n` writable elements.
-pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], Fail> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], Fail> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -180,7 +206,7 @@ pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T]
 ///
 /// # Safety
 /// When non-null, `p` must point to a NUL-terminated string.
-pub(super) unsafe fn host_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, Fail> {
+pub(crate) unsafe fn host_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, Fail> {
     if p.is_null() {
         return err(format!("{what} is a null pointer"));
     }
@@ -195,7 +221,7 @@ pub(super) unsafe fn host_str<'a>(p: *const c_char, what: &str) -> Result<&'a st
 ///
 /// # Safety
 /// When non-null, `p` must point to `n` readable bytes.
-pub(super) unsafe fn host_bytes<'a>(p: *const u8, n: usize, what: &str) -> Result<&'a [u8], Fail> {
+pub(crate) unsafe fn host_bytes<'a>(p: *const u8, n: usize, what: &str) -> Result<&'a [u8], Fail> {
     if p.is_null() {
         return err(format!("{what} is a null pointer"));
     }
@@ -212,7 +238,7 @@ pub(super) unsafe fn host_bytes<'a>(p: *const u8, n: usize, what: &str) -> Resul
 ///
 /// # Safety
 /// When non-null, `p` must point to `n` writable bytes that nothing else accesses during the call.
-pub(super) unsafe fn host_bytes_mut<'a>(
+pub(crate) unsafe fn host_bytes_mut<'a>(
     p: *mut u8,
     n: usize,
     what: &str,
@@ -233,7 +259,7 @@ pub(super) unsafe fn host_bytes_mut<'a>(
 ///
 /// # Safety
 /// When non-null, `p` must point to a readable, initialised `T`.
-pub(super) unsafe fn host_read<T: Copy>(p: *const T, what: &str) -> Result<T, Fail> {
+pub(crate) unsafe fn host_read<T: Copy>(p: *const T, what: &str) -> Result<T, Fail> {
     if p.is_null() {
         return err(format!("{what} is a null pointer"));
     }
@@ -245,7 +271,7 @@ pub(super) unsafe fn host_read<T: Copy>(p: *const T, what: &str) -> Result<T, Fa
 ///
 /// # Safety
 /// When non-null, `p` must point to a writable `T`.
-pub(super) unsafe fn host_write<T>(p: *mut T, what: &str, value: T) -> Result<(), Fail> {
+pub(crate) unsafe fn host_write<T>(p: *mut T, what: &str, value: T) -> Result<(), Fail> {
     if p.is_null() {
         return err(format!("{what} is a null pointer"));
     }

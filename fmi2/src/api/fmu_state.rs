@@ -5,7 +5,7 @@ use super::boundary::{host_bytes, host_bytes_mut, host_read, host_write, with_in
 use super::serial::{decode, encode};
 use super::{FREED_MAGIC, Fail, Instance, SNAPSHOT_MAGIC, SnapshotBox, err};
 use crate::logger::Status;
-use crate::state::Func;
+use crate::state::{Call, Func};
 use crate::{Model, sys};
 
 /// fmi2GetFMUstate: a copy of everything needed to continue; reuses `*state` when it is ours.
@@ -18,7 +18,21 @@ pub unsafe fn get_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetFMUstate, |inst| {
+    // SAFETY: the contract of this function is that of `get_fmu_state_as`.
+    unsafe { get_fmu_state_as::<M>(Func::GetFMUstate.into(), c, state) }
+}
+
+/// [`get_fmu_state`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_fmu_state`].
+pub(crate) unsafe fn get_fmu_state_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `state` is null or a readable fmi2FMUstate (this function's contract).
         let existing = unsafe { host_read(state, "FMUstate") }?;
         let snap = inst.cur.clone();
@@ -100,7 +114,21 @@ pub unsafe fn set_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetFMUstate, |inst| {
+    // SAFETY: the contract of this function is that of `set_fmu_state_as`.
+    unsafe { set_fmu_state_as::<M>(Func::SetFMUstate.into(), c, state) }
+}
+
+/// [`set_fmu_state`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_fmu_state`].
+pub(crate) unsafe fn set_fmu_state_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         let snap = own_snapshot(inst, state)?.snap.clone();
         if snap.interface != inst.cur.interface {
             return err(format!(
@@ -123,7 +151,21 @@ pub unsafe fn free_fmu_state<M: Model>(
     c: sys::fmi2Component,
     state: *mut sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::FreeFMUstate, |inst| {
+    // SAFETY: the contract of this function is that of `free_fmu_state_as`.
+    unsafe { free_fmu_state_as::<M>(Func::FreeFMUstate.into(), c, state) }
+}
+
+/// [`free_fmu_state`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`free_fmu_state`].
+pub(crate) unsafe fn free_fmu_state_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `state` is null or a readable fmi2FMUstate (this function's contract).
         let p = unsafe { host_read(state, "FMUstate") }?;
         if p.is_null() {
@@ -152,7 +194,24 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: sys::fmi2FMUstate,
     size: *mut usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SerializedFMUstateSize, |inst| {
+    // SAFETY: the contract of this function is that of `serialized_fmu_state_size_as`.
+    unsafe {
+        serialized_fmu_state_size_as::<M>(Func::SerializedFMUstateSize.into(), c, state, size)
+    }
+}
+
+/// [`serialized_fmu_state_size`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`serialized_fmu_state_size`].
+pub(crate) unsafe fn serialized_fmu_state_size_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    size: *mut usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         let n = encode(&inst.guid, &own_snapshot(inst, state)?.snap)?.len();
         // SAFETY: `size` is null or a writable size_t (this function's contract).
         unsafe { host_write(size, "size", n) }?;
@@ -172,7 +231,23 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     out: *mut sys::fmi2Byte,
     size: usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SerializeFMUstate, |inst| {
+    // SAFETY: the contract of this function is that of `serialize_fmu_state_as`.
+    unsafe { serialize_fmu_state_as::<M>(Func::SerializeFMUstate.into(), c, state, out, size) }
+}
+
+/// [`serialize_fmu_state`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`serialize_fmu_state`].
+pub(crate) unsafe fn serialize_fmu_state_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    state: sys::fmi2FMUstate,
+    out: *mut sys::fmi2Byte,
+    size: usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         let b = own_snapshot(inst, state)?;
         let bytes = encode(&inst.guid, &b.snap)?;
         if size < bytes.len() {
@@ -203,7 +278,25 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut sys::fmi2FMUstate,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::DeSerializeFMUstate, |inst| {
+    // SAFETY: the contract of this function is that of `deserialize_fmu_state_as`.
+    unsafe {
+        deserialize_fmu_state_as::<M>(Func::DeSerializeFMUstate.into(), c, bytes, size, state)
+    }
+}
+
+/// [`deserialize_fmu_state`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`deserialize_fmu_state`].
+pub(crate) unsafe fn deserialize_fmu_state_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    bytes: *const sys::fmi2Byte,
+    size: usize,
+    state: *mut sys::fmi2FMUstate,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `state` is null or a readable fmi2FMUstate (this function's contract).
         let existing = unsafe { host_read(state, "FMUstate") }?;
         // SAFETY: `bytes` is null or holds `size` readable bytes (this function's contract).

@@ -7,11 +7,12 @@ use super::boundary::{
 use super::registry::{register, unregister};
 use super::{FREED_MAGIC, Fail, Instance, SnapshotBox, err};
 use crate::logger::{Category, Logger, Status};
-use crate::state::{Func, Interface, State};
+use crate::state::{Call, Func, Interface, State, Version};
 use crate::{Model, sys};
 use std::any::TypeId;
 use std::ffi::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
 use std::sync::{Mutex, PoisonError};
 
 // ---------------------------------------------------------------------------------------------
@@ -58,81 +59,37 @@ pub unsafe fn instantiate<M: Model>(
         let named = unsafe { host_str(instance_name, "instanceName") }.map(str::to_owned);
         let name = named.as_deref().unwrap_or("").to_owned();
         let log = Logger::new(cb.logger, cb.componentEnvironment, &name, logging_on != 0);
-        let fail = |msg: String| {
-            log.log(
-                Status::Error,
-                Category::Error,
-                &format!("fmi2Instantiate: {msg}"),
-            );
-            std::ptr::null_mut()
-        };
-        match &named {
-            Err(Fail(_, m)) => return fail(m.clone()),
-            Ok(n) if n.is_empty() => return fail("instanceName is empty".into()),
-            Ok(_) => {}
-        }
         let has_states = !M::continuous_states().is_empty();
         let interface = match fmu_type {
-            sys::fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
-            sys::fmi2Type_fmi2ModelExchange if has_states => Interface::ModelExchange,
-            _ if has_states => {
-                return fail(format!(
-                    "fmuType {fmu_type} requested; this FMU supports Model Exchange \
-                     (fmi2ModelExchange = 0) and Co-Simulation (fmi2CoSimulation = 1)"
-                ));
-            }
-            _ => {
-                return fail(format!(
-                    "fmuType {fmu_type} requested; this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
-                ));
-            }
+            sys::fmi2Type_fmi2CoSimulation => Ok(Interface::CoSimulation),
+            sys::fmi2Type_fmi2ModelExchange if has_states => Ok(Interface::ModelExchange),
+            _ if has_states => Err(format!(
+                "fmuType {fmu_type} requested; this FMU supports Model Exchange \
+                 (fmi2ModelExchange = 0) and Co-Simulation (fmi2CoSimulation = 1)"
+            )),
+            _ => Err(format!(
+                "fmuType {fmu_type} requested; this FMU supports only Co-Simulation (fmi2CoSimulation = 1)"
+            )),
         };
-        let ours = match cached_guid::<M>() {
-            Some(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-            None => {
-                let why = crate::description::guid::<M>()
-                    .err()
-                    .unwrap_or_else(|| "it is not 38 characters long".into());
-                return fail(format!("cannot compute the model's GUID: {why}"));
-            }
-        };
-        // SAFETY: null or NUL-terminated per the C API.
-        let given = match unsafe { host_str(fmu_guid, "fmuGUID") } {
-            Ok(g) => g,
-            Err(Fail(_, m)) => return fail(m),
-        };
-        if given != ours {
-            return fail(format!(
-                "fmuGUID \"{given}\" does not match this binary's GUID \"{ours}\"; the modelDescription.xml belongs to another build"
-            ));
-        }
         let resource_dir = if resource_location.is_null() {
-            None
+            Ok(None)
         } else {
             // SAFETY: non-null, NUL-terminated per the C API.
-            match unsafe { host_str(resource_location, "fmuResourceLocation") }
+            unsafe { host_str(resource_location, "fmuResourceLocation") }
                 .map_err(|Fail(_, m)| m)
                 .and_then(crate::uri::resource_path)
-            {
-                Ok(p) => Some(p),
-                Err(m) => {
-                    // This FMU reads no resources, so an unusable location is not fatal.
-                    log.warning(&format!(
-                        "fmi2Instantiate: {m}; continuing without resources"
-                    ));
-                    None
-                }
-            }
+                .map(Some)
         };
-        if log.is_enabled(Category::Calls) {
-            log.info(&format!(
-                "fmi2Instantiate: instance \"{name}\" of {} created",
-                M::info().model_identifier
-            ));
-        }
-        let inst = Box::new(Instance::<M>::fresh(log, ours, resource_dir, interface));
-        let p = Box::into_raw(inst);
-        register::<M>(p as usize) as sys::fmi2Component
+        let request = Request {
+            function: "fmi2Instantiate",
+            token_name: "fmuGUID",
+            name: named,
+            interface,
+            resource_dir,
+            version: Version::Fmi2,
+        };
+        // SAFETY: `fmu_guid` is null or NUL-terminated per the C API.
+        unsafe { create::<M>(request, log, fmu_guid) }
     }));
     r.unwrap_or_else(|_| {
         // A panic here has no instance to log to; drop its recorded place (no heap left behind).
@@ -142,6 +99,96 @@ pub unsafe fn instantiate<M: Model>(
             .take();
         std::ptr::null_mut()
     })
+}
+
+/// What an instantiation function of either standard asks for, read from its arguments.
+pub(crate) struct Request {
+    /// The C name of the function, for messages.
+    pub(crate) function: &'static str,
+    /// The name of its token argument (fmuGUID, instantiationToken).
+    pub(crate) token_name: &'static str,
+    /// The instance name, or why it could not be read.
+    pub(crate) name: Result<String, Fail>,
+    /// The interface asked for, or why it cannot be had.
+    pub(crate) interface: Result<Interface, String>,
+    /// The resource folder, or why the location given is unusable.
+    pub(crate) resource_dir: Result<Option<PathBuf>, String>,
+    /// The standard of the function.
+    pub(crate) version: Version,
+}
+
+/// The part of instantiation both standards share: the name, interface and token checks, the
+/// resource folder (an unusable one only warned of), the new instance and its handle. Returns
+/// null after logging the reason.
+///
+/// # Safety
+/// `token` must be null or NUL-terminated.
+pub(crate) unsafe fn create<M: Model>(
+    request: Request,
+    log: Logger,
+    token: *const c_char,
+) -> *mut std::ffi::c_void {
+    let function = request.function;
+    let fail = |msg: String| {
+        log.log(
+            Status::Error,
+            Category::Error,
+            &format!("{function}: {msg}"),
+        );
+        std::ptr::null_mut()
+    };
+    let name = match request.name {
+        Err(Fail(_, m)) => return fail(m),
+        Ok(n) if n.is_empty() => return fail("instanceName is empty".into()),
+        Ok(n) => n,
+    };
+    let interface = match request.interface {
+        Ok(i) => i,
+        Err(m) => return fail(m),
+    };
+    let ours = match cached_guid::<M>() {
+        Some(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+        None => {
+            let why = crate::description::guid::<M>()
+                .err()
+                .unwrap_or_else(|| "it is not 38 characters long".into());
+            return fail(format!("cannot compute the model's GUID: {why}"));
+        }
+    };
+    // SAFETY: null or NUL-terminated (this function's contract).
+    let given = match unsafe { host_str(token, request.token_name) } {
+        Ok(g) => g,
+        Err(Fail(_, m)) => return fail(m),
+    };
+    if given != ours {
+        return fail(format!(
+            "{} \"{given}\" does not match this binary's GUID \"{ours}\"; the modelDescription.xml belongs to another build",
+            request.token_name
+        ));
+    }
+    let resource_dir = match request.resource_dir {
+        Ok(p) => p,
+        Err(m) => {
+            // This FMU reads no resources, so an unusable location is not fatal.
+            log.warning(&format!("{function}: {m}; continuing without resources"));
+            None
+        }
+    };
+    if log.is_enabled(Category::Calls) {
+        log.info(&format!(
+            "{function}: instance \"{name}\" of {} created",
+            M::info().model_identifier
+        ));
+    }
+    let inst = Box::new(Instance::<M>::fresh_as(
+        log,
+        ours,
+        resource_dir,
+        interface,
+        request.version,
+    ));
+    let p = Box::into_raw(inst);
+    register::<M>(p as usize) as *mut std::ffi::c_void
 }
 
 /// The GUID of `M`, computed once per model type (it hashes the generated model description).
@@ -175,7 +222,17 @@ fn cached_guid<M: Model>() -> Option<[u8; 38]> {
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
-    let status = with_instance::<M>(c, Func::FreeInstance, |inst| {
+    // SAFETY: the contract of this function is that of `free_instance_as`.
+    unsafe { free_instance_as::<M>(Func::FreeInstance.into(), c) }
+}
+
+/// [`free_instance`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`free_instance`].
+pub(crate) unsafe fn free_instance_as<M: Model>(call: Call, c: sys::fmi2Component) {
+    let status = with_instance::<M>(c, call, |inst| {
         for p in inst.live_snapshots.drain() {
             // SAFETY: every pointer in the set came from Box::into_raw in get_fmu_state or
             // deserialize_fmu_state and is removed from the set when freed, so each is live and
@@ -184,7 +241,7 @@ pub unsafe fn free_instance<M: Model>(c: sys::fmi2Component) {
             b.magic = FREED_MAGIC;
         }
         if inst.log.is_enabled(Category::Calls) {
-            inst.log.info("fmi2FreeInstance");
+            inst.log.info(call.c_name());
         }
         Ok(Status::Ok)
     });
@@ -211,7 +268,23 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const sys::fmi2String,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetDebugLogging, |inst| {
+    // SAFETY: the contract of this function is that of `set_debug_logging_as`.
+    unsafe { set_debug_logging_as::<M>(Func::SetDebugLogging.into(), c, logging_on, n, categories) }
+}
+
+/// [`set_debug_logging`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_debug_logging`].
+pub(crate) unsafe fn set_debug_logging_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    logging_on: sys::fmi2Boolean,
+    n: usize,
+    categories: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `categories` is null or holds `n` string pointers (this function's contract).
         let cats = unsafe { slice(categories, n) }?;
         let mut names = Vec::with_capacity(n);
@@ -241,7 +314,35 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: sys::fmi2Boolean,
     stop_time: f64,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetupExperiment, |inst| {
+    // SAFETY: the contract of this function is that of `setup_experiment_as`.
+    unsafe {
+        setup_experiment_as::<M>(
+            Func::SetupExperiment.into(),
+            c,
+            tolerance_defined,
+            tolerance,
+            start_time,
+            stop_time_defined,
+            stop_time,
+        )
+    }
+}
+
+/// [`setup_experiment`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`setup_experiment`].
+pub(crate) unsafe fn setup_experiment_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    tolerance_defined: sys::fmi2Boolean,
+    tolerance: f64,
+    start_time: f64,
+    stop_time_defined: sys::fmi2Boolean,
+    stop_time: f64,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         if !start_time.is_finite() {
             return err(format!("startTime {start_time} is not finite"));
         }
@@ -261,8 +362,10 @@ pub unsafe fn setup_experiment<M: Model>(
         inst.cur.dirty = true;
         if inst.log.is_enabled(Category::Calls) {
             inst.log.info(&format!(
-                "fmi2SetupExperiment: start {start_time}, stop {:?}, tolerance {:?}",
-                inst.cur.stop_time, inst.cur.tolerance
+                "{}: start {start_time}, stop {:?}, tolerance {:?}",
+                call.c_name(),
+                inst.cur.stop_time,
+                inst.cur.tolerance
             ));
         }
         Ok(Status::Ok)
@@ -277,7 +380,20 @@ pub unsafe fn setup_experiment<M: Model>(
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::EnterInitializationMode, |inst| {
+    // SAFETY: the contract of this function is that of `enter_initialization_mode_as`.
+    unsafe { enter_initialization_mode_as::<M>(Func::EnterInitializationMode.into(), c) }
+}
+
+/// [`enter_initialization_mode`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`enter_initialization_mode`].
+pub(crate) unsafe fn enter_initialization_mode_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         inst.cur.state = State::InitializationMode;
         inst.cur.dirty = true;
         Ok(Status::Ok)
@@ -293,7 +409,20 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys:
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::ExitInitializationMode, |inst| {
+    // SAFETY: the contract of this function is that of `exit_initialization_mode_as`.
+    unsafe { exit_initialization_mode_as::<M>(Func::ExitInitializationMode.into(), c) }
+}
+
+/// [`exit_initialization_mode`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`exit_initialization_mode`].
+pub(crate) unsafe fn exit_initialization_mode_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         inst.cur.dirty = true;
         inst.refresh_initial()?;
         inst.cur.time = inst.cur.start_time;
@@ -314,7 +443,17 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: sys::fmi2Component) -> sys::
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::Terminate, |inst| {
+    // SAFETY: the contract of this function is that of `terminate_as`.
+    unsafe { terminate_as::<M>(Func::Terminate.into(), c) }
+}
+
+/// [`terminate`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`terminate`].
+pub(crate) unsafe fn terminate_as<M: Model>(call: Call, c: sys::fmi2Component) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         inst.cur.state = State::Terminated;
         Ok(Status::Ok)
     })
@@ -328,7 +467,17 @@ pub unsafe fn terminate<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn reset<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::Reset, |inst| {
+    // SAFETY: the contract of this function is that of `reset_as`.
+    unsafe { reset_as::<M>(Func::Reset.into(), c) }
+}
+
+/// [`reset`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`reset`].
+pub(crate) unsafe fn reset_as<M: Model>(call: Call, c: sys::fmi2Component) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         inst.cur = Instance::<M>::initial_snapshot(inst.cur.interface);
         Ok(Status::Ok)
     })

@@ -15,11 +15,11 @@
 //! calls an instance from one thread at a time and frees it during no other call on it (FMI 2.0
 //! section 2.1.1). A handle that is not a live instance is refused whatever the host passes.
 
-mod boundary;
+pub(crate) mod boundary;
 mod fmu_state;
 mod lifecycle;
 mod model_exchange;
-mod registry;
+pub(crate) mod registry;
 mod serial;
 mod step;
 mod values;
@@ -31,7 +31,7 @@ pub use step::*;
 pub use values::*;
 
 use crate::logger::{Logger, Status};
-use crate::state::{Interface, State};
+use crate::state::{Interface, State, Version};
 use crate::vars::{SetPhase, Start, Values, Variables};
 use crate::{Model, sys};
 use serde::{Deserialize, Serialize};
@@ -39,12 +39,12 @@ use std::collections::HashSet;
 use std::ffi::CString;
 use std::path::PathBuf;
 
-pub(super) const INSTANCE_MAGIC: u64 = 0x4649_324d_494e_5354; // "FI2MINST"
-pub(super) const SNAPSHOT_MAGIC: u64 = 0x4649_324d_5354_4154; // "FI2MSTAT"
-pub(super) const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
+pub(crate) const INSTANCE_MAGIC: u64 = 0x4649_324d_494e_5354; // "FI2MINST"
+pub(crate) const SNAPSHOT_MAGIC: u64 = 0x4649_324d_5354_4154; // "FI2MSTAT"
+pub(crate) const FREED_MAGIC: u64 = 0xdead_dead_dead_dead;
 
 /// Header of a serialized FMU state.
-pub(super) const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
+pub(crate) const SERIAL_TAG: &[u8; 8] = b"FMI2RSST";
 /// Version of the serialized layout; bump when `Snapshot` changes. Version 2 added the SHA-256 of
 /// the payload to the header; version 3 the flag of pending deferred outputs; version 4 the
 /// interface of the instance and the Model Exchange evaluation flag.
@@ -77,16 +77,16 @@ fn phase_bit(p: SetPhase) -> u8 {
 }
 
 /// The base types as [`Instance`]'s table of kinds holds them.
-pub(super) const REAL: u8 = 0;
+pub(crate) const REAL: u8 = 0;
 /// See [`REAL`].
-pub(super) const INTEGER: u8 = 1;
+pub(crate) const INTEGER: u8 = 1;
 /// See [`REAL`].
-pub(super) const BOOLEAN: u8 = 2;
+pub(crate) const BOOLEAN: u8 = 2;
 /// See [`REAL`].
-pub(super) const STRING: u8 = 3;
+pub(crate) const STRING: u8 = 3;
 
 /// The base type of a variable with this start value.
-pub(super) fn kind_of(s: &Start) -> u8 {
+pub(crate) fn kind_of(s: &Start) -> u8 {
     match s {
         Start::Real(_) => REAL,
         Start::Integer(_) => INTEGER,
@@ -98,7 +98,7 @@ pub(super) fn kind_of(s: &Start) -> u8 {
 /// The bits of the base type in [`Instance`]'s table of kinds.
 const KIND_BITS: u8 = 3;
 /// The bit of a deferred variable ([`Model::is_deferred`]) in [`Instance`]'s table of kinds.
-pub(super) const DEFERRED: u8 = 4;
+pub(crate) const DEFERRED: u8 = 4;
 
 /// Whether the kind bits `k` (of one variable, or several joined with `|`) hold the deferred bit.
 fn has_deferred_bit(k: u8) -> bool {
@@ -116,7 +116,7 @@ fn kind_name(k: u8) -> &'static str {
 }
 
 /// Whether every number in `xs` is finite (see [`Instance::check_finite`]).
-pub(super) fn all_finite(xs: &[f64]) -> bool {
+pub(crate) fn all_finite(xs: &[f64]) -> bool {
     let mut sums = [0.0f64; 8];
     let mut chunks = xs.chunks_exact(8);
     for c in &mut chunks {
@@ -139,37 +139,37 @@ pub fn time_tolerance(t: f64, h: f64) -> f64 {
         .max(4.0 * ulp)
 }
 
-pub(super) struct Fail(Status, String);
+pub(crate) struct Fail(pub(crate) Status, pub(crate) String);
 
-pub(super) fn err<T>(msg: impl Into<String>) -> Result<T, Fail> {
+pub(crate) fn err<T>(msg: impl Into<String>) -> Result<T, Fail> {
     Err(Fail(Status::Error, msg.into()))
 }
 
 /// Everything that a saved FMU state holds: what is needed to continue bit-identically.
 #[derive(Clone, Serialize, Deserialize)]
 #[serde(bound = "")]
-pub(super) struct Snapshot<M: Model> {
+pub(crate) struct Snapshot<M: Model> {
     /// Co-Simulation or Model Exchange, as instantiated (kept by fmi2Reset).
-    interface: Interface,
-    state: State,
-    time: f64,
-    start_time: f64,
-    stop_time: Option<f64>,
-    tolerance: Option<f64>,
-    last_successful_time: f64,
-    terminated_by_model: bool,
-    dirty: bool,
+    pub(crate) interface: Interface,
+    pub(crate) state: State,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) tolerance: Option<f64>,
+    pub(crate) last_successful_time: f64,
+    pub(crate) terminated_by_model: bool,
+    pub(crate) dirty: bool,
     /// The deferred outputs are those of an earlier time: complete them before a getter reads one.
-    outputs_pending: bool,
+    pub(crate) outputs_pending: bool,
     /// Model Exchange: the time, a state or an input changed since the derivatives and outputs
     /// were last evaluated ([`Model::evaluate`]).
-    me_dirty: bool,
-    values: Values<M::Var>,
-    model: M,
+    pub(crate) me_dirty: bool,
+    pub(crate) values: Values<M::Var>,
+    pub(crate) model: M,
 }
 
 /// An FMU state handed to the host as `fmi2FMUstate`.
-pub(super) struct SnapshotBox<M: Model> {
+pub(crate) struct SnapshotBox<M: Model> {
     magic: u64,
     snap: Snapshot<M>,
 }
@@ -191,37 +191,53 @@ struct Slot {
 
 /// One FMU instance; `fmi2Component` points to it.
 pub struct Instance<M: Model> {
-    magic: u64,
+    pub(crate) magic: u64,
     /// The table's declarations, evaluated once per instance (the hot paths look them up by vr).
-    defs: Vec<crate::VarDef>,
+    pub(crate) defs: Vec<crate::VarDef>,
     /// Per value reference: what the getters and setters check each value against.
     slots: Vec<Slot>,
     /// Whether the model has any deferred variable.
-    any_deferred: bool,
+    pub(crate) any_deferred: bool,
     /// Whether a deferred output depends directly on the inputs ([`crate::VarDef::feedthrough`]):
     /// then setting a variable makes the deferred outputs pending again, so a getter after a setter
     /// sees the outputs of the values just set. FMI 2.0 allows fmi2Get* after fmi2Set* between
     /// steps without saying what a feedthrough output then holds; recomputing it from the new
     /// inputs is what the Reference FMUs do (their getters recompute after a setter) and what a
     /// master iterating over a feedthrough loop needs.
-    deferred_feedthrough: bool,
-    log: Logger,
-    guid: String,
-    resource_dir: Option<PathBuf>,
-    cur: Snapshot<M>,
-    live_snapshots: HashSet<usize>,
-    pending_status: CString,
+    pub(crate) deferred_feedthrough: bool,
+    pub(crate) log: Logger,
+    /// The standard it was instantiated through; it answers that standard's functions only.
+    pub(crate) version: Version,
+    pub(crate) guid: String,
+    pub(crate) resource_dir: Option<PathBuf>,
+    pub(crate) cur: Snapshot<M>,
+    pub(crate) live_snapshots: HashSet<usize>,
+    pub(crate) pending_status: CString,
 }
 
 impl<M: Model> Instance<M> {
-    fn fresh(
+    /// A new FMI 2.0 instance.
+    #[cfg(test)]
+    pub(crate) fn fresh(
         log: Logger,
         guid: String,
         resource_dir: Option<PathBuf>,
         interface: Interface,
     ) -> Self {
+        Self::fresh_as(log, guid, resource_dir, interface, Version::Fmi2)
+    }
+
+    /// A new instance of either standard.
+    pub(crate) fn fresh_as(
+        log: Logger,
+        guid: String,
+        resource_dir: Option<PathBuf>,
+        interface: Interface,
+        version: Version,
+    ) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
+            version,
             defs: M::Var::ALL.iter().map(|v| v.def()).collect(),
             slots: M::Var::ALL
                 .iter()

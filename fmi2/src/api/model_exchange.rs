@@ -10,7 +10,7 @@ use super::boundary::{host_write, slice, slice_mut, with_instance};
 use super::values::reals_finite;
 use super::{Fail, Instance, REAL, all_finite, err};
 use crate::logger::{Category, Status};
-use crate::state::{Func, Interface, State};
+use crate::state::{Call, Func, Interface, State};
 use crate::vars::Variables;
 use crate::{Causality, Model, sys};
 
@@ -31,7 +31,20 @@ fn check_nx<M: Model>(nx: usize, what: &str) -> Result<(), Fail> {
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn enter_event_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::EnterEventMode, |inst| {
+    // SAFETY: the contract of this function is that of `enter_event_mode_as`.
+    unsafe { enter_event_mode_as::<M>(Func::EnterEventMode.into(), c) }
+}
+
+/// [`enter_event_mode`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`enter_event_mode`].
+pub(crate) unsafe fn enter_event_mode_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         inst.cur.state = State::EventMode;
         Ok(Status::Ok)
     })
@@ -48,7 +61,21 @@ pub unsafe fn new_discrete_states<M: Model>(
     c: sys::fmi2Component,
     event_info: *mut sys::fmi2EventInfo,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::NewDiscreteStates, |inst| {
+    // SAFETY: the contract of this function is that of `new_discrete_states_as`.
+    unsafe { new_discrete_states_as::<M>(Func::NewDiscreteStates.into(), c, event_info) }
+}
+
+/// [`new_discrete_states`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`new_discrete_states`].
+pub(crate) unsafe fn new_discrete_states_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    event_info: *mut sys::fmi2EventInfo,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         let t = inst.cur.time;
         let next = inst.cur.model.next_time_event(&inst.cur.values, t);
         if let Some(n) = next
@@ -70,7 +97,8 @@ pub unsafe fn new_discrete_states<M: Model>(
         unsafe { host_write(event_info, "fmi2eventInfo", info) }?;
         if inst.log.is_enabled(Category::Calls) {
             inst.log.info(&format!(
-                "fmi2NewDiscreteStates at t = {t}: next time event {next:?}"
+                "{} at t = {t}: next time event {next:?}",
+                call.c_name()
             ));
         }
         Ok(Status::Ok)
@@ -83,7 +111,20 @@ pub unsafe fn new_discrete_states<M: Model>(
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn enter_continuous_time_mode<M: Model>(c: sys::fmi2Component) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::EnterContinuousTimeMode, |inst| {
+    // SAFETY: the contract of this function is that of `enter_continuous_time_mode_as`.
+    unsafe { enter_continuous_time_mode_as::<M>(Func::EnterContinuousTimeMode.into(), c) }
+}
+
+/// [`enter_continuous_time_mode`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`enter_continuous_time_mode`].
+pub(crate) unsafe fn enter_continuous_time_mode_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         inst.cur.state = State::ContinuousTimeMode;
         Ok(Status::Ok)
     })
@@ -102,7 +143,31 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut sys::fmi2Boolean,
     terminate_simulation: *mut sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::CompletedIntegratorStep, |_| {
+    // SAFETY: the contract of this function is that of `completed_integrator_step_as`.
+    unsafe {
+        completed_integrator_step_as::<M>(
+            Func::CompletedIntegratorStep.into(),
+            c,
+            _no_set_prior_state,
+            enter_event_mode,
+            terminate_simulation,
+        )
+    }
+}
+
+/// [`completed_integrator_step`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`completed_integrator_step`].
+pub(crate) unsafe fn completed_integrator_step_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    _no_set_prior_state: sys::fmi2Boolean,
+    enter_event_mode: *mut sys::fmi2Boolean,
+    terminate_simulation: *mut sys::fmi2Boolean,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |_| {
         // SAFETY: null or writable (this function's contract); a null one is refused.
         unsafe { host_write(enter_event_mode, "enterEventMode", 0) }?;
         // SAFETY: as above.
@@ -117,7 +182,21 @@ pub unsafe fn completed_integrator_step<M: Model>(
 /// The host calls an instance from one thread at a time and frees it during no other call on it
 /// (FMI 2.0 section 2.1.1; see [`crate::api`]).
 pub unsafe fn set_time<M: Model>(c: sys::fmi2Component, time: f64) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetTime, |inst| {
+    // SAFETY: the contract of this function is that of `set_time_as`.
+    unsafe { set_time_as::<M>(Func::SetTime.into(), c, time) }
+}
+
+/// [`set_time`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_time`].
+pub(crate) unsafe fn set_time_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    time: f64,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         if !time.is_finite() {
             return err(format!("time {time} is not finite"));
         }
@@ -140,7 +219,22 @@ pub unsafe fn set_continuous_states<M: Model>(
     x: *const f64,
     nx: usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetContinuousStates, |inst| {
+    // SAFETY: the contract of this function is that of `set_continuous_states_as`.
+    unsafe { set_continuous_states_as::<M>(Func::SetContinuousStates.into(), c, x, nx) }
+}
+
+/// [`set_continuous_states`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_continuous_states`].
+pub(crate) unsafe fn set_continuous_states_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    x: *const f64,
+    nx: usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         check_nx::<M>(nx, "x")?;
         // SAFETY: null or `nx` readable elements (this function's contract).
         let xs = unsafe { slice(x, nx) }?;
@@ -194,7 +288,22 @@ pub unsafe fn get_derivatives<M: Model>(
     derivatives: *mut f64,
     nx: usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetDerivatives, |inst| {
+    // SAFETY: the contract of this function is that of `get_derivatives_as`.
+    unsafe { get_derivatives_as::<M>(Func::GetDerivatives.into(), c, derivatives, nx) }
+}
+
+/// [`get_derivatives`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_derivatives`].
+pub(crate) unsafe fn get_derivatives_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    derivatives: *mut f64,
+    nx: usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         check_nx::<M>(nx, "derivatives")?;
         // SAFETY: null or `nx` writable elements (this function's contract).
         let out = unsafe { slice_mut(derivatives, nx) }?;
@@ -214,7 +323,22 @@ pub unsafe fn get_continuous_states<M: Model>(
     x: *mut f64,
     nx: usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetContinuousStates, |inst| {
+    // SAFETY: the contract of this function is that of `get_continuous_states_as`.
+    unsafe { get_continuous_states_as::<M>(Func::GetContinuousStates.into(), c, x, nx) }
+}
+
+/// [`get_continuous_states`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_continuous_states`].
+pub(crate) unsafe fn get_continuous_states_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    x: *mut f64,
+    nx: usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         check_nx::<M>(nx, "x")?;
         // SAFETY: null or `nx` writable elements (this function's contract).
         let out = unsafe { slice_mut(x, nx) }?;
@@ -234,7 +358,22 @@ pub unsafe fn get_event_indicators<M: Model>(
     _indicators: *mut f64,
     ni: usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetEventIndicators, |_| {
+    // SAFETY: the contract of this function is that of `get_event_indicators_as`.
+    unsafe { get_event_indicators_as::<M>(Func::GetEventIndicators.into(), c, _indicators, ni) }
+}
+
+/// [`get_event_indicators`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_event_indicators`].
+pub(crate) unsafe fn get_event_indicators_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    _indicators: *mut f64,
+    ni: usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |_| {
         if ni != 0 {
             return err(format!(
                 "eventIndicators has {ni} elements; this FMU has 0 event indicators"
@@ -255,7 +394,29 @@ pub unsafe fn get_nominals_of_continuous_states<M: Model>(
     nominals: *mut f64,
     nx: usize,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetNominalsOfContinuousStates, |inst| {
+    // SAFETY: the contract of this function is that of `get_nominals_of_continuous_states_as`.
+    unsafe {
+        get_nominals_of_continuous_states_as::<M>(
+            Func::GetNominalsOfContinuousStates.into(),
+            c,
+            nominals,
+            nx,
+        )
+    }
+}
+
+/// [`get_nominals_of_continuous_states`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_nominals_of_continuous_states`].
+pub(crate) unsafe fn get_nominals_of_continuous_states_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    nominals: *mut f64,
+    nx: usize,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         check_nx::<M>(nx, "x_nominal")?;
         // SAFETY: null or `nx` writable elements (this function's contract).
         let out = unsafe { slice_mut(nominals, nx) }?;
@@ -320,7 +481,38 @@ pub unsafe fn get_directional_derivative<M: Model>(
     d_known: *const sys::fmi2Real,
     d_unknown: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetDirectionalDerivative, |inst| {
+    // SAFETY: the contract of this function is that of `get_directional_derivative_as`.
+    unsafe {
+        get_directional_derivative_as::<M>(
+            Func::GetDirectionalDerivative.into(),
+            c,
+            unknowns,
+            n_unknowns,
+            knowns,
+            n_knowns,
+            d_known,
+            d_unknown,
+        )
+    }
+}
+
+/// [`get_directional_derivative`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_directional_derivative`].
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn get_directional_derivative_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    unknowns: *const sys::fmi2ValueReference,
+    n_unknowns: usize,
+    knowns: *const sys::fmi2ValueReference,
+    n_knowns: usize,
+    d_known: *const sys::fmi2Real,
+    d_unknown: *mut sys::fmi2Real,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         if !M::provides_directional_derivative() {
             return err("not supported: the FMU declares providesDirectionalDerivative=\"false\"");
         }

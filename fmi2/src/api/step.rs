@@ -4,7 +4,7 @@
 use super::boundary::{host_write, with_instance};
 use super::{Fail, err, time_tolerance};
 use crate::logger::{Category, Status};
-use crate::state::{Func, State};
+use crate::state::{Call, Func, State, Version};
 use crate::{Model, StepError, sys};
 
 /// fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false).
@@ -40,7 +40,33 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     _order: *const sys::fmi2Integer,
     _value: *mut sys::fmi2Real,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::GetRealOutputDerivatives, |_| {
+    // SAFETY: the contract of this function is that of `get_real_output_derivatives_as`.
+    unsafe {
+        get_real_output_derivatives_as::<M>(
+            Func::GetRealOutputDerivatives.into(),
+            c,
+            _vr,
+            _n,
+            _order,
+            _value,
+        )
+    }
+}
+
+/// [`get_real_output_derivatives`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`get_real_output_derivatives`].
+pub(crate) unsafe fn get_real_output_derivatives_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    _vr: *const sys::fmi2ValueReference,
+    _n: usize,
+    _order: *const sys::fmi2Integer,
+    _value: *mut sys::fmi2Real,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |_| {
         err("not supported: the FMU declares maxOutputDerivativeOrder=\"0\"")
     })
 }
@@ -59,7 +85,23 @@ pub unsafe fn do_step<M: Model>(
     h: f64,
     _no_set_fmu_state_prior: sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::DoStep, |inst| {
+    // SAFETY: the contract of this function is that of `do_step_as`.
+    unsafe { do_step_as::<M>(Func::DoStep.into(), c, t, h, _no_set_fmu_state_prior) }
+}
+
+/// [`do_step`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`do_step`].
+pub(crate) unsafe fn do_step_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    t: f64,
+    h: f64,
+    _no_set_fmu_state_prior: sys::fmi2Boolean,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         if !(h.is_finite() && h > 0.0) {
             return err(format!(
                 "communicationStepSize {h} must be a positive number"
@@ -85,7 +127,8 @@ pub unsafe fn do_step<M: Model>(
             return err(format!("a step to {end} passes the stop time {stop}"));
         }
         if inst.log.is_enabled(Category::Calls) {
-            inst.log.info(&format!("fmi2DoStep: t = {t}, h = {h}"));
+            inst.log
+                .info(&format!("{}: t = {t}, h = {h}", call.c_name()));
         }
         let cur = &mut inst.cur;
         match cur.model.do_step(&mut cur.values, t, h, &inst.log) {
@@ -99,7 +142,16 @@ pub unsafe fn do_step<M: Model>(
                 cur.last_successful_time = last_successful_time;
                 cur.time = last_successful_time;
                 cur.outputs_pending = inst.any_deferred;
-                return Err(Fail(Status::Discard, reason));
+                // FMI 3.0 has no discarded step that ends a run: the step succeeds short, with
+                // terminateSimulation (the FMI 3.0 entry point sets it from the state), and the
+                // reason is a warning.
+                return Err(Fail(
+                    match call.version() {
+                        Version::Fmi2 => Status::Discard,
+                        Version::Fmi3 => Status::Warning,
+                    },
+                    reason,
+                ));
             }
             Err(StepError::Discard {
                 reason,

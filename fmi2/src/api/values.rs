@@ -4,7 +4,7 @@
 use super::boundary::{host_str, slice, slice_mut, with_instance};
 use super::{BOOLEAN, Fail, INTEGER, Instance, REAL, STRING, all_finite, err};
 use crate::logger::Status;
-use crate::state::Func;
+use crate::state::{Call, Func};
 use crate::vars::to_cstring;
 use crate::{Model, sys};
 
@@ -36,7 +36,7 @@ pub(super) fn nothing_to_check<M: Model, T>(
 }
 
 macro_rules! getter {
-    ($(#[$doc:meta])* $name:ident, $func:expr, $cty:ty, $kind:ident, $check_out:ident, |$vals:ident, $i:ident| $read:expr) => {
+    ($(#[$doc:meta])* $name:ident, $name_as:ident, $func:expr, $cty:ty, $kind:ident, $check_out:ident, |$vals:ident, $i:ident| $read:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -49,7 +49,23 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $cty,
         ) -> sys::fmi2Status {
-            with_instance::<M>(c, $func, |inst| {
+            // SAFETY: the contract of this function is that of the one below.
+            unsafe { $name_as::<M>($func.into(), c, vr, nvr, value) }
+        }
+
+        /// The getter above for a function of either standard (`call` names it for the state
+        /// check and the log).
+        ///
+        /// # Safety
+        /// As the getter above.
+        pub(crate) unsafe fn $name_as<M: Model>(
+            call: Call,
+            c: sys::fmi2Component,
+            vr: *const sys::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $cty,
+        ) -> sys::fmi2Status {
+            with_instance::<M>(c, call, |inst| {
                 // SAFETY: `vr` and `value` are null or hold `nvr` elements (the contract above).
                 let vrs = unsafe { slice(vr, nvr) }?;
                 // SAFETY: as above, and `value` does not overlap `vr` (the contract above).
@@ -74,19 +90,19 @@ macro_rules! getter {
 
 getter!(
     /// fmi2GetReal.
-    get_real, Func::GetReal, f64, REAL, reals_finite, |v, i| v.reals[i]
+    get_real, get_real_as, Func::GetReal, f64, REAL, reals_finite, |v, i| v.reals[i]
 );
 getter!(
     /// fmi2GetInteger.
-    get_integer, Func::GetInteger, sys::fmi2Integer, INTEGER, nothing_to_check, |v, i| v.integers[i]
+    get_integer, get_integer_as, Func::GetInteger, sys::fmi2Integer, INTEGER, nothing_to_check, |v, i| v.integers[i]
 );
 getter!(
     /// fmi2GetBoolean.
-    get_boolean, Func::GetBoolean, sys::fmi2Boolean, BOOLEAN, nothing_to_check, |v, i| sys::fmi2Boolean::from(v.booleans[i])
+    get_boolean, get_boolean_as, Func::GetBoolean, sys::fmi2Boolean, BOOLEAN, nothing_to_check, |v, i| sys::fmi2Boolean::from(v.booleans[i])
 );
 getter!(
     /// fmi2GetString: the pointers stay valid until the next call that sets a string or frees the instance.
-    get_string, Func::GetString, sys::fmi2String, STRING, nothing_to_check, |v, i| v.strings[i].as_ptr()
+    get_string, get_string_as, Func::GetString, sys::fmi2String, STRING, nothing_to_check, |v, i| v.strings[i].as_ptr()
 );
 
 /// fmi2SetReal: refuses non-finite values, values outside [min, max] and variables that cannot be set
@@ -102,7 +118,23 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     value: *const f64,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetReal, |inst| {
+    // SAFETY: the contract of this function is that of `set_real_as`.
+    unsafe { set_real_as::<M>(Func::SetReal.into(), c, vr, nvr, value) }
+}
+
+/// [`set_real`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_real`].
+pub(crate) unsafe fn set_real_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
@@ -140,7 +172,23 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     value: *const sys::fmi2Integer,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetInteger, |inst| {
+    // SAFETY: the contract of this function is that of `set_integer_as`.
+    unsafe { set_integer_as::<M>(Func::SetInteger.into(), c, vr, nvr, value) }
+}
+
+/// [`set_integer`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_integer`].
+pub(crate) unsafe fn set_integer_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const sys::fmi2Integer,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
@@ -170,7 +218,23 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     value: *const sys::fmi2Boolean,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetBoolean, |inst| {
+    // SAFETY: the contract of this function is that of `set_boolean_as`.
+    unsafe { set_boolean_as::<M>(Func::SetBoolean.into(), c, vr, nvr, value) }
+}
+
+/// [`set_boolean`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_boolean`].
+pub(crate) unsafe fn set_boolean_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const sys::fmi2Boolean,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
@@ -198,7 +262,23 @@ pub unsafe fn set_string<M: Model>(
     nvr: usize,
     value: *const sys::fmi2String,
 ) -> sys::fmi2Status {
-    with_instance::<M>(c, Func::SetString, |inst| {
+    // SAFETY: the contract of this function is that of `set_string_as`.
+    unsafe { set_string_as::<M>(Func::SetString.into(), c, vr, nvr, value) }
+}
+
+/// [`set_string`] for a function of either standard (`call` names it for the state check and
+/// the log).
+///
+/// # Safety
+/// As [`set_string`].
+pub(crate) unsafe fn set_string_as<M: Model>(
+    call: Call,
+    c: sys::fmi2Component,
+    vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    value: *const sys::fmi2String,
+) -> sys::fmi2Status {
+    with_instance::<M>(c, call, |inst| {
         // SAFETY: `vr` and `value` are null or hold `nvr` elements (this function's contract).
         let vrs = unsafe { slice(vr, nvr) }?;
         // SAFETY: as above.
