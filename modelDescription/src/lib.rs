@@ -6,8 +6,12 @@
 //! XML schema cannot express: the legal causality/variability/initial combinations, start-value rules,
 //! unit references and the `ModelStructure` sets. Element and attribute names follow
 //! `fmi2ModelDescription.xsd` exactly; field order is the schema's element order.
+//!
+//! [`fmi3`] is the FMI 3.0 description: its types (write and read), its semantic checks, and
+//! [`fmi3::from_fmi2`], which derives the FMI 3.0 description of a binary from its FMI 2.0 one.
 #![forbid(unsafe_code)]
 
+pub mod fmi3;
 mod structure;
 mod validate;
 mod variables;

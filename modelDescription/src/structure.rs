@@ -56,7 +56,7 @@ pub struct Unknown {
 }
 
 /// Space-separated list of indices in an attribute.
-mod index_list {
+pub(crate) mod index_list {
     use serde::{Deserialize, Deserializer, Serializer};
 
     pub fn serialize<S: Serializer>(v: &Option<Vec<u32>>, s: S) -> Result<S::Ok, S::Error> {

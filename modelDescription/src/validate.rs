@@ -20,7 +20,7 @@ impl std::fmt::Display for Problem {
     }
 }
 
-fn push(out: &mut Vec<Problem>, place: impl Into<String>, message: impl Into<String>) {
+pub(crate) fn push(out: &mut Vec<Problem>, place: impl Into<String>, message: impl Into<String>) {
     out.push(Problem {
         place: place.into(),
         message: message.into(),
@@ -70,7 +70,7 @@ pub(crate) fn is_xs_date_time(text: &str) -> bool {
     }
 }
 
-fn is_c_identifier(s: &str) -> bool {
+pub(crate) fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
     matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
