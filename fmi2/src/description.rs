@@ -346,6 +346,24 @@ pub fn model_description<M: Model>(
     Ok(d)
 }
 
+/// The FMI 3.0 description of the same binary: [`model_description()`] converted by
+/// [`md::fmi3::from_fmi2`]. Its `instantiationToken` is the GUID, every variable keeps its value
+/// reference, and the independent variable `time` comes first, under
+/// [`time_value_reference::<M>()`](time_value_reference).
+pub fn model_description_fmi3<M: Model>(
+    generation_date_and_time: Option<String>,
+) -> Result<md::fmi3::Fmi3ModelDescription, String> {
+    let d = model_description::<M>(generation_date_and_time)?;
+    md::fmi3::from_fmi2(&d).map_err(|e| md::error_chain(&e))
+}
+
+/// The value reference of FMI 3.0's independent variable `time`: one past the table's last, so
+/// the number of variables of the table (their value references are 0..n-1). fmi3GetFloat64 on
+/// it answers the instance's current time.
+pub fn time_value_reference<M: Model>() -> u32 {
+    M::Var::ALL.len() as u32
+}
+
 /// Format seconds since the Unix epoch as an `xs:dateTime` in UTC (`YYYY-MM-DDThh:mm:ssZ`).
 pub fn xs_date_time(unix_seconds: u64) -> String {
     let days = (unix_seconds / 86_400) as i64;

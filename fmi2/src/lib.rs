@@ -30,7 +30,10 @@ pub mod testing;
 mod uri;
 mod vars;
 
-pub use description::{ModelInfo, documentation_html, guid, model_description};
+pub use description::{
+    ModelInfo, documentation_html, guid, model_description, model_description_fmi3,
+    time_value_reference,
+};
 pub use fmi_sys::fmi2 as sys;
 #[doc(hidden)]
 pub use fmi2_abi as abi;
@@ -180,9 +183,10 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
 }
 
 /// The `main` of an FMU crate's `<package>-describe` binary, which build-fmu runs on the host:
-/// `<bin> OUT_DIR [--date XS_DATE_TIME]` writes `OUT_DIR/modelDescription.xml` and
-/// `OUT_DIR/documentation/index.html`, after checking the table and the description. Exits non-zero
-/// with a message on any problem.
+/// `<bin> OUT_DIR [--date XS_DATE_TIME] [--fmi-version 2|3]` writes `OUT_DIR/modelDescription.xml`
+/// (FMI 2.0, or with `--fmi-version 3` the FMI 3.0 description of the same binary) and
+/// `OUT_DIR/documentation/index.html`, after checking the table and the description. Exits
+/// non-zero with a message on any problem.
 pub fn describe_main<M: Model>() {
     let args: Vec<String> = std::env::args().collect();
     if let Err(e) = write_description::<M>(args.get(1..).unwrap_or(&[])) {
@@ -194,14 +198,35 @@ pub fn describe_main<M: Model>() {
     }
 }
 
+/// What the describe binary says when its arguments are wrong.
+const DESCRIBE_USAGE: &str =
+    "usage: <describe> OUT_DIR [--date YYYY-MM-DDThh:mm:ssZ] [--fmi-version 2|3]";
+
+/// The problems of a description, one a line, or `Ok` when it has none.
+fn refuse_problems(problems: Vec<model_description::Problem>) -> Result<(), String> {
+    if problems.is_empty() {
+        return Ok(());
+    }
+    let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    Err(format!(
+        "the model description has problems:\n  {}",
+        text.join("\n  ")
+    ))
+}
+
 fn write_description<M: Model>(args: &[String]) -> Result<(), String> {
-    let usage = "usage: <describe> OUT_DIR [--date YYYY-MM-DDThh:mm:ssZ]";
-    let dir = args.first().ok_or(usage)?;
-    let date = match (args.get(1).map(String::as_str), args.get(2)) {
-        (None, _) => None,
-        (Some("--date"), Some(d)) => Some(d.clone()),
-        _ => return Err(usage.into()),
-    };
+    let dir = args.first().ok_or(DESCRIBE_USAGE)?;
+    let mut date = None;
+    let mut fmi3 = None;
+    let mut options = args.get(1..).unwrap_or(&[]).iter();
+    while let Some(option) = options.next() {
+        let value = options.next().ok_or(DESCRIBE_USAGE)?;
+        match (option.as_str(), value.as_str()) {
+            ("--date", d) if date.is_none() => date = Some(d.to_owned()),
+            ("--fmi-version", v @ ("2" | "3")) if fmi3.is_none() => fmi3 = Some(v == "3"),
+            _ => return Err(DESCRIBE_USAGE.into()),
+        }
+    }
     let problems = check_table::<M::Var>();
     if !problems.is_empty() {
         return Err(format!(
@@ -209,18 +234,17 @@ fn write_description<M: Model>(args: &[String]) -> Result<(), String> {
             problems.join("\n  ")
         ));
     }
+    // The FMI 3.0 description is derived from the FMI 2.0 one, which is checked either way.
     let md = model_description::<M>(date)?;
-    let problems = md.validate();
-    if !problems.is_empty() {
-        let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
-        return Err(format!(
-            "the model description has problems:\n  {}",
-            text.join("\n  ")
-        ));
-    }
-    let xml = md
-        .to_xml()
-        .map_err(|e| model_description::error_chain(&e))?;
+    refuse_problems(md.validate())?;
+    let chain = |e: &dyn std::error::Error| model_description::error_chain(e);
+    let xml = if fmi3 == Some(true) {
+        let md3 = model_description::fmi3::from_fmi2(&md).map_err(|e| chain(&e))?;
+        refuse_problems(md3.validate())?;
+        md3.to_xml().map_err(|e| chain(&e))?
+    } else {
+        md.to_xml().map_err(|e| chain(&e))?
+    };
     let html = documentation_html::<M>(M::documentation())?;
     let dir = std::path::Path::new(dir);
     let doc = dir.join("documentation");
@@ -252,12 +276,24 @@ mod tests {
 
     #[test]
     fn the_describe_binary_refuses_bad_arguments_with_its_usage() {
-        let usage = "usage: <describe> OUT_DIR [--date YYYY-MM-DDThh:mm:ssZ]";
+        let usage = "usage: <describe> OUT_DIR [--date YYYY-MM-DDThh:mm:ssZ] [--fmi-version 2|3]";
         for bad in [
             &[][..],
             &["out", "--date"],
             &["out", "--when", "x"],
             &["out", "x"],
+            &["out", "--fmi-version"],
+            &["out", "--fmi-version", "4"],
+            &["out", "--fmi-version", "3.0"],
+            &["out", "--fmi-version", "3", "--fmi-version", "3"],
+            &[
+                "out",
+                "--date",
+                "2026-12-18T10:00:00Z",
+                "--date",
+                "2026-12-18T10:00:00Z",
+            ],
+            &["out", "--fmi-version", "3", "x"],
         ] {
             assert_eq!(
                 write_description::<Probe>(&args(bad)),
@@ -286,6 +322,41 @@ mod tests {
         write_description::<Probe>(&args(&[d])).expect("written without a date");
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("xml");
         assert!(!xml.contains("generationDateAndTime"), "{xml}");
+        std::fs::remove_dir_all(&dir).expect("cleaned up");
+    }
+
+    #[test]
+    fn the_describe_binary_writes_the_fmi3_description_on_request() {
+        let dir = scratch("fmi3");
+        let d = dir.to_str().expect("utf-8 path");
+        let date = "2026-12-18T10:00:00Z";
+        for args_given in [
+            &[d, "--fmi-version", "3", "--date", date][..],
+            &[d, "--date", date, "--fmi-version", "3"],
+        ] {
+            write_description::<Probe>(&args(args_given)).expect("written");
+            let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("xml");
+            let read = model_description::fmi3::Fmi3ModelDescription::from_xml(&xml)
+                .expect("valid FMI 3.0 XML");
+            assert_eq!(
+                read,
+                model_description_fmi3::<Probe>(Some(date.into())).expect("md")
+            );
+            assert_eq!(read.instantiation_token, guid::<Probe>().expect("guid"));
+            assert_eq!(read.generation_date_and_time.as_deref(), Some(date));
+            let html = std::fs::read_to_string(dir.join("documentation/index.html")).expect("html");
+            assert_eq!(
+                html,
+                documentation_html::<Probe>(Probe::documentation()).expect("html")
+            );
+        }
+        // "2" is the default, said explicitly.
+        write_description::<Probe>(&args(&[d, "--fmi-version", "2"])).expect("written");
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("xml");
+        assert!(
+            model_description::ModelDescription::from_xml(&xml).is_ok(),
+            "{xml}"
+        );
         std::fs::remove_dir_all(&dir).expect("cleaned up");
     }
 

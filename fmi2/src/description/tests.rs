@@ -490,3 +490,41 @@ fn undeclared_dependencies_of_a_model_exchange_model_are_left_to_the_standards_d
     );
     assert_eq!(list(&d.model_structure.derivatives), [(5, None)]);
 }
+
+#[test]
+fn the_fmi3_description_is_the_fmi2_one_with_time_under_the_first_free_value_reference() {
+    use md::fmi3::Variable as V3;
+    let two = model_description::<Probe>(Some("2026-12-18T10:00:00Z".into())).expect("md");
+    let three = model_description_fmi3::<Probe>(Some("2026-12-18T10:00:00Z".into())).expect("md3");
+    assert_eq!(three.validate(), vec![]);
+    assert_eq!(three.instantiation_token, two.guid);
+    let time = three.independent().expect("one independent variable");
+    assert_eq!(time.name(), md::fmi3::TIME_NAME);
+    assert_eq!(time.value_reference(), time_value_reference::<Probe>());
+    assert_eq!(time_value_reference::<Probe>(), PVar::ALL.len() as u32);
+    assert_eq!(
+        three.model_variables.variables.len(),
+        two.model_variables.variables.len() + 1
+    );
+    for v in &two.model_variables.variables {
+        let v3 = three.variable(&v.name).expect("same name");
+        assert_eq!(v3.value_reference(), v.value_reference, "{}", v.name);
+    }
+    assert!(matches!(three.variable("label"), Some(V3::String(s)) if s.start[0].value == "hi"));
+    // Model Exchange: the derivative names its state by value reference.
+    let me = model_description_fmi3::<MeProbe>(None).expect("md3");
+    assert_eq!(me.validate(), vec![]);
+    let Some(V3::Float64(d)) = me.variable("der(s)") else {
+        panic!("der(s)")
+    };
+    assert_eq!(d.derivative, Some(MVar::S.vr()));
+    assert_eq!(
+        me.model_structure
+            .continuous_state_derivatives
+            .iter()
+            .map(|u| u.value_reference)
+            .collect::<Vec<_>>(),
+        vec![MVar::DerS.vr()]
+    );
+    assert!(me.model_exchange.is_some() && me.co_simulation.is_some());
+}
