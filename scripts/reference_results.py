@@ -10,7 +10,8 @@ records its first MAX_VARIABLES outputs at every communication point. Then it
   `fmi-ls-manifest.xml` (the layered standard's manifest, every file with its SHA-256),
   `<Model>.exp` (the experiment: start, stop, step, its stimuli and its reference), `<Model>_ref.csv`
   and, for an FMU with inputs, `<Model>_in.csv`; the entries keep build-fmu's fixed timestamp and
-  the archive is rewritten only when what it would hold changed;
+  the archive is rewritten only when what it would hold changed; the FMU's FMI 3.0 twin
+  (`out/fmi3/<Model>.fmu`, the same binary) gets the same files;
 - writes the cross-check tree `out/cross-check/fmus/2.0/cs/linux64/<tool>/<version>/<Model>/`
   with `<Model>.fmu`, `_ref.csv`, `_in.csv`, `_ref.opt` and a ReadMe, the layout fmpy's
   `fmpy.cross_check.validate_vendor_repo` walks.
@@ -298,6 +299,9 @@ def main():
             continue
         ident, exp, files = reference_files(fmu)
         changed = add_to_archive(fmu, files)
+        twin = args.out / "fmi3" / fmu.name
+        if twin.exists():
+            add_to_archive(twin, files)
         d = cross_check(args.out, ident, version, exp, files)
         print(f"{fmu.relative_to(args.out.parent) if args.out.is_relative_to(ROOT) else fmu}: "
               f"reference {number(exp[0])}-{number(exp[1])} s at {number(exp[2])} s"

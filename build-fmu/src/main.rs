@@ -1,6 +1,7 @@
 //! `build-fmu`: build FMU crates in release, generate their modelDescription.xml on the host (by
 //! running each crate's `<package>-describe` binary, never by loading the target library), check the
-//! description, and package `<modelIdentifier>.fmu`.
+//! description, and package `<modelIdentifier>.fmu` and its FMI 3.0 twin `fmi3/<modelIdentifier>.fmu`
+//! (the FMI 3.0 description of the same binaries, under FMI 3.0's platform folders).
 //!
 //! An FMU crate is a workspace package with a `cdylib` target and a `<package>-describe` binary that
 //! calls `fmi2::describe_main`, and a row of the FMU manifest (`[[workspace.metadata.fmu]]` in the
@@ -9,6 +10,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Parser;
 use model_description::ModelDescription;
+use model_description::fmi3::Fmi3ModelDescription;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -17,12 +19,12 @@ use system_description::Value as SysValue;
 mod manifest;
 mod platforms;
 use manifest::Row;
-use platforms::Platform;
+use platforms::{FmiVersion, Platform};
 
 #[derive(Parser, Debug)]
 #[command(
     version,
-    about = "Build and package FMI 2.0 Co-Simulation FMUs from the workspace's FMU crates"
+    about = "Build and package FMI 2.0 Co-Simulation FMUs, each with an FMI 3.0 twin, from the workspace's FMU crates"
 )]
 struct Cli {
     /// Packages to build (default: the manifest's rows with `system = true`, the HAUV system).
@@ -43,7 +45,7 @@ struct Cli {
     /// fuzz, layer_tests.
     #[arg(long = "with", requires = "list")]
     roles: Vec<String>,
-    /// Directory the .fmu files are written to.
+    /// Directory the .fmu files are written to (their FMI 3.0 twins to its folder fmi3/).
     #[arg(long, default_value = "out")]
     out: PathBuf,
     /// Build with the dev profile instead of release (faster to build, slower to run).
@@ -229,7 +231,7 @@ fn build_date() -> Result<(String, u64)> {
 }
 
 /// Write the archive next to its final name, then rename, so a failed run leaves no half FMU.
-fn write_fmu(path: &Path, files: &[(String, Vec<u8>, u32)], unix_time: u64) -> Result<()> {
+fn write_fmu(path: &Path, files: &[(String, &[u8], u32)], unix_time: u64) -> Result<()> {
     use zip::write::SimpleFileOptions;
     let tmp = path.with_extension("fmu.partial");
     let f =
@@ -282,8 +284,52 @@ const SHIPPED: [(&str, &[u8]); 3] = [
     ("model.png", include_bytes!("../assets/model.png")),
 ];
 
-/// One FMU: its description from the host's describe binary (in `bin_dir`), and a binary for each
-/// platform from its build folder.
+/// Run the describe binary of `pkg` (in `bin_dir`) into `dir` with `args`, and read back the
+/// modelDescription.xml it wrote.
+fn describe(pkg: &FmuPackage, bin_dir: &Path, dir: &Path, args: &[&str]) -> Result<String> {
+    std::fs::create_dir_all(dir)?;
+    let describe = bin_dir.join(&pkg.describe_bin);
+    let st = Command::new(&describe)
+        .arg(dir)
+        .args(args)
+        .status()
+        .with_context(|| format!("cannot run {}", describe.display()))?;
+    if !st.success() {
+        bail!(
+            "{} failed ({st}); no FMU written for {}",
+            describe.display(),
+            pkg.name
+        );
+    }
+    let xml_path = dir.join("modelDescription.xml");
+    std::fs::read_to_string(&xml_path)
+        .with_context(|| format!("cannot read {}", xml_path.display()))
+}
+
+/// Refuse to package when a description has problems.
+fn refuse_problems(
+    pkg: &FmuPackage,
+    what: &str,
+    problems: &[model_description::Problem],
+) -> Result<()> {
+    if problems.is_empty() {
+        return Ok(());
+    }
+    let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    bail!(
+        "refusing to package {}: its {what} has problems:\n  {}",
+        pkg.name,
+        text.join("\n  ")
+    )
+}
+
+/// The folder of the FMI 3.0 twins in the output directory: `fmi3/<modelIdentifier>.fmu` beside
+/// each `<modelIdentifier>.fmu`, in a folder of their own so that what lists the output
+/// directory's `*.fmu` finds the FMI 2.0 archives only.
+pub const FMI3_DIR: &str = "fmi3";
+
+/// One FMU and its FMI 3.0 twin: their descriptions from the host's describe binary (in
+/// `bin_dir`), and a binary for each platform from its build folder, the same in both archives.
 fn package(
     pkg: &FmuPackage,
     bin_dir: &Path,
@@ -297,43 +343,32 @@ fn package(
         std::fs::remove_dir_all(&stage)
             .with_context(|| format!("cannot clear {}", stage.display()))?;
     }
-    std::fs::create_dir_all(&stage)?;
-    let describe = bin_dir.join(&pkg.describe_bin);
-    let st = Command::new(&describe)
-        .arg(&stage)
-        .args(["--date", date])
-        .status()
-        .with_context(|| format!("cannot run {}", describe.display()))?;
-    if !st.success() {
-        bail!(
-            "{} failed ({st}); no FMU written for {}",
-            describe.display(),
+    let xml = describe(pkg, bin_dir, &stage, &["--date", date])?;
+    let md = ModelDescription::from_xml(&xml).with_context(|| {
+        format!(
+            "the generated modelDescription.xml of {} does not read back",
             pkg.name
-        );
-    }
-    let xml_path = stage.join("modelDescription.xml");
-    let xml = std::fs::read_to_string(&xml_path)
-        .with_context(|| format!("cannot read {}", xml_path.display()))?;
-    let md = ModelDescription::from_xml(&xml)
-        .with_context(|| format!("the generated {} does not read back", xml_path.display()))?;
-    let problems = md.validate();
-    if !problems.is_empty() {
-        let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
-        bail!(
-            "refusing to package {}: its modelDescription.xml has problems:\n  {}",
-            pkg.name,
-            text.join("\n  ")
-        );
-    }
+        )
+    })?;
+    refuse_problems(pkg, "modelDescription.xml", &md.validate())?;
+    let xml3 = describe(
+        pkg,
+        bin_dir,
+        &stage.join(FMI3_DIR),
+        &["--date", date, "--fmi-version", "3"],
+    )?;
+    let md3 = Fmi3ModelDescription::from_xml(&xml3).with_context(|| {
+        format!(
+            "the generated FMI 3.0 modelDescription.xml of {} does not read back",
+            pkg.name
+        )
+    })?;
+    refuse_problems(pkg, "FMI 3.0 modelDescription.xml", &md3.validate())?;
     let id = md
         .co_simulation
         .as_ref()
         .map(|c| c.model_identifier.clone())
         .ok_or_else(|| anyhow!("{}: the description declares no CoSimulation", pkg.name))?;
-    let html = std::fs::read(stage.join("documentation/index.html"))
-        .context("the describe binary wrote no documentation/index.html")?;
-    let mut files = vec![("modelDescription.xml".to_string(), xml.into_bytes(), 0o644)];
-    let mut sizes = Vec::new();
     if id != pkg.row.model_identifier {
         bail!(
             "{}: the description's modelIdentifier is \"{id}\", its manifest row says \"{}\"",
@@ -341,6 +376,22 @@ fn package(
             pkg.row.model_identifier
         );
     }
+    let id3 = md3
+        .co_simulation
+        .as_ref()
+        .map(|c| c.model_identifier.as_str());
+    if id3 != Some(id.as_str()) || md3.instantiation_token != md.guid {
+        bail!(
+            "{}: the FMI 3.0 description is not of the same binary (modelIdentifier {id3:?}, \
+             instantiationToken {}; FMI 2.0: {id}, {})",
+            pkg.name,
+            md3.instantiation_token,
+            md.guid
+        );
+    }
+    let html = std::fs::read(stage.join("documentation/index.html"))
+        .context("the describe binary wrote no documentation/index.html")?;
+    let mut binaries = Vec::new();
     for (p, dir) in builds
         .iter()
         .filter(|(p, _)| pkg.row.platforms.iter().any(|f| f == p.folder))
@@ -349,32 +400,75 @@ fn package(
         let binary =
             std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
         if p.ext == "dll" {
-            platforms::check_dll(&binary, md.model_exchange.is_some()).map_err(|why| {
-                anyhow!("refusing to package {}: {}: {why}", pkg.name, lib.display())
-            })?;
+            let checks = [
+                (FmiVersion::V2, md.model_exchange.is_some()),
+                (FmiVersion::V3, md3.model_exchange.is_some()),
+            ];
+            for (version, me) in checks {
+                platforms::check_dll(&binary, version, me).map_err(|why| {
+                    anyhow!(
+                        "refusing to package {} ({version:?}): {}: {why}",
+                        pkg.name,
+                        lib.display()
+                    )
+                })?;
+            }
         }
-        sizes.push(format!("{} {} KiB", p.folder, binary.len() / 1024));
-        files.push((
-            format!("binaries/{}/{id}.{}", p.folder, p.ext),
-            binary,
-            0o755,
-        ));
+        binaries.push((p, binary));
     }
-    files.push(("documentation/index.html".to_string(), html, 0o644));
+    // What both archives hold beside their description and binaries.
+    let mut shared: Vec<(String, &[u8], u32)> =
+        vec![("documentation/index.html".to_string(), &html, 0o644)];
     for (name, bytes) in SHIPPED {
-        files.push((name.to_string(), bytes.to_vec(), 0o644));
+        shared.push((name.to_string(), bytes, 0o644));
     }
     let path = out_dir.join(format!("{id}.fmu"));
-    write_fmu(&path, &files, unix)?;
+    let path3 = out_dir.join(FMI3_DIR).join(format!("{id}.fmu"));
+    // Each archive: its description, the binaries under its version's platform folders, the rest.
+    type Folder = fn(&Platform) -> &'static str;
+    let archives: [(&Path, &str, Folder); 2] = [
+        (&path, &xml, |p| p.folder),
+        (&path3, &xml3, |p| p.fmi3_folder),
+    ];
+    let write = |(dest, text, folder): (&Path, &str, Folder)| {
+        let mut files: Vec<(String, &[u8], u32)> =
+            vec![("modelDescription.xml".to_string(), text.as_bytes(), 0o644)];
+        for (p, binary) in &binaries {
+            let name = format!("binaries/{}/{id}.{}", folder(p), p.ext);
+            files.push((name, binary.as_slice(), 0o755));
+        }
+        files.extend(shared.iter().cloned());
+        write_fmu(dest, &files, unix)
+    };
+    // The two archives are compressed at once: the second costs no more time than the first.
+    let [two, three] = archives;
+    std::thread::scope(|s| {
+        let twin = s.spawn(|| write(three));
+        write(two)?;
+        twin.join()
+            .map_err(|_| anyhow!("writing {} panicked", path3.display()))?
+    })?;
     std::fs::remove_dir_all(&stage).ok();
-    let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    let kib = |p: &Path| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0) / 1024;
+    let sizes: Vec<String> = binaries
+        .iter()
+        .map(|(p, b)| format!("{} {} KiB", p.folder, b.len() / 1024))
+        .collect();
     println!(
         "wrote {} (modelIdentifier {id}, GUID {}, {} variables, binaries {}, archive {} KiB)",
         path.display(),
         md.guid,
         md.model_variables.variables.len(),
         sizes.join(", "),
-        size / 1024
+        kib(&path)
+    );
+    println!(
+        "wrote {} (FMI 3.0 twin: the same binaries, time under value reference {}, archive {} KiB)",
+        path3.display(),
+        md3.independent()
+            .map(|v| v.value_reference())
+            .unwrap_or_default(),
+        kib(&path3)
     );
     Ok(path)
 }
@@ -701,8 +795,9 @@ fn run(cli: Cli) -> Result<()> {
         let dir = p.bin_dir(&target_dir, profile);
         builds.push((p, dir));
     }
-    std::fs::create_dir_all(&cli.out)
-        .with_context(|| format!("cannot create {}", cli.out.display()))?;
+    let fmi3_out = cli.out.join(FMI3_DIR);
+    std::fs::create_dir_all(&fmi3_out)
+        .with_context(|| format!("cannot create {}", fmi3_out.display()))?;
     let (date, unix) = build_date()?;
     for p in &pkgs {
         package(p, &bin_dir, &builds, &cli.out, &date, unix)?;

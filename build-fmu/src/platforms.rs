@@ -1,5 +1,6 @@
 //! The platforms an FMU is built for: the host's (linux64 here) and win64, cross-built with the
-//! Rust target `x86_64-pc-windows-gnu` and the MinGW-w64 linker, and what a win64 DLL must be.
+//! Rust target `x86_64-pc-windows-gnu` and the MinGW-w64 linker, their binary folders in FMI 2.0
+//! and FMI 3.0, and what a win64 DLL must be.
 
 use anyhow::{Context, Result, anyhow, bail};
 use std::path::{Path, PathBuf};
@@ -16,6 +17,8 @@ pub const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
 pub struct Platform {
     /// The FMI 2.0 folder under `binaries/` ("linux64", "win64").
     pub folder: &'static str,
+    /// The FMI 3.0 folder under `binaries/`, a platform tuple ("x86_64-linux", "x86_64-windows").
+    pub fmi3_folder: &'static str,
     /// The file extension of its shared libraries.
     pub ext: &'static str,
     /// The Rust target to cross-build for, `None` for the host.
@@ -28,8 +31,11 @@ impl Platform {
         use std::env::consts::{ARCH, OS};
         let (folder, ext) = fmi2_abi::host_platform()
             .ok_or_else(|| anyhow!("FMI 2.0 defines no binary folder for {OS}/{ARCH}"))?;
+        let fmi3_folder = fmi3_folder(folder)
+            .ok_or_else(|| anyhow!("no FMI 3.0 platform tuple is known for {OS}/{ARCH}"))?;
         Ok(Platform {
             folder,
+            fmi3_folder,
             ext,
             target: None,
         })
@@ -39,6 +45,7 @@ impl Platform {
     pub fn win64() -> Platform {
         Platform {
             folder: "win64",
+            fmi3_folder: "x86_64-windows",
             ext: "dll",
             target: Some(WIN64_TARGET),
         }
@@ -83,6 +90,21 @@ impl Platform {
         }
         missing
     }
+}
+
+/// The FMI 3.0 folder of the platform whose FMI 2.0 folder is `fmi2_folder`: FMI 3.0 names a
+/// binary folder by the platform tuple `<arch>-<sys>` (FMI 3.0, FMU Distribution, "Platform Tuple
+/// Definition"; 32-bit x86 is `x86`, as fmpy names it too).
+pub fn fmi3_folder(fmi2_folder: &str) -> Option<&'static str> {
+    Some(match fmi2_folder {
+        "linux64" => "x86_64-linux",
+        "linux32" => "x86-linux",
+        "win64" => "x86_64-windows",
+        "win32" => "x86-windows",
+        "darwin64" => "x86_64-darwin",
+        "aarch64-darwin" => "aarch64-darwin",
+        _ => return None,
+    })
 }
 
 /// Whether rustc has the standard library of `target`.
@@ -194,10 +216,49 @@ const WINDOWS_SYSTEM_DLLS: [&str; 9] = [
     "synchronization.dll",
 ];
 
-/// Why a win64 DLL cannot go into an FMU: an FMI function it does not export (the common and
-/// Co-Simulation ones, and the Model Exchange ones when the FMU declares Model Exchange), or a
-/// DLL it imports outside Windows' system set (`api-ms-win-*` API sets included).
-pub fn check_dll(bytes: &[u8], model_exchange: bool) -> Result<(), String> {
+/// The FMI version whose C functions a binary must export.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// fmi2*: the binary of an FMI 2.0 FMU.
+    V2,
+    /// fmi3*: the same binary in the FMI 3.0 twin.
+    V3,
+}
+
+/// The fmi3* functions every FMI 3.0 DLL of this workspace exports, checked in the FMI 3.0 twin.
+/// Empty while the export layer's FMI 3.0 entry points are not in the binary: the twin's DLL is
+/// the one whose fmi2* exports and imports were just checked for the FMI 2.0 archive.
+pub const FMI3_NAMES: &[&str] = &[];
+
+/// The fmi3* Model Exchange functions, required when the FMI 3.0 description declares Model
+/// Exchange (empty for the same reason as [`FMI3_NAMES`]).
+pub const FMI3_MODEL_EXCHANGE_NAMES: &[&str] = &[];
+
+/// The functions a DLL of `version` must export: the common and Co-Simulation ones, and the
+/// Model Exchange ones when the FMU declares Model Exchange.
+pub fn required_exports(version: FmiVersion, model_exchange: bool) -> Vec<&'static str> {
+    match version {
+        FmiVersion::V2 => fmi2_abi::NAMES
+            .iter()
+            .copied()
+            .filter(|n| model_exchange || !fmi2_abi::MODEL_EXCHANGE_NAMES.contains(n))
+            .collect(),
+        FmiVersion::V3 => FMI3_NAMES
+            .iter()
+            .chain(if model_exchange {
+                FMI3_MODEL_EXCHANGE_NAMES
+            } else {
+                &[]
+            })
+            .copied()
+            .collect(),
+    }
+}
+
+/// Why a win64 DLL cannot go into an FMU: an FMI function of `version` it does not export
+/// ([`required_exports`]), or a DLL it imports outside Windows' system set (`api-ms-win-*` API
+/// sets included).
+pub fn check_dll(bytes: &[u8], version: FmiVersion, model_exchange: bool) -> Result<(), String> {
     use object::Object;
     let file = object::File::parse(bytes).map_err(|e| format!("not a PE file: {e}"))?;
     if file.format() != object::BinaryFormat::Pe {
@@ -209,10 +270,8 @@ pub fn check_dll(bytes: &[u8], model_exchange: bool) -> Result<(), String> {
         .iter()
         .map(|e| String::from_utf8_lossy(e.name()).into_owned())
         .collect();
-    let missing: Vec<&str> = fmi2_abi::NAMES
-        .iter()
-        .copied()
-        .filter(|n| model_exchange || !fmi2_abi::MODEL_EXCHANGE_NAMES.contains(n))
+    let missing: Vec<&str> = required_exports(version, model_exchange)
+        .into_iter()
         .filter(|n| !exports.iter().any(|e| e == n))
         .collect();
     if !missing.is_empty() {
@@ -278,13 +337,42 @@ mod tests {
             &[("fmu.c", FMU_C), ("fmi2types.h", TYPES_H)],
             &["-DKIND_FEEDTHROUGH"],
         );
-        assert_eq!(check_dll(&ok, false), Ok(()));
+        assert_eq!(check_dll(&ok, FmiVersion::V2, false), Ok(()));
         // The C test FMU is Co-Simulation only: as Model Exchange it lacks those functions.
-        let e = check_dll(&ok, true).unwrap_err();
+        let e = check_dll(&ok, FmiVersion::V2, true).unwrap_err();
         assert!(
             e.starts_with("it does not export fmi2EnterEventMode, fmi2NewDiscreteStates"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_fmi3_twin_checks_its_own_list_and_the_imports() {
+        let ok = dll(
+            "ok3",
+            &[("fmu.c", FMU_C), ("fmi2types.h", TYPES_H)],
+            &["-DKIND_FEEDTHROUGH"],
+        );
+        // The list of FMI 3.0 is its own, not FMI 2.0's.
+        let v3 = required_exports(FmiVersion::V3, true);
+        assert!(v3.iter().all(|n| n.starts_with("fmi3")), "{v3:?}");
+        assert_eq!(
+            check_dll(&ok, FmiVersion::V3, false).is_ok(),
+            FMI3_NAMES.is_empty()
+        );
+        let e = check_dll(b"MZ but not a PE file", FmiVersion::V3, false).unwrap_err();
+        assert!(e.starts_with("not a PE file"), "{e}");
+    }
+
+    #[test]
+    fn every_fmi2_folder_of_the_packager_has_an_fmi3_tuple() {
+        assert_eq!(fmi3_folder("linux64"), Some("x86_64-linux"));
+        assert_eq!(fmi3_folder("win64"), Some("x86_64-windows"));
+        assert_eq!(fmi3_folder("darwin64"), Some("x86_64-darwin"));
+        assert_eq!(fmi3_folder("nowhere"), None);
+        let host = Platform::host().unwrap();
+        assert_eq!(fmi3_folder(host.folder), Some(host.fmi3_folder));
+        assert_eq!(Platform::win64().fmi3_folder, "x86_64-windows");
     }
 
     #[test]
@@ -297,7 +385,7 @@ mod tests {
             )],
             &[],
         );
-        let e = check_dll(&one, false).unwrap_err();
+        let e = check_dll(&one, FmiVersion::V2, false).unwrap_err();
         assert!(
             e.starts_with("it does not export fmi2GetTypesPlatform, fmi2Instantiate"),
             "{e}"
@@ -341,9 +429,9 @@ mod tests {
         ]);
         let foreign = std::fs::read(dir.join("foreign.dll")).unwrap();
         std::fs::remove_dir_all(&dir).ok();
-        let e = check_dll(&foreign, false).unwrap_err();
+        let e = check_dll(&foreign, FmiVersion::V2, false).unwrap_err();
         assert!(e.contains("it imports hauvhelper.dll"), "{e}");
-        let e = check_dll(b"MZ but not a PE file", false).unwrap_err();
+        let e = check_dll(b"MZ but not a PE file", FmiVersion::V2, false).unwrap_err();
         assert!(e.starts_with("not a PE file"), "{e}");
     }
 }
