@@ -225,14 +225,9 @@ pub enum FmiVersion {
     V3,
 }
 
-/// The fmi3* functions every FMI 3.0 DLL of this workspace exports, checked in the FMI 3.0 twin.
-/// Empty while the export layer's FMI 3.0 entry points are not in the binary: the twin's DLL is
-/// the one whose fmi2* exports and imports were just checked for the FMI 2.0 archive.
-pub const FMI3_NAMES: &[&str] = &[];
-
-/// The fmi3* Model Exchange functions, required when the FMI 3.0 description declares Model
-/// Exchange (empty for the same reason as [`FMI3_NAMES`]).
-pub const FMI3_MODEL_EXCHANGE_NAMES: &[&str] = &[];
+/// The fmi3* functions every FMI 3.0 DLL of this workspace exports: all of fmi3FunctionTypes.h
+/// (the export layer defines each, those of features it does not offer refusing with a reason).
+pub const FMI3_NAMES: &[&str] = fmi2_abi::FMI3_NAMES;
 
 /// The functions a DLL of `version` must export: the common and Co-Simulation ones, and the
 /// Model Exchange ones when the FMU declares Model Exchange.
@@ -243,15 +238,7 @@ pub fn required_exports(version: FmiVersion, model_exchange: bool) -> Vec<&'stat
             .copied()
             .filter(|n| model_exchange || !fmi2_abi::MODEL_EXCHANGE_NAMES.contains(n))
             .collect(),
-        FmiVersion::V3 => FMI3_NAMES
-            .iter()
-            .chain(if model_exchange {
-                FMI3_MODEL_EXCHANGE_NAMES
-            } else {
-                &[]
-            })
-            .copied()
-            .collect(),
+        FmiVersion::V3 => FMI3_NAMES.to_vec(),
     }
 }
 
@@ -356,10 +343,10 @@ mod tests {
         // The list of FMI 3.0 is its own, not FMI 2.0's.
         let v3 = required_exports(FmiVersion::V3, true);
         assert!(v3.iter().all(|n| n.starts_with("fmi3")), "{v3:?}");
-        assert_eq!(
-            check_dll(&ok, FmiVersion::V3, false).is_ok(),
-            FMI3_NAMES.is_empty()
-        );
+        assert_eq!(v3.len(), 75, "every function of fmi3FunctionTypes.h");
+        // A DLL with the FMI 2.0 functions only is no FMI 3.0 binary.
+        let e = check_dll(&ok, FmiVersion::V3, false).unwrap_err();
+        assert!(e.starts_with("it does not export fmi3GetVersion, "), "{e}");
         let e = check_dll(b"MZ but not a PE file", FmiVersion::V3, false).unwrap_err();
         assert!(e.starts_with("not a PE file"), "{e}");
     }

@@ -346,7 +346,7 @@ pub fn model_description<M: Model>(
     Ok(d)
 }
 
-/// The FMI 3.0 description of the same binary: [`model_description`] converted by
+/// The FMI 3.0 description of the same binary: [`model_description()`] converted by
 /// [`md::fmi3::from_fmi2`]. Its `instantiationToken` is the GUID, every variable keeps its value
 /// reference, and the independent variable `time` comes first, under
 /// [`time_value_reference::<M>()`](time_value_reference).

@@ -217,7 +217,7 @@ fn co_simulation_steps_equal_the_fmi2_steps_bit_for_bit() {
 fn time_reads_as_the_clock_and_lengths_must_match() {
     let fmu = load();
     let three = Inst3::new(&fmu, false).expect("instantiated");
-    let time = fmi2::fmi3::api::time_value_reference::<oscillator::Oscillator>();
+    let time = fmi2::time_value_reference::<oscillator::Oscillator>();
     assert_eq!(time as usize, Var::ALL.len());
     three.init(1.0);
     assert_eq!(three.step(0.0, 0.25).0, OK);

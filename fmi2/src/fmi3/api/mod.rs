@@ -25,9 +25,9 @@ pub use values::*;
 use super::Func3;
 use crate::api::boundary::{host_str, peek, slice, with_instance};
 use crate::api::{self as a, Fail, Request, create, err};
+use crate::description::time_value_reference;
 use crate::logger::{Callback, Category, Logger, Status};
 use crate::state::{Call, Interface, Version};
-use crate::vars::Variables;
 use crate::{Model, sys, sys3};
 use std::ffi::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -55,11 +55,6 @@ fn succeeded(s: sys::fmi2Status) -> bool {
 /// Refuse a call with a reason, logged through the instance (which then enters the error state).
 fn refuse<M: Model>(i: Inst, f: Func3, why: String) -> Status3 {
     st(with_instance::<M>(i, call(f), |_| err(why)))
-}
-
-/// The value reference of the independent variable `time`: the first after the table's.
-pub fn time_value_reference<M: Model>() -> Vr {
-    M::Var::ALL.len() as Vr
 }
 
 /// fmi3GetVersion.
