@@ -18,6 +18,16 @@
 //! | `Timer` | a time event announced by the event iteration |
 //! | `Stiff` | a stiff linear system (eigenvalues -1 and -1e5) with directional derivatives |
 //!
+//! and FMI 3.0 Co-Simulation, from `c/fmu3.c` (its own declarations of the FMI 3.0 types, in
+//! `c/fmi3types.h`), every common and Co-Simulation function exported, the ones they do not
+//! support failing with a logged reason:
+//!
+//! | FMU | stands in for |
+//! |---|---|
+//! | `Ender3` | a model that ends its own simulation (fmi3OK with terminateSimulation, lastSuccessfulTime = end_time) |
+//! | `Feedthrough3` | direct feedthrough of Float64 (times a gain), Int32, Boolean and String |
+//! | `EarlyReturn3` | early return from fmi3DoStep at internal events every 0.25 s, when the host allows it |
+//!
 //! [`build`] compiles them with the system's C compiler (`cc`, or `$CC`) and packs each into
 //! `<id>.fmu`; the `test-fmus` binary does the same from the command line.
 
@@ -35,6 +45,12 @@ const ME_SOURCE: &str = include_str!("../c/me.c");
 
 /// The FMI 2.0 types both sources include (`#include "fmi2types.h"`, beside them).
 const TYPES: &str = include_str!("../c/fmi2types.h");
+
+/// The source every FMI 3.0 FMU is compiled from.
+const FMI3_SOURCE: &str = include_str!("../c/fmu3.c");
+
+/// The FMI 3.0 types and signatures it includes (`#include "fmi3types.h"`, beside it).
+const FMI3_TYPES: &str = include_str!("../c/fmi3types.h");
 
 /// The second DLL of the win64 Counter (see [`build_win64_counter`]).
 const HELPER: &str = include_str!("../c/counterhelper.c");
@@ -61,23 +77,51 @@ pub const ME_FMUS: [(&str, &str, &str); 3] = [
     ("Stiff", "KIND_STIFF", include_str!("../c/Stiff.xml")),
 ];
 
+/// (model identifier, compile-time kind, modelDescription.xml) of every FMI 3.0 FMU.
+pub const FMI3_FMUS: [(&str, &str, &str); 3] = [
+    ("Ender3", "KIND_END3", include_str!("../c/Ender3.xml")),
+    (
+        "Feedthrough3",
+        "KIND_FEEDTHROUGH3",
+        include_str!("../c/Feedthrough3.xml"),
+    ),
+    (
+        "EarlyReturn3",
+        "KIND_EARLY3",
+        include_str!("../c/EarlyReturn3.xml"),
+    ),
+];
+
+/// The binaries folder of an FMI 2.0 FMU for Linux on x86-64.
+const FMI2_PLATFORM: &str = "linux64";
+
+/// The same for FMI 3.0, which names platforms by tuple.
+const FMI3_PLATFORM: &str = "x86_64-linux";
+
 /// Build every FMU into `out` (created if needed); returns the `.fmu` paths in the order of
-/// [`FMUS`], then [`ME_FMUS`]. Errors say which step failed, with the compiler's output.
+/// [`FMUS`], [`ME_FMUS`], then [`FMI3_FMUS`]. Errors say which step failed, with the compiler's
+/// output.
 pub fn build(out: &Path) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let types = out.join("fmi2types.h");
-    std::fs::write(&types, TYPES).map_err(|e| format!("cannot write {}: {e}", types.display()))?;
-    let src = out.join("test-fmus-source.c");
-    std::fs::write(&src, SOURCE).map_err(|e| format!("cannot write {}: {e}", src.display()))?;
-    let me_src = out.join("test-fmus-me-source.c");
-    std::fs::write(&me_src, ME_SOURCE)
-        .map_err(|e| format!("cannot write {}: {e}", me_src.display()))?;
-    FMUS.iter()
-        .map(|(id, kind, xml)| build_one(out, &src, id, kind, xml))
+    let write = |name: &str, text: &str| -> Result<PathBuf, String> {
+        let path = out.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        Ok(path)
+    };
+    write("fmi2types.h", TYPES)?;
+    write("fmi3types.h", FMI3_TYPES)?;
+    let src = write("test-fmus-source.c", SOURCE)?;
+    let me_src = write("test-fmus-me-source.c", ME_SOURCE)?;
+    let fmi3_src = write("test-fmus-fmi3-source.c", FMI3_SOURCE)?;
+    let fmi2 = FMUS
+        .iter()
+        .map(|f| (&src, f))
+        .chain(ME_FMUS.iter().map(|f| (&me_src, f)));
+    fmi2.map(|(src, (id, kind, xml))| build_one(out, src, id, kind, xml, FMI2_PLATFORM))
         .chain(
-            ME_FMUS
+            FMI3_FMUS
                 .iter()
-                .map(|(id, kind, xml)| build_one(out, &me_src, id, kind, xml)),
+                .map(|(id, kind, xml)| build_one(out, &fmi3_src, id, kind, xml, FMI3_PLATFORM)),
         )
         .collect()
 }
@@ -160,7 +204,16 @@ fn pack(path: &Path, files: &[(&str, Vec<u8>)]) -> Result<PathBuf, String> {
     Ok(path.to_path_buf())
 }
 
-fn build_one(out: &Path, src: &Path, id: &str, kind: &str, xml: &str) -> Result<PathBuf, String> {
+/// Compile `src` as kind `kind` and pack it with `xml` into `out/<id>.fmu`, the binary in
+/// `binaries/<platform>/`.
+fn build_one(
+    out: &Path,
+    src: &Path,
+    id: &str,
+    kind: &str,
+    xml: &str,
+    platform: &str,
+) -> Result<PathBuf, String> {
     let so = out.join(format!("{id}.so"));
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     // -fno-builtin keeps fmax a call into libm; no -lm, on purpose (see c/fmu.c).
@@ -183,7 +236,7 @@ fn build_one(out: &Path, src: &Path, id: &str, kind: &str, xml: &str) -> Result<
         &out.join(format!("{id}.fmu")),
         &[
             ("modelDescription.xml", xml.as_bytes().to_vec()),
-            (&format!("binaries/linux64/{id}.so"), binary),
+            (&format!("binaries/{platform}/{id}.so"), binary),
         ],
     )?;
     std::fs::remove_file(&so).map_err(|e| format!("cannot remove {}: {e}", so.display()))?;
