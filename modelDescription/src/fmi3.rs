@@ -16,8 +16,10 @@ mod convert;
 #[cfg(test)]
 mod tests;
 mod validate;
+mod view;
 
 pub use convert::{TIME_DESCRIPTION, TIME_NAME, from_fmi2};
+pub use view::{VersionError, ViewError, check_scalars, fmi_version, read_with_fmi2_view, to_fmi2};
 
 use crate::structure::index_list;
 use crate::{

@@ -44,7 +44,7 @@ fn unknown(index: u32, dependencies: Option<Vec<u32>>) -> crate::Unknown {
 
 /// A small FMI 2.0 description whose value references are not its positions, so that an index
 /// taken for a value reference (or the other way round) shows.
-fn sample() -> ModelDescription {
+pub(super) fn sample() -> ModelDescription {
     use Causality as C;
     use Variability as V;
     let vars = vec![
