@@ -8,6 +8,7 @@
 
 use crate::Error;
 use crate::coupling::{Coupling, Ended, Stepped, Transfer};
+use crate::fmi3::Instance3;
 use crate::fmu::{Counts, Fmu, Instance, LogSink};
 use crate::me::{SolverOptions, SolverStats};
 use crate::observer::{CsvWriter, LastValues, Observer};
@@ -347,6 +348,13 @@ impl Plan {
         let mut insts = Vec::with_capacity(self.names.len());
         for (k, name) in self.names.iter().enumerate() {
             let mut i = match &self.integration[k] {
+                None if self.fmus[k].is_fmi3() => {
+                    let i = Instance3::new(self.fmus[k].clone(), name, sink.clone())?;
+                    let tolerance = i.tolerance(self.tolerance);
+                    let mut u = Unit::Cs3(Box::new(i));
+                    u.setup_experiment(tolerance, self.start, Some(self.stop))?;
+                    u
+                }
                 None => {
                     let i = Instance::new(self.fmus[k].clone(), name, sink.clone())?;
                     let tolerance = i.tolerance(self.tolerance);

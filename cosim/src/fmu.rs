@@ -1,5 +1,7 @@
 //! Loading an FMI 2.0 FMU (Co-Simulation, Model Exchange or both) and driving one instance of it;
-//! the Model Exchange calls and their integration are in [`crate::me`].
+//! the Model Exchange calls and their integration are in [`crate::me`]. An FMI 3.0 FMU opens
+//! here too ([`Fmu::open`] tells the versions apart); its loading and instances are in
+//! [`crate::fmi3`].
 
 use crate::Error;
 use crate::unpack::{Unpacked, unpack};
@@ -24,14 +26,28 @@ pub struct Fmu {
     /// modelIdentifier of the interface whose binary was loaded: Co-Simulation's when the FMU
     /// declares it, else Model Exchange's.
     pub model_identifier: String,
-    pub(crate) api: Api,
-    /// The Co-Simulation functions, for an FMU that declares Co-Simulation.
-    pub(crate) cs: Option<fmi2_abi::CoSimulationFunctions>,
-    /// The Model Exchange functions, for an FMU that declares Model Exchange in the same binary.
-    pub(crate) me: Option<fmi2_abi::ModelExchangeFunctions>,
-    // Dropped after `api` (whose pointers point into it) and before the folder is removed.
-    _lib: libloading::Library,
-    dir: Unpacked,
+    /// The binary's functions, of the FMI version the description declares.
+    pub(crate) binary: Binary,
+    // Dropped after `binary` (whose pointers point into it) and before the folder is removed.
+    pub(crate) _lib: libloading::Library,
+    pub(crate) dir: Unpacked,
+}
+
+/// The function tables of a loaded binary (one per opened FMU, so its size does not matter).
+#[derive(Clone)]
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Binary {
+    /// FMI 2.0: the common functions, and those of each interface the binary has.
+    Fmi2 {
+        /// The common functions.
+        api: Api,
+        /// The Co-Simulation functions, for an FMU that declares Co-Simulation.
+        cs: Option<fmi2_abi::CoSimulationFunctions>,
+        /// The Model Exchange functions, for an FMU that declares Model Exchange in this binary.
+        me: Option<fmi2_abi::ModelExchangeFunctions>,
+    },
+    /// FMI 3.0 (Co-Simulation only in this master).
+    Fmi3(Box<crate::fmi3::Binary>),
 }
 
 impl std::fmt::Debug for Fmu {
@@ -43,6 +59,9 @@ impl std::fmt::Debug for Fmu {
 impl Fmu {
     /// Unpack, read and load an FMU. Errors name the file and what is wrong with it.
     pub fn open(path: &Path) -> Result<Arc<Fmu>, Error> {
+        if crate::fmi3::declares_fmi3(path)? {
+            return crate::fmi3::open(path);
+        }
         let host = fmi2_abi::host_platform();
         // What a run of the FMU on this host reads: its description, its resources and the
         // host's binary folder (with any libraries beside the binary). Other platforms' binaries
@@ -155,9 +174,7 @@ impl Fmu {
             path: path.to_path_buf(),
             md,
             model_identifier: id,
-            api,
-            cs,
-            me,
+            binary: Binary::Fmi2 { api, cs, me },
             _lib: lib,
             dir,
         }))
@@ -227,7 +244,7 @@ pub fn load_host_libraries() {
 ///
 /// # Safety
 /// Loading a library runs its initialisers (see [`libloading::Library::new`]).
-unsafe fn load_library(path: &Path) -> Result<libloading::Library, libloading::Error> {
+pub(crate) unsafe fn load_library(path: &Path) -> Result<libloading::Library, libloading::Error> {
     #[cfg(unix)]
     {
         use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
@@ -331,17 +348,24 @@ unsafe extern "C" fn cosim_log_sink(
     }
     // SAFETY: `env` is the Arc<LogBook> pointer the instance keeps alive while it exists.
     let book = unsafe { &*(env as *const LogBook) };
-    let (inst, cat, msg) = (text(instance), text(category), text(message));
-    if status >= 1
-        && let Some(sink) = &book.sink
-    {
-        (sink.0)(&inst, &cat, &msg);
-    }
-    if let Ok(mut m) = book.messages.lock()
-        && m.len() < 10_000
-    {
-        m.push((status, cat, msg));
-        book.count.store(m.len(), Ordering::Release);
+    book.push(&text(instance), status, text(category), text(message));
+}
+
+impl LogBook {
+    /// Note a message (the first 10 000 of an instance), and pass it to the sink when its status
+    /// is warning or worse.
+    pub(crate) fn push(&self, instance: &str, status: i32, category: String, message: String) {
+        if status >= 1
+            && let Some(sink) = &self.sink
+        {
+            (sink.0)(instance, &category, &message);
+        }
+        if let Ok(mut m) = self.messages.lock()
+            && m.len() < 10_000
+        {
+            m.push((status, category, message));
+            self.count.store(m.len(), Ordering::Release);
+        }
     }
 }
 
@@ -384,6 +408,8 @@ pub struct Instance {
     /// The interface it was instantiated for.
     pub interface: Interface,
     pub(crate) comp: sys::fmi2Component,
+    pub(crate) api: Api,
+    cs: Option<fmi2_abi::CoSimulationFunctions>,
     _cname: CString,
     _callbacks: Box<sys::fmi2CallbackFunctions>,
     /// What the FMU logged.
@@ -422,9 +448,16 @@ impl Instance {
         sink: Option<LogSink>,
         interface: Interface,
     ) -> Result<Instance, Error> {
+        let Binary::Fmi2 { api, cs, me } = fmu.binary.clone() else {
+            return Err(Error::Instantiate {
+                instance: name.into(),
+                path: fmu.path.clone(),
+                reason: "an FMI 3.0 FMU: its instances are crate::fmi3::Instance3".into(),
+            });
+        };
         let offered = match interface {
-            Interface::CoSimulation => fmu.cs.is_some(),
-            Interface::ModelExchange => fmu.me.is_some(),
+            Interface::CoSimulation => cs.is_some(),
+            Interface::ModelExchange => me.is_some(),
         };
         if !offered {
             return Err(Error::Instantiate {
@@ -465,7 +498,7 @@ impl Instance {
         let uri = CString::new(fmu.resource_uri()).unwrap_or_default();
         // SAFETY: every pointer is valid for the call; the callbacks and name outlive the instance.
         let comp = unsafe {
-            (fmu.api.fmi2Instantiate)(
+            (api.fmi2Instantiate)(
                 cname.as_ptr(),
                 match interface {
                     Interface::CoSimulation => sys::fmi2Type_fmi2CoSimulation,
@@ -499,6 +532,8 @@ impl Instance {
             name: name.into(),
             interface,
             comp,
+            api,
+            cs,
             _cname: cname,
             _callbacks: callbacks,
             log,
@@ -556,7 +591,7 @@ impl Instance {
     ) -> Result<(), Error> {
         // SAFETY: live instance.
         let s = unsafe {
-            (self.fmu.api.fmi2SetupExperiment)(
+            (self.api.fmi2SetupExperiment)(
                 self.comp,
                 i32::from(tolerance.is_some()),
                 tolerance.unwrap_or(0.0),
@@ -570,19 +605,19 @@ impl Instance {
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: live instance.
-        let s = unsafe { (self.fmu.api.fmi2EnterInitializationMode)(self.comp) };
+        let s = unsafe { (self.api.fmi2EnterInitializationMode)(self.comp) };
         self.check("fmi2EnterInitializationMode", s)
     }
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> Result<(), Error> {
         // SAFETY: live instance.
-        let s = unsafe { (self.fmu.api.fmi2ExitInitializationMode)(self.comp) };
+        let s = unsafe { (self.api.fmi2ExitInitializationMode)(self.comp) };
         self.check("fmi2ExitInitializationMode", s)
     }
     /// fmi2Terminate.
     pub fn terminate(&mut self) -> Result<(), Error> {
         // SAFETY: live instance.
-        let s = unsafe { (self.fmu.api.fmi2Terminate)(self.comp) };
+        let s = unsafe { (self.api.fmi2Terminate)(self.comp) };
         self.check("fmi2Terminate", s)
     }
     /// The tolerance fmpy and most masters pass to fmi2SetupExperiment: `given` if any, else the
@@ -602,7 +637,6 @@ impl Instance {
     /// fmi2LastSuccessfulTime; otherwise a failure (this master does not retry a step).
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         let Some(cs) = self
-            .fmu
             .cs
             .filter(|_| self.interface == Interface::CoSimulation)
         else {
@@ -688,9 +722,8 @@ impl Instance {
         }
         self.counts.get += 1;
         // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
-        let s = unsafe {
-            (self.fmu.api.fmi2GetReal)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        };
+        let s =
+            unsafe { (self.api.fmi2GetReal)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", s)
     }
     /// fmi2SetReal.
@@ -705,7 +738,7 @@ impl Instance {
         }
         self.counts.set += 1;
         // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
-        let s = unsafe { (self.fmu.api.fmi2SetReal)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        let s = unsafe { (self.api.fmi2SetReal)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetReal", s)
     }
     /// fmi2GetInteger.
@@ -721,7 +754,7 @@ impl Instance {
         self.counts.get += 1;
         // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s = unsafe {
-            (self.fmu.api.fmi2GetInteger)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
+            (self.api.fmi2GetInteger)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
         };
         self.check("fmi2GetInteger", s)
     }
@@ -737,8 +770,7 @@ impl Instance {
         }
         self.counts.set += 1;
         // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
-        let s =
-            unsafe { (self.fmu.api.fmi2SetInteger)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        let s = unsafe { (self.api.fmi2SetInteger)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetInteger", s)
     }
     /// fmi2GetBoolean.
@@ -754,7 +786,7 @@ impl Instance {
         self.counts.get += 1;
         // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
         let s = unsafe {
-            (self.fmu.api.fmi2GetBoolean)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
+            (self.api.fmi2GetBoolean)(self.comp, vr.as_ptr(), vr.len(), out.as_mut_ptr())
         };
         self.check("fmi2GetBoolean", s)
     }
@@ -770,8 +802,7 @@ impl Instance {
         }
         self.counts.set += 1;
         // SAFETY: a live instance, and arrays of equal length (checked above) that live for the call.
-        let s =
-            unsafe { (self.fmu.api.fmi2SetBoolean)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        let s = unsafe { (self.api.fmi2SetBoolean)(self.comp, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetBoolean", s)
     }
     /// fmi2SetString (one value).
@@ -781,7 +812,7 @@ impl Instance {
             .map_err(|_| Error::System(format!("string value \"{v}\" contains NUL")))?;
         let p = [c.as_ptr()];
         // SAFETY: one valid string pointer.
-        let s = unsafe { (self.fmu.api.fmi2SetString)(self.comp, [vr].as_ptr(), 1, p.as_ptr()) };
+        let s = unsafe { (self.api.fmi2SetString)(self.comp, [vr].as_ptr(), 1, p.as_ptr()) };
         self.check("fmi2SetString", s)
     }
     /// fmi2GetString (one value, copied).
@@ -789,8 +820,7 @@ impl Instance {
         self.counts.get += 1;
         let mut p: [sys::fmi2String; 1] = [std::ptr::null()];
         // SAFETY: one out pointer.
-        let s =
-            unsafe { (self.fmu.api.fmi2GetString)(self.comp, [vr].as_ptr(), 1, p.as_mut_ptr()) };
+        let s = unsafe { (self.api.fmi2GetString)(self.comp, [vr].as_ptr(), 1, p.as_mut_ptr()) };
         self.check("fmi2GetString", s)?;
         if p[0].is_null() {
             return Ok(String::new());
@@ -803,7 +833,7 @@ impl Instance {
     /// fmi2Reset.
     pub fn reset(&mut self) -> Result<(), Error> {
         // SAFETY: live instance.
-        let s = unsafe { (self.fmu.api.fmi2Reset)(self.comp) };
+        let s = unsafe { (self.api.fmi2Reset)(self.comp) };
         self.check("fmi2Reset", s)
     }
 }
@@ -811,7 +841,7 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         // SAFETY: live instance, freed exactly once.
-        unsafe { (self.fmu.api.fmi2FreeInstance)(self.comp) };
+        unsafe { (self.api.fmi2FreeInstance)(self.comp) };
     }
 }
 

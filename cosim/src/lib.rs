@@ -3,7 +3,8 @@
 //! - [`fmu`]: open any FMI 2.0 FMU, Co-Simulation or Model Exchange (safe unzip in [`archive`], into the shared unpack cache of
 //!   [`unpack`]; modelDescription.xml through the
 //!   `model-description` crate, every function resolved from the binary), instantiate it with a
-//!   logger, drive it, unload it;
+//!   logger, drive it, unload it; an FMI 3.0 Co-Simulation FMU likewise ([`fmi3`]), planned
+//!   through the FMI 2.0 view of its description, so the two versions mix in one system;
 //! - [`system`]: a system of instances, parameters and connections from a TOML file, or from an
 //!   SSP 1.0 archive ([`ssp`]);
 //! - [`execution`]: check a system against its FMUs, then step it on an integer time base with
@@ -19,6 +20,7 @@ pub mod algorithm;
 pub mod coupling;
 pub mod diagnose;
 pub mod execution;
+pub mod fmi3;
 pub mod fmu;
 pub mod host;
 pub mod in_process;
@@ -39,6 +41,7 @@ pub mod unpack;
 pub use system_description::{archive, ssp, system};
 
 pub use execution::{Outcome, Plan, RunOptions};
+pub use fmi3::Instance3;
 pub use fmu::{Fmu, Instance};
 pub use in_process::InProcess;
 pub use observer::{BackgroundCsv, CsvWriter, LastValues, Observer};

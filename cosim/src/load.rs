@@ -261,12 +261,7 @@ fn variable_names(path: &Path) -> Result<std::collections::HashSet<String>, Erro
         path: path.to_path_buf(),
         reason: "contains no modelDescription.xml".into(),
     })?;
-    let md = model_description::ModelDescription::from_xml(&xml).map_err(|e| {
-        Error::ModelDescription {
-            path: path.to_path_buf(),
-            reason: model_description::error_chain(&e),
-        }
-    })?;
+    let md = crate::fmi3::read_description(path, &xml)?;
     Ok(md
         .model_variables
         .variables

@@ -224,6 +224,20 @@ pub(crate) fn integration(
         Some("cs") => false,
         _ => !has_cs,
     };
+    if me && fmu.is_fmi3() {
+        return Err(Error::System(format!(
+            "instance \"{}\": {} is an FMI {} FMU, which this master runs as Co-Simulation only \
+             (FMI 3.0 Model Exchange is not supported){}",
+            inst.name,
+            fmu.path.display(),
+            fmu.fmi_version(),
+            if has_cs {
+                "; leave out interface = \"me\""
+            } else {
+                ", and it declares no CoSimulation interface"
+            }
+        )));
+    }
     let offered = if me { has_me } else { has_cs };
     if !offered {
         return Err(Error::System(format!(

@@ -171,10 +171,7 @@ fn model_description(path: &Path) -> Result<model_description::ModelDescription,
     let xml = bytes
         .and_then(|b| String::from_utf8(b).ok())
         .ok_or_else(|| file_error(path, "not an FMU: it holds no modelDescription.xml"))?;
-    model_description::ModelDescription::from_xml(&xml).map_err(|e| Error::ModelDescription {
-        path: path.to_path_buf(),
-        reason: model_description::error_chain(&e),
-    })
+    crate::fmi3::read_description(path, &xml)
 }
 
 /// The system of one instance of the FMU at `path`: its DefaultExperiment's start, stop and step

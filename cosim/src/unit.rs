@@ -1,36 +1,41 @@
-//! [`Unit`]: an instance of a system as the run loop holds it, Co-Simulation or Model Exchange.
+//! [`Unit`]: an instance of a system as the run loop holds it, Co-Simulation (FMI 2.0 or 3.0) or
+//! Model Exchange.
 
 use crate::Error;
+use crate::fmi3::Instance3;
 use crate::fmu::{Counts, Instance};
 use crate::me::SolverStats;
 use crate::slave::Slave;
 
 /// One instance of a system: an FMU instance that steps itself (Co-Simulation) or one the master
 /// integrates (Model Exchange, cargo feature `me`).
+// A run holds a few units, so the variants' sizes do not matter; the FMI 3.0 instance, which
+// copies its larger function tables, is boxed all the same.
+#[allow(clippy::large_enum_variant)]
 pub enum Unit {
     /// A Co-Simulation instance.
     Cs(Instance),
+    /// A Co-Simulation instance of an FMI 3.0 FMU.
+    Cs3(Box<Instance3>),
     /// A Model Exchange instance with its integrator.
     #[cfg(feature = "me")]
     Me(Box<crate::me::MeInstance>),
 }
 
 impl Unit {
-    fn inst(&self) -> &Instance {
-        match self {
-            Unit::Cs(i) => i,
-            #[cfg(feature = "me")]
-            Unit::Me(m) => m.instance(),
-        }
-    }
     /// The instance's FMI call counts.
     pub fn counts(&self) -> Counts {
-        self.inst().counts
+        match self {
+            Unit::Cs(i) => i.counts,
+            Unit::Cs3(i) => i.counts,
+            #[cfg(feature = "me")]
+            Unit::Me(m) => m.instance().counts,
+        }
     }
     /// What the integration of a Model Exchange instance cost; `None` for Co-Simulation.
     pub fn solver_stats(&self) -> Option<SolverStats> {
         match self {
-            Unit::Cs(_) => None,
+            Unit::Cs(_) | Unit::Cs3(_) => None,
             #[cfg(feature = "me")]
             Unit::Me(m) => Some(m.stats()),
         }
@@ -41,6 +46,7 @@ macro_rules! each {
     ($self:ident, $u:ident => $e:expr) => {
         match $self {
             Unit::Cs($u) => $e,
+            Unit::Cs3($u) => $e,
             #[cfg(feature = "me")]
             Unit::Me($u) => $e,
         }

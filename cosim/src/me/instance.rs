@@ -280,7 +280,7 @@ impl MeInstance {
         opts: SolverOptions,
     ) -> Result<MeInstance, Error> {
         let inst = Instance::new_as(fmu.clone(), name, sink, Interface::ModelExchange)?;
-        let me = fmu.me.ok_or_else(|| {
+        let me = fmu.me().ok_or_else(|| {
             Error::System(format!(
                 "instance \"{name}\": the FMU has no Model Exchange functions"
             ))
@@ -322,9 +322,9 @@ impl MeInstance {
         let dd = match opts.jacobian {
             JacobianSource::FiniteDifferences => None,
             _ if opts.method == Method::Adams => None,
-            JacobianSource::Auto => provides_dd.then_some(fmu.api.fmi2GetDirectionalDerivative),
+            JacobianSource::Auto => provides_dd.then_some(inst.api.fmi2GetDirectionalDerivative),
             JacobianSource::Directional if provides_dd => {
-                Some(fmu.api.fmi2GetDirectionalDerivative)
+                Some(inst.api.fmi2GetDirectionalDerivative)
             }
             JacobianSource::Directional => {
                 return Err(Error::System(format!(

@@ -304,6 +304,27 @@ pub fn host_platform() -> Option<(&'static str, &'static str)> {
     platform_of(std::env::consts::OS, std::env::consts::ARCH)
 }
 
+/// The FMI 3.0 binary folder (a platform tuple `<arch>-<sys>`, FMI 3.0 section 2.5.1.1) and
+/// library extension for an operating system and architecture, as Rust names them. `None` for a
+/// pair FMI 3.0 defines no tuple for.
+pub fn fmi3_platform_of(os: &str, arch: &str) -> Option<(&'static str, &'static str)> {
+    Some(match (os, arch) {
+        ("linux", "x86_64") => ("x86_64-linux", "so"),
+        ("linux", "x86") => ("x86-linux", "so"),
+        ("linux", "aarch64") => ("aarch64-linux", "so"),
+        ("macos", "x86_64") => ("x86_64-darwin", "dylib"),
+        ("macos", "aarch64") => ("aarch64-darwin", "dylib"),
+        ("windows", "x86_64") => ("x86_64-windows", "dll"),
+        ("windows", "x86") => ("x86-windows", "dll"),
+        _ => return None,
+    })
+}
+
+/// [`fmi3_platform_of`] this host: where an FMI 3.0 FMU keeps the binary this process can load.
+pub fn fmi3_host_platform() -> Option<(&'static str, &'static str)> {
+    fmi3_platform_of(std::env::consts::OS, std::env::consts::ARCH)
+}
+
 #[cfg(feature = "load")]
 #[allow(unsafe_code)]
 mod load;
