@@ -201,6 +201,21 @@ pub(crate) fn open(path: &Path) -> Result<Arc<Fmu>, Error> {
     }))
 }
 
+/// fmi3Instantiate's resourcePath for an FMU unpacked in `dir`: the absolute path of its
+/// `resources` folder with a trailing separator (a path, not a URI as in FMI 2.0), or `None` (a
+/// null pointer) when the FMU has no such folder.
+pub fn resource_path(dir: &Path) -> Option<String> {
+    let resources = dir.join("resources");
+    if !resources.is_dir() {
+        return None;
+    }
+    let mut s = resources.to_string_lossy().into_owned();
+    if !s.ends_with(std::path::MAIN_SEPARATOR) {
+        s.push(std::path::MAIN_SEPARATOR);
+    }
+    Some(s)
+}
+
 /// The name of an FMI 3.0 status.
 fn status_name(s: sys3::fmi3Status) -> &'static str {
     match s {
@@ -307,14 +322,11 @@ impl Instance3 {
             .map_err(|_| Error::System(format!("instance name \"{name}\" contains NUL")))?;
         let token = CString::new(b.description.instantiation_token.clone())
             .map_err(|_| refuse("the instantiationToken contains NUL".into()))?;
-        // The resources folder as a path with a trailing separator; null without one.
-        let resources = fmu.dir.path().join("resources");
-        let resource_path = if resources.is_dir() {
-            let mut s = resources.to_string_lossy().into_owned();
-            s.push(std::path::MAIN_SEPARATOR);
-            Some(CString::new(s).map_err(|_| refuse("the resource path contains NUL".into()))?)
-        } else {
-            None
+        let resource_path = match resource_path(fmu.dir.path()) {
+            Some(p) => {
+                Some(CString::new(p).map_err(|_| refuse("the resource path contains NUL".into()))?)
+            }
+            None => None,
         };
         // SAFETY: every pointer is valid for the call; the environment (and the log book it
         // holds) outlives the instance; no intermediate variables are named (count 0, no array).
@@ -718,5 +730,22 @@ impl Slave for Instance3 {
         // SAFETY: one value reference and one valid string pointer (the FMU copies it).
         let s = unsafe { (self.f.fmi3SetString)(self.inst, &vr, 1, p.as_ptr(), 1) };
         self.check("fmi3SetString", s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_resource_path_is_the_folder_with_a_trailing_separator_or_none() {
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        assert_eq!(super::resource_path(tmp.path()), None);
+        std::fs::create_dir(tmp.path().join("resources")).expect("resources");
+        let p = super::resource_path(tmp.path()).expect("a path");
+        assert!(p.ends_with(std::path::MAIN_SEPARATOR), "{p}");
+        assert!(!p.starts_with("file:"), "{p}");
+        assert_eq!(
+            std::path::Path::new(&p),
+            tmp.path().join("resources").as_path()
+        );
     }
 }

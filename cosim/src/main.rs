@@ -361,10 +361,12 @@ fn run_system(
     }
 }
 
-/// The note for a run that an instance ended (fmi2Discard with fmi2Terminated).
+/// The note for a run that an instance ended (fmi2Discard with fmi2Terminated, or FMI 3.0's
+/// terminateSimulation).
 fn ended_note(e: &cosim::coupling::Ended) -> String {
     let mut note = format!(
-        "note: instance \"{}\" ended the simulation at t = {} s (fmi2Discard with fmi2Terminated{}); \
+        "note: instance \"{}\" ended the simulation at t = {} s (fmi2Discard with fmi2Terminated, or \
+         fmi3DoStep's terminateSimulation{}); \
          the run ends there, every instance terminated",
         e.instance,
         e.time,
