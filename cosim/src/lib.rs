@@ -1,4 +1,4 @@
-//! A small FMI 2.0 co-simulation master.
+//! A small FMI 2.0 co-simulation master, which runs FMI 3.0 Co-Simulation FMUs too.
 //!
 //! - [`fmu`]: open any FMI 2.0 FMU, Co-Simulation or Model Exchange (safe unzip in [`archive`], into the shared unpack cache of
 //!   [`unpack`]; modelDescription.xml through the

@@ -1,4 +1,4 @@
-//! `cosim`: run FMI 2.0 Co-Simulation systems from a TOML system file, an SSP archive or one FMU.
+//! `cosim`: run FMI 2.0 (and FMI 3.0) Co-Simulation systems from a TOML system file, an SSP archive or one FMU.
 //!
 //! Exit codes: one per kind of failure, [`cosim::EXIT_CODES`] (printed by `cosim --help`).
 
@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(version, about = "A small FMI 2.0 Co-Simulation master", after_help = after_help())]
+#[command(version, about = "A small FMI 2.0 and 3.0 Co-Simulation master", after_help = after_help())]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,

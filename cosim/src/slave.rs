@@ -3,7 +3,8 @@
 //! The coupling schemes ([`crate::algorithm`], through [`crate::coupling::Exchange`]) and the run
 //! loop ([`crate::execution`]) see instances only through this trait, so they can be tested
 //! against mock slaves, and a unit that is not an FMU (a model in Rust, a remote process) can take
-//! part. [`crate::fmu::Instance`] is the FMI 2.0 implementation, [`crate::in_process::InProcess`]
+//! part. [`crate::fmu::Instance`] is the FMI 2.0 implementation, [`crate::fmi3::Instance3`] the FMI
+//! 3.0 one (Co-Simulation), [`crate::in_process::InProcess`]
 //! one for a Rust model; a `Box<dyn Slave>` is a slave too, so one run can mix them.
 //!
 //! The contract the algorithms rely on (FMI 2.0 section 4.2.4, the Co-Simulation state machine):
