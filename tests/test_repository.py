@@ -51,6 +51,7 @@ NAMES_ALLOWED = {
     "tests/test_cosim_py.py": "tests of the master's Python package with particular FMUs",
     "tests/test_cli.py": "tests of the master's command line with particular FMUs",
     "tests/test_master_me.py": "tests of the master's Model Exchange instances with particular FMUs",
+    "tests/test_master_fmi3.py": "tests of the master with the FMI 3.0 twins of particular FMUs",
     "tests/test_transformations.py": "tests of the master's connection transformations with particular FMUs",
     "tests/test_parameter_sets.py": "tests of the named parameter sets of the HAUV system",
     "tests/test_swap.py": "tests of swapping the HAUV controller for a Python-written one",
