@@ -57,6 +57,7 @@ impl Fmu {
     }
 
     /// The Model Exchange functions of an FMI 2.0 binary that has them.
+    #[cfg(feature = "me")]
     pub(crate) fn me(&self) -> Option<fmi2_abi::ModelExchangeFunctions> {
         match &self.binary {
             Tables::Fmi2 { me, .. } => *me,
