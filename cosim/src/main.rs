@@ -1,4 +1,4 @@
-//! `cosim`: run FMI 2.0 Co-Simulation systems from a TOML system file, an SSP archive or one FMU.
+//! `cosim`: run FMI 2.0 (and FMI 3.0) Co-Simulation systems from a TOML system file, an SSP archive or one FMU.
 //!
 //! Exit codes: one per kind of failure, [`cosim::EXIT_CODES`] (printed by `cosim --help`).
 
@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(version, about = "A small FMI 2.0 Co-Simulation master", after_help = after_help())]
+#[command(version, about = "A small FMI 2.0 and 3.0 Co-Simulation master", after_help = after_help())]
 struct Cli {
     #[command(subcommand)]
     command: Cmd,
@@ -361,10 +361,12 @@ fn run_system(
     }
 }
 
-/// The note for a run that an instance ended (fmi2Discard with fmi2Terminated).
+/// The note for a run that an instance ended (fmi2Discard with fmi2Terminated, or FMI 3.0's
+/// terminateSimulation).
 fn ended_note(e: &cosim::coupling::Ended) -> String {
     let mut note = format!(
-        "note: instance \"{}\" ended the simulation at t = {} s (fmi2Discard with fmi2Terminated{}); \
+        "note: instance \"{}\" ended the simulation at t = {} s (fmi2Discard with fmi2Terminated, or \
+         fmi3DoStep's terminateSimulation{}); \
          the run ends there, every instance terminated",
         e.instance,
         e.time,
