@@ -367,6 +367,27 @@ macro_rules! with_fmi3_functions {
     };
 }
 
+/// Declare every FMI 3.0 function as an `extern "C"` import, for a host that links an FMU's
+/// library statically (the fuzz targets): `fmi2_abi::declare_fmi3_functions!();`.
+#[macro_export]
+macro_rules! declare_fmi3_functions {
+    () => {
+        $crate::with_fmi3_functions! { [$crate::__declare_fmi3_functions] }
+    };
+}
+
+/// Implementation detail of [`declare_fmi3_functions!`].
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __declare_fmi3_functions {
+    ($($group:ident { $($f:ident $c:ident $t:ident $r:ident ($($a:ident : $at:ty),*) -> $ret:ty;)* })*) => {
+        #[allow(dead_code, clippy::unused_unit, clippy::too_many_arguments)]
+        unsafe extern "C" {
+            $($(fn $c($($a: $at),*) -> $ret;)*)*
+        }
+    };
+}
+
 /// The C names of every FMI 3.0 function, in the order of the list: what an FMI 3.0 binary of
 /// this layer exports.
 pub const FMI3_NAMES: &[&str] = {

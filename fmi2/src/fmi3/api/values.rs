@@ -175,12 +175,14 @@ pub unsafe fn set_boolean<M: Model>(
     if let Err(s) = check_lengths::<M>(i, f, n_vr, n_values) {
         return s;
     }
-    // SAFETY: null or n_vr elements (this function's contract).
-    let bools = match unsafe { slice(values, n_vr) } {
+    // Read as bytes: a C bool is one byte, and a byte other than 0 or 1 from a careless host is
+    // taken as true rather than read as a Rust bool, which it would not be.
+    // SAFETY: null or n_vr elements (this function's contract), each one byte.
+    let bytes = match unsafe { slice(values.cast::<u8>(), n_vr) } {
         Ok(b) => b,
         Err(Fail(_, m)) => return refuse::<M>(i, f, m),
     };
-    let ints: Vec<sys::fmi2Boolean> = bools.iter().map(|&b| b.into()).collect();
+    let ints: Vec<sys::fmi2Boolean> = bytes.iter().map(|&b| (b != 0).into()).collect();
     // SAFETY: `vr` holds n_vr elements, and `ints` as many.
     st(unsafe { a::set_boolean_as::<M>(call(f), i, vr, n_vr, ints.as_ptr()) })
 }
