@@ -247,7 +247,8 @@ def test_the_ssp_carries_omsimulators_system_annotation():
     assert info is not None and info.get("resultFile") == "HauvSystem_res.mat"
 
 
-@pytest.mark.parametrize("archive", ["HauvSystem.ssp", "HauvOceanSystem.ssp"])
+@pytest.mark.parametrize("archive", ["HauvSystem.ssp", "HauvOceanSystem.ssp", "fmi3/HauvSystem.ssp",
+                                     "fmi3/HauvOceanSystem.ssp"])
 def test_every_ssd_and_ssv_of_the_shipped_ssps_is_valid_against_the_ssp_schemas(archive):
     """The SSP 1.0 schemas as fmpy ships them (fmpy/ssp/schema), through lxml."""
     import zipfile

@@ -5,6 +5,7 @@ command line and from the Python package."""
 import pathlib
 import re
 
+import numpy as np
 import pytest
 
 from conftest import OUT, ROOT
@@ -105,3 +106,59 @@ def test_the_python_package_runs_fmi3_twins_as_the_cli(tmp_path):
         a = np.ascontiguousarray(run[c], dtype=np.float64)
         b = np.ascontiguousarray(data[c], dtype=np.float64)
         assert np.array_equal(a.view(np.int64), b.view(np.int64)), c
+
+
+@pytest.mark.importer("the master (cosim), FMI 3.0 C FMUs of other tools' kind", "Ender3")
+def test_an_fmi3_fmu_that_ends_its_simulation_ends_the_masters_run_there(tmp_path):
+    """Ender3 (C, test-fmus) sets terminateSimulation on the step that reaches end_time = 0.35:
+    the master ends the run at lastSuccessfulTime, as for an FMI 2.0 discard with terminated."""
+    from test_third_party import master
+    ours, stdout = master(tmp_path, "Ender3", "stop = 1.0\nstep = 0.125")
+    assert list(ours["time"]) == [0, 0.125, 0.25, 0.35], ours["time"]
+    assert list(ours["count"]) == [0, 1, 2, 3]
+    assert 'instance "m" ended the simulation at t = 0.35 s' in stdout
+
+
+@pytest.mark.importer("the master (cosim), FMI 3.0 C FMUs of other tools' kind", "Feedthrough3")
+def test_an_fmi3_feedthrough_of_every_type_from_a_table_equals_the_fmi2_ones(tmp_path):
+    """Feedthrough3 (FMI 3.0) and Feedthrough (FMI 2.0), two C FMUs of test-fmus written apart, fed
+    the same input table by the master: the same outputs (Float64 times the gain, Int32 and
+    Boolean through)."""
+    from test_third_party import master
+    rows = [(0, 0.5, 1, 0), (0.25, 1, 2, 1), (0.625, -2, 7, 0), (1, 0, 5, 0)]
+    got = {}
+    for name, real in [("Feedthrough", "r"), ("Feedthrough3", "f")]:
+        table = tmp_path / f"{name}.csv"
+        table.write_text(f"time,{real}_in,i_in,b_in\n" + "".join(f"{t},{x},{i},{b}\n" for t, x, i, b in rows))
+        got[name], _ = master(tmp_path, name, "stop = 1.0\nstep = 0.125", "--input", table,
+                              "--set", "m.gain=2.5")
+    two, three = got["Feedthrough"], got["Feedthrough3"]
+    assert len(three["time"]) == 9
+    np.testing.assert_array_equal(three["time"], two["time"])
+    np.testing.assert_array_equal(three["f_out"], two["r_out"])
+    np.testing.assert_array_equal(three["i_out"], two["i_out"])
+    np.testing.assert_array_equal(three["b_out"], two["b_out"])
+    assert len(set(three["f_out"])) > 3 and set(three["b_out"]) == {0.0, 1.0}
+
+
+@pytest.mark.importer("the master (cosim), FMI 3.0 C FMUs of other tools' kind", "EarlyReturn3")
+def test_an_fmu_that_may_return_early_computes_whole_steps_for_the_master(tmp_path):
+    """EarlyReturn3 returns early only when the host allows it; the master does not, so each of its
+    steps is whole and the events passed are counted (every 0.25 s)."""
+    from test_third_party import master
+    ours, _ = master(tmp_path, "EarlyReturn3", "stop = 1.0\nstep = 0.2")
+    assert list(ours["time"]) == pytest.approx([0, 0.2, 0.4, 0.6, 0.8, 1.0])
+    assert list(ours["events"]) == [0, 0, 1, 2, 3, 4]
+
+
+@pytest.mark.parametrize("archive,parameter_set", [("HauvSystem.ssp", None), ("HauvSystem.ssp", "case2"),
+                                                   ("HauvOceanSystem.ssp", "jonswap-hs05-tp4")])
+def test_the_ssp_of_the_fmi3_twins_runs_as_the_fmi2_ssp(tmp_path, archive, parameter_set):
+    """build-fmu writes the systems of the twins as SSPs beside them (out/fmi3/): the master runs
+    each as it runs the FMI 2.0 one, byte for byte, named parameter sets included."""
+    args = ["--stop", 5] + (["--parameter-set", parameter_set] if parameter_set else [])
+    cosim("run", OUT / archive, *args, "--output", tmp_path / "fmi2.csv")
+    cosim("run", OUT / "fmi3" / archive, *args, "--output", tmp_path / "fmi3.csv")
+    two, three = (tmp_path / "fmi2.csv").read_bytes(), (tmp_path / "fmi3.csv").read_bytes()
+    assert two.count(b"\n") == 2502, two.count(b"\n")
+    assert three == two

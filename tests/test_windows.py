@@ -108,3 +108,48 @@ def test_the_windows_master_finds_dlls_beside_the_fmus_own(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert 'instance "c" ended the simulation at t = 0.35 s' in r.stdout
     assert out.read_text().splitlines()[-1] == "0.35,0.35,2.0"
+
+
+@pytest.mark.parametrize("fmu", every_fmu(platform="win64"))
+def test_every_fmi3_twin_holds_the_same_win64_binary_exporting_every_fmi3_function(fmu, tmp_path):
+    """The FMI 3.0 twin of every FMU packaged for win64: the FMI 2.0 archive's DLL under FMI 3.0's
+    platform tuple, exporting the 75 functions of fmi3FunctionTypes.h beside the fmi2 ones."""
+    name = fmu["model_identifier"]
+    with zipfile.ZipFile(OUT / f"{name}.fmu") as z:
+        dll2 = z.read(f"binaries/win64/{name}.dll")
+    with zipfile.ZipFile(OUT / "fmi3" / f"{name}.fmu") as z:
+        names = z.namelist()
+        assert f"binaries/x86_64-windows/{name}.dll" in names, names
+        assert not any(n.startswith("binaries/win64/") for n in names), names
+        dll = tmp_path / f"{name}.dll"
+        dll.write_bytes(z.read(f"binaries/x86_64-windows/{name}.dll"))
+    assert dll.read_bytes() == dll2
+    dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True,
+                          text=True, check=True).stdout
+    table = dump.split("[Ordinal/Name Pointer] Table", 1)[1]
+    exported = {line.split()[-1] for line in table.splitlines()[1:] if line.strip().startswith("[")}
+    assert len({e for e in exported if e.startswith("fmi3")}) == 75
+    assert "fmi3InstantiateCoSimulation" in exported and "fmi3DoStep" in exported
+
+
+def test_the_windows_master_runs_case_1_with_the_fmi3_twins_like_linux(tmp_path):
+    """The master built for Windows, under wine, with every FMU of case 1 an FMI 3.0 twin (their
+    x86_64-windows DLLs), against the Linux master's all-FMI-2.0 run."""
+    from test_master_fmi3 import variant
+    assert COSIM_EXE.exists(), "scripts/test.sh builds cosim.exe"
+    system = pathlib.Path("examples") / "systems" / "case1.toml"
+    fmi3 = variant(tmp_path, "all_fmi3", ROOT / system, ["HauvPlant", "HauvController"])
+    win_csv, lin_csv = tmp_path / "win.csv", tmp_path / "linux.csv"
+    r = subprocess.run([wine(), str(COSIM_EXE), "run", os.path.relpath(fmi3, ROOT), "--output",
+                        os.path.relpath(win_csv, ROOT)], cwd=ROOT, env=wine_env(), capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    subprocess.run([str(master_binary()), "run", str(system), "--output", str(lin_csv)], cwd=ROOT, check=True,
+                   capture_output=True, timeout=600)
+    win, wcol = rms_errors(win_csv)
+    lin, lcol = rms_errors(lin_csv)
+    print(f"case 1, FMI 3.0 under wine: RMS {[f'{x * 1e3:.4f}' for x in win]} mm, "
+          f"Linux FMI 2.0 {[f'{x * 1e3:.4f}' for x in lin]} mm")
+    assert np.array_equal(wcol["time"], lcol["time"])
+    for a, b in zip(win, lin):
+        assert f"{a:.3g}" == f"{b:.3g}", (win, lin)

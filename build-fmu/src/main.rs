@@ -737,6 +737,12 @@ fn read_md(fmu: &Path) -> Result<ModelDescription> {
         .with_context(|| format!("{} has no modelDescription.xml", fmu.display()))?;
     let mut xml = String::new();
     std::io::Read::read_to_string(&mut e, &mut xml)?;
+    // An FMI 3.0 twin is read through its FMI 2.0 view: the same variables and units.
+    if model_description::fmi3::fmi_version(&xml).is_ok_and(|v| v.starts_with("3.")) {
+        let (_, view) = model_description::fmi3::read_with_fmi2_view(&xml)
+            .with_context(|| format!("cannot read the FMI 3.0 description of {}", fmu.display()))?;
+        return Ok(view);
+    }
     Ok(ModelDescription::from_xml(&xml)?)
 }
 
@@ -820,10 +826,18 @@ fn run(cli: Cli) -> Result<()> {
                 write_system_ssp(&cli.out, &file, cli.ssp_name.as_deref().unwrap_or(name))?;
                 write_system_osp(&cli.out, &file, &groups)?;
             }
-            let (file, name) = DEFAULT_OCEAN_SYSTEM;
-            let file = root.join(file);
-            if system_fmus_present(&cli.out, &file) {
-                write_system_ssp(&cli.out, &file, name)?;
+            let (ocean, ocean_name) = DEFAULT_OCEAN_SYSTEM;
+            let ocean = root.join(ocean);
+            if system_fmus_present(&cli.out, &ocean) {
+                write_system_ssp(&cli.out, &ocean, ocean_name)?;
+            }
+            // The same systems of the FMI 3.0 twins, beside them (an SSP 1.0 component names
+            // its FMU, whatever the FMI version; OSP-IS is libcosim's, which reads no FMI 3.0).
+            let fmi3_out = cli.out.join("fmi3");
+            for (f, n) in [(&file, name), (&ocean, ocean_name)] {
+                if system_fmus_present(&fmi3_out, f) {
+                    write_system_ssp(&fmi3_out, f, n)?;
+                }
             }
         }
     }

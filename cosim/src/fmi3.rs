@@ -1,4 +1,4 @@
-//! FMI 3.0 Co-Simulation FMUs beside FMI 2.0 ones: loading ([`open`], reached through
+//! FMI 3.0 Co-Simulation FMUs beside FMI 2.0 ones: loading (`open`, reached through
 //! [`Fmu::open`]) and instances ([`Instance3`], a [`Slave`]).
 //!
 //! The master plans a system from FMI 2.0 descriptions: an FMI 3.0 FMU's [`Fmu::md`] is the FMI
