@@ -20,7 +20,7 @@ use model_description::{BaseType, error_chain};
 use std::collections::HashSet;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::AtomicUsize;
 use std::sync::{Arc, Mutex};
 
 /// The FMI 3.0 side of a loaded FMU: its functions and its own description.
@@ -395,33 +395,9 @@ impl Instance3 {
         })
     }
 
-    /// How many messages the FMU has logged.
-    fn logged(&self) -> usize {
-        self.log.count.load(Ordering::Acquire)
-    }
-
-    /// The messages logged since `from`, joined.
-    fn messages_since(&self, from: usize) -> String {
-        self.log
-            .messages
-            .lock()
-            .map(|m| {
-                m.iter()
-                    .skip(from)
-                    .map(|x| x.2.as_str())
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            })
-            .unwrap_or_default()
-    }
-
     /// The last message the FMU logged.
     pub fn last_message(&self) -> Option<String> {
-        self.log
-            .messages
-            .lock()
-            .ok()
-            .and_then(|m| m.last().map(|x| x.2.clone()))
+        self.log.last()
     }
 
     fn error(&self, function: &str, status: &str, message: String) -> Error {
@@ -449,7 +425,7 @@ impl Instance3 {
     /// allow) and fmi3Discard (this master does not redo a step) are errors.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         self.counts.do_step += 1;
-        let before = self.logged();
+        let before = self.log.logged();
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, f64::NAN);
         // SAFETY: a live instance and four writable out-arguments.
         let s = unsafe {
@@ -464,7 +440,7 @@ impl Instance3 {
                 &mut last,
             )
         };
-        let message = self.messages_since(before);
+        let message = self.log.since(before);
         let with = |why: String| {
             if message.is_empty() {
                 why

@@ -367,6 +367,33 @@ impl LogBook {
             self.count.store(m.len(), Ordering::Release);
         }
     }
+
+    /// The last message, for error reports.
+    pub fn last(&self) -> Option<String> {
+        self.messages
+            .lock()
+            .ok()
+            .and_then(|m| m.last().map(|x| x.2.clone()))
+    }
+
+    /// How many messages there are (to tell the ones of a call from earlier ones).
+    pub fn logged(&self) -> usize {
+        self.count.load(Ordering::Acquire)
+    }
+
+    /// The messages logged since the first `from`, joined.
+    pub fn since(&self, from: usize) -> String {
+        self.messages
+            .lock()
+            .map(|m| {
+                m.iter()
+                    .skip(from)
+                    .map(|x| x.2.as_str())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            })
+            .unwrap_or_default()
+    }
 }
 
 /// How often each kind of call was made.
@@ -543,31 +570,7 @@ impl Instance {
 
     /// The last message the FMU logged, for error reports.
     pub fn last_message(&self) -> Option<String> {
-        self.log
-            .messages
-            .lock()
-            .ok()
-            .and_then(|m| m.last().map(|x| x.2.clone()))
-    }
-
-    /// How many messages the FMU has logged (to tell the ones of a call from earlier ones).
-    fn logged(&self) -> usize {
-        self.log.count.load(Ordering::Acquire)
-    }
-
-    /// The messages logged since `from`, joined.
-    fn messages_since(&self, from: usize) -> String {
-        self.log
-            .messages
-            .lock()
-            .map(|m| {
-                m.iter()
-                    .skip(from)
-                    .map(|x| x.2.as_str())
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            })
-            .unwrap_or_default()
+        self.log.last()
     }
 
     pub(crate) fn check(&self, function: &str, s: sys::fmi2Status) -> Result<(), Error> {
@@ -646,14 +649,14 @@ impl Instance {
             )));
         };
         self.counts.do_step += 1;
-        let before = self.logged();
+        let before = self.log.logged();
         // SAFETY: live instance.
         let s = unsafe { (cs.fmi2DoStep)(self.comp, t, h, 1) };
         if s != sys::fmi2Status_fmi2Discard {
             return self.check("fmi2DoStep", s);
         }
         // Only what the FMU logged during this step describes the discard.
-        let message = self.messages_since(before);
+        let message = self.log.since(before);
         let mut terminated: sys::fmi2Boolean = 0;
         // SAFETY: live instance, one out value.
         let st = unsafe {

@@ -25,37 +25,7 @@ macro_rules! fuzz_fmu3 {
 // Every FMI 3.0 function, declared from the one list in fmi2-abi.
 fmi2_abi::declare_fmi3_functions!();
 
-struct Bytes<'a>(&'a [u8]);
-
-impl Bytes<'_> {
-    fn u8(&mut self) -> u8 {
-        let (h, t) = self.0.split_first().map(|(h, t)| (*h, t)).unwrap_or((0, &[]));
-        self.0 = t;
-        h
-    }
-    fn u32(&mut self) -> u32 {
-        u32::from_le_bytes([self.u8(), self.u8(), self.u8(), self.u8()])
-    }
-    fn bool(&mut self) -> bool {
-        self.u8() % 2 == 0
-    }
-    fn f64(&mut self) -> f64 {
-        match self.u8() % 8 {
-            0 => f64::NAN,
-            1 => f64::INFINITY,
-            2 => -1.0,
-            3 => 0.0,
-            4 => f64::from(self.u8()) * 1e-3,
-            _ => f64::from_le_bytes(std::array::from_fn(|_| self.u8())),
-        }
-    }
-    fn vr(&mut self) -> u32 {
-        if self.u8() % 16 == 0 { self.u32() } else { u32::from(self.u8()) }
-    }
-    fn empty(&self) -> bool {
-        self.0.is_empty()
-    }
-}
+include!("fmi_common.rs");
 
 fn check(s: sys3::fmi3Status) {
     // fmi3Fatal can only come from a panic caught inside the FMU: a bug to report.
@@ -72,15 +42,6 @@ fn check_get(s: sys3::fmi3Status, vals: &[f64]) {
     if ok(s) {
         assert!(vals.iter().all(|x| x.is_finite()), "a getter returned {vals:?} with status {s}");
     }
-}
-
-/// The value references of the Real variables of a model's table.
-pub fn real_vrs<V: fmi2::Variables>() -> Vec<u32> {
-    V::ALL
-        .iter()
-        .filter(|v| matches!(v.def().start, fmi2::Start::Real(_)))
-        .map(|v| v.vr())
-        .collect()
 }
 
 /// Random FMI 3.0 call sequences into one instance; `time` is the independent variable's value
