@@ -155,3 +155,60 @@ def test_fmpy_drives_the_fmi3_api_time_out_arguments_and_a_serialized_state(tmp_
     for s in (a, b):
         s.terminate()
         s.freeInstance()
+
+
+CHILD = """
+import sys
+from fmpy import extract, read_model_description
+from fmpy.fmi3 import FMU3Slave
+path, out, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
+md = read_model_description(path)
+s = FMU3Slave(guid=md.guid, unzipDirectory=extract(path),
+              modelIdentifier=md.coSimulation.modelIdentifier, instanceName="child")
+s.instantiate()
+s.enterInitializationMode(startTime=0.0, stopTime=1.0)
+s.exitInitializationMode()
+vr = {v.name: v.valueReference for v in md.modelVariables}
+s.setFloat64([vr["thrust"]], [40.0])
+for k in range(steps):
+    s.doStep(currentCommunicationPoint=k * 0.002, communicationStepSize=0.002)
+open(out, "wb").write(s.serializeFMUState(s.getFMUState()))
+"""
+
+
+def test_a_state_serialized_in_another_process_continues_here_bit_for_bit(tmp_path):
+    """The FMI 3.0 plant stepped 25 times in a child process, its state serialized to a file;
+    this process restores it in a fresh instance and steps on: the same outputs, bit for bit, as
+    an instance that ran all the steps here."""
+    import subprocess
+    path = twin("HauvPlant")
+    state_file = tmp_path / "state.bin"
+    subprocess.run([sys.executable, "-c", CHILD, str(path), str(state_file), "25"], check=True,
+                   timeout=120)
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzipped = extract(str(path), unzipdir=str(tmp_path / "plant"))
+    outs = [vr[n] for n in ("x", "y", "z", "q0", "q1", "wz")]
+
+    def slave(name):
+        s = FMU3Slave(guid=md.guid, unzipDirectory=unzipped,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        s.instantiate()
+        s.enterInitializationMode(startTime=0.0, stopTime=1.0)
+        s.exitInitializationMode()
+        s.setFloat64([vr["thrust"]], [40.0])
+        return s
+
+    whole, restored = slave("whole"), slave("restored")
+    for k in range(25):
+        whole.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
+    restored.setFMUState(restored.deserializeFMUState(state_file.read_bytes()))
+    assert restored.getFloat64([vr["time"]]) == whole.getFloat64([vr["time"]])
+    for k in range(25, 50):
+        for s in (whole, restored):
+            s.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
+        assert restored.getFloat64(outs) == whole.getFloat64(outs), k
+    assert whole.getFloat64([vr["z"]]) != [0.0]
+    for s in (whole, restored):
+        s.terminate()
+        s.freeInstance()
