@@ -162,3 +162,26 @@ def test_the_ssp_of_the_fmi3_twins_runs_as_the_fmi2_ssp(tmp_path, archive, param
     two, three = (tmp_path / "fmi2.csv").read_bytes(), (tmp_path / "fmi3.csv").read_bytes()
     assert two.count(b"\n") == 2502, two.count(b"\n")
     assert three == two
+
+
+@pytest.mark.importer("the master (cosim), FMI 3.0 C FMUs of other tools' kind", "Feedthrough3", "EarlyReturn3")
+@pytest.mark.parametrize("name,outputs", [("Feedthrough3", ["f_out", "i_out", "b_out"]),
+                                          ("EarlyReturn3", ["events", "last_event"])])
+def test_the_master_and_fmpy_agree_on_the_fmi3_c_fmus(tmp_path, name, outputs):
+    """The same FMI 3.0 C FMU through the master and through fmpy's simulate_fmu (neither
+    allowing early return), on the master's grid of 0.125 s; Feedthrough3 with inputs from a
+    table whose times are on that grid (fmpy lands its steps on a table's times)."""
+    from fmpy import simulate_fmu
+
+    from test_third_party import assert_same, c_fmu, master
+    args, kw = [], {}
+    if name == "Feedthrough3":
+        table = tmp_path / "in.csv"
+        table.write_text("time,f_in,i_in,b_in\n0,0.5,1,0\n0.25,1,2,1\n0.25,3,2,1\n0.625,-2,7,0\n1,0,5,0\n")
+        signals = np.array([(0, 0.5, 1, False), (0.25, 1, 2, True), (0.25, 3, 2, True),
+                            (0.625, -2, 7, False), (1, 0, 5, False)],
+                           dtype=[("time", float), ("f_in", float), ("i_in", np.int32), ("b_in", np.bool_)])
+        args, kw = ["--input", table], {"input": signals}
+    ref = simulate_fmu(str(c_fmu(name)), stop_time=1.0, output_interval=0.125, output=outputs, **kw)
+    ours, _ = master(tmp_path, name, "stop = 1.0\nstep = 0.125", *args)
+    assert_same(ours, ref, outputs)
