@@ -5,7 +5,7 @@
 #                                            fmi2 model-description cosim; hours on 2 cores)
 #   scripts/mutants.sh --sample N [CRATE...] one mutant in N of each crate (cargo-mutants' shard
 #                                            0/N, round robin over the crate's mutants)
-#   scripts/mutants.sh --slice               a bounded slice for CI: the FMI state table (minutes)
+#   scripts/mutants.sh --slice               a bounded slice for CI: the FMI 2.0 and 3.0 state tables (minutes)
 #   scripts/mutants.sh --table               print the table of the runs in mutants.out/
 # Add --readme to place the table in docs/reliability.md (the `mutants` block) after the runs. Results land
 # in mutants.out/CRATE/ (mutants.out/caught.txt, missed.txt, ...); mutants.out/CRATE/run.txt says
@@ -68,6 +68,10 @@ if [ -n "$slice" ]; then
   # of the test FMU against the standard's table: every mutant of it must be caught.
   cargo mutants "${common[@]}" --timeout-multiplier 3 -p fmi2 --file fmi2/src/state.rs --re 'allowed|states_of|mask' \
     --test-package "$(test_packages fmi2)" --output mutants.out/slice
+  # The FMI 3.0 state table likewise, against the standard's call tables written out in its test.
+  cargo mutants "${common[@]}" --timeout-multiplier 3 -p fmi2 --file fmi2/src/fmi3/mod.rs \
+    --re 'allowed|states_of|interface_of|mask' --test-package "$(test_packages fmi2)" \
+    --output mutants.out/slice-fmi3
   exit 0
 fi
 [ ${#crates[@]} -gt 0 ] || crates=(dynamics control fmi2 model-description cosim)

@@ -331,6 +331,19 @@ mod tests {
         assert_eq!(cells, TABLE.len() * 12);
     }
 
+    /// fmi3EnterEventMode and fmi3UpdateDiscreteStates are common functions in FMI 3.0, but with
+    /// no Event Mode in Co-Simulation they are Model Exchange's here: a Co-Simulation instance is
+    /// told so, whatever its state, rather than that its state does not allow them.
+    #[test]
+    fn event_mode_is_model_exchanges_here() {
+        for f in [Func3::EnterEventMode, Func3::UpdateDiscreteStates] {
+            assert_eq!(f.section(), None, "{f:?}");
+            assert_eq!(interface_of(f), Some(Interface::ModelExchange), "{f:?}");
+        }
+        assert_eq!(interface_of(Func3::DoStep), Some(Interface::CoSimulation));
+        assert_eq!(interface_of(Func3::GetFloat64), None);
+    }
+
     /// The functions of features the FMU does not offer are refused by their bodies, in every
     /// state of their interface (where the table above does not list them): the other number
     /// types, binaries and clocks follow the getters and setters of their kind.
