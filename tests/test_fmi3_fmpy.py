@@ -65,9 +65,10 @@ def test_simulate_fmu_of_the_fmi3_twin_equals_the_fmi2_fmu_bit_for_bit(row):
 @pytest.fixture(scope="module")
 def closed_loops():
     """The FMI 2.0 closed loop of case 1 and of case 2 through fmpy, recording what passes between
-    plant and controller."""
+    plant and controller: the first 10 s of each (the whole cases through fmpy took five minutes
+    here; the master compares the whole cases, byte for byte, in test_master_fmi3.py)."""
     record = {"plant": PLANT_TO_CONTROLLER, "controller": hauv_fmpy.COMMANDS}
-    return {case: hauv_fmpy.run(case=case, stop=1.0, record=record)[0] for case in (1, 2)}
+    return {case: hauv_fmpy.run(case=case, stop=10.0, record=record)[0] for case in (1, 2)}
 
 
 @pytest.mark.importer("fmpy simulate_fmu (FMI 3.0 CS)", "HauvPlant", "HauvController")

@@ -142,9 +142,10 @@ def test_an_fmi3_feedthrough_of_every_type_from_a_table_equals_the_fmi2_ones(tmp
 
 
 @pytest.mark.importer("the master (cosim), FMI 3.0 C FMUs of other tools' kind", "EarlyReturn3")
-def test_an_fmu_that_may_return_early_computes_whole_steps_for_the_master(tmp_path):
-    """EarlyReturn3 returns early only when the host allows it; the master does not, so each of its
-    steps is whole and the events passed are counted (every 0.25 s)."""
+def test_an_fmu_that_returns_early_keeps_the_masters_grid(tmp_path):
+    """EarlyReturn3 declares mightReturnEarlyFromDoStep, so the master allows early return and
+    continues each step that returns at an event (every 0.25 s) to the step's end: the rows are
+    the master's grid, and the events are counted as in whole steps."""
     from test_third_party import master
     ours, _ = master(tmp_path, "EarlyReturn3", "stop = 1.0\nstep = 0.2")
     assert list(ours["time"]) == pytest.approx([0, 0.2, 0.4, 0.6, 0.8, 1.0])
@@ -168,8 +169,8 @@ def test_the_ssp_of_the_fmi3_twins_runs_as_the_fmi2_ssp(tmp_path, archive, param
 @pytest.mark.parametrize("name,outputs", [("Feedthrough3", ["f_out", "i_out", "b_out"]),
                                           ("EarlyReturn3", ["events", "last_event"])])
 def test_the_master_and_fmpy_agree_on_the_fmi3_c_fmus(tmp_path, name, outputs):
-    """The same FMI 3.0 C FMU through the master and through fmpy's simulate_fmu (neither
-    allowing early return), on the master's grid of 0.125 s; Feedthrough3 with inputs from a
+    """The same FMI 3.0 C FMU through the master (which continues a step that returns early) and
+    through fmpy's simulate_fmu (which does not allow early return), on a grid of 0.125 s; Feedthrough3 with inputs from a
     table whose times are on that grid (fmpy lands its steps on a table's times)."""
     from fmpy import simulate_fmu
 

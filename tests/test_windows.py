@@ -7,6 +7,7 @@ of the Linux run to 3 significant digits. scripts/test.sh builds cosim.exe and t
 import csv
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import zipfile
@@ -138,7 +139,10 @@ def test_the_windows_master_runs_case_1_with_the_fmi3_twins_like_linux(tmp_path)
     from test_master_fmi3 import variant
     assert COSIM_EXE.exists(), "scripts/test.sh builds cosim.exe"
     system = pathlib.Path("examples") / "systems" / "case1.toml"
-    fmi3 = variant(tmp_path, "all_fmi3", ROOT / system, ["HauvPlant", "HauvController"])
+    # Every FMU of the system file as its twin (the file names them, by model identifier).
+    ids = re.findall(r'fmu = "\.\./\.\./out/(\w+)\.fmu"', (ROOT / system).read_text())
+    assert len(ids) == 2, ids
+    fmi3 = variant(tmp_path, "all_fmi3", ROOT / system, ids)
     win_csv, lin_csv = tmp_path / "win.csv", tmp_path / "linux.csv"
     r = subprocess.run([wine(), str(COSIM_EXE), "run", os.path.relpath(fmi3, ROOT), "--output",
                         os.path.relpath(win_csv, ROOT)], cwd=ROOT, env=wine_env(), capture_output=True,

@@ -171,12 +171,22 @@ pub(crate) fn open(path: &Path) -> Result<Arc<Fmu>, Error> {
         symbol: m.0.into(),
     };
     let functions = fmi2_abi::Fmi3Functions::load(&lib).map_err(missing)?;
+    let get_version = functions
+        .fmi3GetVersion
+        .ok_or_else(|| missing(fmi2_abi::MissingFunction("fmi3GetVersion")))?;
     let cs = match &description.co_simulation {
-        Some(_) => Some(fmi2_abi::Fmi3CoSimulationFunctions::load(&lib).map_err(missing)?),
+        Some(_) => {
+            if functions.fmi3InstantiateCoSimulation.is_none() {
+                return Err(missing(fmi2_abi::MissingFunction(
+                    "fmi3InstantiateCoSimulation",
+                )));
+            }
+            Some(fmi2_abi::Fmi3CoSimulationFunctions::load(&lib).map_err(missing)?)
+        }
         None => None,
     };
     // SAFETY: fmi3GetVersion takes no arguments (the header's type, resolved above).
-    let p = unsafe { (functions.fmi3GetVersion)() };
+    let p = unsafe { get_version() };
     let version = if p.is_null() {
         "a null pointer".to_owned()
     } else {
@@ -273,6 +283,9 @@ pub struct Instance3 {
     inst: sys3::fmi3Instance,
     f: fmi2_abi::Fmi3Functions,
     cs: fmi2_abi::Fmi3CoSimulationFunctions,
+    /// Whether the instance was created with earlyReturnAllowed (the FMU declares
+    /// mightReturnEarlyFromDoStep): a step that returns early is then continued to its end.
+    early_return_allowed: bool,
     /// The value references of Enumeration variables, whose values travel as Int64.
     enumerations: HashSet<u32>,
     /// Tolerance, start and stop of fmi3EnterInitializationMode (from `setup_experiment`).
@@ -310,6 +323,15 @@ impl Instance3 {
             ));
         };
         let f = b.functions;
+        // Present: the FMU declares Co-Simulation (checked when it was opened).
+        let instantiate = f.fmi3InstantiateCoSimulation.ok_or_else(|| {
+            refuse("the binary does not export fmi3InstantiateCoSimulation".into())
+        })?;
+        let early_return_allowed = b
+            .description
+            .co_simulation
+            .as_ref()
+            .is_some_and(|c| c.might_return_early_from_do_step);
         let log = Arc::new(LogBook {
             messages: Mutex::new(Vec::new()),
             count: AtomicUsize::new(0),
@@ -332,7 +354,7 @@ impl Instance3 {
         // SAFETY: every pointer is valid for the call; the environment (and the log book it
         // holds) outlives the instance; no intermediate variables are named (count 0, no array).
         let inst = unsafe {
-            (f.fmi3InstantiateCoSimulation)(
+            instantiate(
                 cname.as_ptr(),
                 token.as_ptr(),
                 resource_path
@@ -341,7 +363,7 @@ impl Instance3 {
                 false,
                 false,
                 false,
-                false,
+                early_return_allowed,
                 std::ptr::null(),
                 0,
                 &*env as *const LogEnv as *mut c_void,
@@ -375,6 +397,7 @@ impl Instance3 {
             inst,
             f,
             cs,
+            early_return_allowed,
             enumerations,
             experiment: (None, 0.0, None),
             _env: env,
@@ -420,86 +443,109 @@ impl Instance3 {
         ))
     }
 
-    /// fmi3DoStep from `t` by `h`. `terminateSimulation` is [`Error::Terminated`] at
-    /// `lastSuccessfulTime`; `earlyReturn` or `eventHandlingNeeded` (which this instance did not
-    /// allow) and fmi3Discard (this master does not redo a step) are errors.
+    /// fmi3DoStep from `t` to `t + h`. A step that returns early (allowed when the FMU declares
+    /// mightReturnEarlyFromDoStep) is continued from its lastSuccessfulTime to the end with the
+    /// inputs held, so that the master's grid stays what it is; terminateSimulation ends the run
+    /// at lastSuccessfulTime ([`Error::Terminated`]), as an FMI 2.0 discard with fmi2Terminated
+    /// does; fmi3Discard, an early return that was not allowed or that does not advance, and
+    /// eventHandlingNeeded (no Event Mode here) are errors.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
-        self.counts.do_step += 1;
-        let before = self.log.logged();
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, f64::NAN);
-        // SAFETY: a live instance and four writable out-arguments.
-        let s = unsafe {
-            (self.cs.fmi3DoStep)(
-                self.inst,
-                t,
-                h,
-                true,
-                &mut event,
-                &mut terminate,
-                &mut early,
-                &mut last,
-            )
-        };
-        let message = self.log.since(before);
-        let with = |why: String| {
-            if message.is_empty() {
-                why
-            } else {
-                format!("{message} ({why})")
-            }
-        };
-        if s == sys3::fmi3Status_fmi3Discard {
-            return Err(self.error(
-                "fmi3DoStep",
-                "fmi3Discard",
-                with("this master does not redo a step".into()),
-            ));
-        }
-        self.check("fmi3DoStep", s)?;
-        let status = status_name(s);
-        if early {
-            return Err(self.error(
-                "fmi3DoStep",
-                status,
-                with(
-                    "protocol violation: earlyReturn is true, but the instance was created with \
-                     earlyReturnAllowed = false"
-                        .into(),
-                ),
-            ));
-        }
-        if event {
-            return Err(self.error(
-                "fmi3DoStep",
-                status,
-                with(
-                    "eventHandlingNeeded is true, but the instance was created with \
-                     eventModeUsed = false and this master has no Event Mode"
-                        .into(),
-                ),
-            ));
-        }
-        if !terminate {
-            return Ok(());
-        }
         let end = t + h;
         // The same tolerance on the FMU's time as for fmi2LastSuccessfulTime.
         let tol = 1e-9 * end.abs().max(1.0);
-        if !(last >= t - tol && last <= end + tol) {
-            return Err(self.error(
-                "fmi3DoStep",
-                status,
-                with(format!(
-                    "the FMU ended the simulation, but its lastSuccessfulTime ({last}) is not \
-                     within the step from {t} to {end}"
-                )),
-            ));
+        let before = self.log.logged();
+        let mut now = t;
+        loop {
+            self.counts.do_step += 1;
+            let (mut event, mut terminate, mut early, mut last) = (false, false, false, f64::NAN);
+            // SAFETY: a live instance and four writable out-arguments.
+            let s = unsafe {
+                (self.cs.fmi3DoStep)(
+                    self.inst,
+                    now,
+                    end - now,
+                    true,
+                    &mut event,
+                    &mut terminate,
+                    &mut early,
+                    &mut last,
+                )
+            };
+            let message = self.log.since(before);
+            let with = |why: String| {
+                if message.is_empty() {
+                    why
+                } else {
+                    format!("{message} ({why})")
+                }
+            };
+            if s == sys3::fmi3Status_fmi3Discard {
+                return Err(self.error(
+                    "fmi3DoStep",
+                    "fmi3Discard",
+                    with("this master does not redo a step".into()),
+                ));
+            }
+            self.check("fmi3DoStep", s)?;
+            let status = status_name(s);
+            if event {
+                return Err(self.error(
+                    "fmi3DoStep",
+                    status,
+                    with(
+                        "eventHandlingNeeded is true, but the instance was created with \
+                         eventModeUsed = false and this master has no Event Mode"
+                            .into(),
+                    ),
+                ));
+            }
+            let within = last >= now - tol && last <= end + tol;
+            if terminate {
+                if !within {
+                    return Err(self.error(
+                        "fmi3DoStep",
+                        status,
+                        with(format!(
+                            "the FMU ended the simulation, but its lastSuccessfulTime ({last}) \
+                             is not within the step from {now} to {end}"
+                        )),
+                    ));
+                }
+                return Err(Error::Terminated {
+                    instance: self.name.clone(),
+                    time: last.clamp(now, end),
+                    message,
+                });
+            }
+            if !early {
+                return Ok(());
+            }
+            if !self.early_return_allowed {
+                return Err(self.error(
+                    "fmi3DoStep",
+                    status,
+                    with(
+                        "protocol violation: earlyReturn is true, but the instance was created \
+                         with earlyReturnAllowed = false"
+                            .into(),
+                    ),
+                ));
+            }
+            if !(within && last > now) {
+                return Err(self.error(
+                    "fmi3DoStep",
+                    status,
+                    with(format!(
+                        "the FMU returned early at lastSuccessfulTime {last}, which is not \
+                         after {now} within the step to {end}"
+                    )),
+                ));
+            }
+            if last >= end - tol {
+                return Ok(());
+            }
+            now = last;
         }
-        Err(Error::Terminated {
-            instance: self.name.clone(),
-            time: last.clamp(t, end),
-            message,
-        })
     }
 
     /// Refuse value slices of different lengths.
@@ -663,14 +709,23 @@ impl Slave for Instance3 {
     fn get_boolean(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), Error> {
         self.lengths("fmi3GetBoolean", vr.len(), out.len())?;
         self.counts.get += 1;
-        let mut b = vec![false; vr.len()];
-        // SAFETY: a live instance, arrays of equal length that live for the call.
+        // Bytes, not Rust bools: an FMU that writes a byte other than 0 or 1 is read as true
+        // rather than leaving a value no Rust bool may hold.
+        let mut b = vec![0u8; vr.len()];
+        // SAFETY: a live instance, arrays of equal length that live for the call; a C bool is
+        // one byte.
         let s = unsafe {
-            (self.f.fmi3GetBoolean)(self.inst, vr.as_ptr(), vr.len(), b.as_mut_ptr(), vr.len())
+            (self.f.fmi3GetBoolean)(
+                self.inst,
+                vr.as_ptr(),
+                vr.len(),
+                b.as_mut_ptr().cast::<bool>(),
+                vr.len(),
+            )
         };
         self.check("fmi3GetBoolean", s)?;
         for (o, x) in out.iter_mut().zip(b) {
-            *o = i32::from(x);
+            *o = i32::from(x != 0);
         }
         Ok(())
     }

@@ -323,3 +323,42 @@ fn with_resources_it_runs_and_failures_name_the_fmi3_function_and_status() {
     assert_eq!(eb.message, ea.message);
     assert!(a == b);
 }
+
+/// EarlyReturn3 (C, test-fmus) declares mightReturnEarlyFromDoStep: the master instantiates it
+/// with earlyReturnAllowed, and a step that returns early at one of its events (every 0.25 s) is
+/// continued to the step's end: two fmi3DoStep calls for the step over 0.25, one for a step
+/// without an event, and the events counted as in whole steps.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_step_that_returns_early_is_continued_to_its_end() {
+    #[path = "support/mod.rs"]
+    mod support;
+    let path = support::fmus("fmi3-early-return").join("EarlyReturn3.fmu");
+    let fmu = Fmu::open(&path).expect("opens");
+    let vr = |n: &str| {
+        fmu.md
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == n)
+            .map(|v| v.value_reference)
+            .expect("variable")
+    };
+    let (events, last_event) = (vr("events"), vr("last_event"));
+    let mut i = Instance3::new(fmu.clone(), "early", None).expect("instantiates");
+    i.setup_experiment(None, 0.0, Some(1.0)).expect("setup");
+    i.enter_initialization_mode().expect("init");
+    i.exit_initialization_mode().expect("exit");
+    let mut calls = Vec::new();
+    for (t, h) in [(0.0, 0.2), (0.2, 0.2), (0.4, 0.2)] {
+        let before = i.counts.do_step;
+        i.do_step(t, h).expect("a whole step");
+        calls.push(i.counts.do_step - before);
+    }
+    assert_eq!(calls, [1, 2, 2], "an early return at 0.25 and at 0.5");
+    let mut n = [0];
+    i.get_integer(&[events], &mut n).expect("events");
+    let mut at = [0.0];
+    i.get_real(&[last_event], &mut at).expect("last event");
+    assert_eq!((n[0], at[0]), (2, 0.5));
+}

@@ -453,7 +453,7 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> Result<String, String> 
     Ok(format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}</style></head><body>\n\
-<h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, GUID <code>{guid}</code>, version {ver}.</p>\n\
+<h1>{name}</h1>\n<p>{desc}</p>\n<p>{interfaces}, as FMI 2.0 (<code>{id}.fmu</code>) and FMI 3.0 (<code>fmi3/{id}.fmu</code>, the same binary); modelIdentifier <code>{id}</code>, GUID and instantiationToken <code>{guid}</code>, version {ver}.</p>\n\
 {extra}\n<h2>Variables</h2>\n<table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         name = html_escape(info.model_name),
         desc = html_escape(info.description),
@@ -461,6 +461,11 @@ pub fn documentation_html<M: Model>(extra_html: &str) -> Result<String, String> 
         guid = d.guid,
         ver = html_escape(info.version),
         extra = extra_html,
+        interfaces = if M::continuous_states().is_empty() {
+            "Co-Simulation"
+        } else {
+            "Co-Simulation and Model Exchange"
+        },
     ))
 }
 

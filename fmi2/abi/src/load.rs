@@ -135,21 +135,25 @@ macro_rules! fmi3_functions {
      model_exchange { $($m:ident $mc:ident $mt:ident $mr:ident ($($ma:tt)*) -> $mret:ty;)* }
      co_simulation { $($c:ident $cc:ident $ct:ident $cr:ident ($($ca:tt)*) -> $cret:ty;)* }
      scheduled_execution { $($x:tt)* }) => {
-        /// The FMI 3.0 functions every FMI 3.0 binary exports (those without an instance and the
-        /// common ones, FMI 3.0 section 2.3), as bare function pointers with the header's types;
-        /// valid while the library is loaded, as [`Functions`].
+        /// The common FMI 3.0 functions of a binary (FMI 3.0 section 2.3), as bare function
+        /// pointers with the header's types, all required; and those without an instance
+        /// (fmi3GetVersion and the instantiation of each interface), each where the binary
+        /// exports it: an FMU need not export the instantiation of an interface it does not
+        /// declare. Valid while the library is loaded, as [`Functions`].
         #[allow(non_snake_case)]
         #[derive(Clone, Copy)]
         pub struct Fmi3Functions {
-            $(#[doc = concat!("`", stringify!($gc), "`")] pub $gc: <crate::sys3::$gt as FnOf>::F,)*
+            $(#[doc = concat!("`", stringify!($gc), "`, if exported")]
+              pub $gc: Option<<crate::sys3::$gt as FnOf>::F>,)*
             $(#[doc = concat!("`", stringify!($ic), "`")] pub $ic: <crate::sys3::$it as FnOf>::F,)*
         }
 
         impl Fmi3Functions {
-            /// Resolve every common FMI 3.0 function in `lib`.
+            /// Resolve the FMI 3.0 functions in `lib`: every common one, and each one without an
+            /// instance that it exports.
             pub fn load(lib: &libloading::Library) -> Result<Fmi3Functions, MissingFunction> {
                 Ok(Fmi3Functions {
-                    $($gc: resolve::<crate::sys3::$gt>(lib, stringify!($gc))?,)*
+                    $($gc: resolve::<crate::sys3::$gt>(lib, stringify!($gc)).ok(),)*
                     $($ic: resolve::<crate::sys3::$it>(lib, stringify!($ic))?,)*
                 })
             }

@@ -139,7 +139,11 @@ pub(crate) unsafe fn create<M: Model>(
     };
     let name = match request.name {
         Err(Fail(_, m)) => return fail(m),
-        Ok(n) if n.is_empty() => return fail("instanceName is empty".into()),
+        // FMI 3.0 (section 2.3.1) asks for one character that is not white space; FMI 2.0 for a
+        // name, which a blank one is not either.
+        Ok(n) if n.trim().is_empty() => {
+            return fail(format!("instanceName \"{n}\" is empty or only white space"));
+        }
         Ok(n) => n,
     };
     let interface = match request.interface {

@@ -142,6 +142,11 @@ pub(crate) unsafe fn do_step_as<M: Model>(
                 cur.last_successful_time = last_successful_time;
                 cur.time = last_successful_time;
                 cur.outputs_pending = inst.any_deferred;
+                // The state reached is reported as a success in FMI 3.0 (below): it must pass the
+                // check of a completed step.
+                if inst.cur.values.take_non_finite_written() {
+                    inst.check_finite(|| format!("the step from {t} to {last_successful_time}"))?;
+                }
                 // FMI 3.0 has no discarded step that ends a run: the step succeeds short, with
                 // terminateSimulation (the FMI 3.0 entry point sets it from the state), and the
                 // reason is a warning.

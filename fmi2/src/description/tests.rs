@@ -363,9 +363,18 @@ fn the_documentation_escapes_text_and_lists_every_variable() {
         "extra HTML is kept as HTML"
     );
     assert!(html.contains(&format!(
-        "GUID <code>{}</code>, version 1.2.",
+        "GUID and instantiationToken <code>{}</code>, version 1.2.",
         guid::<Probe>().expect("guid")
     )));
+    // Both FMI versions are named; a model without continuous states is Co-Simulation only.
+    assert!(
+        html.contains("<p>Co-Simulation, as FMI 2.0 (<code>"),
+        "{html}"
+    );
+    assert!(
+        html.contains(".fmu</code>) and FMI 3.0 (<code>fmi3/"),
+        "{html}"
+    );
     assert!(html.contains(
         "<tr><td><code>k</code></td><td>4</td><td>Real</td><td>Parameter</td><td>Fixed</td><td>N/m</td><td>4</td><td>0</td><td>10</td><td>a &lt;stiffness&gt; &amp; &quot;more&quot;</td></tr>"
     ), "{html}");

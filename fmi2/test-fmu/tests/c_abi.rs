@@ -50,7 +50,7 @@ fn instantiate_refuses_bad_arguments() {
         sys::fmi2Type,
         *const std::ffi::c_char,
         &str,
-    ); 4] = [
+    ); 5] = [
         (
             c"bad_guid",
             sys::fmi2Type_fmi2CoSimulation,
@@ -73,7 +73,13 @@ fn instantiate_refuses_bad_arguments() {
             c"",
             sys::fmi2Type_fmi2CoSimulation,
             good.as_ptr(),
-            "instanceName is empty",
+            "instanceName \"\" is empty or only white space",
+        ),
+        (
+            c" \t ",
+            sys::fmi2Type_fmi2CoSimulation,
+            good.as_ptr(),
+            "instanceName \" \t \" is empty or only white space",
         ),
     ];
     for (name, ty, g, expect) in cases {

@@ -71,7 +71,7 @@ impl<'a> Inst3<'a> {
         // SAFETY: valid strings; the callback and its environment outlive the instance.
         let i = unsafe {
             if me {
-                (fmu.f.fmi3InstantiateModelExchange)(
+                (fmu.f.fmi3InstantiateModelExchange.expect("exported"))(
                     c"three".as_ptr(),
                     token.as_ptr(),
                     c"/some/dir/resources/".as_ptr(),
@@ -81,7 +81,7 @@ impl<'a> Inst3<'a> {
                     Some(log_message),
                 )
             } else {
-                (fmu.f.fmi3InstantiateCoSimulation)(
+                (fmu.f.fmi3InstantiateCoSimulation.expect("exported"))(
                     c"three".as_ptr(),
                     token.as_ptr(),
                     std::ptr::null(),
@@ -168,7 +168,7 @@ fn outputs() -> Vec<u32> {
 fn the_version_is_3_0_and_a_bad_instantiation_is_refused_with_its_reason() {
     let fmu = load();
     // SAFETY: no arguments.
-    let v = unsafe { CStr::from_ptr((fmu.f.fmi3GetVersion)()) };
+    let v = unsafe { CStr::from_ptr((fmu.f.fmi3GetVersion.expect("exported"))()) };
     assert_eq!(v.to_str().unwrap(), "3.0");
     assert!(Inst3::with(&fmu, false, "{not-the-token}", false).is_none());
     let why = LAST_REFUSAL.lock().unwrap().join("\n");
@@ -457,4 +457,81 @@ fn model_exchange_agrees_with_fmi2() {
     other.init(1.0);
     // SAFETY: a live instance.
     assert_eq!(unsafe { (fmu.me.fmi3SetTime)(other.i, 0.1) }, ERROR);
+}
+
+/// Calls the state table refuses, values the layer refuses, and handles that are no instance
+/// (freed, or never made) are refused through the C API with fmi3Error and a logged reason.
+#[test]
+fn illegal_calls_bad_values_and_stale_handles_are_refused() {
+    let fmu = load();
+    let three = Inst3::new(&fmu, false).expect("instantiated");
+    // fmi3DoStep before initialization, fmi3EnterEventMode in Co-Simulation.
+    assert_eq!(three.step(0.0, 0.1).0, ERROR);
+    assert!(
+        three
+            .messages()
+            .iter()
+            .any(|m| m == "fmi3DoStep: illegal call in state Instantiated"),
+        "{:?}",
+        three.messages()
+    );
+    let three = Inst3::new(&fmu, false).expect("instantiated");
+    three.init(1.0);
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { (fmu.f.fmi3EnterEventMode)(three.i) }, ERROR);
+    assert!(
+        three
+            .messages()
+            .iter()
+            .any(|m| m.contains("a ModelExchange function, and this is a CoSimulation instance")),
+        "{:?}",
+        three.messages()
+    );
+    // A non-finite input, and `time` with a null output array (no crash: refused).
+    let three = Inst3::new(&fmu, false).expect("instantiated");
+    three.init(1.0);
+    let force = [Var::Force.vr()];
+    // SAFETY: arrays of one.
+    assert_eq!(
+        unsafe { (fmu.f.fmi3SetFloat64)(three.i, force.as_ptr(), 1, [f64::NAN].as_ptr(), 1) },
+        ERROR
+    );
+    assert!(
+        three
+            .messages()
+            .iter()
+            .any(|m| m.contains("\"force\" = NaN: non-finite values are refused")),
+        "{:?}",
+        three.messages()
+    );
+    let three = Inst3::new(&fmu, false).expect("instantiated");
+    three.init(1.0);
+    let time = [fmi2::time_value_reference::<oscillator::Oscillator>()];
+    // SAFETY: a null output array with one value reference: refused before anything is written.
+    assert_eq!(
+        unsafe { (fmu.f.fmi3GetFloat64)(three.i, time.as_ptr(), 1, std::ptr::null_mut(), 1) },
+        ERROR
+    );
+    assert!(
+        three
+            .messages()
+            .iter()
+            .any(|m| m.contains("null output pointer with length 1")),
+        "{:?}",
+        three.messages()
+    );
+    // A freed handle and one that never was an instance.
+    let gone = Inst3::new(&fmu, false).expect("instantiated");
+    let handle = gone.i;
+    drop(gone);
+    let mut x = 0.0;
+    for h in [handle, std::ptr::dangling_mut::<c_void>()] {
+        // SAFETY: the layer looks a handle up before it reads anything behind it.
+        assert_eq!(
+            unsafe { (fmu.f.fmi3GetFloat64)(h, &0, 1, &mut x, 1) },
+            ERROR
+        );
+        // SAFETY: as above.
+        assert_eq!(unsafe { (fmu.f.fmi3Terminate)(h) }, ERROR);
+    }
 }

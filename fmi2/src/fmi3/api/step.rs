@@ -2,22 +2,12 @@
 
 use super::*;
 
-/// Write FMI 3.0 out-arguments after a call that succeeded; a null one is refused (the call's
-/// effect stays, as the host asked for it).
-///
-/// # Safety
-/// Each pointer must be null or writable.
-unsafe fn write_outs<M: Model, T: Copy>(i: Inst, f: Func3, outs: &[(*mut T, &str, T)]) -> Status3 {
-    for (p, name, _) in outs {
-        if p.is_null() {
-            return refuse::<M>(i, f, format!("{name} is a null pointer"));
-        }
-    }
-    for &(p, _, v) in outs {
-        // SAFETY: non-null (checked) and writable (this function's contract).
-        unsafe { p.write(v) };
-    }
-    st(sys::fmi2Status_fmi2OK)
+/// Refuse a call whose out-argument is a null pointer, before anything is done (`names` pairs
+/// each pointer's nullness with its name); `None` when every one can be written.
+fn null_out<M: Model>(i: Inst, f: Func3, outs: &[(bool, &str)]) -> Option<Status3> {
+    outs.iter()
+        .find(|(null, _)| *null)
+        .map(|(_, name)| refuse::<M>(i, f, format!("{name} is a null pointer")))
 }
 
 /// fmi3DoStep: the step of FMI 2.0, and its out-arguments: no event handling, no early return,
@@ -38,15 +28,14 @@ pub unsafe fn do_step<M: Model>(
     last_successful_time: *mut f64,
 ) -> Status3 {
     let f = Func3::DoStep;
-    for (p, name) in [
+    let outs = [
         (event_handling_needed.is_null(), "eventHandlingNeeded"),
         (terminate_simulation.is_null(), "terminateSimulation"),
         (early_return.is_null(), "earlyReturn"),
         (last_successful_time.is_null(), "lastSuccessfulTime"),
-    ] {
-        if p {
-            return refuse::<M>(i, f, format!("{name} is a null pointer"));
-        }
+    ];
+    if let Some(s) = null_out::<M>(i, f, &outs) {
+        return s;
     }
     // SAFETY: the contract of this function.
     let s = unsafe { a::do_step_as::<M>(call(f), i, t, h, no_set_prior_state.into()) };
@@ -108,6 +97,23 @@ pub unsafe fn update_discrete_states<M: Model>(
     next_event_time: *mut f64,
 ) -> Status3 {
     let f = Func3::UpdateDiscreteStates;
+    let outs = [
+        (
+            discrete_states_need_update.is_null(),
+            "discreteStatesNeedUpdate",
+        ),
+        (terminate_simulation.is_null(), "terminateSimulation"),
+        (
+            nominals_changed.is_null(),
+            "nominalsOfContinuousStatesChanged",
+        ),
+        (values_changed.is_null(), "valuesOfContinuousStatesChanged"),
+        (next_event_time_defined.is_null(), "nextEventTimeDefined"),
+        (next_event_time.is_null(), "nextEventTime"),
+    ];
+    if let Some(s) = null_out::<M>(i, f, &outs) {
+        return s;
+    }
     let mut info = sys::fmi2EventInfo {
         newDiscreteStatesNeeded: 0,
         terminateSimulation: 0,
@@ -118,51 +124,18 @@ pub unsafe fn update_discrete_states<M: Model>(
     };
     // SAFETY: the contract of this function; `info` is writable.
     let s = unsafe { a::new_discrete_states_as::<M>(call(f), i, &mut info) };
-    if !succeeded(s) {
-        return st(s);
+    if succeeded(s) {
+        // SAFETY: all six are non-null (checked above) and writable (this function's contract).
+        unsafe {
+            discrete_states_need_update.write(info.newDiscreteStatesNeeded != 0);
+            terminate_simulation.write(info.terminateSimulation != 0);
+            nominals_changed.write(false);
+            values_changed.write(false);
+            next_event_time_defined.write(info.nextEventTimeDefined != 0);
+            next_event_time.write(info.nextEventTime);
+        }
     }
-    // SAFETY: each null or writable (this function's contract).
-    let w = unsafe {
-        write_outs::<M, bool>(
-            i,
-            f,
-            &[
-                (
-                    discrete_states_need_update,
-                    "discreteStatesNeedUpdate",
-                    info.newDiscreteStatesNeeded != 0,
-                ),
-                (
-                    terminate_simulation,
-                    "terminateSimulation",
-                    info.terminateSimulation != 0,
-                ),
-                (nominals_changed, "nominalsOfContinuousStatesChanged", false),
-                (values_changed, "valuesOfContinuousStatesChanged", false),
-                (
-                    next_event_time_defined,
-                    "nextEventTimeDefined",
-                    info.nextEventTimeDefined != 0,
-                ),
-            ],
-        )
-    };
-    if w != sys3::fmi3Status_fmi3OK {
-        return w;
-    }
-    // SAFETY: as above.
-    let w = unsafe {
-        write_outs::<M, f64>(
-            i,
-            f,
-            &[(next_event_time, "nextEventTime", info.nextEventTime)],
-        )
-    };
-    if w != sys3::fmi3Status_fmi3OK {
-        w
-    } else {
-        st(s)
-    }
+    st(s)
 }
 
 /// fmi3CompletedIntegratorStep: no step event, no termination.
@@ -176,6 +149,13 @@ pub unsafe fn completed_integrator_step<M: Model>(
     terminate_simulation: *mut bool,
 ) -> Status3 {
     let f = Func3::CompletedIntegratorStep;
+    let outs = [
+        (enter_event_mode.is_null(), "enterEventMode"),
+        (terminate_simulation.is_null(), "terminateSimulation"),
+    ];
+    if let Some(s) = null_out::<M>(i, f, &outs) {
+        return s;
+    }
     let (mut event, mut stop) = (0, 0);
     // SAFETY: the contract of this function; both locals are writable.
     let s = unsafe {
@@ -187,25 +167,14 @@ pub unsafe fn completed_integrator_step<M: Model>(
             &mut stop,
         )
     };
-    if !succeeded(s) {
-        return st(s);
+    if succeeded(s) {
+        // SAFETY: both non-null (checked above) and writable (this function's contract).
+        unsafe {
+            enter_event_mode.write(event != 0);
+            terminate_simulation.write(stop != 0);
+        }
     }
-    // SAFETY: each null or writable (this function's contract).
-    let w = unsafe {
-        write_outs::<M, bool>(
-            i,
-            f,
-            &[
-                (enter_event_mode, "enterEventMode", event != 0),
-                (terminate_simulation, "terminateSimulation", stop != 0),
-            ],
-        )
-    };
-    if w != sys3::fmi3Status_fmi3OK {
-        w
-    } else {
-        st(s)
-    }
+    st(s)
 }
 
 /// fmi3SetTime.

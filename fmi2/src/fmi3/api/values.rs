@@ -41,11 +41,15 @@ pub unsafe fn get_float64<M: Model>(
         // SAFETY: the contract of this function.
         return st(unsafe { a::get_real_as::<M>(call(f), i, vr, n_vr, values) });
     }
-    // One by one, `time` from the instance's clock.
+    // One by one, `time` from the instance's clock (n_vr > 0 here: `vr` holds `time`).
+    if values.is_null() {
+        return refuse::<M>(i, f, format!("null output pointer with length {n_vr}"));
+    }
     for k in 0..n_vr {
         // SAFETY: k < n_vr, and `vr` holds n_vr elements (it was read above).
         let r = unsafe { *vr.add(k) };
-        // SAFETY: k < n_vr = n_values, and `values` holds that many (this function's contract).
+        // SAFETY: k < n_vr = n_values, and `values` (non-null, checked) holds that many (this
+        // function's contract).
         let out = unsafe { values.add(k) };
         let s = if r == time {
             with_instance::<M>(i, call(f), |inst| {
