@@ -52,7 +52,7 @@ system_setup() {
   need_why=()
   need() { need_pkgs+=("$1"); need_why+=("setup: installing $1 ($2)"); }
 
-  have_libclang || need libclang-dev "bindgen needs libclang.so to read the FMI 2.0 headers"
+  have_libclang || need libclang-dev "bindgen needs libclang.so to read the FMI 2.0 and 3.0 headers"
   # The cc crate (the master's logger shim) and rustc's linker call cc.
   command -v cc >/dev/null 2>&1 || need build-essential "cc links the crates and builds the C shim"
   # .venv is made with `python3 -m venv`, which needs both venv and ensurepip (pip in the venv).
