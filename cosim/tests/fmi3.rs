@@ -4,9 +4,11 @@
 //! with a reason.
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
+mod support;
+
 use cosim::{Fmu, Instance3, RunOptions, Slave, System, open_fmus, plan};
-use std::io::Write;
 use std::path::{Path, PathBuf};
+use support::remake;
 
 fn out_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../out")
@@ -24,33 +26,6 @@ fn oscillator(version: u32) -> PathBuf {
         p.display()
     );
     p
-}
-
-/// Copy an FMU, changing entries with `edit` (None drops one) and adding `extra`.
-fn remake(
-    src: &Path,
-    dst: &Path,
-    edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
-    extra: &[(&str, &[u8])],
-) {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
-    let opts = zip::write::SimpleFileOptions::default();
-    for i in 0..zin.len() {
-        let mut e = zin.by_index(i).unwrap();
-        let name = e.name().unwrap().into_owned();
-        let mut data = Vec::new();
-        std::io::Read::read_to_end(&mut e, &mut data).unwrap();
-        if let Some((n, d)) = edit(&name, data) {
-            zout.start_file(n.as_str(), opts).unwrap();
-            zout.write_all(&d).unwrap();
-        }
-    }
-    for (n, d) in extra {
-        zout.start_file(*n, opts).unwrap();
-        zout.write_all(d).unwrap();
-    }
-    zout.finish().unwrap();
 }
 
 /// A copy of `src` whose modelDescription.xml has `from` replaced by `to`.
@@ -331,8 +306,6 @@ fn with_resources_it_runs_and_failures_name_the_fmi3_function_and_status() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_step_that_returns_early_is_continued_to_its_end() {
-    #[path = "support/mod.rs"]
-    mod support;
     let path = support::fmus("fmi3-early-return").join("EarlyReturn3.fmu");
     let fmu = Fmu::open(&path).expect("opens");
     let vr = |n: &str| {

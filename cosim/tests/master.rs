@@ -3,9 +3,11 @@
 //! test command runs first).
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
 
+mod support;
+
 use cosim::{Error, Fmu, Instance, RunOptions, System, open_fmus, plan};
-use std::io::Write;
 use std::path::{Path, PathBuf};
+use support::remake;
 
 fn out_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../out")
@@ -19,33 +21,6 @@ fn packaged(id: &str) -> PathBuf {
         p.display()
     );
     p
-}
-
-/// Unpack an FMU's files, change them, and zip them again.
-fn remake(
-    src: &Path,
-    dst: &Path,
-    edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
-    extra: &[(&str, &[u8])],
-) {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
-    let opts = zip::write::SimpleFileOptions::default();
-    for i in 0..zin.len() {
-        let mut e = zin.by_index(i).unwrap();
-        let name = e.name().unwrap().into_owned();
-        let mut data = Vec::new();
-        std::io::Read::read_to_end(&mut e, &mut data).unwrap();
-        if let Some((n, d)) = edit(&name, data) {
-            zout.start_file(n.as_str(), opts).unwrap();
-            zout.write_all(&d).unwrap();
-        }
-    }
-    for (n, d) in extra {
-        zout.start_file(*n, opts).unwrap();
-        zout.write_all(d).unwrap();
-    }
-    zout.finish().unwrap();
 }
 
 fn open_err(path: &Path) -> String {

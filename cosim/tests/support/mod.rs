@@ -1,5 +1,5 @@
-//! What the master's tests of the C test FMUs share: the FMUs, built once per test binary, and an
-//! observer that keeps every row.
+//! What the master's tests share: the C test FMUs, built once per test binary, an observer that
+//! keeps every row, and the rewriting of an FMU archive.
 #![allow(dead_code)]
 
 use cosim::{Error, Observer};
@@ -49,4 +49,33 @@ impl Rows {
     pub fn times(&self) -> Vec<f64> {
         self.rows.iter().map(|r| r.0).collect()
     }
+}
+
+/// Copy the FMU archive `src` to `dst`, each entry through `edit` (its name and bytes in, the new
+/// ones out, `None` to drop it), then the entries of `extra`.
+pub fn remake(
+    src: &Path,
+    dst: &Path,
+    edit: impl Fn(&str, Vec<u8>) -> Option<(String, Vec<u8>)>,
+    extra: &[(&str, &[u8])],
+) {
+    use std::io::Write;
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    let opts = zip::write::SimpleFileOptions::default();
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        let name = e.name().unwrap().into_owned();
+        let mut data = Vec::new();
+        std::io::Read::read_to_end(&mut e, &mut data).unwrap();
+        if let Some((n, d)) = edit(&name, data) {
+            zout.start_file(n.as_str(), opts).unwrap();
+            zout.write_all(&d).unwrap();
+        }
+    }
+    for (n, d) in extra {
+        zout.start_file(*n, opts).unwrap();
+        zout.write_all(d).unwrap();
+    }
+    zout.finish().unwrap();
 }
